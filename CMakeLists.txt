@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(granular VERSION 0.1.0 DESCRIPTION "Live 2D granular rigidity-transition visualiser" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(GRANULAR_BUILD_TESTS "Build the test suite" ON)
+option(GRANULAR_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+
+# Reproducibility: the same scene and seed must give the same bits on every
+# x86-64 machine, so no fused multiply-add contraction and no -march=native.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+
+if(GRANULAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+# The engine: the simulation and everything a test, a benchmark or the command
+# line needs. It links no OpenGL, GLFW or ImGui.
+file(GLOB GRANULAR_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+
+# The scene presets, compiled in (granular/presets.hpp).
+file(GLOB GRANULAR_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenes/*.toml)
+set(GRANULAR_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/preset_scenes.cpp)
+list(JOIN GRANULAR_PRESET_FILES "|" GRANULAR_PRESET_LIST)
+add_custom_command(
+  OUTPUT ${GRANULAR_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANULAR_PRESETS_CPP} -DSYMBOL=kPresetScenes
+          "-DFILES=${GRANULAR_PRESET_LIST}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${GRANULAR_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding scene presets"
+  VERBATIM)
+
+add_library(granular_engine STATIC ${GRANULAR_ENGINE_SOURCES} ${GRANULAR_PRESETS_CPP})
+target_include_directories(granular_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granular_engine PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_compile_definitions(granular_engine PRIVATE TOML_EXCEPTIONS=1)

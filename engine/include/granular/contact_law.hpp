@@ -1,0 +1,69 @@
+// The normal contact law (seed 1.1, physics.md "Contact force") and the closed
+// forms of a binary collision under it (seed 1.6, 1.7; physics.md).
+//
+//   F_ij = [k_n delta - gamma_n m_ij v_n] n,   delta = R_i + R_j - r_ij > 0,
+//   n = (x_i - x_j) / r_ij,  v_n = (v_i - v_j) . n,  m_ij = m_i m_j / (m_i + m_j).
+//
+// This is LAMMPS pair_style gran/hooke k_n 0 gamma_n 0 0 0.
+#pragma once
+
+#include <cmath>
+
+namespace granular {
+
+struct ContactLaw {
+  double k_n = 1.0;
+  double gamma_n = 0.0;
+  bool non_attractive = false;
+
+  double reduced_mass(double m_i, double m_j) const { return m_i * m_j / (m_i + m_j); }
+
+  // Force magnitude along n (positive = repulsive) for overlap and normal velocity.
+  double normal_force(double overlap, double v_n, double m_ij) const {
+    double f = k_n * overlap - gamma_n * m_ij * v_n;
+    if (non_attractive && f < 0.0) f = 0.0;
+    return f;
+  }
+};
+
+// Closed forms for an isolated pair of reduced mass m_ij (physics.md, Binary collision).
+struct CollisionClosedForm {
+  double omega0 = 0;  // sqrt(k / m_ij)
+  double beta = 0;    // gamma / 2
+  bool overdamped = false;
+  double t_col = 0;          // duration, contact ending at delta = 0 (no clamp)
+  double restitution = 0;    // e_n without clamp (0 when overdamped: never separates)
+  double t_clamped = 0;      // duration, contact ending when the force reaches 0
+  double restitution_clamped = 0;
+};
+
+inline CollisionClosedForm collision_closed_form(double k_n, double gamma_n, double m_ij) {
+  CollisionClosedForm c;
+  c.omega0 = std::sqrt(k_n / m_ij);
+  c.beta = 0.5 * gamma_n;
+  c.overdamped = c.beta >= c.omega0;
+  if (!c.overdamped) {
+    const double w = std::sqrt(c.omega0 * c.omega0 - c.beta * c.beta);
+    const double pi = std::acos(-1.0);
+    c.t_col = pi / w;  // seed 1.7
+    c.restitution = std::exp(-c.beta * c.t_col);  // seed 1.6
+    c.t_clamped = (pi - 2.0 * std::atan(c.beta / w)) / w;
+    c.restitution_clamped = std::exp(-c.beta * c.t_clamped);
+  } else {
+    const double big_omega = std::sqrt(c.beta * c.beta - c.omega0 * c.omega0);
+    c.t_col = INFINITY;
+    c.restitution = 0.0;
+    if (big_omega > 0) {
+      // Force zero crossing of the overdamped solution; e_n in physics.md.
+      c.t_clamped = std::log((c.beta + big_omega) / (c.beta - big_omega)) / (2.0 * big_omega);
+      c.restitution_clamped =
+          std::exp(-(c.beta / big_omega) * std::log((c.beta + big_omega) / (c.beta - big_omega)));
+    } else {
+      c.t_clamped = 1.0 / c.beta;  // critical damping limit
+      c.restitution_clamped = std::exp(-2.0);
+    }
+  }
+  return c;
+}
+
+}  // namespace granular

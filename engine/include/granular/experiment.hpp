@@ -1,0 +1,77 @@
+// The seed's experiment (physics.md, Protocol): relax to the kinetic-energy
+// threshold, measure, compress, repeat until nu_end.
+//
+// Design note. The nu grid is met exactly, with no fmod tolerance (the seed's
+// "Approximating zero" appendix): the k-th measurement is taken with the walls at
+// H = A_free / (W nu_k), nu_k = nu_start + k step, computed from k (no running
+// sum). The approach from the placement packing to nu_start uses the same grid
+// with k < 0 and records nothing. With step_unit = displacement every relaxed state
+// is recorded instead. The experiment advances in slices of at most max_steps so
+// that a command line, a GUI thread or a test can drive it and stop anywhere.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granular/observables.hpp"
+#include "granular/scene_builder.hpp"
+#include "granular/settings.hpp"
+#include "granular/world.hpp"
+
+namespace granular {
+
+// Where the protocol is, exactly enough to resume (checkpoint).
+struct ProtocolState {
+  long long grid_index = 0;        // k of the target the walls are at now
+  long long relax_steps = 0;       // steps since the last compression
+  long long rows_recorded = 0;
+  bool done = false;
+};
+
+class Experiment {
+ public:
+  explicit Experiment(const Settings& settings);  // throws Error
+  // Resume: the world's state and counters and the protocol state as saved.
+  Experiment(const Settings& settings, State state, Box box, const World::Counters& counters,
+             const ProtocolState& protocol, std::vector<Measurement> rows);
+
+  // Advances by at most max_steps MD steps; returns the rows recorded meanwhile.
+  // Throws Error(Divergence) or Error(Relaxation).
+  std::vector<Measurement> advance(long long max_steps);
+  bool done() const { return protocol_.done; }
+
+  // nu the walls are at now (box packing) and the target of the running relaxation.
+  double nu() const;
+  double nu_of_grid(long long k) const;
+  const World& world() const { return *world_; }
+  World& world() { return *world_; }
+  const Settings& settings() const { return settings_; }
+  const StabilityInfo& stability() const { return stability_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  const std::vector<Measurement>& rows() const { return rows_; }
+  const ProtocolState& protocol_state() const { return protocol_; }
+  long long min_relax_steps() const { return min_relax_steps_; }
+
+  // Live changes (GUI): take effect on the next step.
+  void set_relaxation_threshold(double t) { settings_.protocol.relaxation_threshold = t; }
+  void set_compression_step(double step) { settings_.protocol.step = step; }
+
+ private:
+  void init_limits();
+  bool relaxed() const;
+  void on_relaxed(std::vector<Measurement>& out);
+  void compress();
+  void compress_to_height(double packing_height);
+
+  Settings settings_;
+  StabilityInfo stability_;
+  std::vector<std::string> warnings_;
+  std::unique_ptr<World> world_;
+  ProtocolState protocol_;
+  std::vector<Measurement> rows_;
+  double free_area_ = 0.0;
+  long long min_relax_steps_ = 1;
+};
+
+}  // namespace granular

@@ -1,0 +1,38 @@
+// Contact forces over the neighbour list (seed 1.1, Appendix B; physics.md).
+#pragma once
+
+#include "granular/contact_law.hpp"
+#include "granular/neighbour_list.hpp"
+#include "granular/state.hpp"
+
+namespace granular {
+
+// Sums over all touching pairs, computed only when asked for (the kernel is
+// compiled without them otherwise).
+struct ForceTotals {
+  double potential = 0.0;    // E_p = 1/2 k_n sum delta^2
+  double dissipation = 0.0;  // dashpot power, sum of -F_damp v_n (>= 0)
+  long long contacts = 0;
+};
+
+// Overwrites s.fx, s.fy for every particle (walls too: their force is the wall
+// load). The dashpot sees the velocity (vx, vy), which the integrator chooses
+// (DampingVelocity); wall particles have velocity 0.
+ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
+                                   const ContactLaw& law, const Eigen::ArrayXd& vx,
+                                   const Eigen::ArrayXd& vy, bool want_totals);
+
+// One touching pair, for observables and drawing.
+struct Contact {
+  int i = 0, j = 0;      // i < j, i free
+  double overlap = 0.0;  // delta > 0
+  double force = 0.0;    // normal force magnitude along n (seed 1.1), >= 0 when clamped
+  double nx = 0.0, ny = 0.0;  // n = (x_i - x_j) / r_ij, minimum image
+  double branch_x = 0.0, branch_y = 0.0;  // x_i - x_j, minimum image
+};
+
+// The touching pairs now, recomputed from positions and velocities (s.vx, s.vy).
+std::vector<Contact> find_contacts(const State& s, const Box& box, const NeighbourList& list,
+                                   const ContactLaw& law);
+
+}  // namespace granular

@@ -1,0 +1,54 @@
+// Verlet neighbour list with a skin, built from a cell list: O(N) per build.
+//
+// Design note. A pair is listed when its centres are closer than R_i + R_j + skin.
+// The list stays exact (every touching pair is in it) until some grain has moved
+// more than skin / 2 since the build, which needs_rebuild() checks; walls move only
+// through the protocol, which calls invalidate(). Only pairs with at least one free
+// grain are listed: free grains come first in State, so "i < n_free, j > i" already
+// excludes every wall-wall pair. Distances use the minimum image in x (and in y for
+// a periodic box): no image particles are ever made.
+//
+// Partners of each grain are sorted by index. That makes the force sums' order
+// independent of when the list was built (pairs that do not touch add exactly
+// 0.0), so a run resumed from a checkpoint, which rebuilds the list at another
+// step, gives the same bits as an uninterrupted one.
+#pragma once
+
+#include <vector>
+
+#include "granular/state.hpp"
+
+namespace granular {
+
+class NeighbourList {
+ public:
+  void build(const State& s, const Box& box, double skin);
+  bool needs_rebuild(const State& s, const Box& box) const;
+  void invalidate() { valid_ = false; }
+  bool valid() const { return valid_; }
+
+  // CSR: partners of free grain i are partner[start[i] .. start[i+1]).
+  const std::vector<int>& start() const { return start_; }
+  const std::vector<int>& partner() const { return partner_; }
+  std::size_t pair_count() const { return partner_.size(); }
+  long long builds() const { return builds_; }
+  double skin() const { return skin_; }
+
+ private:
+  std::vector<int> start_, partner_;
+  std::vector<int> cell_start_, cell_items_, cell_of_;
+  Eigen::ArrayXd x0_, y0_;
+  double skin_ = 0.0;
+  bool valid_ = false;
+  long long builds_ = 0;
+};
+
+// Minimum-image separation component for period L, given |d| < 1.5 L (positions
+// are kept wrapped into [0, L)).
+inline double minimum_image(double d, double L) {
+  if (d > 0.5 * L) return d - L;
+  if (d < -0.5 * L) return d + L;
+  return d;
+}
+
+}  // namespace granular

@@ -1,0 +1,102 @@
+// Scene settings: every tunable of the model as plain structs with defaults.
+//
+// The defaults are the seed's scene (W = 10, k_n = 1, gamma = 1, radii N(0.5,
+// 0.1) truncated to [0.2241, 0.7402], relaxation to a mean kinetic energy of
+// 1e-6, compression in steps of 0.01 in nu). Settings::validate() returns every
+// problem in words, each naming the key, the value and the fix; nothing here
+// throws, so the GUI can validate a copy before it sends it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace granular {
+
+enum class Boundary { RoughWalls, Periodic };
+// Which velocity the dashpot sees when the force at t + dt is evaluated
+// (physics.md, Integration).
+enum class DampingVelocity {
+  HalfStep,   // v(t + dt/2): LAMMPS fix nve + gran/hooke; first order in the dashpot
+  Predicted,  // v(t + dt/2) + a(t) dt/2: second order, one force pass
+  Corrected,  // Predicted, then one corrector pass with v(t + dt): two force passes
+};
+enum class CompressionMode { Jump, Affine };
+enum class StepUnit { PackingFraction, WallDisplacement };
+enum class MassRule { Area, SeedLinear };
+
+struct RadiusDistribution {
+  double mean = 0.5;  // seed 1.5
+  double sd = 0.1;
+  double min = 0.2241;  // draws outside [min, max] are redrawn
+  double max = 0.7402;
+  std::uint64_t seed = 1;
+};
+
+struct GrainSettings {
+  int count = 100;                    // the seed gives no N; see assets/scenes/seed.toml
+  std::string initial_configuration;  // CSV path; when set, count and radii are ignored
+  RadiusDistribution radii;
+  // m_i = (R_i / Rbar)^2 (Area) or the seed's literal R_i / Rbar^2 (SeedLinear);
+  // physics.md, Grains: Area is what "a grain of mean radius has mass 1" means.
+  MassRule mass_rule = MassRule::Area;
+  double placement_packing = 0.45;  // nu of the random non-overlapping start
+};
+
+struct ContactSettings {
+  double k_n = 1.0;      // seed 1.4
+  double gamma_n = 1.0;  // seed gamma_1; gamma_2 = 1.5
+  bool non_attractive = false;  // clamp |F| >= 0 at the end of a contact
+};
+
+struct TimeStepSettings {
+  double dt = 0.0;            // absolute; 0 means: use dt_fraction
+  double dt_fraction = 0.02;  // of t_col of the smallest pair in the scene
+  DampingVelocity damping_velocity = DampingVelocity::HalfStep;
+};
+
+struct BoxSettings {
+  Boundary boundary = Boundary::RoughWalls;
+  double width = 10.0;        // W, seed 1.6.2
+  double wall_spacing = 1.0;  // centre distance of wall particles
+  double wall_radius = 0.5;   // seed 1.6.1: wall particles have the mean radius...
+  double wall_mass = 1.0;     // ...and the mean mass
+  double bulk_margin = 2.0;   // nu_bulk is measured this far from each wall's surface
+  double aspect = 1.0;        // periodic box: height / width
+};
+
+struct ProtocolSettings {
+  CompressionMode mode = CompressionMode::Jump;
+  StepUnit step_unit = StepUnit::PackingFraction;
+  double step = 0.01;  // in nu, or a wall displacement in x0
+  double nu_start = 0.75;
+  double nu_end = 0.90;
+  double relaxation_threshold = 1e-6;  // mean kinetic energy per free grain
+  long long max_relax_steps = 2'000'000;
+};
+
+struct OutputSettings {
+  std::string csv = "granular.csv";  // one row per relaxed state
+  std::string dump;                  // final configuration (CSV), optional
+};
+
+struct Settings {
+  std::string name = "scene";
+  BoxSettings box;
+  GrainSettings grains;
+  ContactSettings contact;
+  TimeStepSettings time;
+  ProtocolSettings protocol;
+  OutputSettings output;
+
+  // Every problem, each naming the key, the value and the fix. Empty = valid.
+  std::vector<std::string> validate() const;
+};
+
+const char* to_string(Boundary);
+const char* to_string(DampingVelocity);
+const char* to_string(CompressionMode);
+const char* to_string(StepUnit);
+const char* to_string(MassRule);
+
+}  // namespace granular

@@ -1,0 +1,123 @@
+// The world: state, box, neighbour list and the time step that advances them.
+//
+// step() is one velocity-Verlet step (seed 1.2 - 1.5) and reads as the physics it
+// runs, each phase timed into profile():
+//   integrate (first half: kick to t + dt/2, drift to t + dt)
+//   neighbours (rebuild the Verlet list when a grain moved skin/2)
+//   forces     (contact law at t + dt, dashpot on the chosen velocity)
+//   integrate  (second half: kick to t + dt; corrector pass if asked for)
+//   walls      (wall load; containment check)
+//   observables (kinetic energy, energy ledger, divergence guard)
+#pragma once
+
+#include <string>
+
+#include "granular/contact_law.hpp"
+#include "granular/forces.hpp"
+#include "granular/neighbour_list.hpp"
+#include "granular/settings.hpp"
+#include "granular/state.hpp"
+#include "granular/walls.hpp"
+
+namespace granular {
+
+struct StepProfile {  // seconds spent per phase, summed over `steps`
+  double integrate = 0, neighbours = 0, forces = 0, walls = 0, observables = 0;
+  long long steps = 0;
+  double total() const { return integrate + neighbours + forces + walls + observables; }
+};
+
+// Work done on the grains, energy dissipated, and what is left (physics.md,
+// Measured). The residual is the integrator's energy error.
+struct EnergyLedger {
+  double initial = 0.0;        // E_k + E_p when the run started
+  double external_work = 0.0;  // done on the grains by wall or box moves
+  double dissipated = 0.0;     // by the dashpots (trapezoidal in time)
+  double kinetic = 0.0, potential = 0.0;  // now
+  double total() const { return kinetic + potential; }
+  double residual() const { return total() - (initial + external_work - dissipated); }
+};
+
+struct WorldSettings {
+  ContactLaw law;
+  double dt = 0.02;
+  DampingVelocity damping = DampingVelocity::HalfStep;
+  double skin = 0.3;           // Verlet-list skin, in x0
+  bool ledger = true;          // energy sums in the force kernel (a few flops a contact)
+  int containment_interval = 32;  // steps between wall-containment checks
+};
+
+class World {
+ public:
+  World(State s, Box box, WorldSettings settings);
+
+  // One step; throws Error(Divergence) naming the step, the grain and a fix.
+  void step();
+
+  // External moves by the protocol. Each refreshes the forces at the new
+  // positions and books the change of potential energy as work done on the grains.
+  void move_top_wall(double y_top);
+  void scale_affine(double sx, double sy);  // about y_bottom (walls) or the origin
+
+  // Settings that take effect on the running simulation (GUI sliders).
+  void set_gamma(double gamma_n) { settings_.law.gamma_n = gamma_n; }
+  void set_non_attractive(bool on) { settings_.law.non_attractive = on; }
+  void set_dt(double dt) { settings_.dt = dt; }
+  void set_damping_velocity(DampingVelocity d) { settings_.damping = d; }
+
+  const State& state() const { return s_; }
+  const Box& box() const { return box_; }
+  const NeighbourList& neighbours() const { return list_; }
+  const WorldSettings& settings() const { return settings_; }
+  const StepProfile& profile() const { return profile_; }
+  void reset_profile() { profile_ = {}; }
+  const EnergyLedger& ledger() const { return ledger_; }
+  const WallLoad& wall_load() const { return wall_load_; }
+  double kinetic_energy() const { return kinetic_; }
+  double mean_kinetic_energy() const { return s_.n_free > 0 ? kinetic_ / s_.n_free : 0.0; }
+  double time() const { return time_; }
+  long long steps() const { return steps_; }
+  // The contacts now, computed on demand (observables, drawing).
+  std::vector<Contact> contacts() const { return find_contacts(s_, box_, list_, settings_.law); }
+
+  // For checkpoints: restore counters and the ledger exactly.
+  struct Counters {
+    double time = 0.0;
+    long long steps = 0;
+    EnergyLedger ledger;
+    double last_dissipation = 0.0;
+  };
+  Counters counters() const { return {time_, steps_, ledger_, last_dissipation_}; }
+  void restore_counters(const Counters& c);
+
+ private:
+  void integrate_first_half();
+  void update_neighbours();
+  void compute_forces();
+  void integrate_second_half();
+  void update_walls();
+  void update_observables();
+  void refresh_after_move();
+  [[noreturn]] void diverged(const std::string& what, int grain) const;
+
+  State s_;
+  Box box_;
+  WorldSettings settings_;
+  NeighbourList list_;
+  StepProfile profile_;
+  EnergyLedger ledger_;
+  WallLoad wall_load_;
+  ForceTotals totals_;
+  Eigen::ArrayXd damp_vx_, damp_vy_;  // velocity the dashpot sees (Predicted, Corrected)
+  Eigen::ArrayXd half_vx_, half_vy_;  // v(t + dt/2), kept for the corrector pass
+  double kinetic_ = 0.0;
+  double last_dissipation_ = 0.0;
+  double time_ = 0.0;
+  long long steps_ = 0;
+};
+
+// t_col of the pair of smallest reduced mass among free-free and free-wall pairs of
+// the state (the stiffest, fastest contact): what dt is measured against.
+double smallest_pair_collision_time(const State& s, const ContactLaw& law);
+
+}  // namespace granular

@@ -1,0 +1,135 @@
+#include "granular/experiment.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "granular/error.hpp"
+
+namespace granular {
+
+Experiment::Experiment(const Settings& settings) : settings_(settings) {
+  InitialScene scene = build_scene(settings_);
+  stability_ = scene.stability;
+  warnings_ = std::move(scene.warnings);
+  world_ = std::make_unique<World>(std::move(scene.state), scene.box, scene.world);
+  init_limits();
+  // The placement is at rest but off the grid: start with the walls at the first
+  // grid point above it (k < 0 is the unrecorded approach to nu_start).
+  if (settings_.protocol.step_unit == StepUnit::PackingFraction) {
+    const double k = std::floor((nu() - settings_.protocol.nu_start) / settings_.protocol.step);
+    protocol_.grid_index = static_cast<long long>(k);
+    compress();
+  } else {
+    protocol_.grid_index = -1;
+  }
+}
+
+Experiment::Experiment(const Settings& settings, State state, Box box, const World::Counters& counters,
+                       const ProtocolState& protocol, std::vector<Measurement> rows)
+    : settings_(settings), protocol_(protocol), rows_(std::move(rows)) {
+  InitialScene scene = build_scene(settings_);  // validation and dt, as in the original run
+  stability_ = scene.stability;
+  warnings_ = std::move(scene.warnings);
+  world_ = std::make_unique<World>(std::move(state), box, scene.world);
+  world_->restore_counters(counters);
+  init_limits();
+}
+
+void Experiment::init_limits() {
+  const State& s = world_->state();
+  free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
+  // Do not call a state relaxed before the slowest contact could act: a wall jump
+  // leaves velocities at 0 for a moment, with the overlap not yet felt.
+  min_relax_steps_ = std::max<long long>(1, std::llround(std::ceil(stability_.t_col_heaviest / world_->settings().dt)));
+}
+
+double Experiment::nu() const { return free_area_ / world_->box().area(); }
+
+double Experiment::nu_of_grid(long long k) const {
+  return settings_.protocol.nu_start + static_cast<double>(k) * settings_.protocol.step;
+}
+
+bool Experiment::relaxed() const {
+  return protocol_.relax_steps >= min_relax_steps_ &&
+         world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold;
+}
+
+std::vector<Measurement> Experiment::advance(long long max_steps) {
+  std::vector<Measurement> out;
+  for (long long i = 0; i < max_steps && !protocol_.done; ++i) {
+    world_->step();
+    ++protocol_.relax_steps;
+    if (relaxed()) {
+      on_relaxed(out);
+    } else if (protocol_.relax_steps >= settings_.protocol.max_relax_steps) {
+      char msg[512];
+      std::snprintf(msg, sizeof msg,
+                    "protocol.max_relax_steps = %lld reached at nu = %.6g without relaxing: the mean "
+                    "kinetic energy per grain is %.3g, above protocol.relaxation_threshold = %.3g. "
+                    "Raise max_relax_steps or the threshold, or use contact.gamma_n > 0.",
+                    settings_.protocol.max_relax_steps, nu(), world_->mean_kinetic_energy(),
+                    settings_.protocol.relaxation_threshold);
+      throw Error(ErrorKind::Relaxation, msg);
+    }
+  }
+  return out;
+}
+
+void Experiment::on_relaxed(std::vector<Measurement>& out) {
+  const ProtocolSettings& p = settings_.protocol;
+  const bool on_grid = p.step_unit == StepUnit::PackingFraction;
+  const bool record = on_grid ? protocol_.grid_index >= 0 : nu() >= p.nu_start - 1e-12;
+  if (record) {
+    Measurement m = measure(*world_, settings_.box.bulk_margin);
+    m.index = protocol_.rows_recorded++;
+    m.grid_index = on_grid ? protocol_.grid_index : -1;
+    m.relax_steps = protocol_.relax_steps;
+    rows_.push_back(m);
+    out.push_back(m);
+  }
+  const bool at_end = on_grid ? nu_of_grid(protocol_.grid_index) >= p.nu_end - 0.5 * p.step
+                              : nu() >= p.nu_end;
+  if (at_end) {
+    protocol_.done = true;
+    return;
+  }
+  compress();
+}
+
+void Experiment::compress() {
+  const ProtocolSettings& p = settings_.protocol;
+  const Box& box = world_->box();
+  protocol_.relax_steps = 0;
+  if (p.step_unit == StepUnit::PackingFraction) {
+    ++protocol_.grid_index;
+    const double nu_k = nu_of_grid(protocol_.grid_index);
+    if (box.periodic_y) {
+      const double s = std::sqrt(nu() / nu_k);  // isotropic: both periods shrink by s
+      world_->scale_affine(s, s);
+    } else {
+      compress_to_height(free_area_ / (box.width * nu_k));
+    }
+  } else {
+    const double h = box.packing_height() - p.step;
+    if (h <= 2.0 * world_->state().radius.head(world_->state().n_free).maxCoeff()) {
+      protocol_.done = true;  // the walls cannot come closer than a grain
+      return;
+    }
+    compress_to_height(h);
+  }
+}
+
+void Experiment::compress_to_height(double packing_height) {
+  const Box& box = world_->box();
+  const double y_top = box.y_bottom + packing_height + 2.0 * box.wall_radius;
+  // The approach to nu_start (k < 0) is always affine: it is not measured, and
+  // moving every grain with the wall reaches nu_start without shocks, so the
+  // dilute gas need not be relaxed by rare collisions after each wall jump.
+  const bool approach = settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index <= 0;
+  if (settings_.protocol.mode == CompressionMode::Affine || approach)
+    world_->scale_affine(1.0, (y_top - box.y_bottom) / (box.y_top - box.y_bottom));
+  else
+    world_->move_top_wall(y_top);
+}
+
+}  // namespace granular

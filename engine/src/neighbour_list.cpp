@@ -1,0 +1,106 @@
+#include "granular/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granular {
+
+void NeighbourList::build(const State& s, const Box& box, double skin) {
+  const int n = s.size();
+  const int n_free = s.n_free;
+  skin_ = skin;
+  const double r_max = n > 0 ? s.radius.maxCoeff() : 0.5;
+  const double cutoff = 2.0 * r_max + skin;
+
+  // Cell grid. x (and y in a periodic box) spans the period; otherwise y spans the
+  // particles. Fewer than 3 cells along a periodic axis would make the +-1 stencil
+  // visit a cell twice, so the stencil below is deduplicated instead of assumed.
+  const double W = box.width;
+  const int nx = std::max(1, static_cast<int>(std::floor(W / cutoff)));
+  const double cx = W / nx;
+  double y_lo = 0.0, span_y = box.height;
+  if (!box.periodic_y) {
+    y_lo = n > 0 ? s.y.minCoeff() : 0.0;
+    span_y = n > 0 ? s.y.maxCoeff() - y_lo : 1.0;
+    span_y = std::max(span_y, cutoff);
+  }
+  const int ny = std::max(1, static_cast<int>(std::floor(span_y / cutoff)));
+  const double cy = span_y / ny;
+  const int n_cells = nx * ny;
+
+  auto cell_x = [&](double x) { return std::clamp(static_cast<int>(x / cx), 0, nx - 1); };
+  auto cell_y = [&](double y) { return std::clamp(static_cast<int>((y - y_lo) / cy), 0, ny - 1); };
+
+  // Counting sort of particles into cells.
+  cell_of_.resize(static_cast<std::size_t>(n));
+  cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const int c = cell_y(s.y[i]) * nx + cell_x(s.x[i]);
+    cell_of_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (int c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(static_cast<std::size_t>(n));
+  {
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
+  }
+
+  start_.assign(static_cast<std::size_t>(n_free) + 1, 0);
+  partner_.clear();
+  partner_.reserve(static_cast<std::size_t>(n_free) * 6);
+  int stencil[9];
+  for (int i = 0; i < n_free; ++i) {
+    const int c = cell_of_[i];
+    const int ix = c % nx, iy = c / nx;
+    int n_stencil = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      int jy = iy + dy;
+      if (box.periodic_y) {
+        jy = (jy + ny) % ny;
+      } else if (jy < 0 || jy >= ny) {
+        continue;
+      }
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int jx = (ix + dx + nx) % nx;
+        const int cc = jy * nx + jx;
+        if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
+      }
+    }
+    const std::size_t first = partner_.size();
+    const double xi = s.x[i], yi = s.y[i], ri = s.radius[i];
+    for (int k = 0; k < n_stencil; ++k) {
+      const int cc = stencil[k];
+      for (int m = cell_start_[cc]; m < cell_start_[cc + 1]; ++m) {
+        const int j = cell_items_[m];
+        if (j <= i) continue;
+        const double ddx = minimum_image(xi - s.x[j], W);
+        double ddy = yi - s.y[j];
+        if (box.periodic_y) ddy = minimum_image(ddy, box.height);
+        const double reach = ri + s.radius[j] + skin;
+        if (ddx * ddx + ddy * ddy < reach * reach) partner_.push_back(j);
+      }
+    }
+    std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
+    start_[i + 1] = static_cast<int>(partner_.size());
+  }
+
+  x0_ = s.x.head(n_free);
+  y0_ = s.y.head(n_free);
+  valid_ = true;
+  ++builds_;
+}
+
+bool NeighbourList::needs_rebuild(const State& s, const Box& box) const {
+  if (!valid_ || x0_.size() != s.n_free) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (int i = 0; i < s.n_free; ++i) {
+    const double dx = minimum_image(s.x[i] - x0_[i], box.width);
+    double dy = s.y[i] - y0_[i];
+    if (box.periodic_y) dy = minimum_image(dy, box.height);
+    if (dx * dx + dy * dy > limit2) return true;
+  }
+  return false;
+}
+
+}  // namespace granular

@@ -1,0 +1,614 @@
+// Scene files: TOML <-> Settings, with every problem collected and named.
+//
+// One table of keys (kSchema below) drives the reader, the --set overrides, the
+// "did you mean" suggestions and the writer, so a key added to Settings needs one
+// line here.
+#include "granular/scene_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "granular/error.hpp"
+
+namespace granular {
+namespace {
+
+// ---------------------------------------------------------------- formatting
+
+std::string num6(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// The shortest text that reads back to the same double, always a TOML float.
+std::string toml_float(double v) {
+  if (std::isnan(v)) return std::signbit(v) ? "-nan" : "nan";
+  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string toml_string(std::string_view s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\t': out += "\\t"; break;
+      case '\n': out += "\\n"; break;
+      case '\f': out += "\\f"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(c));
+          out += buf;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  out += '"';
+  return out;
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::array: return "array";
+    case toml::node_type::table: return "table";
+    case toml::node_type::date: return "date";
+    case toml::node_type::time: return "time";
+    case toml::node_type::date_time: return "date-time";
+    default: return "nothing";
+  }
+}
+
+// The value as a user would recognise it in a message.
+std::string describe(const toml::node& n) {
+  if (auto s = n.as_string()) {
+    std::string v = s->get();
+    if (v.size() > 60) v = v.substr(0, 57) + "...";
+    return toml_string(v);
+  }
+  if (auto i = n.as_integer()) return std::to_string(i->get());
+  if (auto f = n.as_floating_point()) return num6(f->get());
+  if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (n.is_array()) return "an array";
+  if (n.is_table()) return "a table";
+  return std::string("a ") + type_name(n);
+}
+
+std::string got(const toml::node& n) {
+  if (n.is_array() || n.is_table()) return describe(n);
+  return std::string(type_name(n)) + " " + describe(n);
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::size_t edit_distance(std::string_view a0, std::string_view b0) {
+  const std::string a = lower(a0), b = lower(b0);
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string_view leaf(std::string_view key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string_view::npos ? key : key.substr(dot + 1);
+}
+
+std::string trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+// ---------------------------------------------------------------- the schema
+
+enum class Type { Float, Int, Seed, Bool, String, Enum };
+
+struct KeySpec {
+  KeySpec(const char* k, Type t) : key(k), type(t) {}
+  const char* key;
+  Type type;
+  // Float
+  std::function<double&(Settings&)> f;
+  // Int: the stored range and the text of the allowed range
+  std::function<void(Settings&, long long)> set_int;
+  std::function<long long(const Settings&)> get_int;
+  long long lo = 0, hi = 0;
+  // Seed
+  std::function<std::uint64_t&(Settings&)> u;
+  // Bool
+  std::function<bool&(Settings&)> b;
+  // String
+  std::function<std::string&(Settings&)> s;
+  // Enum: the names in order of the enum's values
+  std::vector<const char*> names;
+  std::function<void(Settings&, int)> set_enum;
+  std::function<int(const Settings&)> get_enum;
+};
+
+KeySpec float_key(const char* key, std::function<double&(Settings&)> f) {
+  KeySpec k(key, Type::Float);
+  k.f = std::move(f);
+  return k;
+}
+KeySpec bool_key(const char* key, std::function<bool&(Settings&)> b) {
+  KeySpec k(key, Type::Bool);
+  k.b = std::move(b);
+  return k;
+}
+KeySpec string_key(const char* key, std::function<std::string&(Settings&)> s) {
+  KeySpec k(key, Type::String);
+  k.s = std::move(s);
+  return k;
+}
+template <class Get>
+KeySpec make_enum(const char* key, Get get) {
+  using E = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
+  KeySpec k(key, Type::Enum);
+  // names in order of the enum's values, from to_string
+  for (int i = 0;; ++i) {
+    const char* n = to_string(static_cast<E>(i));
+    if (std::strcmp(n, "unknown") == 0) break;
+    k.names.push_back(n);
+  }
+  k.set_enum = [get](Settings& s, int i) { get(s) = static_cast<E>(i); };
+  k.get_enum = [get](const Settings& s) { return static_cast<int>(get(const_cast<Settings&>(s))); };
+  return k;
+}
+
+template <class Get>
+KeySpec make_int(const char* key, Get get) {
+  using I = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
+  KeySpec k(key, Type::Int);
+  k.lo = std::numeric_limits<I>::min();
+  k.hi = std::numeric_limits<I>::max();
+  k.set_int = [get](Settings& s, long long v) { get(s) = static_cast<I>(v); };
+  k.get_int = [get](const Settings& s) { return static_cast<long long>(get(const_cast<Settings&>(s))); };
+  return k;
+}
+
+const std::vector<KeySpec>& schema() {
+  static const std::vector<KeySpec> keys = [] {
+    std::vector<KeySpec> k;
+    k.push_back(string_key("name", [](Settings& s) -> std::string& { return s.name; }));
+    k.push_back(make_enum("box.boundary", [](Settings& s) -> Boundary& { return s.box.boundary; }));
+    k.push_back(float_key("box.width", [](Settings& s) -> double& { return s.box.width; }));
+    k.push_back(float_key("box.wall_spacing", [](Settings& s) -> double& { return s.box.wall_spacing; }));
+    k.push_back(float_key("box.wall_radius", [](Settings& s) -> double& { return s.box.wall_radius; }));
+    k.push_back(float_key("box.wall_mass", [](Settings& s) -> double& { return s.box.wall_mass; }));
+    k.push_back(float_key("box.bulk_margin", [](Settings& s) -> double& { return s.box.bulk_margin; }));
+    k.push_back(float_key("box.aspect", [](Settings& s) -> double& { return s.box.aspect; }));
+    k.push_back(make_int("grains.count", [](Settings& s) -> int& { return s.grains.count; }));
+    k.push_back(string_key("grains.initial_configuration",
+                           [](Settings& s) -> std::string& { return s.grains.initial_configuration; }));
+    k.push_back(make_enum("grains.mass_rule", [](Settings& s) -> MassRule& { return s.grains.mass_rule; }));
+    k.push_back(float_key("grains.placement_packing",
+                          [](Settings& s) -> double& { return s.grains.placement_packing; }));
+    k.push_back(float_key("grains.radii.mean", [](Settings& s) -> double& { return s.grains.radii.mean; }));
+    k.push_back(float_key("grains.radii.sd", [](Settings& s) -> double& { return s.grains.radii.sd; }));
+    k.push_back(float_key("grains.radii.min", [](Settings& s) -> double& { return s.grains.radii.min; }));
+    k.push_back(float_key("grains.radii.max", [](Settings& s) -> double& { return s.grains.radii.max; }));
+    {
+      KeySpec seed("grains.radii.seed", Type::Seed);
+      seed.u = [](Settings& s) -> std::uint64_t& { return s.grains.radii.seed; };
+      k.push_back(std::move(seed));
+    }
+    k.push_back(float_key("contact.k_n", [](Settings& s) -> double& { return s.contact.k_n; }));
+    k.push_back(float_key("contact.gamma_n", [](Settings& s) -> double& { return s.contact.gamma_n; }));
+    k.push_back(bool_key("contact.non_attractive", [](Settings& s) -> bool& { return s.contact.non_attractive; }));
+    k.push_back(float_key("time.dt", [](Settings& s) -> double& { return s.time.dt; }));
+    k.push_back(float_key("time.dt_fraction", [](Settings& s) -> double& { return s.time.dt_fraction; }));
+    k.push_back(make_enum("time.damping_velocity",
+                          [](Settings& s) -> DampingVelocity& { return s.time.damping_velocity; }));
+    k.push_back(make_enum("protocol.mode", [](Settings& s) -> CompressionMode& { return s.protocol.mode; }));
+    k.push_back(make_enum("protocol.step_unit", [](Settings& s) -> StepUnit& { return s.protocol.step_unit; }));
+    k.push_back(float_key("protocol.step", [](Settings& s) -> double& { return s.protocol.step; }));
+    k.push_back(float_key("protocol.nu_start", [](Settings& s) -> double& { return s.protocol.nu_start; }));
+    k.push_back(float_key("protocol.nu_end", [](Settings& s) -> double& { return s.protocol.nu_end; }));
+    k.push_back(float_key("protocol.relaxation_threshold",
+                          [](Settings& s) -> double& { return s.protocol.relaxation_threshold; }));
+    k.push_back(make_int("protocol.max_relax_steps",
+                         [](Settings& s) -> long long& { return s.protocol.max_relax_steps; }));
+    k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
+    k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
+    return k;
+  }();
+  return keys;
+}
+
+const std::vector<std::string>& table_names() {
+  static const std::vector<std::string> t = {"box", "grains", "grains.radii", "contact",
+                                             "time", "protocol", "output"};
+  return t;
+}
+
+const KeySpec* find_key(std::string_view key) {
+  for (const auto& k : schema())
+    if (key == k.key) return &k;
+  return nullptr;
+}
+
+bool is_table_name(std::string_view key) {
+  const auto& t = table_names();
+  return std::find(t.begin(), t.end(), key) != t.end();
+}
+
+// " (did you mean box.width?)"
+std::string suggestion(std::string_view key) {
+  std::string best;
+  std::size_t best_score = std::numeric_limits<std::size_t>::max();
+  auto consider = [&](std::string_view cand, bool table) {
+    const std::size_t full = edit_distance(key, cand);
+    const std::size_t by_leaf = edit_distance(leaf(key), leaf(cand)) + 1;
+    const std::size_t score = std::min(full, by_leaf);
+    if (score < best_score) {
+      best_score = score;
+      best = table ? "[" + std::string(cand) + "]" : std::string(cand);
+    }
+  };
+  for (const auto& k : schema()) consider(k.key, false);
+  for (const auto& t : table_names()) consider(t, true);
+  return " (did you mean " + best + "?)";
+}
+
+std::string enum_list(const KeySpec& k) {
+  std::string out;
+  for (std::size_t i = 0; i < k.names.size(); ++i) {
+    if (i) out += i + 1 == k.names.size() ? " or " : ", ";
+    out += '"';
+    out += k.names[i];
+    out += '"';
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- applying values
+
+struct Problem {
+  std::uint32_t line = 0, column = 0;
+  std::string text;
+};
+
+// Sets one key from one TOML value; `where` prefixes the message ("scene.toml:3: " or
+// "--set box.width=x: "). `raw` (from --set) is the text to use for a string key when
+// the value parsed as some other TOML type.
+void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string& where,
+           const std::string* raw, std::vector<std::string>& problems) {
+  const std::string key = k.key;
+  auto type_error = [&](const char* expected) {
+    problems.push_back(where + key + ": expected " + expected + ", got " + got(n));
+  };
+  switch (k.type) {
+    case Type::Float:
+      if (auto f = n.as_floating_point())
+        k.f(s) = f->get();
+      else if (auto i = n.as_integer())
+        k.f(s) = static_cast<double>(i->get());
+      else
+        type_error("a number (float or integer)");
+      return;
+    case Type::Int: {
+      long long v = 0;
+      if (auto i = n.as_integer()) {
+        v = i->get();
+      } else if (auto f = n.as_floating_point()) {
+        const double d = f->get();
+        if (!std::isfinite(d) || d != std::floor(d)) {
+          type_error("an integer");
+          return;
+        }
+        if (d < -9.2e18 || d > 9.2e18) {
+          problems.push_back(where + key + " = " + num6(d) + ": out of range (must be an integer in [" +
+                             std::to_string(k.lo) + ", " + std::to_string(k.hi) + "])");
+          return;
+        }
+        v = static_cast<long long>(d);
+      } else {
+        type_error("an integer");
+        return;
+      }
+      if (v < k.lo || v > k.hi) {
+        problems.push_back(where + key + " = " + std::to_string(v) + ": out of range (must be an integer in [" +
+                           std::to_string(k.lo) + ", " + std::to_string(k.hi) + "])");
+        return;
+      }
+      k.set_int(s, v);
+      return;
+    }
+    case Type::Seed: {
+      const std::string range = "must be an integer in [0, 18446744073709551615]; larger than 2^63 - 1 as a "
+                                "decimal string, e.g. \"18446744073709551615\"";
+      if (auto i = n.as_integer()) {
+        if (i->get() < 0) {
+          problems.push_back(where + key + " = " + std::to_string(i->get()) + ": " + range);
+          return;
+        }
+        k.u(s) = static_cast<std::uint64_t>(i->get());
+      } else if (auto f = n.as_floating_point()) {
+        const double d = f->get();
+        if (!std::isfinite(d) || d != std::floor(d) || d < 0 || d >= 18446744073709551616.0) {
+          problems.push_back(where + key + " = " + num6(d) + ": " + range);
+          return;
+        }
+        k.u(s) = static_cast<std::uint64_t>(d);
+      } else if (auto str = n.as_string()) {
+        const std::string& t = str->get();
+        std::uint64_t v = 0;
+        auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size()) {
+          problems.push_back(where + key + " = " + describe(n) + ": " + range);
+          return;
+        }
+        k.u(s) = v;
+      } else {
+        type_error("a non-negative integer");
+      }
+      return;
+    }
+    case Type::Bool:
+      if (auto b = n.as_boolean())
+        k.b(s) = b->get();
+      else
+        type_error("a boolean (true or false)");
+      return;
+    case Type::String:
+      if (auto str = n.as_string())
+        k.s(s) = str->get();
+      else if (raw)
+        k.s(s) = *raw;
+      else
+        type_error("a string");
+      return;
+    case Type::Enum: {
+      std::string text;
+      if (auto str = n.as_string())
+        text = str->get();
+      else if (raw)
+        text = *raw;
+      else {
+        type_error(("a string, one of " + enum_list(k)).c_str());
+        return;
+      }
+      for (std::size_t i = 0; i < k.names.size(); ++i) {
+        if (text == k.names[i]) {
+          k.set_enum(s, static_cast<int>(i));
+          return;
+        }
+      }
+      problems.push_back(where + key + " = " + toml_string(text) + ": unknown value (allowed: " + enum_list(k) +
+                         ")");
+      return;
+    }
+  }
+}
+
+struct Reader {
+  Settings& settings;
+  const std::string& source;
+  std::vector<Problem> problems;
+
+  std::string where(const toml::node& n) const {
+    const auto& b = n.source().begin;
+    if (b.line == 0) return source + ": ";
+    return source + ":" + std::to_string(b.line) + ": ";
+  }
+
+  void add(const toml::node& n, std::string text) {
+    problems.push_back({n.source().begin.line, n.source().begin.column, std::move(text)});
+  }
+
+  void walk(const toml::table& t, const std::string& prefix) {
+    for (auto&& [k, node] : t) {
+      const std::string full = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const KeySpec* spec = find_key(full)) {
+        std::vector<std::string> out;
+        apply(settings, *spec, node, where(node), nullptr, out);
+        for (auto& m : out) add(node, std::move(m));
+      } else if (is_table_name(full)) {
+        if (auto sub = node.as_table())
+          walk(*sub, full);
+        else
+          add(node, where(node) + full + ": expected a table ([" + full + "]), got " + got(node));
+      } else if (node.is_table()) {
+        add(node, where(node) + "unknown table [" + full + "]" + suggestion(full));
+      } else {
+        add(node, where(node) + "unknown key " + full + suggestion(full));
+      }
+    }
+  }
+};
+
+void apply_override(Settings& s, const std::string& o, std::vector<std::string>& problems) {
+  const std::string where = "--set " + o + ": ";
+  const auto eq = o.find('=');
+  if (eq == std::string::npos) {
+    problems.push_back(where + "malformed override, expected key=value (e.g. --set box.width=12)");
+    return;
+  }
+  const std::string key = trim(std::string_view(o).substr(0, eq));
+  const std::string value = trim(std::string_view(o).substr(eq + 1));
+  if (key.empty()) {
+    problems.push_back(where + "empty key, expected key=value (e.g. --set box.width=12)");
+    return;
+  }
+  const KeySpec* spec = find_key(key);
+  if (!spec) {
+    if (is_table_name(key)) {
+      std::string example = "?";
+      for (const auto& k : schema())
+        if (std::string_view(k.key).substr(0, key.size() + 1) == key + ".") {
+          example = k.key;
+          break;
+        }
+      problems.push_back(where + key + " is a table, not a key; set one of its keys (e.g. --set " + example +
+                         "=...)");
+    } else {
+      problems.push_back(where + "unknown key " + key + suggestion(key));
+    }
+    return;
+  }
+  // The value as TOML; anything that is not exactly one TOML value is a string.
+  std::optional<toml::table> parsed;
+  try {
+    const std::string doc = "v = " + value + "\n";
+    parsed = toml::parse(std::string_view(doc), std::string_view("--set"));
+  } catch (const toml::parse_error&) {
+    parsed.reset();
+  }
+  if (parsed && parsed->size() == 1 && parsed->get("v")) {
+    apply(s, *spec, *parsed->get("v"), where, &value, problems);
+  } else {
+    const toml::value<std::string> as_string(value);
+    apply(s, *spec, as_string, where, &value, problems);
+  }
+}
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  if (path.empty() || base_dir.empty() || base_dir == ".") return path;
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+}  // namespace
+
+const std::vector<std::string>& scene_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const auto& k : schema()) out.emplace_back(k.key);
+    return out;
+  }();
+  return keys;
+}
+
+Settings parse_scene(std::string_view toml_text, const std::string& source_name,
+                     const std::vector<std::string>& overrides, const std::string& base_dir) {
+  const std::string source = source_name.empty() ? std::string("<scene>") : source_name;
+  Settings s;
+  std::vector<std::string> problems;
+
+  std::optional<toml::table> table;
+  try {
+    table = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    problems.push_back(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                       ": TOML syntax error: " + std::string(e.description()) +
+                       " (fix the file at that position; the format is described at https://toml.io)");
+  }
+
+  if (table) {
+    Reader r{s, source, {}};
+    r.walk(*table, "");
+    std::stable_sort(r.problems.begin(), r.problems.end(), [](const Problem& a, const Problem& b) {
+      return a.line != b.line ? a.line < b.line : a.column < b.column;
+    });
+    for (auto& p : r.problems) problems.push_back(std::move(p.text));
+    s.grains.initial_configuration = resolve(s.grains.initial_configuration, base_dir);
+  }
+
+  for (const auto& o : overrides) apply_override(s, o, problems);
+
+  if (table) {
+    for (auto& p : s.validate()) problems.push_back(source + ": " + p);
+  }
+  if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
+  return s;
+}
+
+Settings load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': it is a folder (give the path of a .toml file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': " + std::strerror(err) +
+                                      " (check the path; scene files are TOML, e.g. assets/scenes/seed.toml)");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': read error (check the file and the disk)");
+  std::string base = fs::path(path).parent_path().string();
+  if (base.empty()) base = ".";
+  return parse_scene(text.str(), path, overrides, base);
+}
+
+std::string scene_to_toml(const Settings& settings) {
+  std::string out = "# granular scene\n";
+  std::string table;
+  for (const auto& k : schema()) {
+    const std::string key = k.key;
+    const auto dot = key.rfind('.');
+    const std::string t = dot == std::string::npos ? "" : key.substr(0, dot);
+    if (t != table) {
+      out += "\n[" + t + "]\n";
+      table = t;
+    }
+    out += std::string(leaf(key)) + " = ";
+    Settings& s = const_cast<Settings&>(settings);  // the accessors only read here
+    switch (k.type) {
+      case Type::Float: out += toml_float(k.f(s)); break;
+      case Type::Int: out += std::to_string(k.get_int(s)); break;
+      case Type::Seed: {
+        const std::uint64_t v = k.u(s);
+        out += v <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+                   ? std::to_string(v)
+                   : toml_string(std::to_string(v));
+        break;
+      }
+      case Type::Bool: out += k.b(s) ? "true" : "false"; break;
+      case Type::String: out += toml_string(k.s(s)); break;
+      case Type::Enum: {
+        const int i = k.get_enum(s);
+        out += toml_string(i >= 0 && i < static_cast<int>(k.names.size()) ? k.names[static_cast<std::size_t>(i)]
+                                                                           : "unknown");
+        break;
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace granular

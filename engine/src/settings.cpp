@@ -1,0 +1,231 @@
+// Settings::validate() and the enum names used by the scene file and the GUI.
+//
+// Every message has the form "<dotted.key> = <value>: must be <rule> (<fix>)", so a
+// user can find the line in the scene file, see what was read and what to write
+// instead. Nothing here throws.
+#include "granular/settings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace granular {
+
+const char* to_string(Boundary b) {
+  switch (b) {
+    case Boundary::RoughWalls: return "walls";
+    case Boundary::Periodic: return "periodic";
+  }
+  return "unknown";
+}
+
+const char* to_string(DampingVelocity d) {
+  switch (d) {
+    case DampingVelocity::HalfStep: return "half-step";
+    case DampingVelocity::Predicted: return "predicted";
+    case DampingVelocity::Corrected: return "corrected";
+  }
+  return "unknown";
+}
+
+const char* to_string(CompressionMode m) {
+  switch (m) {
+    case CompressionMode::Jump: return "jump";
+    case CompressionMode::Affine: return "affine";
+  }
+  return "unknown";
+}
+
+const char* to_string(StepUnit u) {
+  switch (u) {
+    case StepUnit::PackingFraction: return "nu";
+    case StepUnit::WallDisplacement: return "displacement";
+  }
+  return "unknown";
+}
+
+const char* to_string(MassRule m) {
+  switch (m) {
+    case MassRule::Area: return "area";
+    case MassRule::SeedLinear: return "seed-linear";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string num(long long v) { return std::to_string(v); }
+
+class Checker {
+ public:
+  explicit Checker(std::vector<std::string>& out) : out_(out) {}
+
+  // "<key> = <value>: must be <rule> (<fix>)"
+  template <class T>
+  void fail(const char* key, T value, const std::string& rule, const std::string& fix) {
+    out_.push_back(std::string(key) + " = " + num(value) + ": must be " + rule + " (" + fix + ")");
+  }
+
+  // Finite and > 0. Returns whether the value passed.
+  bool positive(const char* key, double v, const std::string& fix) {
+    if (std::isfinite(v) && v > 0.0) return true;
+    fail(key, v, "a positive finite number", fix);
+    return false;
+  }
+  // Finite and >= 0.
+  bool non_negative(const char* key, double v, const std::string& fix) {
+    if (std::isfinite(v) && v >= 0.0) return true;
+    fail(key, v, "a finite number >= 0", fix);
+    return false;
+  }
+  // Finite, lo < v <= hi.
+  bool in_open_closed(const char* key, double v, double lo, double hi, const std::string& fix) {
+    if (std::isfinite(v) && v > lo && v <= hi) return true;
+    fail(key, v, "a finite number in (" + num(lo) + ", " + num(hi) + "]", fix);
+    return false;
+  }
+  // Finite, lo < v < hi.
+  bool in_open(const char* key, double v, double lo, double hi, const std::string& fix) {
+    if (std::isfinite(v) && v > lo && v < hi) return true;
+    fail(key, v, "a finite number in (" + num(lo) + ", " + num(hi) + ")", fix);
+    return false;
+  }
+
+  void add(std::string message) { out_.push_back(std::move(message)); }
+
+ private:
+  std::vector<std::string>& out_;
+};
+
+constexpr int kMaxGrains = 10'000'000;
+
+}  // namespace
+
+std::vector<std::string> Settings::validate() const {
+  std::vector<std::string> problems;
+  Checker c(problems);
+  const Settings d;  // defaults, quoted in the fixes
+  const bool walls = box.boundary == Boundary::RoughWalls;
+
+  // [box]
+  const bool width_ok = c.positive("box.width", box.width, "the seed uses " + num(d.box.width));
+  const bool spacing_ok = c.positive("box.wall_spacing", box.wall_spacing,
+                                     "the default is one diameter, " + num(d.box.wall_spacing));
+  const bool wall_radius_ok = c.positive("box.wall_radius", box.wall_radius,
+                                         "the seed uses the mean radius, " + num(d.box.wall_radius));
+  c.positive("box.wall_mass", box.wall_mass, "the seed uses the mean mass, " + num(d.box.wall_mass));
+  c.non_negative("box.bulk_margin", box.bulk_margin,
+                 "use 0 to measure nu_bulk up to the walls; the default is " + num(d.box.bulk_margin));
+  c.positive("box.aspect", box.aspect, "height / width of a periodic box; the default is " + num(d.box.aspect));
+  if (box.boundary != Boundary::RoughWalls && box.boundary != Boundary::Periodic)
+    c.add("box.boundary has an unknown value: must be \"walls\" or \"periodic\"");
+
+  // [grains]
+  if (grains.initial_configuration.empty() && (grains.count < 1 || grains.count > kMaxGrains))
+    c.fail("grains.count", static_cast<long long>(grains.count),
+           "an integer in [1, " + num(static_cast<long long>(kMaxGrains)) + "]",
+           "or set grains.initial_configuration to a CSV file; the default is " +
+               num(static_cast<long long>(d.grains.count)));
+  const auto& r = grains.radii;
+  const bool mean_ok = c.positive("grains.radii.mean", r.mean, "the seed uses " + num(d.grains.radii.mean));
+  c.non_negative("grains.radii.sd", r.sd, "use 0 for equal radii; the seed uses " + num(d.grains.radii.sd));
+  const bool min_ok = c.positive("grains.radii.min", r.min, "the seed uses " + num(d.grains.radii.min));
+  const bool max_ok = c.positive("grains.radii.max", r.max, "the seed uses " + num(d.grains.radii.max));
+  if (mean_ok && min_ok && max_ok) {
+    if (r.min > r.mean)
+      c.fail("grains.radii.min", r.min, "<= grains.radii.mean = " + num(r.mean),
+             "lower grains.radii.min or raise grains.radii.mean");
+    if (r.max < r.mean)
+      c.fail("grains.radii.max", r.max, ">= grains.radii.mean = " + num(r.mean),
+             "raise grains.radii.max or lower grains.radii.mean");
+  }
+  c.in_open_closed("grains.placement_packing", grains.placement_packing, 0.0, 0.6,
+                   "random placement without overlap gets slow above 0.6; the default is " +
+                       num(d.grains.placement_packing));
+  if (grains.mass_rule != MassRule::Area && grains.mass_rule != MassRule::SeedLinear)
+    c.add("grains.mass_rule has an unknown value: must be \"area\" or \"seed-linear\"");
+
+  // [contact]
+  c.positive("contact.k_n", contact.k_n, "the seed uses " + num(d.contact.k_n));
+  c.non_negative("contact.gamma_n", contact.gamma_n, "the seed uses 1 and 1.5; 0 means no dissipation");
+
+  // [time]
+  c.non_negative("time.dt", time.dt, "0 chooses the step from time.dt_fraction; the default is 0");
+  c.in_open_closed("time.dt_fraction", time.dt_fraction, 0.0, 0.5,
+                   "a fraction of the smallest pair's collision time; the default is " +
+                       num(d.time.dt_fraction));
+  if (time.damping_velocity != DampingVelocity::HalfStep &&
+      time.damping_velocity != DampingVelocity::Predicted &&
+      time.damping_velocity != DampingVelocity::Corrected)
+    c.add("time.damping_velocity has an unknown value: must be \"half-step\", \"predicted\" or \"corrected\"");
+
+  // [protocol]
+  const bool nu_unit = protocol.step_unit == StepUnit::PackingFraction;
+  if (nu_unit) {
+    c.in_open("protocol.step", protocol.step, 0.0, 0.2,
+              "with protocol.step_unit = \"nu\" the step is a packing-fraction increment; the seed uses " +
+                  num(d.protocol.step));
+  } else {
+    c.positive("protocol.step", protocol.step, "a wall displacement in mean diameters, e.g. 0.01");
+  }
+  const bool start_ok = c.in_open("protocol.nu_start", protocol.nu_start, 0.0, 1.0,
+                                  "a packing fraction; the default is " + num(d.protocol.nu_start));
+  const bool end_ok = c.in_open("protocol.nu_end", protocol.nu_end, 0.0, 1.0,
+                                "a packing fraction; the default is " + num(d.protocol.nu_end));
+  if (start_ok && end_ok && protocol.nu_start > protocol.nu_end)
+    c.fail("protocol.nu_start", protocol.nu_start, "<= protocol.nu_end = " + num(protocol.nu_end),
+           "swap them: the protocol compresses from nu_start up to nu_end");
+  c.positive("protocol.relaxation_threshold", protocol.relaxation_threshold,
+             "mean kinetic energy per free grain; the seed uses " + num(d.protocol.relaxation_threshold));
+  if (protocol.max_relax_steps < 1)
+    c.fail("protocol.max_relax_steps", protocol.max_relax_steps, "an integer >= 1",
+           "the default is " + num(d.protocol.max_relax_steps));
+  if (protocol.mode != CompressionMode::Jump && protocol.mode != CompressionMode::Affine)
+    c.add("protocol.mode has an unknown value: must be \"jump\" or \"affine\"");
+  if (protocol.step_unit != StepUnit::PackingFraction && protocol.step_unit != StepUnit::WallDisplacement)
+    c.add("protocol.step_unit has an unknown value: must be \"nu\" or \"displacement\"");
+  if (box.boundary == Boundary::Periodic && !nu_unit)
+    c.add(std::string("protocol.step_unit = \"") + to_string(protocol.step_unit) +
+          "\": a periodic box (box.boundary = \"periodic\") has no wall to displace, so it is "
+          "compressed in steps of nu (set protocol.step_unit = \"nu\" or box.boundary = \"walls\")");
+
+  // Geometry (physics.md, Boundaries): with the minimum-image convention the box must be
+  // wider than twice the largest interaction range. Between grains the range is 2 R_max;
+  // between a grain and a wall particle it is R_max + wall_radius (walls do not interact
+  // with each other).
+  if (width_ok && max_ok) {
+    double range = 2.0 * r.max;
+    std::string range_text = "2 * grains.radii.max = " + num(range);
+    if (walls && wall_radius_ok && r.max + box.wall_radius > range) {
+      range = r.max + box.wall_radius;
+      range_text = "grains.radii.max + box.wall_radius = " + num(range);
+    }
+    const double needed = 2.0 * range;
+    if (!(box.width > needed))
+      c.fail("box.width", box.width,
+             "wider than twice the largest interaction range, 2 * (" + range_text + ") = " + num(needed),
+             "set box.width above " + num(needed) + " or lower grains.radii.max");
+  }
+  if (walls && width_ok && spacing_ok && box.width < box.wall_spacing)
+    c.fail("box.width", box.width, ">= box.wall_spacing = " + num(box.wall_spacing) + " for rough walls",
+           "set box.width to at least " + num(box.wall_spacing) + " or lower box.wall_spacing");
+  // A grain narrower than the gap between two wall particles falls through the wall.
+  if (walls && spacing_ok && wall_radius_ok && min_ok) {
+    const double gap = box.wall_spacing - 2.0 * box.wall_radius;
+    if (gap >= 2.0 * r.min)
+      c.fail("box.wall_spacing", box.wall_spacing,
+             "below 2 * (box.wall_radius + grains.radii.min) = " + num(2.0 * (box.wall_radius + r.min)) +
+                 ", or the smallest grains fall through the gaps in the wall",
+             "the default is one diameter, " + num(d.box.wall_spacing));
+  }
+
+  return problems;
+}
+
+}  // namespace granular

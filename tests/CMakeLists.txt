@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and physics tests of the engine: one executable, every tests/engine/*.cpp.
+file(GLOB GRANULAR_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+add_executable(granular_engine_tests ${GRANULAR_ENGINE_TESTS})
+target_link_libraries(granular_engine_tests PRIVATE granular_engine GTest::gtest_main)
+target_compile_definitions(granular_engine_tests PRIVATE
+  GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRANULAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(granular_engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Command-line tests: the real binary, its messages and exit codes.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
