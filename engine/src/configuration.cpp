@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -68,7 +69,9 @@ bool parse_number(std::string_view text, double& out) {
   auto res = std::from_chars(text.data(), end, out, std::chars_format::general);
   // out of range: a magnitude beyond double (1e999) is not a finite number either
   if (res.ec == std::errc::result_out_of_range && res.ptr == end) {
-    out = std::numeric_limits<double>::infinity();
+    // Beyond double (1e999) or below its smallest subnormal (1e-999): strtod gives
+    // +-HUGE_VAL (refused later as not finite) or the underflowed value.
+    out = std::strtod(std::string(text).c_str(), nullptr);
     return true;
   }
   return res.ec == std::errc() && res.ptr == end;

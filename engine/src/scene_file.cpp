@@ -97,7 +97,16 @@ std::string describe(const toml::node& n) {
   if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
   if (n.is_array()) return "an array";
   if (n.is_table()) return "a table";
-  return std::string("a ") + type_name(n);
+  std::ostringstream o;
+  if (auto d = n.as_date())
+    o << *d;
+  else if (auto t = n.as_time())
+    o << *t;
+  else if (auto dt = n.as_date_time())
+    o << *dt;
+  else
+    return std::string("a ") + type_name(n);
+  return o.str();
 }
 
 std::string got(const toml::node& n) {
@@ -152,6 +161,7 @@ struct KeySpec {
   std::function<void(Settings&, long long)> set_int;
   std::function<long long(const Settings&)> get_int;
   long long lo = 0, hi = 0;
+  std::string range;  // the allowed range in words, for a value that does not fit
   // Seed
   std::function<std::uint64_t&(Settings&)> u;
   // Bool
@@ -195,11 +205,12 @@ KeySpec make_enum(const char* key, Get get) {
 }
 
 template <class Get>
-KeySpec make_int(const char* key, Get get) {
+KeySpec make_int(const char* key, Get get, std::string range) {
   using I = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
   KeySpec k(key, Type::Int);
   k.lo = std::numeric_limits<I>::min();
   k.hi = std::numeric_limits<I>::max();
+  k.range = std::move(range);
   k.set_int = [get](Settings& s, long long v) { get(s) = static_cast<I>(v); };
   k.get_int = [get](const Settings& s) { return static_cast<long long>(get(const_cast<Settings&>(s))); };
   return k;
@@ -216,7 +227,8 @@ const std::vector<KeySpec>& schema() {
     k.push_back(float_key("box.wall_mass", [](Settings& s) -> double& { return s.box.wall_mass; }));
     k.push_back(float_key("box.bulk_margin", [](Settings& s) -> double& { return s.box.bulk_margin; }));
     k.push_back(float_key("box.aspect", [](Settings& s) -> double& { return s.box.aspect; }));
-    k.push_back(make_int("grains.count", [](Settings& s) -> int& { return s.grains.count; }));
+    k.push_back(make_int("grains.count", [](Settings& s) -> int& { return s.grains.count; },
+                       "an integer in [1, 10000000]"));
     k.push_back(string_key("grains.initial_configuration",
                            [](Settings& s) -> std::string& { return s.grains.initial_configuration; }));
     k.push_back(make_enum("grains.mass_rule", [](Settings& s) -> MassRule& { return s.grains.mass_rule; }));
@@ -246,7 +258,8 @@ const std::vector<KeySpec>& schema() {
     k.push_back(float_key("protocol.relaxation_threshold",
                           [](Settings& s) -> double& { return s.protocol.relaxation_threshold; }));
     k.push_back(make_int("protocol.max_relax_steps",
-                         [](Settings& s) -> long long& { return s.protocol.max_relax_steps; }));
+                         [](Settings& s) -> long long& { return s.protocol.max_relax_steps; },
+                         "an integer in [1, 9223372036854775807]"));
     k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
     k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
     return k;
@@ -336,8 +349,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
           return;
         }
         if (d < -9.2e18 || d > 9.2e18) {
-          problems.push_back(where + key + " = " + num6(d) + ": out of range (must be an integer in [" +
-                             std::to_string(k.lo) + ", " + std::to_string(k.hi) + "])");
+          problems.push_back(where + key + " = " + num6(d) + ": out of range (must be " + k.range + ")");
           return;
         }
         v = static_cast<long long>(d);
@@ -346,8 +358,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
         return;
       }
       if (v < k.lo || v > k.hi) {
-        problems.push_back(where + key + " = " + std::to_string(v) + ": out of range (must be an integer in [" +
-                           std::to_string(k.lo) + ", " + std::to_string(k.hi) + "])");
+        problems.push_back(where + key + " = " + std::to_string(v) + ": out of range (must be " + k.range + ")");
         return;
       }
       k.set_int(s, v);

@@ -1,0 +1,694 @@
+// Scene files (TOML <-> Settings), --set overrides, and Settings::validate().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "granular/configuration.hpp"
+#include "granular/error.hpp"
+#include "granular/scene_file.hpp"
+#include "granular/settings.hpp"
+
+using namespace granular;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Every field, compared exactly (Settings has no operator==).
+void expect_settings_eq(const Settings& a, const Settings& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.box.boundary, b.box.boundary);
+  EXPECT_EQ(a.box.width, b.box.width);
+  EXPECT_EQ(a.box.wall_spacing, b.box.wall_spacing);
+  EXPECT_EQ(a.box.wall_radius, b.box.wall_radius);
+  EXPECT_EQ(a.box.wall_mass, b.box.wall_mass);
+  EXPECT_EQ(a.box.bulk_margin, b.box.bulk_margin);
+  EXPECT_EQ(a.box.aspect, b.box.aspect);
+  EXPECT_EQ(a.grains.count, b.grains.count);
+  EXPECT_EQ(a.grains.initial_configuration, b.grains.initial_configuration);
+  EXPECT_EQ(a.grains.mass_rule, b.grains.mass_rule);
+  EXPECT_EQ(a.grains.placement_packing, b.grains.placement_packing);
+  EXPECT_EQ(a.grains.radii.mean, b.grains.radii.mean);
+  EXPECT_EQ(a.grains.radii.sd, b.grains.radii.sd);
+  EXPECT_EQ(a.grains.radii.min, b.grains.radii.min);
+  EXPECT_EQ(a.grains.radii.max, b.grains.radii.max);
+  EXPECT_EQ(a.grains.radii.seed, b.grains.radii.seed);
+  EXPECT_EQ(a.contact.k_n, b.contact.k_n);
+  EXPECT_EQ(a.contact.gamma_n, b.contact.gamma_n);
+  EXPECT_EQ(a.contact.non_attractive, b.contact.non_attractive);
+  EXPECT_EQ(a.time.dt, b.time.dt);
+  EXPECT_EQ(a.time.dt_fraction, b.time.dt_fraction);
+  EXPECT_EQ(a.time.damping_velocity, b.time.damping_velocity);
+  EXPECT_EQ(a.protocol.mode, b.protocol.mode);
+  EXPECT_EQ(a.protocol.step_unit, b.protocol.step_unit);
+  EXPECT_EQ(a.protocol.step, b.protocol.step);
+  EXPECT_EQ(a.protocol.nu_start, b.protocol.nu_start);
+  EXPECT_EQ(a.protocol.nu_end, b.protocol.nu_end);
+  EXPECT_EQ(a.protocol.relaxation_threshold, b.protocol.relaxation_threshold);
+  EXPECT_EQ(a.protocol.max_relax_steps, b.protocol.max_relax_steps);
+  EXPECT_EQ(a.output.csv, b.output.csv);
+  EXPECT_EQ(a.output.dump, b.output.dump);
+}
+
+// The Error a call throws; fails the test when it throws nothing or something else.
+std::optional<Error> error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-granular exception: " << e.what();
+    return std::nullopt;
+  }
+  ADD_FAILURE() << "did not throw";
+  return std::nullopt;
+}
+
+std::optional<Error> scene_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return error_of([&] { parse_scene(text, "bad.toml", overrides); });
+}
+
+// The Scene error for `text` must name every one of `needles`.
+void expect_scene_error(const std::string& text, const std::vector<std::string>& needles,
+                        const std::vector<std::string>& overrides = {}) {
+  const auto e = scene_error(text, overrides);
+  ASSERT_TRUE(e.has_value()) << text;
+  EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  EXPECT_EQ(e->exit_code(), 2);
+  for (const auto& n : needles) EXPECT_NE(std::string(e->what()).find(n), std::string::npos)
+      << "missing '" << n << "' in:\n" << e->what();
+}
+
+std::size_t line_count(const std::string& s) {
+  std::size_t n = s.empty() ? 0 : 1;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+bool contains(const std::vector<std::string>& problems, const std::string& needle) {
+  for (const auto& p : problems)
+    if (p.find(needle) != std::string::npos) return true;
+  return false;
+}
+
+// A problem naming `key` is reported for `s` (and the message carries `value`).
+void expect_invalid(const Settings& s, const std::string& key, const std::string& value) {
+  const auto problems = s.validate();
+  bool found = false;
+  for (const auto& p : problems)
+    if (p.find(key + " = " + value) != std::string::npos) found = true;
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  EXPECT_TRUE(found) << "no problem '" << key << " = " << value << "' in:\n" << all;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("granular_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(std::random_device{}()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+const char* kBriefLayout = R"(name = "seed"
+[box]
+boundary = "walls"        # or "periodic"
+width = 10.0
+wall_spacing = 1.0
+wall_radius = 0.5
+wall_mass = 1.0
+bulk_margin = 2.0
+aspect = 1.0
+[grains]
+count = 100
+initial_configuration = ""     # CSV path, relative to the scene file's folder (base_dir)
+mass_rule = "area"             # or "seed-linear"
+placement_packing = 0.45
+[grains.radii]
+mean = 0.5
+sd = 0.1
+min = 0.2241
+max = 0.7402
+seed = 1
+[contact]
+k_n = 1.0
+gamma_n = 1.0
+non_attractive = false
+[time]
+dt = 0.0                       # absolute; 0 = use dt_fraction
+dt_fraction = 0.02             # of the smallest pair's collision time
+damping_velocity = "half-step" # or "predicted", "corrected"
+[protocol]
+mode = "jump"                  # or "affine"
+step_unit = "nu"               # or "displacement"
+step = 0.01
+nu_start = 0.75
+nu_end = 0.90
+relaxation_threshold = 1e-6
+max_relax_steps = 2000000
+[output]
+csv = "granular.csv"
+dump = ""
+)";
+
+// Every field away from its default, still valid.
+Settings unusual_settings() {
+  Settings s;
+  s.name = "a \"quoted\" name with \\ backslash,\ttab, newline\n and unicode \xC3\xA9";
+  s.box.boundary = Boundary::Periodic;
+  s.box.width = 12.345678901234567;
+  s.box.wall_spacing = 0.9;
+  s.box.wall_radius = 0.45;
+  s.box.wall_mass = 1.25;
+  s.box.bulk_margin = 0.0;
+  s.box.aspect = 1.0 / 3.0;
+  s.grains.count = 1234;
+  s.grains.initial_configuration = "packings/start.csv";
+  s.grains.mass_rule = MassRule::SeedLinear;
+  s.grains.placement_packing = 0.1 + 0.2;
+  s.grains.radii.mean = 0.45;
+  s.grains.radii.sd = 0.0;
+  s.grains.radii.min = 0.3;
+  s.grains.radii.max = 0.6;
+  s.grains.radii.seed = std::numeric_limits<std::uint64_t>::max();  // above TOML's int64
+  s.contact.k_n = 2.5;
+  s.contact.gamma_n = 1.5;
+  s.contact.non_attractive = true;
+  s.time.dt = 1e-3;
+  s.time.dt_fraction = 0.01;
+  s.time.damping_velocity = DampingVelocity::Corrected;
+  s.protocol.mode = CompressionMode::Affine;
+  s.protocol.step_unit = StepUnit::PackingFraction;
+  s.protocol.step = 0.005;
+  s.protocol.nu_start = 0.6;
+  s.protocol.nu_end = 0.6;
+  s.protocol.relaxation_threshold = 5e-300;
+  s.protocol.max_relax_steps = 123456789012LL;
+  s.output.csv = "out/run.csv";
+  s.output.dump = "out/final.csv";
+  return s;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ defaults, round trip
+
+TEST(SceneFile, EmptyTextGivesDefaults) { expect_settings_eq(parse_scene("", "empty.toml"), Settings{}); }
+
+TEST(SceneFile, DocumentedLayoutWithDefaultValuesGivesDefaults) {
+  const Settings s = parse_scene(kBriefLayout, "layout.toml");
+  EXPECT_EQ(s.name, "seed");
+  Settings expected;
+  expected.name = "seed";
+  expect_settings_eq(s, expected);
+}
+
+TEST(SceneFile, DefaultsRoundTrip) {
+  const std::string text = scene_to_toml(Settings{});
+  expect_settings_eq(parse_scene(text, "defaults.toml"), Settings{});
+}
+
+TEST(SceneFile, EveryFieldRoundTripsExactly) {
+  const Settings s = unusual_settings();
+  ASSERT_TRUE(s.validate().empty());
+  const std::string text = scene_to_toml(s);
+  const Settings back = parse_scene(text, "round.toml");
+  expect_settings_eq(back, s);
+  EXPECT_EQ(scene_to_toml(back), text);
+  // The seed above 2^63 - 1 went through the decimal-string form.
+  EXPECT_NE(text.find("seed = \"18446744073709551615\""), std::string::npos) << text;
+}
+
+TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
+  const std::string text = scene_to_toml(Settings{});
+  for (const char* table : {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[output]"})
+    EXPECT_NE(text.find(table), std::string::npos) << table;
+  EXPECT_EQ(scene_keys().size(), 32u);
+  for (const auto& key : scene_keys()) {
+    const auto dot = key.rfind('.');
+    const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+    EXPECT_NE(text.find("\n" + leaf + " = "), std::string::npos) << key;
+  }
+}
+
+TEST(SceneFile, IntegersAreAcceptedForFloatsAndIntegralFloatsForIntegers) {
+  const Settings s = parse_scene("[box]\nwidth = 12\n[grains]\ncount = 250.0\n[protocol]\nmax_relax_steps = 1e6\n",
+                                 "mixed.toml");
+  EXPECT_EQ(s.box.width, 12.0);
+  EXPECT_EQ(s.grains.count, 250);
+  EXPECT_EQ(s.protocol.max_relax_steps, 1000000);
+}
+
+TEST(SceneFile, DottedKeysAndInlineTablesAreTheSameKeys) {
+  const Settings s = parse_scene("box.width = 11.0\ncontact = { gamma_n = 1.5 }\n", "dotted.toml");
+  EXPECT_EQ(s.box.width, 11.0);
+  EXPECT_EQ(s.contact.gamma_n, 1.5);
+}
+
+TEST(SceneFile, EnumNames) {
+  const Settings s = parse_scene(
+      "[box]\nboundary = \"periodic\"\n[grains]\nmass_rule = \"seed-linear\"\n"
+      "[time]\ndamping_velocity = \"predicted\"\n[protocol]\nmode = \"affine\"\nstep_unit = \"nu\"\n",
+      "enums.toml");
+  EXPECT_EQ(s.box.boundary, Boundary::Periodic);
+  EXPECT_EQ(s.grains.mass_rule, MassRule::SeedLinear);
+  EXPECT_EQ(s.time.damping_velocity, DampingVelocity::Predicted);
+  EXPECT_EQ(s.protocol.mode, CompressionMode::Affine);
+  const Settings d = parse_scene("[protocol]\nstep_unit = \"displacement\"\nstep = 0.5\n", "enums.toml");
+  EXPECT_EQ(d.protocol.step_unit, StepUnit::WallDisplacement);
+}
+
+// ------------------------------------------------------------------ --set overrides
+
+TEST(SceneOverride, EachValueForm) {
+  const Settings s = parse_scene("", "s.toml",
+                                 {"box.width=12.5", "box.wall_mass=2", "grains.count=250", "grains.radii.seed=7",
+                                  "protocol.max_relax_steps=3e5", "contact.non_attractive=true",
+                                  "name=\"my scene\"", "output.csv=run-1.csv", "time.damping_velocity=predicted",
+                                  "protocol.mode=\"affine\"", "output.dump=2024"});
+  EXPECT_EQ(s.box.width, 12.5);
+  EXPECT_EQ(s.box.wall_mass, 2.0);
+  EXPECT_EQ(s.grains.count, 250);
+  EXPECT_EQ(s.grains.radii.seed, 7u);
+  EXPECT_EQ(s.protocol.max_relax_steps, 300000);
+  EXPECT_TRUE(s.contact.non_attractive);
+  EXPECT_EQ(s.name, "my scene");
+  EXPECT_EQ(s.output.csv, "run-1.csv");  // not TOML: a bare string
+  EXPECT_EQ(s.time.damping_velocity, DampingVelocity::Predicted);
+  EXPECT_EQ(s.protocol.mode, CompressionMode::Affine);
+  EXPECT_EQ(s.output.dump, "2024");  // a string key takes the text of a number
+}
+
+TEST(SceneOverride, WhitespaceAroundKeyAndValueIsIgnored) {
+  const Settings s = parse_scene("", "s.toml", {"  box.width =  11 ", "name = two words"});
+  EXPECT_EQ(s.box.width, 11.0);
+  EXPECT_EQ(s.name, "two words");
+}
+
+TEST(SceneOverride, OverridesWinOverTheFileAndTheLastOneWins) {
+  const Settings s = parse_scene("[box]\nwidth = 20.0\n", "s.toml", {"box.width=14", "box.width=15"});
+  EXPECT_EQ(s.box.width, 15.0);
+}
+
+TEST(SceneOverride, EnumOverrideMakesAnOtherwiseInvalidSceneValid) {
+  // The file asks for a periodic box stepped in displacement, which validate()
+  // refuses; the override fixes it before validation.
+  const std::string text = "[box]\nboundary = \"periodic\"\n[protocol]\nstep_unit = \"displacement\"\n";
+  expect_scene_error(text, {"protocol.step_unit", "periodic"});
+  const Settings s = parse_scene(text, "s.toml", {"protocol.step_unit=nu"});
+  EXPECT_EQ(s.protocol.step_unit, StepUnit::PackingFraction);
+}
+
+TEST(SceneOverride, ValueWithAnEqualsSignIsKeptWhole) {
+  const Settings s = parse_scene("", "s.toml", {"name=a=b"});
+  EXPECT_EQ(s.name, "a=b");
+}
+
+TEST(SceneOverride, MalformedOverridesAreSceneErrors) {
+  expect_scene_error("", {"--set box.width", "key=value"}, {"box.width"});
+  expect_scene_error("", {"--set =3", "empty key"}, {"=3"});
+  expect_scene_error("", {"box.widht", "did you mean box.width?"}, {"box.widht=3"});
+  expect_scene_error("", {"--set box=3", "box is a table", "box.boundary"}, {"box=3"});
+  expect_scene_error("", {"box.width", "\"abc\"", "expected a number"}, {"box.width=abc"});
+  expect_scene_error("", {"grains.count", "1.5", "expected an integer"}, {"grains.count=1.5"});
+  expect_scene_error("", {"contact.non_attractive", "yes", "boolean"}, {"contact.non_attractive=yes"});
+  expect_scene_error("", {"box.boundary", "\"wall\"", "\"walls\"", "\"periodic\""}, {"box.boundary=wall"});
+  // An override is one value: a second TOML line makes the whole thing a string.
+  expect_scene_error("", {"box.width", "expected a number"}, {"box.width=1\nbox.aspect = 2"});
+}
+
+TEST(SceneOverride, OverriddenValuesAreValidated) {
+  expect_scene_error("", {"contact.k_n = -1", "positive"}, {"contact.k_n=-1"});
+  expect_scene_error("", {"box.width = nan"}, {"box.width=nan"});
+  expect_scene_error("", {"time.dt = inf"}, {"time.dt=inf"});
+}
+
+// ------------------------------------------------------------------ file errors
+
+TEST(SceneErrors, SyntaxErrorNamesFileLineAndColumn) {
+  const auto e = scene_error("name = \"x\"\n[box]\nwidth = = 3\n");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  const std::string what = e->what();
+  EXPECT_NE(what.find("bad.toml:3:"), std::string::npos) << what;
+  EXPECT_NE(what.find("TOML syntax error"), std::string::npos) << what;
+}
+
+TEST(SceneErrors, UnterminatedStringAndDuplicateKeyAreSyntaxErrors) {
+  expect_scene_error("name = \"unterminated\n", {"bad.toml:1:", "TOML syntax error"});
+  expect_scene_error("[box]\nwidth = 1.0\nwidth = 2.0\n", {"bad.toml:3:", "TOML syntax error"});
+}
+
+TEST(SceneErrors, SyntaxErrorStillReportsMalformedOverrides) {
+  expect_scene_error("[box\n", {"TOML syntax error", "--set nothing", "key=value"}, {"nothing"});
+}
+
+TEST(SceneErrors, UnknownKeySuggestsTheClosest) {
+  expect_scene_error("[box]\nwidht = 12.0\n", {"bad.toml:2:", "unknown key box.widht", "did you mean box.width?"});
+  expect_scene_error("[grains.radii]\nmaen = 0.5\n", {"grains.radii.maen", "did you mean grains.radii.mean?"});
+  // A key in the wrong table is found by its last part.
+  expect_scene_error("gamma_n = 1.5\n", {"unknown key gamma_n", "did you mean contact.gamma_n?"});
+}
+
+TEST(SceneErrors, UnknownTableSuggestsTheClosest) {
+  expect_scene_error("[boxx]\nwidth = 12.0\n", {"unknown table [boxx]", "did you mean [box]?"});
+  expect_scene_error("[grains.radius]\nmean = 0.5\n", {"unknown table [grains.radius]", "[grains.radii]"});
+}
+
+TEST(SceneErrors, WrongTypesNameKeyExpectedAndGot) {
+  expect_scene_error("[box]\nwidth = \"wide\"\n", {"box.width", "expected a number", "string \"wide\""});
+  expect_scene_error("[grains]\ncount = 1.5\n", {"grains.count", "expected an integer", "float 1.5"});
+  expect_scene_error("[grains]\ncount = \"100\"\n", {"grains.count", "expected an integer", "\"100\""});
+  expect_scene_error("[contact]\nnon_attractive = 1\n", {"contact.non_attractive", "boolean", "integer 1"});
+  expect_scene_error("name = 3\n", {"name", "expected a string", "integer 3"});
+  expect_scene_error("[output]\ncsv = [1, 2]\n", {"output.csv", "expected a string", "an array"});
+  expect_scene_error("[time]\ndt = 1979-05-27\n", {"time.dt", "expected a number", "date"});
+  expect_scene_error("box = 3\n", {"box", "expected a table", "integer 3"});
+  expect_scene_error("[[box]]\nwidth = 1.0\n", {"box", "expected a table", "an array"});
+  expect_scene_error("[name]\nx = 1\n", {"name", "expected a string", "a table"});
+  expect_scene_error("[box]\nboundary = 1\n", {"box.boundary", "\"walls\" or \"periodic\"", "integer 1"});
+}
+
+TEST(SceneErrors, IntegersOutOfTheirRange) {
+  expect_scene_error("[grains]\ncount = 99999999999\n", {"grains.count = 99999999999", "out of range", "[1, 10000000]"});
+  expect_scene_error("[grains.radii]\nseed = -1\n", {"grains.radii.seed = -1", "[0, 18446744073709551615]"});
+  expect_scene_error("[grains.radii]\nseed = \"12x\"\n", {"grains.radii.seed = \"12x\""});
+  expect_scene_error("[protocol]\nmax_relax_steps = 1e30\n", {"protocol.max_relax_steps", "out of range"});
+}
+
+TEST(SceneErrors, UnknownEnumValuesListTheAllowedOnes) {
+  expect_scene_error("[box]\nboundary = \"wall\"\n", {"box.boundary = \"wall\"", "\"walls\" or \"periodic\""});
+  expect_scene_error("[grains]\nmass_rule = \"volume\"\n", {"grains.mass_rule = \"volume\"", "\"seed-linear\""});
+  expect_scene_error("[time]\ndamping_velocity = \"full\"\n",
+                     {"time.damping_velocity = \"full\"", "\"half-step\", \"predicted\" or \"corrected\""});
+  expect_scene_error("[protocol]\nmode = \"Jump\"\n", {"protocol.mode = \"Jump\"", "\"jump\" or \"affine\""});
+  expect_scene_error("[protocol]\nstep_unit = \"x0\"\n", {"protocol.step_unit = \"x0\"", "\"displacement\""});
+}
+
+TEST(SceneErrors, ValidationProblemsComeThroughTheFile) {
+  expect_scene_error("[contact]\nk_n = -1\n",
+                     {"contact.k_n = -1: must be a positive finite number (the seed uses 1)"});
+  expect_scene_error("[box]\nwidth = 2.0\n", {"box.width = 2", "2.9608"});
+  expect_scene_error("[protocol]\nnu_start = nan\n", {"protocol.nu_start = nan"});
+}
+
+TEST(SceneErrors, EveryProblemIsReportedAtOnceInFileOrder) {
+  const std::string text =
+      "[box]\n"
+      "widht = 12.0\n"            // line 2: unknown key
+      "boundary = \"round\"\n"    // line 3: unknown enum
+      "[grains]\n"
+      "count = \"many\"\n"        // line 5: wrong type
+      "[contact]\n"
+      "k_n = 0\n"                 // validate
+      "gamma_n = -2\n";           // validate
+  const auto e = scene_error(text, {"nokey", "protocol.step=0.5"});
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  const std::string what = e->what();
+  EXPECT_EQ(line_count(what), 7u) << what;
+  const auto p_widht = what.find("box.widht"), p_round = what.find("\"round\""), p_count = what.find("grains.count");
+  ASSERT_NE(p_widht, std::string::npos);
+  ASSERT_NE(p_round, std::string::npos);
+  ASSERT_NE(p_count, std::string::npos);
+  EXPECT_LT(p_widht, p_round);
+  EXPECT_LT(p_round, p_count);
+  for (const char* n : {"bad.toml:2:", "bad.toml:3:", "bad.toml:5:", "--set nokey", "contact.k_n = 0",
+                        "contact.gamma_n = -2", "protocol.step = 0.5"})
+    EXPECT_NE(what.find(n), std::string::npos) << n << " in\n" << what;
+}
+
+TEST(SceneErrors, NeverCrashesOnMangledInput) {
+  // Deterministic mutations of a valid file: every outcome is a Settings or a
+  // granular::Error of kind Scene, never another exception or a crash.
+  const std::string base = kBriefLayout;
+  std::mt19937 rng(12345);
+  const std::string alphabet = "=[]\"'.#\n \t0123456789e-+abcxyz{},\\\x01\xff";
+  int parsed = 0, refused = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int k = 0; k < edits; ++k) {
+      const std::size_t pos = rng() % text.size();
+      switch (rng() % 3) {
+        case 0: text[pos] = alphabet[rng() % alphabet.size()]; break;
+        case 1: text.erase(pos, 1 + rng() % 8); break;
+        default: text.insert(pos, 1, alphabet[rng() % alphabet.size()]);
+      }
+      if (text.empty()) text.push_back('x');
+    }
+    try {
+      parse_scene(text, "fuzz.toml", {"box.width=" + text.substr(0, rng() % 6)});
+      ++parsed;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Scene);
+      EXPECT_GT(std::string(e.what()).size(), 0u);
+      ++refused;
+    }
+  }
+  EXPECT_EQ(parsed + refused, 1500);
+  EXPECT_GT(refused, 0);
+}
+
+// ------------------------------------------------------------------ load_scene
+
+TEST(SceneLoad, MissingFileIsAnInputErrorNamingThePath) {
+  const auto e = error_of([] { load_scene("/no/such/folder/scene.toml"); });
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind(), ErrorKind::Input);
+  EXPECT_EQ(e->exit_code(), 3);
+  EXPECT_NE(std::string(e->what()).find("/no/such/folder/scene.toml"), std::string::npos);
+}
+
+TEST(SceneLoad, FolderIsAnInputError) {
+  TempDir dir;
+  const auto e = error_of([&] { load_scene(dir.path().string()); });
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind(), ErrorKind::Input);
+  EXPECT_NE(std::string(e->what()).find(dir.path().string()), std::string::npos);
+}
+
+TEST(SceneLoad, FixtureResolvesItsConfigurationAgainstItsFolder) {
+  const std::string data = GRANULAR_TEST_DATA;
+  const Settings s = load_scene(data + "/scene_custom.toml");
+  EXPECT_EQ(s.name, "fixture");
+  EXPECT_EQ(s.box.width, 12.0);
+  EXPECT_EQ(s.contact.gamma_n, 1.5);
+  EXPECT_EQ(s.grains.initial_configuration, (fs::path(data) / "config_small.csv").lexically_normal().string());
+  const ConfigurationFile c = read_configuration(s.grains.initial_configuration);
+  EXPECT_EQ(c.state.n_free, 3);
+  EXPECT_EQ(c.state.size(), 5);
+}
+
+TEST(SceneLoad, AbsoluteConfigurationPathsAndOverridesAreKept) {
+  TempDir dir;
+  const std::string p1 = dir.write("a.toml", "[grains]\ninitial_configuration = \"/abs/pack.csv\"\n");
+  EXPECT_EQ(load_scene(p1).grains.initial_configuration, "/abs/pack.csv");
+  const std::string p2 = dir.write("b.toml", "[grains]\ninitial_configuration = \"sub/../pack.csv\"\n");
+  EXPECT_EQ(load_scene(p2).grains.initial_configuration, (dir.path() / "pack.csv").string());
+  // --set is typed on a command line: relative to the working directory, as given.
+  EXPECT_EQ(load_scene(p2, {"grains.initial_configuration=mine.csv"}).grains.initial_configuration, "mine.csv");
+}
+
+TEST(SceneLoad, ErrorsFromAFileNameIt) {
+  TempDir dir;
+  const std::string p = dir.write("bad.toml", "[box]\nwidth = -3\n");
+  const auto e = error_of([&] { load_scene(p); });
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  EXPECT_NE(std::string(e->what()).find(p), std::string::npos);
+  EXPECT_NE(std::string(e->what()).find("box.width = -3"), std::string::npos);
+}
+
+TEST(SceneLoad, WrittenSceneLoadsBack) {
+  TempDir dir;
+  Settings s = unusual_settings();
+  s.grains.initial_configuration = (dir.path() / "pack.csv").string();  // absolute: unchanged by the folder
+  const std::string p = dir.write("scene.toml", scene_to_toml(s));
+  expect_settings_eq(load_scene(p), s);
+}
+
+// ------------------------------------------------------------------ Settings::validate
+
+TEST(SettingsValidate, DefaultsAreValid) { EXPECT_TRUE(Settings{}.validate().empty()); }
+
+TEST(SettingsValidate, EnumNames) {
+  EXPECT_STREQ(to_string(Boundary::RoughWalls), "walls");
+  EXPECT_STREQ(to_string(Boundary::Periodic), "periodic");
+  EXPECT_STREQ(to_string(DampingVelocity::HalfStep), "half-step");
+  EXPECT_STREQ(to_string(DampingVelocity::Predicted), "predicted");
+  EXPECT_STREQ(to_string(DampingVelocity::Corrected), "corrected");
+  EXPECT_STREQ(to_string(CompressionMode::Jump), "jump");
+  EXPECT_STREQ(to_string(CompressionMode::Affine), "affine");
+  EXPECT_STREQ(to_string(StepUnit::PackingFraction), "nu");
+  EXPECT_STREQ(to_string(StepUnit::WallDisplacement), "displacement");
+  EXPECT_STREQ(to_string(MassRule::Area), "area");
+  EXPECT_STREQ(to_string(MassRule::SeedLinear), "seed-linear");
+}
+
+TEST(SettingsValidate, MessageNamesKeyValueRangeAndFix) {
+  Settings s;
+  s.contact.k_n = -1;
+  const auto p = s.validate();
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], "contact.k_n = -1: must be a positive finite number (the seed uses 1)");
+}
+
+TEST(SettingsValidate, Box) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.box.width = 0; }), "box.width", "0");
+  expect_invalid(with([&](Settings& s) { s.box.width = nan; }), "box.width", "nan");
+  expect_invalid(with([](Settings& s) { s.box.wall_spacing = 0; }), "box.wall_spacing", "0");
+  expect_invalid(with([](Settings& s) { s.box.wall_radius = -0.5; }), "box.wall_radius", "-0.5");
+  expect_invalid(with([&](Settings& s) { s.box.wall_mass = inf; }), "box.wall_mass", "inf");
+  expect_invalid(with([](Settings& s) { s.box.bulk_margin = -0.1; }), "box.bulk_margin", "-0.1");
+  expect_invalid(with([](Settings& s) { s.box.aspect = 0; }), "box.aspect", "0");
+  EXPECT_TRUE(with([](Settings& s) { s.box.bulk_margin = 0; }).validate().empty());
+}
+
+TEST(SettingsValidate, Grains) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.grains.count = 0; }), "grains.count", "0");
+  expect_invalid(with([](Settings& s) { s.grains.count = 10'000'001; }), "grains.count", "10000001");
+  EXPECT_TRUE(with([](Settings& s) { s.grains.count = 10'000'000; }).validate().empty());
+  // With a configuration file the count is not used.
+  EXPECT_TRUE(with([](Settings& s) {
+                s.grains.count = 0;
+                s.grains.initial_configuration = "pack.csv";
+              }).validate().empty());
+  expect_invalid(with([&](Settings& s) { s.grains.radii.mean = nan; }), "grains.radii.mean", "nan");
+  expect_invalid(with([](Settings& s) { s.grains.radii.sd = -0.1; }), "grains.radii.sd", "-0.1");
+  expect_invalid(with([](Settings& s) { s.grains.radii.min = 0; }), "grains.radii.min", "0");
+  expect_invalid(with([](Settings& s) { s.grains.radii.min = 0.6; }), "grains.radii.min", "0.6");
+  expect_invalid(with([](Settings& s) { s.grains.radii.max = 0.4; }), "grains.radii.max", "0.4");
+  expect_invalid(with([&](Settings& s) { s.grains.radii.max = nan; }), "grains.radii.max", "nan");
+  expect_invalid(with([](Settings& s) { s.grains.placement_packing = 0; }), "grains.placement_packing", "0");
+  expect_invalid(with([](Settings& s) { s.grains.placement_packing = 0.61; }), "grains.placement_packing",
+                 "0.61");
+  EXPECT_TRUE(with([](Settings& s) { s.grains.placement_packing = 0.6; }).validate().empty());
+  EXPECT_TRUE(with([](Settings& s) { s.grains.radii.sd = 0; }).validate().empty());
+}
+
+TEST(SettingsValidate, ContactAndTime) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.contact.k_n = 0; }), "contact.k_n", "0");
+  expect_invalid(with([](Settings& s) { s.contact.gamma_n = -1; }), "contact.gamma_n", "-1");
+  expect_invalid(with([&](Settings& s) { s.contact.gamma_n = nan; }), "contact.gamma_n", "nan");
+  EXPECT_TRUE(with([](Settings& s) { s.contact.gamma_n = 0; }).validate().empty());
+  expect_invalid(with([](Settings& s) { s.time.dt = -1e-3; }), "time.dt", "-0.001");
+  expect_invalid(with([&](Settings& s) { s.time.dt = nan; }), "time.dt", "nan");
+  expect_invalid(with([](Settings& s) { s.time.dt_fraction = 0; }), "time.dt_fraction", "0");
+  expect_invalid(with([](Settings& s) { s.time.dt_fraction = 0.51; }), "time.dt_fraction", "0.51");
+  EXPECT_TRUE(with([](Settings& s) { s.time.dt_fraction = 0.5; }).validate().empty());
+  EXPECT_TRUE(with([](Settings& s) { s.time.dt = 0.01; }).validate().empty());
+}
+
+TEST(SettingsValidate, Protocol) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.protocol.step = 0; }), "protocol.step", "0");
+  expect_invalid(with([](Settings& s) { s.protocol.step = 0.2; }), "protocol.step", "0.2");
+  expect_invalid(with([&](Settings& s) { s.protocol.step = nan; }), "protocol.step", "nan");
+  // A wall displacement may be larger than 0.2.
+  EXPECT_TRUE(with([](Settings& s) {
+                s.protocol.step_unit = StepUnit::WallDisplacement;
+                s.protocol.step = 0.5;
+              }).validate().empty());
+  expect_invalid(with([](Settings& s) { s.protocol.nu_start = 0; }), "protocol.nu_start", "0");
+  expect_invalid(with([](Settings& s) { s.protocol.nu_end = 1; }), "protocol.nu_end", "1");
+  expect_invalid(with([](Settings& s) { s.protocol.nu_start = 0.95; }), "protocol.nu_start", "0.95");
+  EXPECT_TRUE(with([](Settings& s) { s.protocol.nu_start = s.protocol.nu_end; }).validate().empty());
+  expect_invalid(with([](Settings& s) { s.protocol.relaxation_threshold = 0; }), "protocol.relaxation_threshold",
+                 "0");
+  expect_invalid(with([](Settings& s) { s.protocol.max_relax_steps = 0; }), "protocol.max_relax_steps", "0");
+}
+
+TEST(SettingsValidate, PeriodicBoxNeedsStepsInNu) {
+  Settings s;
+  s.box.boundary = Boundary::Periodic;
+  EXPECT_TRUE(s.validate().empty());
+  s.protocol.step_unit = StepUnit::WallDisplacement;
+  const auto p = s.validate();
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("protocol.step_unit = \"displacement\""), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("set protocol.step_unit = \"nu\""), std::string::npos) << p[0];
+}
+
+TEST(SettingsValidate, BoxMustExceedTwiceTheInteractionRange) {
+  Settings s;
+  s.box.width = 2.9608;  // exactly 2 * (2 * 0.7402): not enough
+  auto p = s.validate();
+  EXPECT_TRUE(contains(p, "box.width = 2.9608")) << (p.empty() ? "" : p[0]);
+  EXPECT_TRUE(contains(p, "set box.width above 2.9608"));
+  s.box.width = 2.961;
+  EXPECT_TRUE(s.validate().empty());
+  // Periodic box, same rule.
+  s.box.boundary = Boundary::Periodic;
+  s.box.width = 2.0;
+  EXPECT_TRUE(contains(s.validate(), "box.width = 2"));
+  // Wall particles bigger than the grains set the range with walls.
+  Settings w;
+  w.box.wall_radius = 1.0;
+  w.box.wall_spacing = 2.0;
+  w.box.width = 3.0;  // > 2.9608 but not > 2 * (0.7402 + 1)
+  EXPECT_TRUE(contains(w.validate(), "grains.radii.max + box.wall_radius"));
+}
+
+TEST(SettingsValidate, RoughWallsNeedWidthAtLeastTheWallSpacing) {
+  Settings s;
+  s.grains.radii = {0.1, 0.0, 0.1, 0.1, 1};
+  s.box.wall_radius = 0.1;
+  s.box.wall_spacing = 0.2;
+  s.box.width = 0.5;
+  EXPECT_TRUE(s.validate().empty());
+  s.box.wall_spacing = 0.35;  // gap 0.15 < 0.2: grains cannot pass
+  s.box.width = 0.3;
+  EXPECT_TRUE(contains(s.validate(), ">= box.wall_spacing = 0.35"));
+}
+
+TEST(SettingsValidate, WallWithGapsWiderThanTheSmallestGrainIsRefused) {
+  Settings s;
+  s.box.wall_spacing = 2.0;  // gaps of 1.0 between wall particles of radius 0.5
+  EXPECT_TRUE(contains(s.validate(), "box.wall_spacing = 2"));
+}
+
+TEST(SettingsValidate, ReportsEveryProblemNotJustTheFirst) {
+  Settings s;
+  s.box.width = -1;
+  s.grains.count = 0;
+  s.contact.k_n = std::numeric_limits<double>::quiet_NaN();
+  s.time.dt_fraction = 2;
+  s.protocol.max_relax_steps = -5;
+  const auto p = s.validate();
+  EXPECT_EQ(p.size(), 5u);
+  for (const char* key : {"box.width = -1", "grains.count = 0", "contact.k_n = nan", "time.dt_fraction = 2",
+                          "protocol.max_relax_steps = -5"})
+    EXPECT_TRUE(contains(p, key)) << key;
+}
