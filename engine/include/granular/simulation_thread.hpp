@@ -1,0 +1,109 @@
+// The engine on its own thread, for the GUI (after MuJoCo's simulate).
+//
+// Design note. Commands go in through a queue; snapshots come out through a
+// triple buffer. The GUI thread takes the lock only to push a command or to swap
+// a buffer index, so neither side ever waits on the other for longer than that.
+// A snapshot is built only when the reader asked for one since the last build
+// (request_snapshot), so a minimised window costs the engine nothing. Any engine
+// error (divergence, relaxation failure, an invalid setting) pauses the thread
+// and is reported in Status::message; the thread never dies of it. The stop flag
+// is the only atomic besides the "wanted" flag.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "granular/experiment.hpp"
+#include "granular/settings.hpp"
+#include "granular/snapshot.hpp"
+
+namespace granular {
+
+namespace command {
+struct Play {};
+struct Pause {};
+struct SingleStep {};                  // one MD step, then pause
+struct Reset { Settings settings; };   // rebuild the experiment (new scene, N, W, seed...)
+struct SetGamma { double gamma_n; };
+struct SetNonAttractive { bool on; };
+struct SetDt { double dt; };
+struct SetCompressionStep { double step; };
+struct SetRelaxationThreshold { double threshold; };
+struct SetSpeed { double real_time_factor; };  // simulated time per wall second; <= 0: as fast as possible
+}  // namespace command
+
+using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
+                             command::SetGamma, command::SetNonAttractive, command::SetDt,
+                             command::SetCompressionStep, command::SetRelaxationThreshold,
+                             command::SetSpeed>;
+
+// What the GUI shows besides the picture: copied with each snapshot.
+struct LiveStatus {
+  bool running = false;
+  bool done = false;
+  std::string message;           // why the engine paused (empty if by the user)
+  double steps_per_second = 0;   // measured
+  double real_time_factor = 0;   // measured: simulated time per wall second
+  double target_real_time_factor = 0;
+  double target_nu = 0, nu = 0, mean_kinetic_energy = 0, relaxation_threshold = 0;
+  double dt = 0, dt_max = 0, gamma_n = 0, compression_step = 0;
+  long long steps = 0;
+  StepProfile profile;
+  EnergyLedger ledger;
+  std::vector<Measurement> rows;            // every relaxed state so far
+  std::vector<std::pair<double, double>> kinetic_history;  // (time, mean E_k), decimated
+  std::vector<std::string> warnings;
+};
+
+struct Frame {
+  Snapshot snapshot;
+  LiveStatus status;
+  long long serial = 0;  // increases with each published frame
+};
+
+class SimulationThread {
+ public:
+  explicit SimulationThread(const Settings& settings, bool start_running = true);
+  ~SimulationThread();  // stops the thread and joins; safe mid-step
+  SimulationThread(const SimulationThread&) = delete;
+  SimulationThread& operator=(const SimulationThread&) = delete;
+
+  void post(Command c);
+  // Ask for a frame; the engine builds one at its next slice boundary.
+  void request_frame() { wanted_.store(true, std::memory_order_release); }
+  // The newest published frame if one arrived since the last call, else nullptr.
+  // The pointer stays valid until the next call of acquire() on this thread.
+  const Frame* acquire();
+
+ private:
+  void loop();
+  void apply(const Command& c);
+  void publish();
+  void fail(const std::string& message);
+
+  // Engine-thread state.
+  std::unique_ptr<Experiment> experiment_;
+  LiveStatus status_;
+  double kinetic_sample_time_ = 0;
+
+  // Exchange.
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Command> queue_;
+  Frame buffers_[3];
+  int back_ = 0, middle_ = 1, front_ = 2;
+  bool fresh_ = false;
+  long long serial_ = 0;
+  std::atomic<bool> wanted_{true};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace granular

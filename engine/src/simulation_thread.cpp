@@ -1,0 +1,233 @@
+#include "granular/simulation_thread.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "granular/error.hpp"
+
+namespace granular {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kSliceSeconds = 0.005;   // engine work between looks at the queue
+constexpr std::size_t kHistoryCap = 4000;  // kinetic-energy samples kept for the plot
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+std::string format(const char* f, double a, double b = 0, double c = 0) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+SimulationThread::SimulationThread(const Settings& settings, bool start_running) {
+  try {
+    experiment_ = std::make_unique<Experiment>(settings);
+    status_.warnings = experiment_->warnings();
+    status_.running = start_running;
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  thread_ = std::thread(&SimulationThread::loop, this);
+}
+
+SimulationThread::~SimulationThread() {
+  stop_.store(true, std::memory_order_release);
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void SimulationThread::post(Command c) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(std::move(c));
+  }
+  wake_.notify_one();
+}
+
+const Frame* SimulationThread::acquire() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!fresh_) return nullptr;
+  std::swap(front_, middle_);
+  fresh_ = false;
+  return &buffers_[front_];
+}
+
+void SimulationThread::fail(const std::string& message) {
+  status_.running = false;
+  status_.message = message + "\nThe simulation is paused. Change the setting named above, or press Reset.";
+}
+
+void SimulationThread::apply(const Command& c) {
+  std::visit(
+      Overloaded{
+          [&](const command::Play&) {
+            if (experiment_ && !experiment_->done()) status_.running = true, status_.message.clear();
+          },
+          [&](const command::Pause&) { status_.running = false; },
+          [&](const command::SingleStep&) {
+            status_.running = false;
+            if (!experiment_ || experiment_->done()) return;
+            try {
+              for (auto& m : experiment_->advance(1)) (void)m;
+            } catch (const Error& e) {
+              fail(e.what());
+            }
+          },
+          [&](const command::Reset& r) {
+            try {
+              auto fresh = std::make_unique<Experiment>(r.settings);
+              experiment_ = std::move(fresh);
+              status_.warnings = experiment_->warnings();
+              status_.message.clear();
+              status_.kinetic_history.clear();
+              kinetic_sample_time_ = 0;
+            } catch (const Error& e) {
+              fail(e.what());  // the old experiment stays, paused
+            }
+          },
+          [&](const command::SetGamma& g) {
+            if (!experiment_) return;
+            const double dt = experiment_->world().settings().dt;
+            if (!(g.gamma_n >= 0.0) || !std::isfinite(g.gamma_n) || g.gamma_n * dt >= 1.0)
+              return fail(format("contact.gamma_n = %.6g refused: it must be >= 0 and below 1/dt = %.6g "
+                                 "for the dashpot to stay stable.",
+                                 g.gamma_n, 1.0 / dt));
+            experiment_->world().set_gamma(g.gamma_n);
+          },
+          [&](const command::SetNonAttractive& n) {
+            if (experiment_) experiment_->world().set_non_attractive(n.on);
+          },
+          [&](const command::SetDt& d) {
+            if (!experiment_) return;
+            const double dt_max = experiment_->stability().dt_max;
+            if (!(d.dt > 0.0) || !(d.dt < dt_max))
+              return fail(format("time.dt = %.6g refused: it must be positive and below the stability "
+                                 "bound %.6g of the smallest pair.",
+                                 d.dt, dt_max));
+            experiment_->world().set_dt(d.dt);
+          },
+          [&](const command::SetCompressionStep& s) {
+            if (!experiment_) return;
+            if (!(s.step > 0.0) || !(s.step < 0.2))
+              return fail(format("protocol.step = %.6g refused: it must lie in (0, 0.2).", s.step));
+            experiment_->set_compression_step(s.step);
+          },
+          [&](const command::SetRelaxationThreshold& t) {
+            if (!experiment_) return;
+            if (!(t.threshold > 0.0) || !std::isfinite(t.threshold))
+              return fail(format("protocol.relaxation_threshold = %.6g refused: it must be positive.",
+                                 t.threshold));
+            experiment_->set_relaxation_threshold(t.threshold);
+          },
+          [&](const command::SetSpeed& s) { status_.target_real_time_factor = s.real_time_factor; },
+      },
+      c);
+}
+
+void SimulationThread::publish() {
+  Frame& f = buffers_[back_];
+  if (experiment_) {
+    const World& w = experiment_->world();
+    f.snapshot = make_snapshot(w, SnapshotOptions{true, true});
+    status_.done = experiment_->done();
+    status_.nu = experiment_->nu();
+    status_.target_nu = experiment_->nu();
+    status_.mean_kinetic_energy = w.mean_kinetic_energy();
+    status_.relaxation_threshold = experiment_->settings().protocol.relaxation_threshold;
+    status_.dt = w.settings().dt;
+    status_.dt_max = experiment_->stability().dt_max;
+    status_.gamma_n = w.settings().law.gamma_n;
+    status_.compression_step = experiment_->settings().protocol.step;
+    status_.steps = w.steps();
+    status_.profile = w.profile();
+    status_.ledger = w.ledger();
+    status_.rows = experiment_->rows();
+  }
+  f.status = status_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  f.serial = ++serial_;
+  std::swap(back_, middle_);
+  fresh_ = true;
+}
+
+void SimulationThread::loop() {
+  long long slice = 64;
+  double measured_sps = 0, measured_rtf = 0;
+  bool dirty = true;  // something changed since the last published frame
+  while (!stop_.load(std::memory_order_acquire)) {
+    std::deque<Command> commands;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      commands.swap(queue_);
+    }
+    for (const Command& c : commands) apply(c);
+    dirty = dirty || !commands.empty();
+
+    const bool run = status_.running && experiment_ && !experiment_->done();
+    if (run) {
+      World& w = experiment_->world();
+      long long n = slice;
+      if (status_.target_real_time_factor > 0)  // a 60th of a second of display time per slice
+        n = std::min(n, std::max<long long>(1, std::llround(status_.target_real_time_factor / 60.0 / w.settings().dt)));
+      const double t_sim0 = w.time();
+      const auto t0 = Clock::now();
+      try {
+        experiment_->advance(n);
+      } catch (const Error& e) {
+        fail(e.what());
+      }
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double sim = w.time() - t_sim0;
+      if (wall > 0) {
+        slice = std::clamp<long long>(std::llround(static_cast<double>(n) * kSliceSeconds / wall), 1, 1'000'000);
+        measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(n) / wall);
+      }
+      if (status_.target_real_time_factor > 0) {
+        // Hold the requested pace: sleep off what this slice ran ahead, waking for commands.
+        const double ahead = sim / status_.target_real_time_factor - wall;
+        if (ahead > 0) {
+          std::unique_lock<std::mutex> lock(mutex_);
+          wake_.wait_for(lock, std::chrono::duration<double>(std::min(ahead, 0.05)),
+                         [&] { return !queue_.empty() || stop_.load(); });
+        }
+        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (elapsed > 0) measured_rtf = 0.8 * measured_rtf + 0.2 * (sim / elapsed);
+      } else if (wall > 0) {
+        measured_rtf = 0.8 * measured_rtf + 0.2 * (sim / wall);
+      }
+      status_.steps_per_second = measured_sps;
+      status_.real_time_factor = measured_rtf;
+      if (w.time() >= kinetic_sample_time_) {
+        status_.kinetic_history.emplace_back(w.time(), w.mean_kinetic_energy());
+        if (status_.kinetic_history.size() > kHistoryCap) {  // keep every other sample
+          std::size_t k = 0;
+          for (std::size_t i = 0; i < status_.kinetic_history.size(); i += 2) status_.kinetic_history[k++] = status_.kinetic_history[i];
+          status_.kinetic_history.resize(k);
+        }
+        kinetic_sample_time_ = w.time() + 10.0 * w.settings().dt;
+      }
+      dirty = true;
+    } else {
+      status_.steps_per_second = 0;
+      status_.real_time_factor = 0;
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(10), [&] { return !queue_.empty() || stop_.load(); });
+    }
+    if (dirty && wanted_.exchange(false, std::memory_order_acq_rel)) {
+      publish();
+      dirty = false;
+    }
+  }
+}
+
+}  // namespace granular
