@@ -14,3 +14,11 @@ gtest_discover_tests(granular_engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEO
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+
+# Rendering tests through OSMesa, and the benchmarks (built, never run by ctest).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+if(GRANULAR_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -50,8 +50,13 @@ double Experiment::nu_of_grid(long long k) const {
 }
 
 bool Experiment::relaxed() const {
-  return protocol_.relax_steps >= min_relax_steps_ &&
-         world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold;
+  if (protocol_.relax_steps < min_relax_steps_) return false;
+  // The approach to nu_start (k < 0) is not measured: it is a continuous affine
+  // compression at one grid step per slowest collision time. Waiting for a dilute
+  // gas to relax through rare collisions took over 90% of a sweep; the first state
+  // at nu_start is relaxed to the threshold like every measured one.
+  if (settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index < 0) return true;
+  return world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold;
 }
 
 std::vector<Measurement> Experiment::advance(long long max_steps) {

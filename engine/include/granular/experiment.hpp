@@ -5,7 +5,8 @@
 // "Approximating zero" appendix): the k-th measurement is taken with the walls at
 // H = A_free / (W nu_k), nu_k = nu_start + k step, computed from k (no running
 // sum). The approach from the placement packing to nu_start uses the same grid
-// with k < 0 and records nothing. With step_unit = displacement every relaxed state
+// with k < 0, records nothing, and is affine and unrelaxed: one grid step per
+// slowest collision time (see relaxed()). With step_unit = displacement every relaxed state
 // is recorded instead. The experiment advances in slices of at most max_steps so
 // that a command line, a GUI thread or a test can drive it and stop anywhere.
 #pragma once
