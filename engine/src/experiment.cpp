@@ -41,6 +41,14 @@ void Experiment::init_limits() {
   // Do not call a state relaxed before the slowest contact could act: a wall jump
   // leaves velocities at 0 for a moment, with the overlap not yet felt.
   min_relax_steps_ = std::max<long long>(1, std::llround(std::ceil(stability_.t_col_heaviest / world_->settings().dt)));
+  if (settings_.protocol.max_relax_steps < min_relax_steps_) {
+    char msg[384];
+    std::snprintf(msg, sizeof msg,
+                  "protocol.max_relax_steps = %lld can never relax: a state is not called relaxed before "
+                  "the slowest contact's collision time, %lld steps here; use max_relax_steps >= %lld.",
+                  settings_.protocol.max_relax_steps, min_relax_steps_, 100 * min_relax_steps_);
+    throw Error(ErrorKind::Scene, msg);
+  }
 }
 
 double Experiment::nu() const { return free_area_ / world_->box().area(); }

@@ -1,0 +1,103 @@
+// Checkpoints: a running experiment saved to one binary file, resumed bit-exactly.
+//
+// Design note. A resumed run must write the same CSV, byte for byte, as one that
+// never stopped. The neighbour list's sorted partners make the force sums
+// independent of when the list was built, so positions, velocities, the box, the
+// counters and the protocol state are enough, with one exception: World's
+// constructor recomputes the forces from the positions with the dashpot seeing
+// v(t), while inside a relaxation the forces at t were computed with the dashpot
+// seeing the half-step (or predicted) velocity. Only right after a compression
+// (World::move_top_wall / scale_affine, which also evaluate the dashpot on v(t))
+// or at the start do the two agree. Those moments are *resume points*: a run keeps
+// the checkpoint of its latest resume point and writes that one when it is
+// stopped, redoing the steps since (at most one relaxation). advance_to_resume_point
+// drives an experiment so that it stops at each resume point to let the caller take
+// it. The file stores the whole State (forces included), so that once World can
+// restore its forces (an accessor, see the CLI's report) any step becomes a resume
+// point without a format change; resume_is_exact() says whether the forces World
+// recomputed equal the stored ones.
+//
+// File format, version 1 (all integers int64/uint64 and all doubles IEEE-754
+// binary64, little-endian, whatever the host):
+//   "GRANCKPT"            8 bytes, magic
+//   version               uint32 (= kCheckpointVersion)
+//   section count         uint32
+//   payload length        uint64, bytes that follow up to the checksum
+//   payload               sections, each: tag (4 ASCII bytes), length (uint64),
+//                         body of that many bytes; in this order:
+//     SCEN  the effective scene as TOML (scene_to_toml), string
+//     OUTP  results CSV path, dump path; strings
+//     WRLD  dt, k_n, gamma_n, non_attractive, damping velocity, skin: the live
+//           world settings, re-derived from SCEN on resume and checked against these
+//     STAT  n, n_free, then x, y, vx, vy, fx, fy, radius, mass, inv_mass (n doubles
+//           each), then kind (n bytes: 0 free, 1 bottom, 2 top)
+//     BOX_  periodic_y, width, height, y_bottom, y_top, wall_radius
+//     CNTR  time, steps, ledger (initial, external_work, dissipated, kinetic,
+//           potential), last_dissipation
+//     PROT  grid_index, relax_steps, rows_recorded, done
+//     ROWS  row count, fields per row (22), then every Measurement field in
+//           declaration order (integers as int64, the rest as doubles)
+//   checksum              uint64, FNV-1a-64 over the payload bytes
+// A string is its byte length (uint64) and its bytes.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granular/experiment.hpp"
+#include "granular/settings.hpp"
+
+namespace granular {
+
+inline constexpr unsigned kCheckpointVersion = 1;
+
+struct Checkpoint {
+  Settings settings;       // the effective scene (what SCEN parses to)
+  std::string scene_toml;  // scene_to_toml(settings), as stored
+  OutputSettings output;   // where the results CSV and the dump go
+  WorldSettings world;     // the live world settings when it was taken
+  State state;
+  Box box;
+  World::Counters counters;
+  ProtocolState protocol;
+  std::vector<Measurement> rows;
+};
+
+// The experiment as it is now. Live changes the world carries (gamma_n, the
+// clamp, the damping velocity, dt) are folded into the stored scene, so that
+// resuming re-derives them (after such a change dt is pinned as time.dt, since it
+// would otherwise be re-derived from the new gamma_n); a relative
+// grains.initial_configuration is made absolute, so that a resume from another
+// folder finds it.
+Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output);
+
+// Writes PATH.tmp, then renames it over PATH: a crash mid-write leaves the previous
+// checkpoint whole. Throws Error(Output) naming the path and the fix.
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+// Validates magic, version, section tags and lengths and the checksum. A missing,
+// truncated or corrupt file throws Error(Input) naming the file, what is wrong and
+// the fix.
+Checkpoint read_checkpoint(const std::string& path);
+
+// The bytes of the file (for tests and for writing elsewhere).
+std::string serialize_checkpoint(const Checkpoint& c);
+// `source_name` names the file in messages.
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source_name);
+
+// The experiment restored: the scene re-built (validation, dt, limits) and the
+// world, counters, protocol and rows as saved. Throws Error(Input) when the
+// re-derived world settings differ from the stored ones (for example a
+// grains.initial_configuration file that changed since: dt comes from its grains).
+std::unique_ptr<Experiment> resume(const Checkpoint& c);
+// True when the world's forces after resume() equal the checkpoint's bit for bit,
+// which is when the continued run is bit-identical to an uninterrupted one.
+bool resume_is_exact(const Checkpoint& c, const Experiment& resumed);
+
+// A resume point: right after a compression or at the start (see the note above).
+bool is_resume_point(const Experiment& e);
+// Advances like Experiment::advance(max_steps), but returns early right after a
+// compression, so that the caller can take the checkpoint of that resume point.
+std::vector<Measurement> advance_to_resume_point(Experiment& e, long long max_steps);
+
+}  // namespace granular

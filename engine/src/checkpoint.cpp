@@ -1,0 +1,531 @@
+#include "granular/checkpoint.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <system_error>
+
+#include "granular/error.hpp"
+#include "granular/scene_file.hpp"
+
+namespace granular {
+namespace {
+
+constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'C', 'K', 'P', 'T'};
+constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8;
+constexpr int kRowFields = 22;
+const char* const kSections[] = {"SCEN", "OUTP", "WRLD", "STAT", "BOX_", "CNTR", "PROT", "ROWS"};
+constexpr unsigned kSectionCount = sizeof kSections / sizeof kSections[0];
+
+// The rows section spells out every Measurement field; a new field must be added
+// there (and the version bumped). This catches a field added without doing so.
+static_assert(sizeof(Measurement) == 22 * 8, "Measurement changed: update the ROWS section and kCheckpointVersion");
+
+std::uint64_t fnv1a64(const char* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+// ---- writing: explicit little-endian bytes, whatever the host ----
+class Writer {
+ public:
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) buf_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) buf_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  }
+  void i64(long long v) { u64(static_cast<std::uint64_t>(v)); }
+  void f64(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    u64(bits);
+  }
+  void str(const std::string& s) {
+    u64(s.size());
+    buf_.append(s);
+  }
+  void raw(const char* p, std::size_t n) { buf_.append(p, n); }
+  void array(const Eigen::ArrayXd& a) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) f64(a[i]);
+  }
+  std::string& bytes() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+// ---- reading: every read bounds-checked; a short read is a truncated section ----
+class Reader {
+ public:
+  Reader(const char* p, std::size_t n, const std::string& source, const std::string& section)
+      : p_(p), n_(n), source_(source), section_(section) {}
+  std::uint64_t u64() {
+    need(8);
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p_[pos_ + i])) << (8 * i);
+    pos_ += 8;
+    return v;
+  }
+  long long i64() { return static_cast<long long>(u64()); }
+  double f64() {
+    const std::uint64_t bits = u64();
+    double v;
+    std::memcpy(&v, &bits, 8);
+    return v;
+  }
+  std::string str() {
+    const std::uint64_t len = u64();
+    need(len);
+    std::string s(p_ + pos_, static_cast<std::size_t>(len));
+    pos_ += static_cast<std::size_t>(len);
+    return s;
+  }
+  unsigned char byte() {
+    need(1);
+    return static_cast<unsigned char>(p_[pos_++]);
+  }
+  void array(Eigen::ArrayXd& a) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = f64();
+  }
+  std::size_t left() const { return n_ - pos_; }
+  void finish() const {
+    if (pos_ != n_) fail("section " + section_ + " is " + std::to_string(n_) + " bytes but its content ends after " + std::to_string(pos_));
+  }
+  [[noreturn]] void fail(const std::string& what) const;
+
+ private:
+  void need(std::uint64_t k) const {
+    if (k > n_ - pos_)
+      fail("section " + section_ + " ends early (needs " + std::to_string(k) + " more bytes at offset " +
+           std::to_string(pos_) + " of " + std::to_string(n_) + ")");
+  }
+  const char* p_;
+  std::size_t n_, pos_ = 0;
+  const std::string& source_;
+  std::string section_;
+};
+
+const char* kFix =
+    "The file is truncated or corrupt (or not a checkpoint): use another checkpoint, or run the scene again from "
+    "the start.";
+
+[[noreturn]] void corrupt(const std::string& source, const std::string& what) {
+  throw Error(ErrorKind::Input, "checkpoint '" + source + "': " + what + ". " + kFix);
+}
+
+void Reader::fail(const std::string& what) const { corrupt(source_, what); }
+
+void write_row(Writer& w, const Measurement& m) {
+  w.i64(m.index);
+  w.i64(m.grid_index);
+  w.i64(m.step);
+  w.f64(m.time);
+  w.f64(m.nu);
+  w.f64(m.nu_bulk);
+  w.f64(m.height);
+  w.f64(m.z);
+  w.f64(m.z_rattler_free);
+  w.i64(m.rattlers);
+  w.i64(m.contacts);
+  w.i64(m.wall_contacts);
+  w.f64(m.potential);
+  w.f64(m.kinetic);
+  w.f64(m.pressure_top);
+  w.f64(m.pressure_bottom);
+  w.f64(m.pressure_virial);
+  w.f64(m.stress_yy);
+  w.f64(m.external_work);
+  w.f64(m.dissipated);
+  w.f64(m.ledger_residual);
+  w.i64(m.relax_steps);
+}
+
+Measurement read_row(Reader& r) {
+  Measurement m;
+  m.index = r.i64();
+  m.grid_index = r.i64();
+  m.step = r.i64();
+  m.time = r.f64();
+  m.nu = r.f64();
+  m.nu_bulk = r.f64();
+  m.height = r.f64();
+  m.z = r.f64();
+  m.z_rattler_free = r.f64();
+  m.rattlers = static_cast<int>(r.i64());
+  m.contacts = r.i64();
+  m.wall_contacts = r.i64();
+  m.potential = r.f64();
+  m.kinetic = r.f64();
+  m.pressure_top = r.f64();
+  m.pressure_bottom = r.f64();
+  m.pressure_virial = r.f64();
+  m.stress_yy = r.f64();
+  m.external_work = r.f64();
+  m.dissipated = r.f64();
+  m.ledger_residual = r.f64();
+  m.relax_steps = r.i64();
+  return m;
+}
+
+std::string section_body(const Checkpoint& c, int which) {
+  Writer w;
+  switch (which) {
+    case 0:
+      w.str(c.scene_toml);
+      break;
+    case 1:
+      w.str(c.output.csv);
+      w.str(c.output.dump);
+      break;
+    case 2:
+      w.f64(c.world.dt);
+      w.f64(c.world.law.k_n);
+      w.f64(c.world.law.gamma_n);
+      w.i64(c.world.law.non_attractive ? 1 : 0);
+      w.i64(static_cast<long long>(c.world.damping));
+      w.f64(c.world.skin);
+      break;
+    case 3: {
+      const State& s = c.state;
+      w.i64(s.size());
+      w.i64(s.n_free);
+      for (const Eigen::ArrayXd* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.radius, &s.mass, &s.inv_mass})
+        w.array(*a);
+      for (GrainKind k : s.kind) w.raw(reinterpret_cast<const char*>(&k), 1);
+      break;
+    }
+    case 4:
+      w.i64(c.box.periodic_y ? 1 : 0);
+      w.f64(c.box.width);
+      w.f64(c.box.height);
+      w.f64(c.box.y_bottom);
+      w.f64(c.box.y_top);
+      w.f64(c.box.wall_radius);
+      break;
+    case 5:
+      w.f64(c.counters.time);
+      w.i64(c.counters.steps);
+      w.f64(c.counters.ledger.initial);
+      w.f64(c.counters.ledger.external_work);
+      w.f64(c.counters.ledger.dissipated);
+      w.f64(c.counters.ledger.kinetic);
+      w.f64(c.counters.ledger.potential);
+      w.f64(c.counters.last_dissipation);
+      break;
+    case 6:
+      w.i64(c.protocol.grid_index);
+      w.i64(c.protocol.relax_steps);
+      w.i64(c.protocol.rows_recorded);
+      w.i64(c.protocol.done ? 1 : 0);
+      break;
+    case 7:
+      w.i64(static_cast<long long>(c.rows.size()));
+      w.i64(kRowFields);
+      for (const Measurement& m : c.rows) write_row(w, m);
+      break;
+  }
+  return std::move(w.bytes());
+}
+
+void read_section(Checkpoint& c, int which, Reader& r, const std::string& source) {
+  switch (which) {
+    case 0:
+      c.scene_toml = r.str();
+      break;
+    case 1:
+      c.output.csv = r.str();
+      c.output.dump = r.str();
+      break;
+    case 2: {
+      c.world.dt = r.f64();
+      c.world.law.k_n = r.f64();
+      c.world.law.gamma_n = r.f64();
+      c.world.law.non_attractive = r.i64() != 0;
+      const long long d = r.i64();
+      if (d < 0 || d > static_cast<long long>(DampingVelocity::Corrected))
+        r.fail("section WRLD has an unknown damping velocity " + std::to_string(d));
+      c.world.damping = static_cast<DampingVelocity>(d);
+      c.world.skin = r.f64();
+      break;
+    }
+    case 3: {
+      const long long n = r.i64(), n_free = r.i64();
+      // 9 arrays of doubles and one of bytes per particle: check before allocating.
+      if (n < 0 || n_free < 0 || n_free > n || static_cast<unsigned long long>(n) * 73ULL != r.left())
+        r.fail("section STAT holds " + std::to_string(r.left()) + " bytes of particle data, which does not fit " +
+               std::to_string(n) + " particles (" + std::to_string(n_free) + " free)");
+      State& s = c.state;
+      s.resize(static_cast<int>(n));
+      s.n_free = static_cast<int>(n_free);
+      for (Eigen::ArrayXd* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.radius, &s.mass, &s.inv_mass}) r.array(*a);
+      s.kind.resize(static_cast<std::size_t>(n));
+      for (long long i = 0; i < n; ++i) {
+        const unsigned char k = r.byte();
+        if (k > 2) r.fail("section STAT: particle " + std::to_string(i) + " has an unknown kind " + std::to_string(k));
+        s.kind[static_cast<std::size_t>(i)] = static_cast<GrainKind>(k);
+        if ((k == 0) != (i < n_free))
+          r.fail("section STAT: particle " + std::to_string(i) + " is " + (k == 0 ? "free" : "a wall particle") +
+                 ", but free grains must come first (" + std::to_string(n_free) + " of them)");
+      }
+      break;
+    }
+    case 4:
+      c.box.periodic_y = r.i64() != 0;
+      c.box.width = r.f64();
+      c.box.height = r.f64();
+      c.box.y_bottom = r.f64();
+      c.box.y_top = r.f64();
+      c.box.wall_radius = r.f64();
+      break;
+    case 5:
+      c.counters.time = r.f64();
+      c.counters.steps = r.i64();
+      c.counters.ledger.initial = r.f64();
+      c.counters.ledger.external_work = r.f64();
+      c.counters.ledger.dissipated = r.f64();
+      c.counters.ledger.kinetic = r.f64();
+      c.counters.ledger.potential = r.f64();
+      c.counters.last_dissipation = r.f64();
+      break;
+    case 6:
+      c.protocol.grid_index = r.i64();
+      c.protocol.relax_steps = r.i64();
+      c.protocol.rows_recorded = r.i64();
+      c.protocol.done = r.i64() != 0;
+      break;
+    case 7: {
+      const long long count = r.i64(), fields = r.i64();
+      if (fields != kRowFields)
+        r.fail("section ROWS has " + std::to_string(fields) + " fields per row, this version reads " +
+               std::to_string(kRowFields));
+      if (count < 0 || static_cast<unsigned long long>(count) * kRowFields * 8ULL != r.left())
+        r.fail("section ROWS holds " + std::to_string(r.left()) + " bytes, which does not fit " +
+               std::to_string(count) + " rows");
+      c.rows.reserve(static_cast<std::size_t>(count));
+      for (long long i = 0; i < count; ++i) c.rows.push_back(read_row(r));
+      break;
+    }
+  }
+  r.finish();
+  (void)source;
+}
+
+std::uint32_t le32(const char* p) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
+std::uint64_t le64(const char* p) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
+  Checkpoint c;
+  const World& w = e.world();
+  c.settings = e.settings();
+  c.settings.output = output;
+  // Fold the world's live settings into the scene, so that resume re-derives them.
+  // dt follows from gamma_n (through t_col), so after any live change it is pinned
+  // as an absolute time.dt: the resumed world then steps with the same dt.
+  const WorldSettings& live = w.settings();
+  const bool changed = !same_bits(live.law.gamma_n, c.settings.contact.gamma_n) ||
+                       live.law.non_attractive != c.settings.contact.non_attractive ||
+                       live.damping != c.settings.time.damping_velocity || !same_bits(live.dt, e.stability().dt);
+  c.settings.contact.gamma_n = live.law.gamma_n;
+  c.settings.contact.non_attractive = live.law.non_attractive;
+  c.settings.time.damping_velocity = live.damping;
+  if (changed) c.settings.time.dt = live.dt;
+  std::string& ic = c.settings.grains.initial_configuration;
+  if (!ic.empty()) {
+    std::error_code ec;
+    const auto abs = std::filesystem::absolute(ic, ec);
+    if (!ec) ic = abs.lexically_normal().string();
+  }
+  c.scene_toml = scene_to_toml(c.settings);
+  c.output = output;
+  c.world = w.settings();
+  c.state = w.state();
+  c.box = w.box();
+  c.counters = w.counters();
+  c.protocol = e.protocol_state();
+  c.rows = e.rows();
+  return c;
+}
+
+std::string serialize_checkpoint(const Checkpoint& c) {
+  Writer payload;
+  for (unsigned i = 0; i < kSectionCount; ++i) {
+    const std::string body = section_body(c, static_cast<int>(i));
+    payload.raw(kSections[i], 4);
+    payload.u64(body.size());
+    payload.raw(body.data(), body.size());
+  }
+  const std::string& p = payload.bytes();
+  Writer file;
+  file.raw(kMagic, 8);
+  file.u32(kCheckpointVersion);
+  file.u32(kSectionCount);
+  file.u64(p.size());
+  file.raw(p.data(), p.size());
+  file.u64(fnv1a64(p.data(), p.size()));
+  return std::move(file.bytes());
+}
+
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source) {
+  const std::size_t size = bytes.size();
+  if (size < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    corrupt(source, size < 8 ? "the file is " + std::to_string(size) + " bytes, too short for a checkpoint"
+                             : "it does not start with \"GRANCKPT\": not a granular checkpoint");
+  if (size < kHeaderBytes + 8)
+    corrupt(source, "the file is " + std::to_string(size) + " bytes, shorter than a checkpoint's header and checksum");
+  const std::uint32_t version = le32(bytes.data() + 8);
+  if (version != kCheckpointVersion)
+    throw Error(ErrorKind::Input, "checkpoint '" + source + "': format version " + std::to_string(version) +
+                                      ", but this program reads version " + std::to_string(kCheckpointVersion) +
+                                      ". Resume it with the granular version that wrote it, or run the scene again.");
+  const std::uint32_t sections = le32(bytes.data() + 12);
+  const std::uint64_t length = le64(bytes.data() + 16);
+  if (length != size - kHeaderBytes - 8)
+    corrupt(source, "the header announces " + std::to_string(length) + " bytes of data but the file holds " +
+                        std::to_string(size - kHeaderBytes - 8) + (length > size - kHeaderBytes - 8 ? " (truncated)" : ""));
+  if (sections != kSectionCount)
+    corrupt(source, "the header announces " + std::to_string(sections) + " sections, version " +
+                        std::to_string(kCheckpointVersion) + " has " + std::to_string(kSectionCount));
+  const char* payload = bytes.data() + kHeaderBytes;
+  const std::uint64_t stored = le64(payload + length), actual = fnv1a64(payload, static_cast<std::size_t>(length));
+  if (stored != actual) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the checksum does not match (stored %016llx, computed %016llx)",
+                  static_cast<unsigned long long>(stored), static_cast<unsigned long long>(actual));
+    corrupt(source, buf);
+  }
+
+  Checkpoint c;
+  std::size_t pos = 0;
+  for (unsigned i = 0; i < kSectionCount; ++i) {
+    if (length - pos < 12) corrupt(source, std::string("section ") + kSections[i] + " is missing (the data ends)");
+    if (std::memcmp(payload + pos, kSections[i], 4) != 0)
+      corrupt(source, "expected section " + std::string(kSections[i]) + " at offset " + std::to_string(kHeaderBytes + pos) +
+                          ", found '" + std::string(payload + pos, 4) + "'");
+    const std::uint64_t n = le64(payload + pos + 4);
+    pos += 12;
+    if (n > length - pos)
+      corrupt(source, "section " + std::string(kSections[i]) + " announces " + std::to_string(n) + " bytes, only " +
+                          std::to_string(length - pos) + " are left");
+    Reader r(payload + pos, static_cast<std::size_t>(n), source, kSections[i]);
+    read_section(c, static_cast<int>(i), r, source);
+    pos += static_cast<std::size_t>(n);
+  }
+  if (pos != length) corrupt(source, std::to_string(length - pos) + " unexpected bytes after the last section");
+  if (c.state.size() == 0) corrupt(source, "it holds no particles");
+  try {
+    c.settings = parse_scene(c.scene_toml, "checkpoint '" + source + "' (scene)");
+  } catch (const Error& e) {
+    throw Error(ErrorKind::Input, "checkpoint '" + source + "': its stored scene does not read back: " +
+                                      std::string(e.what()) + " " + kFix);
+  }
+  return c;
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  const std::string bytes = serialize_checkpoint(c);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw Error(ErrorKind::Output, "cannot write checkpoint '" + tmp + "': " + std::strerror(errno) +
+                                         ". Choose a writable path with --checkpoint PATH.");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error(ErrorKind::Output, "cannot write checkpoint '" + tmp + "' (disk full?). Free some space or choose "
+                                         "another path with --checkpoint PATH.");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec)
+    throw Error(ErrorKind::Output, "cannot rename checkpoint '" + tmp + "' to '" + path + "': " + ec.message() +
+                                       ". Choose a writable path with --checkpoint PATH.");
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': " + std::strerror(errno) +
+                                      ". Check the path (granular prints it when a run is interrupted).");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': read error. " + kFix);
+  return parse_checkpoint(bytes, path);
+}
+
+std::unique_ptr<Experiment> resume(const Checkpoint& c) {
+  auto e = std::make_unique<Experiment>(c.settings, c.state, c.box, c.counters, c.protocol, c.rows);
+  const WorldSettings& now = e->world().settings();
+  auto differs = [](const char* what, double stored, double derived) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%s = %.17g when the checkpoint was written, %.17g now", what, stored, derived);
+    return std::string(buf);
+  };
+  std::string problem;
+  if (!same_bits(now.dt, c.world.dt)) problem = differs("dt", c.world.dt, now.dt);
+  else if (!same_bits(now.law.k_n, c.world.law.k_n)) problem = differs("k_n", c.world.law.k_n, now.law.k_n);
+  else if (!same_bits(now.law.gamma_n, c.world.law.gamma_n)) problem = differs("gamma_n", c.world.law.gamma_n, now.law.gamma_n);
+  else if (!same_bits(now.skin, c.world.skin)) problem = differs("skin", c.world.skin, now.skin);
+  else if (now.law.non_attractive != c.world.law.non_attractive || now.damping != c.world.damping)
+    problem = "the contact clamp or the damping velocity differs from when the checkpoint was written";
+  if (!problem.empty()) {
+    std::string msg = "resuming: the scene stored in the checkpoint no longer gives the same world (" + problem + ")";
+    if (!c.settings.grains.initial_configuration.empty())
+      msg += "; its grains.initial_configuration '" + c.settings.grains.initial_configuration +
+             "' may have changed since. Restore that file, or run the scene again from the start.";
+    else
+      msg += ". Run the scene again from the start.";
+    throw Error(ErrorKind::Input, msg);
+  }
+  return e;
+}
+
+bool resume_is_exact(const Checkpoint& c, const Experiment& resumed) {
+  const State& s = resumed.world().state();
+  if (s.size() != c.state.size()) return false;
+  const auto n = static_cast<std::size_t>(s.size()) * sizeof(double);
+  return std::memcmp(s.fx.data(), c.state.fx.data(), n) == 0 && std::memcmp(s.fy.data(), c.state.fy.data(), n) == 0;
+}
+
+bool is_resume_point(const Experiment& e) { return !e.done() && e.protocol_state().relax_steps == 0; }
+
+std::vector<Measurement> advance_to_resume_point(Experiment& e, long long max_steps) {
+  std::vector<Measurement> out;
+  long long left = max_steps;
+  while (left > 0 && !e.done()) {
+    // No state can count as relaxed before min_relax_steps: those steps go in bulk.
+    const long long safe = e.min_relax_steps() - e.protocol_state().relax_steps - 1;
+    const long long chunk = std::clamp<long long>(safe, 1, left);
+    for (Measurement& m : e.advance(chunk)) out.push_back(m);
+    left -= chunk;
+    if (is_resume_point(e)) break;
+  }
+  return out;
+}
+
+}  // namespace granular

@@ -1,0 +1,348 @@
+// Checkpoints (checkpoint.hpp): the file round-trips bit-exactly, a resumed run
+// gives the rows of an uninterrupted one bit for bit, and a damaged file is an
+// ErrorKind::Input that names it.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+#include "granular/checkpoint.hpp"
+#include "granular/error.hpp"
+#include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
+
+using namespace granular;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The seed preset, cut short: 4 recorded states after the approach (~56k steps).
+Settings short_seed() { return load_preset("seed", {"protocol.nu_end=0.78"}); }
+
+OutputSettings outputs() {
+  OutputSettings o;
+  o.csv = "results.csv";
+  o.dump = "final.csv";
+  return o;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_array_bits(const Eigen::ArrayXd& a, const Eigen::ArrayXd& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0) << what << " differs";
+}
+
+void expect_state_bits(const State& a, const State& b) {
+  EXPECT_EQ(a.n_free, b.n_free);
+  expect_array_bits(a.x, b.x, "x");
+  expect_array_bits(a.y, b.y, "y");
+  expect_array_bits(a.vx, b.vx, "vx");
+  expect_array_bits(a.vy, b.vy, "vy");
+  expect_array_bits(a.fx, b.fx, "fx");
+  expect_array_bits(a.fy, b.fy, "fy");
+  expect_array_bits(a.radius, b.radius, "radius");
+  expect_array_bits(a.mass, b.mass, "mass");
+  expect_array_bits(a.inv_mass, b.inv_mass, "inv_mass");
+  EXPECT_EQ(a.kind, b.kind);
+}
+
+// Every Measurement field, bit for bit (NaN == NaN when the bits agree).
+void expect_row_bits(const Measurement& a, const Measurement& b, std::size_t row) {
+  SCOPED_TRACE("row " + std::to_string(row));
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.grid_index, b.grid_index);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.rattlers, b.rattlers);
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_EQ(a.wall_contacts, b.wall_contacts);
+  EXPECT_EQ(a.relax_steps, b.relax_steps);
+  const std::pair<const char*, std::pair<double, double>> doubles[] = {
+      {"time", {a.time, b.time}},
+      {"nu", {a.nu, b.nu}},
+      {"nu_bulk", {a.nu_bulk, b.nu_bulk}},
+      {"height", {a.height, b.height}},
+      {"z", {a.z, b.z}},
+      {"z_rattler_free", {a.z_rattler_free, b.z_rattler_free}},
+      {"potential", {a.potential, b.potential}},
+      {"kinetic", {a.kinetic, b.kinetic}},
+      {"pressure_top", {a.pressure_top, b.pressure_top}},
+      {"pressure_bottom", {a.pressure_bottom, b.pressure_bottom}},
+      {"pressure_virial", {a.pressure_virial, b.pressure_virial}},
+      {"stress_yy", {a.stress_yy, b.stress_yy}},
+      {"external_work", {a.external_work, b.external_work}},
+      {"dissipated", {a.dissipated, b.dissipated}},
+      {"ledger_residual", {a.ledger_residual, b.ledger_residual}},
+  };
+  for (const auto& [name, v] : doubles) EXPECT_TRUE(same_bits(v.first, v.second)) << name << ": " << v.first << " vs " << v.second;
+}
+
+void expect_rows_bits(const std::vector<Measurement>& a, const std::vector<Measurement>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) expect_row_bits(a[i], b[i], i);
+}
+
+void expect_checkpoint_bits(const Checkpoint& a, const Checkpoint& b) {
+  EXPECT_EQ(a.scene_toml, b.scene_toml);
+  EXPECT_EQ(scene_to_toml(a.settings), scene_to_toml(b.settings));
+  EXPECT_EQ(a.output.csv, b.output.csv);
+  EXPECT_EQ(a.output.dump, b.output.dump);
+  EXPECT_TRUE(same_bits(a.world.dt, b.world.dt));
+  EXPECT_TRUE(same_bits(a.world.law.k_n, b.world.law.k_n));
+  EXPECT_TRUE(same_bits(a.world.law.gamma_n, b.world.law.gamma_n));
+  EXPECT_EQ(a.world.law.non_attractive, b.world.law.non_attractive);
+  EXPECT_EQ(a.world.damping, b.world.damping);
+  EXPECT_TRUE(same_bits(a.world.skin, b.world.skin));
+  expect_state_bits(a.state, b.state);
+  EXPECT_EQ(a.box.periodic_y, b.box.periodic_y);
+  for (auto [x, y] : {std::pair{a.box.width, b.box.width}, {a.box.height, b.box.height},
+                      {a.box.y_bottom, b.box.y_bottom}, {a.box.y_top, b.box.y_top},
+                      {a.box.wall_radius, b.box.wall_radius}})
+    EXPECT_TRUE(same_bits(x, y));
+  EXPECT_TRUE(same_bits(a.counters.time, b.counters.time));
+  EXPECT_EQ(a.counters.steps, b.counters.steps);
+  for (auto [x, y] : {std::pair{a.counters.ledger.initial, b.counters.ledger.initial},
+                      {a.counters.ledger.external_work, b.counters.ledger.external_work},
+                      {a.counters.ledger.dissipated, b.counters.ledger.dissipated},
+                      {a.counters.ledger.kinetic, b.counters.ledger.kinetic},
+                      {a.counters.ledger.potential, b.counters.ledger.potential},
+                      {a.counters.last_dissipation, b.counters.last_dissipation}})
+    EXPECT_TRUE(same_bits(x, y));
+  EXPECT_EQ(a.protocol.grid_index, b.protocol.grid_index);
+  EXPECT_EQ(a.protocol.relax_steps, b.protocol.relax_steps);
+  EXPECT_EQ(a.protocol.rows_recorded, b.protocol.rows_recorded);
+  EXPECT_EQ(a.protocol.done, b.protocol.done);
+  expect_rows_bits(a.rows, b.rows);
+}
+
+// Runs to the first resume point at or after `steps` MD steps, and returns its checkpoint.
+Checkpoint checkpoint_after(Experiment& e, long long steps) {
+  while (!e.done() && (e.world().steps() < steps || !is_resume_point(e))) advance_to_resume_point(e, 4096);
+  return make_checkpoint(e, outputs());
+}
+
+void run_to_end(Experiment& e) {
+  while (!e.done()) e.advance(4096);
+}
+
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / ("granular_test_checkpoint_" + std::to_string(::getpid()) + "_" + name);
+}
+
+void expect_input_error(const std::string& bytes, const std::string& name, const std::string& context) {
+  try {
+    parse_checkpoint(bytes, name);
+    ADD_FAILURE() << context << ": no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input) << context << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << context << ": " << e.what();
+  }
+}
+
+// One checkpoint after some rows, shared by the format tests (a run of ~50k steps).
+const Checkpoint& sample() {
+  static const Checkpoint c = [] {
+    Experiment e(short_seed());
+    return checkpoint_after(e, 40000);
+  }();
+  return c;
+}
+
+TEST(Checkpoint, SampleIsTakenAtAResumePointWithRows) {
+  EXPECT_EQ(sample().protocol.relax_steps, 0);
+  EXPECT_GE(sample().rows.size(), 2u);
+  EXPECT_GT(sample().counters.steps, 40000);
+}
+
+TEST(Checkpoint, BytesRoundTripBitExact) {
+  const std::string bytes = serialize_checkpoint(sample());
+  EXPECT_EQ(bytes.substr(0, 8), "GRANCKPT");
+  const Checkpoint back = parse_checkpoint(bytes, "memory");
+  expect_checkpoint_bits(sample(), back);
+  EXPECT_EQ(serialize_checkpoint(back), bytes);
+}
+
+TEST(Checkpoint, FileRoundTripLeavesNoTemporary) {
+  const fs::path p = temp_path("roundtrip.ckpt");
+  write_checkpoint(p.string(), sample());
+  EXPECT_TRUE(fs::exists(p));
+  EXPECT_FALSE(fs::exists(p.string() + ".tmp"));
+  expect_checkpoint_bits(sample(), read_checkpoint(p.string()));
+  // Writing again replaces it whole.
+  write_checkpoint(p.string(), sample());
+  expect_checkpoint_bits(sample(), read_checkpoint(p.string()));
+  fs::remove(p);
+}
+
+TEST(Checkpoint, NonFiniteValuesKeepTheirBits) {
+  Checkpoint c = sample();
+  c.rows.front().nu_bulk = std::numeric_limits<double>::quiet_NaN();
+  c.rows.back().pressure_top = -0.0;
+  c.state.vx[0] = std::numeric_limits<double>::denorm_min();
+  const Checkpoint back = parse_checkpoint(serialize_checkpoint(c), "memory");
+  expect_checkpoint_bits(c, back);
+}
+
+// The central property: stopping and resuming changes no bit of any row.
+TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
+  Experiment reference(short_seed());
+  run_to_end(reference);
+  ASSERT_EQ(reference.rows().size(), 4u);
+
+  // Once in the unrecorded approach (before any row), once between rows.
+  for (long long stop_at : {2000LL, 40000LL}) {
+    SCOPED_TRACE("stopped at step " + std::to_string(stop_at));
+    Experiment first(short_seed());
+    const Checkpoint saved = checkpoint_after(first, stop_at);
+    const Checkpoint loaded = parse_checkpoint(serialize_checkpoint(saved), "memory");
+    std::unique_ptr<Experiment> resumed = resume(loaded);
+    EXPECT_TRUE(resume_is_exact(loaded, *resumed));
+    EXPECT_EQ(resumed->world().steps(), saved.counters.steps);
+    EXPECT_EQ(resumed->rows().size(), saved.rows.size());
+    run_to_end(*resumed);
+    expect_rows_bits(reference.rows(), resumed->rows());
+    expect_state_bits(reference.world().state(), resumed->world().state());
+    EXPECT_EQ(reference.world().steps(), resumed->world().steps());
+    EXPECT_TRUE(same_bits(reference.world().time(), resumed->world().time()));
+    EXPECT_TRUE(same_bits(reference.world().ledger().dissipated, resumed->world().ledger().dissipated));
+  }
+}
+
+// Why the resume points exist (checkpoint.hpp): World recomputes the forces with
+// the dashpot on v(t), while inside a relaxation they were computed on the
+// half-step velocity; resume_is_exact() tells the two apart. (Once World can keep
+// the forces it is given, the second expectation turns true and every step becomes
+// a resume point: change it then.)
+TEST(Checkpoint, ResumeIsExactOnlyAtResumePoints) {
+  Experiment e(short_seed());
+  const Checkpoint at_point = checkpoint_after(e, 20000);
+  e.advance(777);  // inside the next relaxation: the grains move and touch
+  ASSERT_FALSE(is_resume_point(e));
+  const Checkpoint inside = make_checkpoint(e, outputs());
+  EXPECT_TRUE(resume_is_exact(at_point, *resume(at_point)));
+  EXPECT_FALSE(resume_is_exact(inside, *resume(inside)));
+}
+
+TEST(Checkpoint, AdvanceToResumePointStopsRightAfterACompression) {
+  Experiment e(short_seed());
+  EXPECT_TRUE(is_resume_point(e));  // the start
+  long long points = 0, steps = 0;
+  while (!e.done() && points < 5) {
+    const long long before = e.world().steps();
+    advance_to_resume_point(e, 100000);
+    steps += e.world().steps() - before;
+    if (is_resume_point(e)) ++points;
+  }
+  EXPECT_EQ(points, 5);
+  EXPECT_EQ(steps, e.world().steps());
+  // Never more steps than asked for.
+  const long long before = e.world().steps();
+  advance_to_resume_point(e, 10);
+  EXPECT_LE(e.world().steps() - before, 10);
+}
+
+TEST(Checkpoint, LiveGammaIsStoredInTheScene) {
+  Experiment e(short_seed());
+  e.world().set_gamma(1.25);
+  const Checkpoint c = make_checkpoint(e, outputs());
+  EXPECT_EQ(c.settings.contact.gamma_n, 1.25);
+  const auto resumed = resume(c);
+  EXPECT_EQ(resumed->world().settings().law.gamma_n, 1.25);
+  EXPECT_EQ(resumed->world().settings().dt, e.world().settings().dt);  // pinned, not re-derived
+}
+
+TEST(Checkpoint, ChangedWorldSettingsAreRefusedOnResume) {
+  Checkpoint c = sample();
+  c.world.dt *= 1.5;  // as if the initial configuration's grains had changed
+  try {
+    resume(c);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find("dt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, TruncatedFileIsAnInputError) {
+  const std::string bytes = serialize_checkpoint(sample());
+  for (std::size_t len : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{23}, std::size_t{40},
+                          bytes.size() / 2, bytes.size() - 9, bytes.size() - 1})
+    expect_input_error(bytes.substr(0, len), "cut.ckpt", "truncated to " + std::to_string(len));
+  // And through the file reader.
+  const fs::path p = temp_path("truncated.ckpt");
+  {
+    std::ofstream out(p, std::ios::binary);
+    out << bytes.substr(0, bytes.size() - 100);
+  }
+  try {
+    read_checkpoint(p.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  fs::remove(p);
+}
+
+TEST(Checkpoint, EveryFlippedByteIsAnInputError) {
+  const std::string bytes = serialize_checkpoint(sample());
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x10);
+    expect_input_error(bad, "flipped.ckpt", "byte " + std::to_string(i) + " flipped");
+    if (HasFailure()) break;
+  }
+}
+
+TEST(Checkpoint, ChecksumMismatchIsNamed) {
+  std::string bad = serialize_checkpoint(sample());
+  bad[bad.size() / 2] ^= 0x01;
+  try {
+    parse_checkpoint(bad, "x.ckpt");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, OtherVersionIsAnInputError) {
+  std::string bad = serialize_checkpoint(sample());
+  bad[8] = static_cast<char>(kCheckpointVersion + 1);
+  try {
+    parse_checkpoint(bad, "v.ckpt");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find("version"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, MissingFileIsAnInputError) {
+  try {
+    read_checkpoint("/nonexistent/granular.ckpt");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/granular.ckpt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, UnwritablePathIsAnOutputError) {
+  try {
+    write_checkpoint("/nonexistent/folder/granular.ckpt", sample());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Output);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/granular.ckpt"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
