@@ -54,12 +54,13 @@ inline CollisionClosedForm collision_closed_form(double k_n, double gamma_n, dou
     c.t_col = INFINITY;
     c.restitution = 0.0;
     if (big_omega > 0) {
-      // Force zero crossing of the overdamped solution; e_n in physics.md.
-      c.t_clamped = std::log((c.beta + big_omega) / (c.beta - big_omega)) / (2.0 * big_omega);
+      // Force zero crossing of delta = (v0/Omega) e^(-beta t) sinh(Omega t):
+      // tanh(Omega t) = 2 beta Omega / (beta^2 + Omega^2), i.e. Omega t = 2 atanh(Omega/beta).
+      c.t_clamped = std::log((c.beta + big_omega) / (c.beta - big_omega)) / big_omega;
       c.restitution_clamped =
           std::exp(-(c.beta / big_omega) * std::log((c.beta + big_omega) / (c.beta - big_omega)));
     } else {
-      c.t_clamped = 1.0 / c.beta;  // critical damping limit
+      c.t_clamped = 2.0 / c.beta;  // critical damping: the limit Omega -> 0 of the above
       c.restitution_clamped = std::exp(-2.0);
     }
   }
