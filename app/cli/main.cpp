@@ -1,23 +1,88 @@
-// Temporary driver while the full command line is written.
-#include <cstdio>
+// granular: the command line. Subcommands live one per file (commands.hpp).
+//
+// Exit codes (README, Exit codes; printed by `granular run --help`, exit_codes.hpp):
+//
+//   code  meaning                                            source
+//   ----  -------------------------------------------------  ---------------------------
+//   0     success (also --help)
+//   1     usage error: unknown option, missing or extra      CLI11 parse errors, mapped
+//         argument, conflicting options (and an unexpected   to 1 here
+//         internal error, which names itself)
+//   2     invalid scene: unknown key (with did-you-mean),    ErrorKind::Scene
+//         wrong type, value out of range, geometry that
+//         cannot work (box too narrow, grains that cannot
+//         be placed, dt above the stability bound)
+//   3     unreadable, truncated or corrupt input file:       ErrorKind::Input
+//         scene, initial configuration CSV, checkpoint
+//   4     an output file cannot be written                   ErrorKind::Output, and the
+//         (--out, --dump, --checkpoint)                      check before a run starts
+//   5     divergence during the run: NaN, runaway energy,    ErrorKind::Divergence
+//         a grain through a wall (names the step and grain)
+//   6     a relaxation did not reach                         ErrorKind::Relaxation
+//         protocol.relaxation_threshold within
+//         protocol.max_relax_steps
+//   130   interrupted by Ctrl-C (SIGINT) or SIGTERM: a       128 + SIGINT, the shell's
+//         checkpoint was written; `granular run --resume     convention
+//         PATH` continues
+//
+//   7     no display for `granular gui`; no OSMesa / OpenGL 3.3 or no ffmpeg
+//         for `granular render`
+//
+// Every error message starts with "granular: error: " and carries the engine's
+// text, which names the value and the fix.
+//
+// With no arguments, `granular` is the main job: the GUI on the last scene (the
+// seed's the first time); with no display it says so and renders the seed's
+// scene headless into ./out instead.
+#include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "granular/error.hpp"
-#include "granular/experiment.hpp"
-#include "granular/results_csv.hpp"
-#include "granular/scene_file.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "gui/gui_app.hpp"
+
+namespace {
+
+int parse_and_run(int argc, char** argv);
+
+// The main job: the window, or pictures when there is no display.
+int main_job(char* argv0) {
+  granular::gui::GuiOptions options;
+  const int code = granular::gui::run_gui(options);
+  if (code != granular::gui::kNoDisplay) return code;
+  std::cerr << "granular: no display, so no window: rendering the seed's scene headless into ./out instead "
+               "(granular render seed --out out --at-nu 0.80,0.84,0.88).\n";
+  const char* args[] = {argv0, "render", "seed", "--out", "out", "--at-nu", "0.80,0.84,0.88"};
+  return parse_and_run(7, const_cast<char**>(args));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    granular::Settings s = granular::load_scene(argv[1]);
-    granular::Experiment e(s);
-    for (auto& w : e.warnings()) std::cerr << "warning: " << w << "\n";
-    std::cout << granular::results_header() << "\n";
-    while (!e.done())
-      for (auto& m : e.advance(100000)) std::cout << granular::results_row(m) << std::endl;
-  } catch (const granular::Error& err) {
-    std::cerr << "error: " << err.what() << "\n";
-    return err.exit_code();
-  }
-  (void)argc;
+  if (argc == 1) return main_job(argv[0]);
+  return parse_and_run(argc, argv);
 }
+
+namespace {
+
+int parse_and_run(int argc, char** argv) {
+  CLI::App app{"granular: a live 2D granular rigidity-transition visualiser.\n"
+               "With no arguments: the GUI on the last scene (first time: the seed's); headless pictures without a display."};
+  app.require_subcommand(1);
+  granular::app::Selected selected;
+  granular::app::register_run_command(app, selected);
+  granular::app::register_render_command(app, selected);
+  granular::app::register_gui_command(app, selected);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --help-all arrive as "errors" with exit code 0: CLI11 prints them.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    std::cerr << "granular: error: " << e.what() << "\n"
+              << "Run 'granular --help' or 'granular run --help' for the usage.\n";
+    return granular::app::kExitUsage;
+  }
+  return selected ? selected() : granular::app::kExitUsage;
+}
+
+}  // namespace

@@ -1,0 +1,23 @@
+// The exit codes of `granular` (the table is in main.cpp; this is the text that
+// `granular run --help` prints and the numbers the commands return).
+#pragma once
+
+namespace granular::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 1;
+inline constexpr int kExitInterrupted = 130;
+// 2 to 6 are granular::ErrorKind's values (error.hpp): Error::exit_code().
+
+inline constexpr const char* kExitCodeHelp =
+    "Exit codes:\n"
+    "  0    success\n"
+    "  1    usage error (unknown option, missing argument)\n"
+    "  2    invalid scene (unknown key, wrong type, value out of range, impossible geometry)\n"
+    "  3    unreadable or corrupt input file (scene, initial configuration CSV, checkpoint)\n"
+    "  4    an output file cannot be written (--out, --dump, --checkpoint)\n"
+    "  5    the run diverged (NaN, runaway energy, a grain through a wall)\n"
+    "  6    a relaxation did not converge within protocol.max_relax_steps\n"
+    "  130  interrupted by Ctrl-C (SIGINT) or SIGTERM; a checkpoint was written\n";
+
+}  // namespace granular::app

@@ -1,0 +1,74 @@
+#include "progress.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "granular/experiment.hpp"
+
+namespace granular::app {
+
+Progress::Progress(bool enabled, const Experiment& e)
+    : enabled_(enabled),
+      tty_(isatty(STDERR_FILENO) == 1),
+      nu_start_(e.settings().protocol.nu_start),
+      nu_end_(e.settings().protocol.nu_end),
+      first_step_(e.world().steps()),
+      t0_(std::chrono::steady_clock::now()),
+      last_draw_(t0_) {}
+
+double Progress::steps_per_second(long long steps) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  return s > 0 ? static_cast<double>(steps - first_step_) / s : 0.0;
+}
+
+void Progress::update(const Experiment& e, long long rows_written, double z, double relaxed_nu, bool recorded) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double nu = e.nu();
+  const long long steps = e.world().steps();
+  const bool relaxed = !std::isnan(relaxed_nu);
+  char zbuf[32];
+  if (z >= 0) std::snprintf(zbuf, sizeof zbuf, "%.3f", z);
+  else std::snprintf(zbuf, sizeof zbuf, "-");
+  if (!tty_) {
+    if (relaxed && recorded) {
+      std::fprintf(stderr, "granular: relaxed  nu = %.4f  Z = %s  rows = %lld  steps = %lld  %.3g steps/s\n",
+                   relaxed_nu, zbuf, rows_written, steps, steps_per_second(steps));
+    } else if (relaxed && !approach_said_) {
+      std::fprintf(stderr, "granular: approach to nu_start = %.4f under way (now at nu = %.4f; its relaxed states are not recorded)\n",
+                   nu_start_, relaxed_nu);
+      approach_said_ = true;
+    } else {
+      return;
+    }
+    std::fflush(stderr);
+    return;
+  }
+  // Redraw at every recorded state, otherwise at most ten times a second.
+  if (!(relaxed && recorded) && now - last_draw_ < std::chrono::milliseconds(100)) return;
+  last_draw_ = now;
+  constexpr int kWidth = 30;
+  const double span = nu_end_ - nu_start_;
+  const double f = span > 0 ? std::clamp((nu - nu_start_) / span, 0.0, 1.0) : 1.0;
+  const int filled = static_cast<int>(f * kWidth + 0.5);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(kWidth - filled), '.');
+  std::fprintf(stderr, "\r[%s] nu %.4f (%.2f-%.2f)  Z %s  rows %lld  %.3g steps/s\033[K", bar.c_str(), nu, nu_start_,
+               nu_end_, zbuf, rows_written, steps_per_second(steps));
+  std::fflush(stderr);
+  line_open_ = true;
+}
+
+void Progress::finish() {
+  if (enabled_ && tty_ && line_open_) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  line_open_ = false;
+}
+
+}  // namespace granular::app

@@ -1,0 +1,405 @@
+// granular run: a scene's compression sweep without a window.
+//
+//   granular run SCENE [--set key=value]... [--seed N] [--out CSV] [--dump CSV]
+//                      [--checkpoint PATH] [--quiet]
+//   granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]
+//
+// Design note. The run is a loop over slices of a few thousand MD steps
+// (Experiment::advance through advance_to_resume_point): between slices it writes
+// the rows recorded meanwhile to the CSV (flushed, so nothing is lost when the run
+// dies), redraws the progress and looks at the interrupt flag, which the SIGINT /
+// SIGTERM handler only sets. A checkpoint is exact only at a resume point (right
+// after a compression, checkpoint.hpp), so the loop keeps the checkpoint of the
+// latest one in memory and writes that when interrupted: the resumed run redoes at
+// most the steps of one relaxation and then writes byte for byte the CSV that an
+// uninterrupted run writes. Every output path is checked before the first step, so
+// that an hour-long sweep does not die at its end on a typo in --dump.
+//
+// Testing aid (hidden from --help): --stop-after-steps K behaves exactly as if
+// Ctrl-C came after K MD steps of this invocation: the checkpoint is written and
+// the exit code is 130. The CLI tests use it to interrupt at a known step.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "granular/checkpoint.hpp"
+#include "granular/configuration.hpp"
+#include "granular/error.hpp"
+#include "granular/experiment.hpp"
+#include "granular/nu_c.hpp"
+#include "granular/presets.hpp"
+#include "granular/results_csv.hpp"
+#include "granular/scene_file.hpp"
+#include "progress.hpp"
+
+namespace granular::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr long long kSliceSteps = 4096;
+
+// ---- interrupts: the handler only sets the flag; the loop acts between slices ----
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
+
+void on_signal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  // A second Ctrl-C kills at once (the default action): the checkpoint is written
+  // to PATH.tmp and renamed, so that never leaves a broken one behind.
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct RunOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 0;
+  bool has_seed = false;
+  std::string out, dump, checkpoint, resume;
+  bool quiet = false;
+  long long stop_after_steps = -1;  // testing aid: as if Ctrl-C came after K steps
+};
+
+void print_error(const std::string& message) {
+  std::istringstream lines(message);
+  std::string line;
+  while (std::getline(lines, line)) std::cerr << "granular: error: " << line << "\n";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::string fixed4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", v);
+  return buf;
+}
+
+// A path as a shell reads it back: bare when it is plain, single-quoted otherwise.
+std::string shell_quote(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_./-+=:,@%", c);
+  });
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Why `path` cannot be written, or "" when it can. `needs_folder`: the file is
+// replaced by a rename (checkpoint), so its folder must be writable too.
+std::string output_problem(const std::string& path, bool needs_folder) {
+  std::error_code ec;
+  const fs::path p(path);
+  const fs::file_status st = fs::status(p, ec);
+  const bool exists = fs::exists(st);
+  if (exists && fs::is_directory(st)) return "it is a folder";
+  if (exists && access(path.c_str(), W_OK) != 0) return std::string("the file is not writable (") + std::strerror(errno) + ")";
+  if (exists && !needs_folder) return "";
+  fs::path dir = p.parent_path();
+  if (dir.empty()) dir = ".";
+  const fs::file_status ds = fs::status(dir, ec);
+  if (!fs::exists(ds)) return "the folder '" + dir.string() + "' does not exist";
+  if (!fs::is_directory(ds)) return "'" + dir.string() + "' is not a folder";
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    return "the folder '" + dir.string() + "' is not writable (" + std::strerror(errno) + ")";
+  return "";
+}
+
+// SCENE: a TOML file, or a preset's name when no such file exists.
+Settings load_settings(const RunOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.has_seed) {
+    // Above the TOML integer range the scene reader takes the seed as a decimal string.
+    const bool fits = o.seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+    overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(o.seed) : "\"" + std::to_string(o.seed) + "\""));
+  }
+  std::error_code ec;
+  if (fs::exists(o.scene, ec)) return load_scene(o.scene, overrides);
+  const std::vector<std::string> presets = preset_names();
+  if (std::find(presets.begin(), presets.end(), o.scene) != presets.end()) return load_preset(o.scene, overrides);
+  throw Error(ErrorKind::Input, "scene '" + o.scene +
+                                    "' is neither a file nor a preset: give the path of a scene .toml file, or one "
+                                    "of the presets: " + join(presets, ", ") + ".");
+}
+
+// The results CSV: every row flushed as it is written, every write checked.
+class ResultsFile {
+ public:
+  explicit ResultsFile(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+    if (!f_)
+      throw Error(ErrorKind::Output, "cannot write the results CSV '" + path + "': " + std::strerror(errno) +
+                                         ". Choose a writable path with --out CSV.");
+  }
+  ~ResultsFile() {
+    if (f_) std::fclose(f_);
+  }
+  ResultsFile(const ResultsFile&) = delete;
+  ResultsFile& operator=(const ResultsFile&) = delete;
+  void line(const std::string& s) {
+    if (std::fputs(s.c_str(), f_) < 0 || std::fputc('\n', f_) == EOF || std::fflush(f_) != 0)
+      throw Error(ErrorKind::Output, "writing the results CSV '" + path_ + "' failed: " + std::strerror(errno) +
+                                         ". Free some disk space or choose another path with --out CSV.");
+    ++lines_;
+  }
+  long long rows() const { return lines_ > 0 ? lines_ - 1 : 0; }
+
+ private:
+  std::string path_;
+  std::FILE* f_;
+  long long lines_ = 0;
+};
+
+int run_sweep(const RunOptions& o) {
+  g_signal.store(0);
+  install_signal_handlers();
+
+  // ---- the scene, fresh or from a checkpoint ----
+  if (o.resume.empty() && o.scene.empty()) {
+    std::cerr << "granular: error: give a SCENE (a scene .toml file or a preset: " << join(preset_names(), ", ")
+              << "), or --resume CHECKPOINT to continue an interrupted run.\n";
+    return kExitUsage;
+  }
+  if (!o.resume.empty() && (!o.scene.empty() || !o.sets.empty() || o.has_seed)) {
+    std::cerr << "granular: error: --resume takes the scene from the checkpoint: drop SCENE, --set and --seed (a "
+                 "changed scene could not continue the same run).\n";
+    return kExitUsage;
+  }
+  std::optional<Checkpoint> from;
+  Settings settings;
+  OutputSettings output;
+  try {
+    if (!o.resume.empty()) {
+      from = read_checkpoint(o.resume);
+      settings = from->settings;
+      output = from->output;
+    } else {
+      settings = load_settings(o);
+      output = settings.output;
+    }
+  } catch (const Error& e) {
+    print_error(e.what());
+    return e.exit_code();
+  }
+  if (!o.out.empty()) output.csv = o.out;
+  if (!o.dump.empty()) output.dump = o.dump;
+  settings.output = output;
+  const std::string checkpoint_path = !o.checkpoint.empty() ? o.checkpoint : output.csv + ".ckpt";
+
+  // ---- every output writable before the first step ----
+  {
+    std::error_code ec;
+    auto same = [&ec](const std::string& a, const std::string& b) {
+      return !a.empty() && !b.empty() && fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+    };
+    if (same(output.csv, output.dump) || same(output.csv, checkpoint_path) || same(output.dump, checkpoint_path)) {
+      std::cerr << "granular: error: the results CSV ('" << output.csv << "'), the dump ('" << output.dump
+                << "') and the checkpoint ('" << checkpoint_path
+                << "') must be different files; change --out, --dump or --checkpoint.\n";
+      return kExitUsage;
+    }
+    struct Target {
+      const char *what, *option;
+      std::string path;
+      bool needs_folder;
+    };
+    for (const Target& t : {Target{"the results CSV", "--out CSV (or output.csv in the scene)", output.csv, false},
+                            Target{"the final configuration", "--dump CSV (or output.dump in the scene)", output.dump, false},
+                            Target{"the checkpoint", "--checkpoint PATH", checkpoint_path, true}}) {
+      if (t.path.empty()) continue;
+      const std::string why = output_problem(t.path, t.needs_folder);
+      if (!why.empty()) {
+        std::cerr << "granular: error: cannot write " << t.what << " '" << t.path << "': " << why
+                  << ". Create the folder or fix its permissions, or choose another path with " << t.option << ".\n";
+        return static_cast<int>(ErrorKind::Output);
+      }
+    }
+  }
+
+  // ---- the experiment ----
+  std::unique_ptr<Experiment> e;
+  try {
+    if (from) {
+      e = resume(*from);
+      if (!resume_is_exact(*from, *e))
+        std::cerr << "granular: warning: the checkpoint was not taken right after a compression: the run continues, "
+                     "but its rows will not be bit-identical to an uninterrupted run's.\n";
+    } else {
+      e = std::make_unique<Experiment>(settings);
+    }
+  } catch (const Error& err) {
+    print_error(err.what());
+    return err.exit_code();
+  }
+  for (const std::string& w : e->warnings()) std::cerr << "granular: warning: " << w << "\n";
+  if (from && !o.quiet)
+    std::cerr << "granular: resuming '" << e->settings().name << "' from " << o.resume << " at step "
+              << e->world().steps() << " (nu = " << fixed4(e->nu()) << ", " << e->rows().size() << " rows so far)\n";
+
+  // ---- the loop ----
+  try {
+    ResultsFile csv(output.csv);
+    csv.line(results_header());
+    for (const Measurement& m : e->rows()) csv.line(results_row(m));  // a resumed run rewrites its rows
+    Progress progress(!o.quiet, *e);
+    double last_z = e->rows().empty() ? -1.0 : e->rows().back().z;
+    Checkpoint latest = make_checkpoint(*e, output);  // the start is a resume point
+    const long long first_step = e->world().steps();
+    bool stop_requested = false;
+
+    while (!e->done()) {
+      const long long done_here = e->world().steps() - first_step;
+      if (o.stop_after_steps >= 0 && done_here >= o.stop_after_steps) stop_requested = true;
+      const int sig = g_signal.load(std::memory_order_relaxed);
+      if (sig != 0 || stop_requested) {
+        progress.finish();
+        write_checkpoint(checkpoint_path, latest);
+        const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
+                          : sig != 0      ? "interrupted (Ctrl-C)"
+                                          : "stopped by --stop-after-steps (as if Ctrl-C)";
+        std::cerr << "granular: " << why << " at step " << e->world().steps() << ", nu = " << fixed4(e->nu()) << ".\n"
+                  << "granular: checkpoint written to " << checkpoint_path << ": it resumes at step "
+                  << latest.counters.steps << " (the start of the current relaxation; the "
+                  << e->world().steps() - latest.counters.steps << " steps since are redone). The " << csv.rows()
+                  << " rows so far are in " << output.csv << ".\n"
+                  << "granular: to continue: granular run --resume " << shell_quote(checkpoint_path) << "\n";
+        return kExitInterrupted;
+      }
+      long long slice = kSliceSteps;
+      if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
+      const std::vector<Measurement> rows = advance_to_resume_point(*e, slice);
+      for (const Measurement& m : rows) {
+        csv.line(results_row(m));
+        last_z = m.z;
+      }
+      // A slice ends at a relaxed state when the protocol compressed (a resume point)
+      // or finished; its nu is the row's, or the grid point before the new target.
+      double relaxed_nu = std::numeric_limits<double>::quiet_NaN();
+      if (!rows.empty()) relaxed_nu = rows.back().nu;
+      else if (is_resume_point(*e) && e->settings().protocol.step_unit == StepUnit::PackingFraction)
+        relaxed_nu = e->nu_of_grid(e->protocol_state().grid_index - 1);
+      if (is_resume_point(*e)) latest = make_checkpoint(*e, output);
+      progress.update(*e, csv.rows(), last_z, relaxed_nu, !rows.empty());
+    }
+    progress.finish();
+
+    if (!output.dump.empty()) write_configuration(output.dump, e->world().state());
+    if (!o.quiet) {
+      std::cerr << "granular: " << csv.rows() << " rows written to " << output.csv;
+      if (!output.dump.empty()) std::cerr << "; final configuration in " << output.dump;
+      std::cerr << "\n";
+    }
+    NuCOptions nopt;
+    nopt.periodic = e->settings().box.boundary == Boundary::Periodic;
+    std::cout << estimate_nu_c(e->rows(), nopt).summary << "\n";
+    return kExitOk;
+  } catch (const Error& err) {
+    print_error(err.what());
+    if (err.kind() == ErrorKind::Divergence || err.kind() == ErrorKind::Relaxation)
+      std::cerr << "granular: error: the " << e->rows().size() << " rows recorded before are in " << output.csv
+                << ".\n";
+    return err.exit_code();
+  }
+}
+
+// --seed N: a whole number in [0, 2^64 - 1]. (Parsed as uint64 directly, "-1" would
+// wrap to 2^64 - 1 without a word.)
+std::string seed_check(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
+  return "'" + text + "' is not a seed: use a whole number from 0 to 18446744073709551615";
+}
+
+// CLI11 2.1 has no App::usage(): the usage line of `granular run` comes from here.
+class RunFormatter : public CLI::Formatter {
+ public:
+  std::string make_usage(const CLI::App*, std::string) const override {
+    return "Usage: granular run SCENE [--set KEY=VALUE]... [--seed N] [--out CSV] [--dump CSV]\n"
+           "                         [--checkpoint PATH] [--quiet]\n"
+           "       granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]\n";
+  }
+};
+
+// Errors the engine does not name (out of memory, a bug) still end in one line and
+// a non-zero code rather than std::terminate.
+int run(const RunOptions& o) {
+  try {
+    return run_sweep(o);
+  } catch (const Error& e) {
+    print_error(e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << "granular: error: internal error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app, Selected& selected) {
+  auto o = std::make_shared<RunOptions>();
+  auto* sub = app.add_subcommand("run", "Run a scene's compression sweep and write one CSV row per relaxed state");
+  sub->formatter(std::make_shared<RunFormatter>());
+  sub->add_option("scene", o->scene,
+                                "Scene: a TOML file, or a preset's name when no such file exists (" +
+                                    join(preset_names(), ", ") + ")")
+                    ->type_name("SCENE");
+  sub->add_option("--set", o->sets,
+                              "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
+                  ->type_name("KEY=VALUE")
+                  ->allow_extra_args(false);
+  auto* seed = sub->add_option("--seed", o->seed, "Seed of the grain radii and placement (grains.radii.seed)")
+                   ->type_name("N")
+                   ->check(CLI::Validator(seed_check, "", "seed"));
+  sub->add_option("--out", o->out, "Results CSV, one row per relaxed state (overrides output.csv)")->type_name("CSV");
+  sub->add_option("--dump", o->dump, "Write the final configuration here (a CSV that grains.initial_configuration reads)")
+      ->type_name("CSV");
+  sub->add_option("--checkpoint", o->checkpoint,
+                  "Where Ctrl-C writes the checkpoint (default: the results CSV's path + .ckpt)")
+      ->type_name("PATH");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress on stderr (warnings and errors still go there)");
+  sub->add_option("--resume", o->resume,
+                                     "Continue an interrupted run from its checkpoint; the scene and the output paths "
+                                     "come from the checkpoint")
+                         ->type_name("CHECKPOINT");
+  // Testing aid, hidden (empty group): behave as if Ctrl-C came after K steps.
+  sub->add_option("--stop-after-steps", o->stop_after_steps, "")->group("")->type_name("K");
+  sub->footer(std::string(kExitCodeHelp) +
+              "\nCtrl-C writes a checkpoint and prints the command that continues the run: "
+              "granular run --resume PATH.\nAt the end the run prints nu_c, from the onset of the rattler-free Z and "
+              "from a pressure fit.");
+  sub->callback([&selected, o, seed] {
+    o->has_seed = seed->count() > 0;
+    selected = [o] { return run(*o); };
+  });
+}
+
+}  // namespace granular::app

@@ -1,0 +1,35 @@
+# Command-line tests: the real `granular` binary, its exit codes and messages
+# (cli_test.sh holds the cases; one ctest test per case).
+set(GRANULAR_CLI_CASES
+  help
+  usage_unknown_option
+  usage_missing_scene
+  usage_resume_with_set
+  usage_bad_seed
+  usage_same_output_twice
+  unknown_key
+  wrong_type
+  out_of_range
+  box_too_narrow
+  grains_cannot_be_placed
+  dt_unstable
+  overdamping_warning
+  runaway_divergence
+  relaxation_not_converged
+  missing_scene
+  truncated_initial_configuration
+  corrupt_checkpoint
+  unwritable_out
+  stop_and_resume_identical
+  sigint_writes_checkpoint
+  preset_scene
+  toml_scene_and_defaults
+  seed_option
+  dump_reads_back
+  nu_c_full_sweep)
+
+foreach(case IN LISTS GRANULAR_CLI_CASES)
+  add_test(NAME cli.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:granular> ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(cli.${case} PROPERTIES TIMEOUT 60 LABELS cli)
+endforeach()

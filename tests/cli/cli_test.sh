@@ -1,0 +1,296 @@
+#!/usr/bin/env bash
+# Command-line tests of `granular run`: the real binary, its exit codes and the
+# words its messages must contain (README, Exit codes).
+#
+#   cli_test.sh GRANULAR_BINARY SOURCE_DIR CASE
+#
+# Each case runs in a fresh temporary folder and takes a second or less: sweeps are
+# cut short with --set protocol.nu_end=0.77 or similar (the seed preset relaxes
+# about 60k steps to nu = 0.78, a fraction of a second).
+set -u
+
+BIN=$1
+SRC=$2
+CASE=$3
+[[ "$BIN" = /* ]] || BIN="$PWD/$BIN"
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/granular_cli_${CASE}.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 1
+
+SHORT=(--set protocol.nu_end=0.77)
+FAILED=0
+RC=0
+
+fail() {
+  echo "FAIL [$CASE]: $*" >&2
+  FAILED=1
+}
+
+# g ARGS...: runs the binary; stdout in out.txt, stderr in err.txt, exit code in RC.
+g() {
+  "$BIN" "$@" >out.txt 2>err.txt
+  RC=$?
+  echo "+ granular $* -> $RC" >&2
+  sed 's/^/  stderr: /' err.txt | head -n 40 >&2
+}
+
+expect_rc() {
+  [[ $RC -eq $1 ]] || fail "exit code $RC, expected $1"
+}
+
+# expect_err TEXT...: every TEXT (fixed string) appears on stderr.
+expect_err() {
+  for t in "$@"; do grep -qF -- "$t" err.txt || fail "stderr lacks '$t'"; done
+}
+expect_err_re() {
+  grep -qE -- "$1" err.txt || fail "stderr does not match /$1/"
+}
+expect_out() {
+  for t in "$@"; do grep -qF -- "$t" out.txt || fail "stdout lacks '$t'"; done
+}
+expect_error_prefix() {
+  grep -q '^granular: error: ' err.txt || fail "no line starts with 'granular: error: '"
+}
+rows_of() {  # data rows of a results CSV
+  echo $(($(wc -l <"$1") - 1))
+}
+
+case "$CASE" in
+
+  # ---- usage ----
+  help)
+    g run --help
+    expect_rc 0
+    expect_out "Usage: granular run SCENE [--set KEY=VALUE]..." "--resume CHECKPOINT" "Exit codes:" \
+      "130  interrupted by Ctrl-C" "5    the run diverged"
+    grep -q -- "--stop-after-steps" out.txt && fail "the testing aid --stop-after-steps shows in --help"
+    g --help
+    expect_rc 0
+    expect_out "run" "render"
+    ;;
+  usage_unknown_option)
+    g run seed --bogus
+    expect_rc 1
+    expect_error_prefix
+    expect_err "--bogus"
+    ;;
+  usage_missing_scene)
+    g run
+    expect_rc 1
+    expect_error_prefix
+    expect_err "SCENE" "--resume" "seed"
+    ;;
+  usage_resume_with_set)
+    g run --resume x.ckpt --set box.width=12
+    expect_rc 1
+    expect_err "--resume" "--set"
+    ;;
+  usage_bad_seed)
+    g run seed --seed -1
+    expect_rc 1
+    expect_err "--seed" "'-1' is not a seed"
+    ;;
+  usage_same_output_twice)
+    g run seed --out a.csv --checkpoint a.csv
+    expect_rc 1
+    expect_err "a.csv" "different files"
+    ;;
+
+  # ---- invalid scenes: exit 2, naming the key, the value and the fix ----
+  unknown_key)
+    g run seed --set box.widht=12
+    expect_rc 2
+    expect_error_prefix
+    expect_err "box.widht" "did you mean box.width?"
+    ;;
+  wrong_type)
+    g run seed --set box.width=true
+    expect_rc 2
+    expect_err "box.width" "expected a number" "true"
+    ;;
+  out_of_range)
+    g run seed --set grains.radii.sd=-0.1
+    expect_rc 2
+    expect_err "grains.radii.sd = -0.1" ">= 0"
+    ;;
+  box_too_narrow)
+    g run seed --set box.width=2
+    expect_rc 2
+    expect_err "box.width = 2" "largest interaction range"
+    ;;
+  grains_cannot_be_placed)
+    # Equal disks cannot be put down at random above ~0.55 in 2D.
+    g run seed --set grains.radii.sd=0 --set grains.placement_packing=0.6
+    expect_rc 2
+    expect_err "grains.count" "could not place grain" "grains.placement_packing"
+    ;;
+  dt_unstable)
+    g run seed --set time.dt=2
+    expect_rc 2
+    expect_err "time.dt = 2" "cannot be stable" "use time.dt <="
+    ;;
+  overdamping_warning)
+    g run seed "${SHORT[@]}" --set contact.gamma_n=5 --out r.csv
+    expect_rc 0
+    expect_err "granular: warning: " "contact.gamma_n = 5" "overdamps"
+    [[ $(rows_of r.csv) -eq 3 ]] || fail "expected 3 rows in r.csv, got $(rows_of r.csv)"
+    ;;
+
+  # ---- during the run ----
+  runaway_divergence)
+    # Passes validation, but the wall jumps by 0.1 in nu with a coarse dt.
+    g run seed --set protocol.step=0.1 --set protocol.nu_end=0.95 --set time.dt_fraction=0.12 --out r.csv
+    expect_rc 5
+    expect_error_prefix
+    expect_err_re "step [0-9]+ \(t = [0-9.e+]+\): grain [0-9]+ "
+    expect_err "time.dt" "rows recorded before are in r.csv"
+    [[ $(rows_of r.csv) -ge 1 ]] || fail "the rows before the divergence were lost"
+    ;;
+  relaxation_not_converged)
+    g run seed --set protocol.relaxation_threshold=1e-14 --set protocol.max_relax_steps=3000
+    expect_rc 6
+    expect_err "protocol.max_relax_steps = 3000" "relaxation_threshold"
+    ;;
+
+  # ---- inputs: exit 3 ----
+  missing_scene)
+    g run no_such_scene.toml
+    expect_rc 3
+    expect_err "no_such_scene.toml" "preset"
+    ;;
+  truncated_initial_configuration)
+    printf 'x,y,radius,kind\n0.5,0.0,0.5,bottom\n2.0,1.5,0.4,free\n4.0,1' >cut.csv
+    printf '[grains]\ninitial_configuration = "cut.csv"\n' >cut.toml
+    g run cut.toml
+    expect_rc 3
+    expect_error_prefix
+    expect_err "cut.csv:4" "truncated"
+    ;;
+  corrupt_checkpoint)
+    g run seed "${SHORT[@]}" --out r.csv --stop-after-steps 20000 --quiet
+    expect_rc 130
+    [[ -f r.csv.ckpt ]] || fail "no checkpoint r.csv.ckpt"
+    # One flipped byte in the middle: the checksum catches it.
+    cp r.csv.ckpt flipped.ckpt
+    size=$(stat -c %s flipped.ckpt)
+    printf '\xff' | dd of=flipped.ckpt bs=1 seek=$((size / 2)) conv=notrunc status=none
+    g run --resume flipped.ckpt
+    expect_rc 3
+    expect_err "flipped.ckpt" "checksum"
+    # Cut short: the length in the header catches it.
+    head -c $((size - 100)) r.csv.ckpt >cut.ckpt
+    g run --resume cut.ckpt
+    expect_rc 3
+    expect_err "cut.ckpt" "truncated"
+    # Not a checkpoint at all.
+    echo "name = \"this is a scene, not a checkpoint\"" >text.ckpt
+    g run --resume text.ckpt
+    expect_rc 3
+    expect_err "text.ckpt" "GRANCKPT"
+    g run --resume missing.ckpt
+    expect_rc 3
+    expect_err "missing.ckpt"
+    ;;
+
+  # ---- outputs: exit 4, checked before the run ----
+  unwritable_out)
+    g run seed --out /nonexistent/folder/r.csv
+    expect_rc 4
+    expect_error_prefix
+    expect_err "/nonexistent/folder/r.csv" "does not exist" "--out"
+    g run seed --out r.csv --dump /nonexistent/d.csv
+    expect_rc 4
+    expect_err "/nonexistent/d.csv" "--dump"
+    [[ -e r.csv ]] && fail "the run started although --dump was not writable"
+    g run seed --out r.csv --checkpoint /nonexistent/c.ckpt
+    expect_rc 4
+    expect_err "/nonexistent/c.ckpt" "--checkpoint"
+    mkdir folder
+    g run seed --out folder
+    expect_rc 4
+    expect_err "folder" "is a folder"
+    ;;
+
+  # ---- interrupt and resume ----
+  stop_and_resume_identical)
+    g run seed --set protocol.nu_end=0.8 --out full.csv --quiet
+    expect_rc 0
+    cp out.txt full_nu_c.txt
+    # Twice interrupted: once in the unrecorded approach, once between rows.
+    g run seed --set protocol.nu_end=0.8 --out part.csv --stop-after-steps 2000
+    expect_rc 130
+    expect_err "checkpoint written to part.csv.ckpt" "granular run --resume part.csv.ckpt"
+    resume_cmd=$(sed -n 's/^granular: to continue: granular //p' err.txt)
+    [[ "$resume_cmd" == "run --resume part.csv.ckpt" ]] || fail "unexpected resume command '$resume_cmd'"
+    g run --resume part.csv.ckpt --stop-after-steps 40000
+    expect_rc 130
+    expect_err "resuming" "granular run --resume part.csv.ckpt"
+    # shellcheck disable=SC2086
+    g $resume_cmd
+    expect_rc 0
+    cmp full.csv part.csv || fail "resumed CSV differs from the uninterrupted run's"
+    cmp full_nu_c.txt out.txt || fail "nu_c differs after resume"
+    [[ $(rows_of part.csv) -eq 6 ]] || fail "expected 6 rows, got $(rows_of part.csv)"
+    ;;
+  sigint_writes_checkpoint)
+    # A real Ctrl-C: the teaching scene (2000 grains) runs for several seconds.
+    timeout -s INT --preserve-status 1 "$BIN" run teaching --out t.csv >out.txt 2>err.txt
+    RC=$?
+    sed 's/^/  stderr: /' err.txt >&2
+    expect_rc 130
+    expect_err "interrupted (Ctrl-C)" "checkpoint written to t.csv.ckpt" "granular run --resume t.csv.ckpt"
+    [[ -f t.csv.ckpt && ! -e t.csv.ckpt.tmp ]] || fail "no checkpoint, or a temporary left behind"
+    g run --resume t.csv.ckpt --stop-after-steps 100 --quiet
+    expect_rc 130
+    ;;
+
+  # ---- scenes and outputs ----
+  preset_scene)
+    g run seed-gamma2 "${SHORT[@]}" --out g2.csv
+    expect_rc 0
+    [[ $(rows_of g2.csv) -eq 3 ]] || fail "expected 3 rows in g2.csv"
+    head -n 1 g2.csv | grep -q '^index,grid_index,step,time,nu,' || fail "g2.csv has no results header"
+    expect_out "nu_c not found" "protocol.nu_end"
+    ;;
+  toml_scene_and_defaults)
+    printf 'name = "mine"\n[protocol]\nnu_end = 0.77\n[output]\ncsv = "mine.csv"\n' >mine.toml
+    g run mine.toml --quiet
+    expect_rc 0
+    [[ -f mine.csv ]] || fail "output.csv of the scene was not written"
+    [[ -s err.txt ]] && fail "--quiet printed on stderr"
+    g run mine.toml --out progress.csv
+    expect_rc 0
+    expect_err "granular: relaxed  nu = 0.7500" "rows = 3" "steps/s" "3 rows written to progress.csv"
+    cmp mine.csv progress.csv || fail "the same scene gave different rows"
+    ;;
+  seed_option)
+    g run seed "${SHORT[@]}" --out a.csv --quiet
+    g run seed "${SHORT[@]}" --out b.csv --quiet --seed 1
+    g run seed "${SHORT[@]}" --out c.csv --quiet --seed 2
+    expect_rc 0
+    cmp a.csv b.csv || fail "--seed 1 differs from the preset's seed 1"
+    cmp -s a.csv c.csv && fail "--seed 2 gave the rows of seed 1"
+    ;;
+  dump_reads_back)
+    g run seed "${SHORT[@]}" --out a.csv --dump final.csv --quiet
+    expect_rc 0
+    head -n 1 final.csv | grep -q '^x,y,radius,vx,vy,mass,kind' || fail "final.csv has no configuration header"
+    [[ $(grep -c ',free$' final.csv) -eq 100 ]] || fail "final.csv does not hold the 100 free grains"
+    g run seed --set grains.initial_configuration=final.csv --set protocol.nu_end=0.79 --out b.csv --quiet
+    expect_rc 0
+    [[ $(rows_of b.csv) -ge 1 ]] || fail "the run from the dump recorded nothing"
+    ;;
+  nu_c_full_sweep)
+    g run seed --out s.csv --quiet
+    expect_rc 0
+    grep -qE '^nu_c = 0\.8[0-9]+ \+- 0\.0[0-9]+ \(rattler-free Z onset between nu = 0\.8[0-9]+ and 0\.8[0-9]+\); pressure fit over [0-9] states: nu_c = 0\.8[0-9]+' out.txt ||
+      fail "no nu_c line: $(cat out.txt)"
+    ;;
+
+  *)
+    echo "unknown case '$CASE'" >&2
+    exit 2
+    ;;
+esac
+
+exit $FAILED
