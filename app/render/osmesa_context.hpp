@@ -1,0 +1,35 @@
+// A headless OpenGL 3.3 core context from OSMesa (Mesa's llvmpipe on the CPU).
+//
+// libOSMesa is opened at run time with dlopen, so a machine without it gets a
+// message that says what to install instead of a loader failure before main().
+// GRANULAR_OSMESA_LIBRARY overrides the library's name (tests use it to check
+// that message).
+#pragma once
+
+#include "render/gl_api.hpp"
+
+namespace granular::render {
+
+class OsMesaContext {
+ public:
+  // Opens libOSMesa, creates a core 3.3 (or newer) context and makes it current.
+  // Throws GraphicsError.
+  OsMesaContext();
+  ~OsMesaContext();
+  OsMesaContext(const OsMesaContext&) = delete;
+  OsMesaContext& operator=(const OsMesaContext&) = delete;
+
+  const GlApi& gl() const { return gl_; }
+  const char* library() const { return library_name_; }
+
+ private:
+  void* library_ = nullptr;
+  void* context_ = nullptr;
+  void (*destroy_)(void*) = nullptr;
+  unsigned char (*make_current_)(void*, void*, unsigned, int, int) = nullptr;
+  const char* library_name_ = nullptr;
+  unsigned char buffer_[4 * 4 * 4] = {};  // the context's own surface; we draw into FBOs
+  GlApi gl_;
+};
+
+}  // namespace granular::render

@@ -1,0 +1,453 @@
+// granular render SCENE --out DIR: runs a scene's experiment without a display
+// and writes PNG pictures of chosen moments (every relaxed state, every K steps,
+// or the relaxed states nearest given packing fractions), optionally an MP4.
+//
+// Design note. Experiment::advance() records a row and compresses in the same
+// step, so after the call the world has already left the relaxed state the row
+// describes. When a relaxation is close (the step could end it: the kinetic
+// energy is within 10x of the threshold and the minimum relaxation time is up),
+// the world is copied before each one-step advance; when a row comes back, that
+// copy is stepped once, which repeats the step bit for bit (the engine is
+// deterministic), and the picture is drawn from it. Far from relaxation there is
+// no copying, so the cost stays close to that of `granular run`.
+#include <CLI/CLI.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "granular/error.hpp"
+#include "granular/experiment.hpp"
+#include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
+#include "granular/snapshot.hpp"
+#include "render/headless.hpp"
+#include "render/png_io.hpp"
+#include "render/render_error.hpp"
+
+namespace granular::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using render::ColorBy;
+
+constexpr int kUsageExit = 2;  // a bad option value, like a bad scene (ErrorKind::Scene)
+
+struct RenderArgs {
+  std::string scene;
+  std::string out;
+  std::string size = "1920x1080";
+  bool every_relaxed = false;
+  long long every = 0;
+  std::vector<double> at_nu;
+  std::string colormap = "viridis";
+  std::string force_scale = "auto";
+  std::string color_by = "none";
+  std::vector<std::string> sets;
+  bool mp4 = false;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+bool parse_size(const std::string& text, int& w, int& h) {
+  const auto x = text.find_first_of("xX");
+  if (x == std::string::npos) return false;
+  try {
+    std::size_t a = 0, b = 0;
+    const long long lw = std::stoll(text.substr(0, x), &a);
+    const long long lh = std::stoll(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1 || lw < 0 || lh < 0 || lw > 1 << 30 || lh > 1 << 30) return false;
+    w = static_cast<int>(lw);
+    h = static_cast<int>(lh);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+Settings load_settings(const RenderArgs& a) {
+  const auto names = preset_names();
+  const bool is_preset = std::find(names.begin(), names.end(), a.scene) != names.end();
+  std::error_code ec;
+  if (fs::is_regular_file(a.scene, ec) || !is_preset) {
+    if (!fs::exists(a.scene, ec) && a.scene.find('/') == std::string::npos &&
+        a.scene.find(".toml") == std::string::npos) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw Error(ErrorKind::Scene, "'" + a.scene + "' is neither a scene file nor a preset; the presets are " +
+                                        known + " (or give a path to a .toml file)");
+    }
+    return load_scene(a.scene, a.sets);
+  }
+  return load_preset(a.scene, a.sets);
+}
+
+// The packing fractions the sweep records, on its grid (StepUnit::PackingFraction),
+// as Experiment does: nu_start + k step for k = 0, 1, ... up to the first with
+// nu_k >= nu_end - step / 2.
+std::vector<double> grid_of(const ProtocolSettings& p) {
+  std::vector<double> nu;
+  for (long long k = 0;; ++k) {
+    nu.push_back(p.nu_start + static_cast<double>(k) * p.step);
+    if (nu.back() >= p.nu_end - 0.5 * p.step || k > 1000000) break;
+  }
+  return nu;
+}
+
+// Each --at-nu target must be a moment the sweep reaches: say so before running.
+void check_targets(const Settings& s, const std::vector<double>& targets) {
+  const ProtocolSettings& p = s.protocol;
+  for (double t : targets) {
+    char msg[512];
+    if (p.step_unit == StepUnit::PackingFraction) {
+      const std::vector<double> grid = grid_of(p);
+      double best = 1e300;
+      for (double g : grid) best = std::min(best, std::abs(g - t));
+      if (best <= 0.5 * p.step * (1 + 1e-9)) continue;
+      std::snprintf(msg, sizeof msg,
+                    "--at-nu %.4g is a moment that never comes: this sweep records relaxed states at nu = "
+                    "%.4g, %.4g, ... %.4g (protocol.nu_start = %g, nu_end = %g, step = %g). Choose nu in that "
+                    "range, or widen the sweep, e.g. --set protocol.nu_end=%.4g",
+                    t, grid.front(), grid.size() > 1 ? grid[1] : grid.front(), grid.back(), p.nu_start, p.nu_end,
+                    p.step, t > grid.back() ? t : p.nu_end);
+      if (t < grid.front())
+        std::snprintf(msg, sizeof msg,
+                      "--at-nu %.4g is a moment that never comes: this sweep records relaxed states from nu = "
+                      "%.4g to %.4g (protocol.nu_start = %g, nu_end = %g, step = %g). Choose nu in that range, "
+                      "or start the sweep lower, e.g. --set protocol.nu_start=%.4g",
+                      t, grid.front(), grid.back(), p.nu_start, p.nu_end, p.step, t);
+    } else {
+      if (t >= p.nu_start - 1e-9 && t <= p.nu_end + 1e-9) continue;
+      std::snprintf(msg, sizeof msg,
+                    "--at-nu %.4g is a moment that never comes: this sweep (wall steps of %g) records relaxed "
+                    "states from nu = %g to nu = %g (protocol.nu_start, protocol.nu_end). Choose nu in that "
+                    "range or change the sweep with --set protocol.nu_start=... / protocol.nu_end=...",
+                    t, p.step, p.nu_start, p.nu_end);
+    }
+    throw UsageError(msg);
+  }
+}
+
+std::string find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return {};
+  std::string dirs = path;
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + program;
+    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
+    start = end + 1;
+  }
+  return {};
+}
+
+// Runs argv without a shell; returns the exit status (or -1).
+int run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    ::execv(argv[0], argv.data());
+    std::_Exit(127);
+  }
+  int status = 0;
+  if (::waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string nu_name(double nu) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "nu_%.3f.png", nu);
+  return buf;
+}
+
+class Job {
+ public:
+  explicit Job(const RenderArgs& a) : args_(a) {}
+  int run();
+
+ private:
+  void frame(const Snapshot& snap, const std::string& file);
+  int make_mp4();
+
+  const RenderArgs& args_;
+  Settings settings_;
+  fs::path out_;
+  std::unique_ptr<render::Headless> headless_;
+  render::RenderOptions options_;
+  std::vector<std::string> frames_;
+};
+
+void Job::frame(const Snapshot& snap, const std::string& file) {
+  const render::Image img = headless_->render(snap, options_);
+  const fs::path path = out_ / file;
+  render::write_png(path.string(), img);
+  frames_.push_back(file);
+  std::printf("%s  (nu = %.4f, Z = %.3f, step %lld)\n", path.c_str(), snap.nu, snap.z, snap.step);
+  std::fflush(stdout);
+}
+
+int Job::run() {
+  // Everything that can be checked is checked before the (long) run.
+  int width = 0, height = 0;
+  if (!parse_size(args_.size, width, height))
+    throw UsageError("--size " + args_.size + ": give WIDTHxHEIGHT in pixels, e.g. --size 1920x1080");
+  if (width <= 0 || height <= 0)
+    throw UsageError("--size " + args_.size + ": a picture needs at least 1 pixel on each side, e.g. --size 1920x1080");
+  try {
+    options_.force_scale = render::ForceScale::parse(args_.force_scale);
+    render::colormap(args_.colormap);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  options_.colormap = args_.colormap;
+  const std::map<std::string, ColorBy> color_by = {
+      {"none", ColorBy::None}, {"contacts", ColorBy::Contacts}, {"rattlers", ColorBy::Rattlers}, {"force", ColorBy::Force}};
+  options_.color_by = color_by.at(args_.color_by);
+
+  settings_ = load_settings(args_);
+  options_.title = settings_.name;
+  std::vector<double> targets = args_.at_nu;
+  std::sort(targets.begin(), targets.end());
+  targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+  check_targets(settings_, targets);
+
+  out_ = args_.out;
+  {
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    if (ec || !fs::is_directory(out_))
+      throw Error(ErrorKind::Output, "--out " + args_.out + ": cannot make that folder (" +
+                                         (ec ? ec.message() : std::string("a file is in the way")) +
+                                         "); choose a folder you may write to");
+    const fs::path probe = out_ / ".granular-render-probe";
+    std::ofstream f(probe);
+    if (!f) throw Error(ErrorKind::Output, "--out " + args_.out + ": cannot write there; choose a folder you may write to");
+    f.close();
+    fs::remove(probe, ec);
+  }
+  std::string ffmpeg;
+  if (args_.mp4) {
+    ffmpeg = find_on_path("ffmpeg");
+    if (ffmpeg.empty())
+      std::fprintf(stderr,
+                   "note: --mp4 needs ffmpeg, which is not on PATH (install it: apt-get install ffmpeg); the "
+                   "PNGs will still be written\n");
+  }
+
+  headless_ = std::make_unique<render::Headless>(width, height);  // GL errors before the run, too
+
+  Experiment exp(settings_);
+  for (const auto& w : exp.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  SnapshotOptions snap_options;
+  snap_options.rattlers = true;
+
+  const bool at_nu = !targets.empty();
+  const bool every_k = args_.every > 0;
+  const double threshold = settings_.protocol.relaxation_threshold;
+  std::optional<World> before;  // the world one step before a possible relaxation
+  // --at-nu: the best relaxed state so far for each target, written once the sweep is past it.
+  struct Pending {
+    double nu;
+    double tolerance = 0;
+    std::optional<Snapshot> best;
+    bool written = false;
+  };
+  std::vector<Pending> pending;
+  for (double t : targets) pending.push_back(Pending{t, 0, std::nullopt, false});
+  auto tolerance_at = [&](const Snapshot& snap) {
+    const ProtocolSettings& p = settings_.protocol;
+    if (p.step_unit == StepUnit::PackingFraction) return 0.5 * p.step * (1 + 1e-9);
+    const double h = snap.periodic_y ? snap.height : snap.y_top - snap.y_bottom - 2.0 * snap.wall_radius;
+    return 0.5 * snap.nu * p.step / std::max(h, 1e-12);  // nu ~ 1/H
+  };
+  auto flush_pending = [&](double nu_now, bool at_end) {
+    for (Pending& p : pending)
+      if (!p.written && p.best && (at_end || nu_now > p.nu + p.tolerance)) {
+        frame(*p.best, nu_name(p.nu));
+        p.written = true;
+        p.best.reset();
+      }
+  };
+
+  while (!exp.done()) {
+    if (every_k) {
+      const long long steps = exp.world().steps();
+      exp.advance(args_.every - steps % args_.every);
+      if (exp.world().steps() % args_.every == 0) {
+        char name[64];
+        std::snprintf(name, sizeof name, "step_%09lld.png", exp.world().steps());
+        frame(make_snapshot(exp.world(), snap_options), name);
+      }
+      continue;
+    }
+    const bool near = exp.protocol_state().relax_steps + 1 >= exp.min_relax_steps() &&
+                      exp.world().mean_kinetic_energy() <= 10.0 * threshold;
+    if (near) {
+      if (before)
+        *before = exp.world();
+      else
+        before.emplace(exp.world());
+    }
+    const std::vector<Measurement> rows = exp.advance(1);
+    if (rows.empty()) continue;
+    const Measurement& row = rows.back();
+    Snapshot snap;
+    if (near) {
+      before->step();
+      snap = make_snapshot(*before, snap_options);
+      if (before->steps() != row.step)
+        std::fprintf(stderr, "warning: the relaxed state was not repeated exactly (step %lld, row at %lld)\n",
+                     before->steps(), row.step);
+    } else {
+      // Not foreseen: the picture shows the state just after the compression.
+      snap = make_snapshot(exp.world(), snap_options);
+      std::fprintf(stderr, "warning: nu = %.4f relaxed unforeseen; its picture is taken just after the next "
+                   "compression\n", row.nu);
+    }
+    snap.nu = row.nu;  // the row's own numbers, as in the CSV
+    snap.step = row.step;
+    if (at_nu) {
+      for (Pending& p : pending) {
+        if (p.written) continue;
+        p.tolerance = tolerance_at(snap);
+        const double d = std::abs(snap.nu - p.nu);
+        if (d <= p.tolerance && (!p.best || d < std::abs(p.best->nu - p.nu))) p.best = snap;
+      }
+      flush_pending(snap.nu, false);
+    } else {
+      char name[64];
+      std::snprintf(name, sizeof name, "relaxed_%04lld_nu_%.3f.png", row.index, row.nu);
+      frame(snap, name);
+    }
+  }
+  flush_pending(0, true);
+  std::string missed;
+  for (const Pending& p : pending)
+    if (!p.written) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.4g", missed.empty() ? "" : ", ", p.nu);
+      missed += buf;
+    }
+  if (!missed.empty())
+    throw UsageError("the sweep ended without a relaxed state within half a step of nu = " + missed +
+                     "; no picture of it was written");
+  if (frames_.empty()) std::fprintf(stderr, "note: the sweep ended before any chosen moment; no pictures\n");
+  if (args_.mp4) {
+    if (ffmpeg.empty()) {
+      std::fprintf(stderr,
+                   "granular render: no MP4: --mp4 needs ffmpeg on PATH (install it: apt-get install ffmpeg). "
+                   "The %zu PNG pictures are still in %s\n",
+                   frames_.size(), out_.c_str());
+      return render::kGraphicsExitCode;
+    }
+    return make_mp4();
+  }
+  return 0;
+}
+
+int Job::make_mp4() {
+  if (frames_.empty()) return 0;
+  const fs::path list = out_ / "frames.ffconcat";
+  {
+    std::ofstream f(list);
+    f << "ffconcat version 1.0\n";
+    for (const auto& name : frames_) f << "file '" << name << "'\nduration 0.25\n";
+    f << "file '" << frames_.back() << "'\n";  // the concat demuxer drops the last duration otherwise
+    if (!f) throw Error(ErrorKind::Output, "cannot write " + list.string());
+  }
+  const fs::path mp4 = out_ / (settings_.name + ".mp4");
+  const int rc = run_program({find_on_path("ffmpeg"), "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i",
+                              list.string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2,fps=25", "-c:v", "libx264",
+                              "-pix_fmt", "yuv420p", mp4.string()});
+  if (rc != 0) {
+    std::fprintf(stderr, "granular render: ffmpeg failed (exit %d) making %s; the PNGs are still in %s\n", rc,
+                 mp4.c_str(), out_.c_str());
+    return render::kGraphicsExitCode;
+  }
+  std::printf("%s\n", mp4.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_render_command(CLI::App& app, Selected& selected) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* sub = app.add_subcommand(
+      "render",
+      "Run a scene's sweep without a display (OpenGL through OSMesa) and write PNG pictures of chosen moments.\n"
+      "Exit codes: 2 bad scene or option, 3 unreadable input, 4 output not writable, 5/6 the run failed,\n"
+      "7 no OSMesa / OpenGL 3.3 or no ffmpeg for --mp4.");
+  sub->footer(
+      "Pictures: DIR/relaxed_NNNN_nu_X.XXX.png (each relaxed state), DIR/step_NNNNNNNNN.png (--every K),\n"
+      "DIR/nu_X.XXX.png (--at-nu). GRANULAR_OSMESA_LIBRARY names another libOSMesa than libOSMesa.so.8.");
+  sub->add_option("scene", args->scene, "Scene file (TOML) or preset name (" + [] {
+    std::string s;
+    for (const auto& n : preset_names()) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  }() + ")")->required();
+  sub->add_option("--out", args->out, "Folder for the pictures (made if missing)")->required();
+  sub->add_option("--size", args->size, "Picture size WIDTHxHEIGHT in pixels")->capture_default_str();
+  auto* relaxed = sub->add_flag("--every-relaxed", args->every_relaxed, "A picture of each relaxed state (the default)");
+  auto* every = sub->add_option("--every", args->every, "A picture every K steps");
+  auto* at = sub->add_option("--at-nu", args->at_nu,
+                             "Pictures of the relaxed states nearest these packing fractions (within half a "
+                             "protocol step), e.g. 0.80,0.84,0.88; files nu_0.840.png")
+                 ->delimiter(',')
+                 ->allow_extra_args(false);
+  relaxed->excludes(every)->excludes(at);
+  every->excludes(at)->check(CLI::PositiveNumber);
+  sub->add_option("--colormap", args->colormap, "Colour map of the contact forces")
+      ->check(CLI::IsMember(render::colormap_names()))
+      ->capture_default_str();
+  sub->add_option("--force-scale", args->force_scale,
+                  "Force at the top of the colour map: auto (the largest force), pNN (a percentile), or a value")
+      ->capture_default_str();
+  sub->add_option("--color-by", args->color_by, "Grain colours")
+      ->check(CLI::IsMember({"none", "contacts", "rattlers", "force"}))
+      ->capture_default_str();
+  sub->add_option("--set", args->sets, "Override a scene key, e.g. --set protocol.nu_end=0.8 (repeatable)")
+      ->allow_extra_args(false);
+  sub->add_flag("--mp4", args->mp4, "Also assemble the pictures into DIR/<scene>.mp4 (needs ffmpeg)");
+  sub->callback([&selected, args] {
+    selected = [args] {
+      try {
+        Job job(*args);
+        return job.run();
+      } catch (const UsageError& e) {
+        std::cerr << "granular render: " << e.what() << "\n";
+        return kUsageExit;
+      } catch (const render::SizeError& e) {
+        std::cerr << "granular render: " << e.what() << "\n";
+        return kUsageExit;
+      } catch (const render::GraphicsError& e) {
+        std::cerr << "granular render: " << e.what() << "\n";
+        return render::kGraphicsExitCode;
+      } catch (const Error& e) {
+        std::cerr << "granular render: " << e.what() << "\n";
+        return e.exit_code();
+      }
+    };
+  });
+}
+
+}  // namespace granular::app
