@@ -1,0 +1,26 @@
+// granular gui [SCENE]: the live window. With no display it says so and returns
+// gui::kNoDisplay, so the no-argument main job can render headless instead.
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "commands.hpp"
+#include "gui/gui_app.hpp"
+
+namespace granular::app {
+
+void register_gui_command(CLI::App& app, Selected& selected) {
+  auto options = std::make_shared<gui::GuiOptions>();
+  auto* sub = app.add_subcommand("gui", "Open the live window on a scene (default: the last one used, first time the seed's)");
+  sub->add_option("scene", options->scene, "Scene file (TOML) or preset name");
+  sub->add_option("--set", options->overrides, "Override a scene key, e.g. --set contact.gamma_n=1.5");
+  sub->add_option("--script", options->script, "Scripted input (tests): wait/frames/key/set/screenshot/quit lines");
+  sub->add_flag("--paused", options->start_paused, "Start paused");
+  sub->callback([&selected, options] {
+    selected = [options] {
+      const int code = gui::run_gui(*options);
+      return code == gui::kNoDisplay ? 7 : code;
+    };
+  });
+}
+
+}  // namespace granular::app

@@ -1,0 +1,54 @@
+#include "gui/gui_prefs.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <toml++/toml.h>
+
+namespace granular::gui {
+
+std::string config_dir() {
+  std::filesystem::path dir;
+  if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg) dir = xdg;
+  else if (const char* home = std::getenv("HOME"); home && *home) dir = std::filesystem::path(home) / ".config";
+  else return {};
+  dir /= "granular";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  return ec ? std::string() : dir.string();
+}
+
+Preferences load_preferences() {
+  Preferences p;
+  const std::string dir = config_dir();
+  if (dir.empty()) return p;
+  try {
+    const toml::table t = toml::parse_file(dir + "/gui.toml");
+    p.window_width = t["window_width"].value_or(p.window_width);
+    p.window_height = t["window_height"].value_or(p.window_height);
+    p.last_scene = t["last_scene"].value_or(p.last_scene);
+  } catch (const std::exception&) {
+    // Missing or unreadable preferences: start from the defaults, say nothing.
+  }
+  if (p.window_width < 320 || p.window_width > 16384) p.window_width = 1600;
+  if (p.window_height < 240 || p.window_height > 16384) p.window_height = 900;
+  return p;
+}
+
+void save_preferences(const Preferences& p) {
+  const std::string dir = config_dir();
+  if (dir.empty()) return;
+  toml::table t{{"window_width", p.window_width}, {"window_height", p.window_height}, {"last_scene", p.last_scene}};
+  const std::string path = dir + "/gui.toml", tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) return;
+    out << t << '\n';
+    if (!out) return;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+}
+
+}  // namespace granular::gui

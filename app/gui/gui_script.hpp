@@ -1,0 +1,24 @@
+// Scripted input for the GUI, so that a smoke test under Xvfb can drive it like a
+// user: one action per line, '#' comments.
+//   wait SECONDS          let the program run
+//   frames N              let N frames pass
+//   key NAME              press a shortcut: space (play/pause), s (single step), r (reset), p (screenshot)
+//   set NAME VALUE        move a slider: gamma, step, threshold, dt, speed
+//   screenshot PATH       save the window as PNG
+//   quit                  close the window, as the user would
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace granular::gui {
+
+struct ScriptAction {
+  std::string verb, name, value;
+  double number = 0;
+};
+
+// Throws std::runtime_error naming the line for a malformed script.
+std::vector<ScriptAction> read_script(const std::string& path);
+
+}  // namespace granular::gui
