@@ -2,14 +2,9 @@
 // and writes PNG pictures of chosen moments (every relaxed state, every K steps,
 // or the relaxed states nearest given packing fractions), optionally an MP4.
 //
-// Design note. Experiment::advance() records a row and compresses in the same
-// step, so after the call the world has already left the relaxed state the row
-// describes. When a relaxation is close (the step could end it: the kinetic
-// energy is within 10x of the threshold and the minimum relaxation time is up),
-// the world is copied before each one-step advance; when a row comes back, that
-// copy is stepped once, which repeats the step bit for bit (the engine is
-// deterministic), and the picture is drawn from it. Far from relaxation there is
-// no copying, so the cost stays close to that of `granular run`.
+// Design note. Pictures of relaxed states are drawn from the world as it is when
+// the row is recorded, before the compression that follows (Experiment::advance's
+// observer), so they show exactly the state the CSV row describes.
 #include <CLI/CLI.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -263,8 +258,6 @@ int Job::run() {
 
   const bool at_nu = !targets.empty();
   const bool every_k = args_.every > 0;
-  const double threshold = settings_.protocol.relaxation_threshold;
-  std::optional<World> before;  // the world one step before a possible relaxation
   // --at-nu: the best relaxed state so far for each target, written once the sweep is past it.
   struct Pending {
     double nu;
@@ -289,6 +282,7 @@ int Job::run() {
       }
   };
 
+  constexpr long long kSlice = 4096;
   while (!exp.done()) {
     if (every_k) {
       const long long steps = exp.world().steps();
@@ -300,45 +294,22 @@ int Job::run() {
       }
       continue;
     }
-    const bool near = exp.protocol_state().relax_steps + 1 >= exp.min_relax_steps() &&
-                      exp.world().mean_kinetic_energy() <= 10.0 * threshold;
-    if (near) {
-      if (before)
-        *before = exp.world();
-      else
-        before.emplace(exp.world());
-    }
-    const std::vector<Measurement> rows = exp.advance(1);
-    if (rows.empty()) continue;
-    const Measurement& row = rows.back();
-    Snapshot snap;
-    if (near) {
-      before->step();
-      snap = make_snapshot(*before, snap_options);
-      if (before->steps() != row.step)
-        std::fprintf(stderr, "warning: the relaxed state was not repeated exactly (step %lld, row at %lld)\n",
-                     before->steps(), row.step);
-    } else {
-      // Not foreseen: the picture shows the state just after the compression.
-      snap = make_snapshot(exp.world(), snap_options);
-      std::fprintf(stderr, "warning: nu = %.4f relaxed unforeseen; its picture is taken just after the next "
-                   "compression\n", row.nu);
-    }
-    snap.nu = row.nu;  // the row's own numbers, as in the CSV
-    snap.step = row.step;
-    if (at_nu) {
-      for (Pending& p : pending) {
-        if (p.written) continue;
-        p.tolerance = tolerance_at(snap);
-        const double d = std::abs(snap.nu - p.nu);
-        if (d <= p.tolerance && (!p.best || d < std::abs(p.best->nu - p.nu))) p.best = snap;
+    exp.advance(kSlice, [&](const Measurement& row, const World& w) {
+      Snapshot snap = make_snapshot(w, snap_options);
+      if (at_nu) {
+        for (Pending& p : pending) {
+          if (p.written) continue;
+          p.tolerance = tolerance_at(snap);
+          const double d = std::abs(snap.nu - p.nu);
+          if (d <= p.tolerance && (!p.best || d < std::abs(p.best->nu - p.nu))) p.best = snap;
+        }
+        flush_pending(snap.nu, false);
+      } else {
+        char name[64];
+        std::snprintf(name, sizeof name, "relaxed_%04lld_nu_%.3f.png", row.index, row.nu);
+        frame(snap, name);
       }
-      flush_pending(snap.nu, false);
-    } else {
-      char name[64];
-      std::snprintf(name, sizeof name, "relaxed_%04lld_nu_%.3f.png", row.index, row.nu);
-      frame(snap, name);
-    }
+    });
   }
   flush_pending(0, true);
   std::string missed;

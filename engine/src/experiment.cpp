@@ -67,13 +67,13 @@ bool Experiment::relaxed() const {
   return world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold;
 }
 
-std::vector<Measurement> Experiment::advance(long long max_steps) {
+std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedObserver& observer) {
   std::vector<Measurement> out;
   for (long long i = 0; i < max_steps && !protocol_.done; ++i) {
     world_->step();
     ++protocol_.relax_steps;
     if (relaxed()) {
-      on_relaxed(out);
+      on_relaxed(out, observer);
     } else if (protocol_.relax_steps >= settings_.protocol.max_relax_steps) {
       char msg[512];
       std::snprintf(msg, sizeof msg,
@@ -88,7 +88,7 @@ std::vector<Measurement> Experiment::advance(long long max_steps) {
   return out;
 }
 
-void Experiment::on_relaxed(std::vector<Measurement>& out) {
+void Experiment::on_relaxed(std::vector<Measurement>& out, const RelaxedObserver& observer) {
   const ProtocolSettings& p = settings_.protocol;
   const bool on_grid = p.step_unit == StepUnit::PackingFraction;
   const bool record = on_grid ? protocol_.grid_index >= 0 : nu() >= p.nu_start - 1e-12;
@@ -99,6 +99,7 @@ void Experiment::on_relaxed(std::vector<Measurement>& out) {
     m.relax_steps = protocol_.relax_steps;
     rows_.push_back(m);
     out.push_back(m);
+    if (observer) observer(m, *world_);
   }
   const bool at_end = on_grid ? nu_of_grid(protocol_.grid_index) >= p.nu_end - 0.5 * p.step
                               : nu() >= p.nu_end;

@@ -11,6 +11,7 @@
 // that a command line, a GUI thread or a test can drive it and stop anywhere.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,9 +38,13 @@ class Experiment {
   Experiment(const Settings& settings, State state, Box box, const World::Counters& counters,
              const ProtocolState& protocol, std::vector<Measurement> rows);
 
+  // Called at each recorded relaxed state, with the world still in it (before the
+  // compression that follows): what a picture of that state is drawn from.
+  using RelaxedObserver = std::function<void(const Measurement&, const World&)>;
+
   // Advances by at most max_steps MD steps; returns the rows recorded meanwhile.
   // Throws Error(Divergence) or Error(Relaxation).
-  std::vector<Measurement> advance(long long max_steps);
+  std::vector<Measurement> advance(long long max_steps, const RelaxedObserver& observer = {});
   bool done() const { return protocol_.done; }
 
   // nu the walls are at now (box packing) and the target of the running relaxation.
@@ -61,7 +66,7 @@ class Experiment {
  private:
   void init_limits();
   bool relaxed() const;
-  void on_relaxed(std::vector<Measurement>& out);
+  void on_relaxed(std::vector<Measurement>& out, const RelaxedObserver& observer);
   void compress();
   void compress_to_height(double packing_height);
 
