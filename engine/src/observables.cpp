@@ -53,6 +53,26 @@ double disk_band_area(double yc, double r, double a, double b) {
   return std::max(0.0, below(b - yc) - below(a - yc));
 }
 
+ContactSums sum_contacts(const State& s, const Box& box, const std::vector<Contact>& contacts, double k_n) {
+  ContactSums sums;
+  double sxx = 0.0, syy = 0.0;
+  long long ends = 0;
+  for (const Contact& c : contacts) {
+    const bool wall = c.j >= s.n_free;
+    sums.contacts += 1;
+    sums.wall_contacts += wall;
+    ends += wall ? 1 : 2;
+    sums.potential += 0.5 * k_n * c.overlap * c.overlap;
+    sxx += c.force * c.nx * c.branch_x;
+    syy += c.force * c.ny * c.branch_y;
+  }
+  sums.z = s.n_free > 0 ? static_cast<double>(ends) / s.n_free : 0.0;
+  const double virial_area = box.periodic_y ? box.width * box.height : box.width * (box.y_top - box.y_bottom);
+  sums.stress_yy = syy / virial_area;
+  sums.pressure_virial = 0.5 * (sxx + syy) / virial_area;
+  return sums;
+}
+
 Measurement measure(const World& w, double bulk_margin) {
   const State& s = w.state();
   const Box& box = w.box();
@@ -80,28 +100,17 @@ Measurement measure(const World& w, double bulk_margin) {
   }
 
   const std::vector<Contact> contacts = w.contacts();
-  double sxx = 0.0, syy = 0.0;
-  long long ends = 0;
-  for (const Contact& c : contacts) {
-    const bool wall = c.j >= n;
-    m.contacts += 1;
-    m.wall_contacts += wall;
-    ends += wall ? 1 : 2;
-    m.potential += 0.5 * w.settings().law.k_n * c.overlap * c.overlap;
-    sxx += c.force * c.nx * c.branch_x;
-    syy += c.force * c.ny * c.branch_y;
-  }
-  m.z = n > 0 ? static_cast<double>(ends) / n : 0.0;
+  const ContactSums sums = sum_contacts(s, box, contacts, w.settings().law.k_n);
+  m.contacts = sums.contacts;
+  m.wall_contacts = sums.wall_contacts;
+  m.z = sums.z;
+  m.potential = sums.potential;
+  m.stress_yy = sums.stress_yy;
+  m.pressure_virial = sums.pressure_virial;
   const Rattlers r = find_rattlers(s, contacts);
   m.rattlers = r.count;
   m.z_rattler_free = r.z;
 
-  // The virial area is between the wall rows' centre lines: branch vectors of
-  // free-wall contacts end at the wall centres, and with that area sigma_yy equals
-  // the wall pressure exactly at rest.
-  const double virial_area = box.periodic_y ? box.width * box.height : box.width * (box.y_top - box.y_bottom);
-  m.stress_yy = syy / virial_area;
-  m.pressure_virial = 0.5 * (sxx + syy) / virial_area;
   if (!box.periodic_y) {
     m.pressure_top = w.wall_load().top / box.width;
     m.pressure_bottom = w.wall_load().bottom / box.width;

@@ -30,26 +30,6 @@ double stability_bound(double k_n, double gamma_n, double m_ij_min) {
   return gamma_n > 0.0 ? std::min(spring, 1.0 / gamma_n) : spring;
 }
 
-void reduced_mass_range(const State& s, double& m_ij_min, double& m_ij_max) {
-  const int n = s.n_free;
-  double lo1 = INFINITY, lo2 = INFINITY, hi1 = 0, hi2 = 0, wall_lo = INFINITY, wall_hi = 0;
-  for (int i = 0; i < n; ++i) {
-    const double m = s.mass[i];
-    if (m < lo1) lo2 = lo1, lo1 = m; else if (m < lo2) lo2 = m;
-    if (m > hi1) hi2 = hi1, hi1 = m; else if (m > hi2) hi2 = m;
-  }
-  for (int i = n; i < s.size(); ++i) wall_lo = std::min(wall_lo, s.mass[i]), wall_hi = std::max(wall_hi, s.mass[i]);
-  auto red = [](double a, double b) { return a * b / (a + b); };
-  m_ij_min = INFINITY;
-  m_ij_max = 0.0;
-  if (n >= 2) m_ij_min = red(lo1, lo2), m_ij_max = red(hi1, hi2);
-  if (wall_hi > 0) {
-    m_ij_min = std::min(m_ij_min, red(lo1, wall_lo));
-    m_ij_max = std::max(m_ij_max, red(hi1, wall_hi));
-  }
-  if (!std::isfinite(m_ij_min)) m_ij_min = m_ij_max = lo1;
-}
-
 InitialScene build_scene(const Settings& settings) {
   std::vector<std::string> problems = settings.validate();
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
@@ -152,9 +132,8 @@ InitialScene build_scene(const Settings& settings) {
   reduced_mass_range(s, st.m_ij_min, st.m_ij_max);
   const auto smallest = collision_closed_form(law.k_n, law.gamma_n, st.m_ij_min);
   const auto heaviest = collision_closed_form(law.k_n, law.gamma_n, st.m_ij_max);
-  const double pi = std::acos(-1.0);
-  st.t_col_smallest = smallest.overdamped ? pi / smallest.omega0 : smallest.t_col;
-  st.t_col_heaviest = heaviest.overdamped ? pi / heaviest.omega0 : heaviest.t_col;
+  st.t_col_smallest = collision_time(law.k_n, law.gamma_n, st.m_ij_min);
+  st.t_col_heaviest = collision_time(law.k_n, law.gamma_n, st.m_ij_max);
   st.dt = settings.time.dt > 0.0 ? settings.time.dt : settings.time.dt_fraction * st.t_col_smallest;
   st.dt_max = stability_bound(law.k_n, law.gamma_n, st.m_ij_min);
   if (st.dt >= st.dt_max)

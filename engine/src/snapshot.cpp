@@ -33,12 +33,10 @@ Snapshot make_snapshot(const World& world, const SnapshotOptions& options) {
   std::vector<double> fx(n, 0.0), fy(n, 0.0);
 
   const std::vector<Contact> contacts = world.contacts();
-  long long ends = 0;
   if (options.contacts) snap.contacts.reserve(contacts.size());
   for (const Contact& c : contacts) {
     ++snap.contact_count[c.i];
     ++snap.contact_count[c.j];
-    ends += c.j >= s.n_free ? 1 : 2;
     fx[c.i] += c.force * c.nx;
     fy[c.i] += c.force * c.ny;
     fx[c.j] -= c.force * c.nx;
@@ -60,18 +58,16 @@ Snapshot make_snapshot(const World& world, const SnapshotOptions& options) {
   for (int i = 0; i < n; ++i) snap.force_sum[i] = static_cast<float>(std::hypot(fx[i], fy[i]));
 
   snap.nu = std::acos(-1.0) * s.radius.head(s.n_free).square().sum() / box.area();
-  snap.z = s.n_free > 0 ? static_cast<double>(ends) / s.n_free : 0.0;
+  const ContactSums sums = sum_contacts(s, box, contacts, world.settings().law.k_n);
+  snap.z = sums.z;
   if (options.rattlers) {
     const Rattlers r = find_rattlers(s, contacts);
     snap.rattler.assign(r.is_rattler.begin(), r.is_rattler.end());
     snap.z_rattler_free = r.z;
   }
-  snap.pressure = box.periodic_y ? 0.0 : 0.5 * (world.wall_load().top + world.wall_load().bottom) / box.width;
-  if (box.periodic_y) {
-    double trace = 0.0;
-    for (const Contact& c : contacts) trace += c.force * (c.nx * c.branch_x + c.ny * c.branch_y);
-    snap.pressure = 0.5 * trace / box.area();
-  }
+  // Walls: the mean of the two wall pressures; a periodic box: the virial.
+  snap.pressure = box.periodic_y ? sums.pressure_virial
+                                 : 0.5 * (world.wall_load().top + world.wall_load().bottom) / box.width;
   snap.time = world.time();
   snap.step = world.steps();
   return snap;

@@ -215,23 +215,31 @@ void World::restore_counters(const Counters& c) {
   last_dissipation_ = c.last_dissipation;
 }
 
-double smallest_pair_collision_time(const State& s, const ContactLaw& law) {
+void reduced_mass_range(const State& s, double& m_ij_min, double& m_ij_max) {
   const int n = s.n_free;
-  if (n == 0) return std::numeric_limits<double>::infinity();
-  double m1 = INFINITY, m2 = INFINITY, m_wall = INFINITY;
+  double lo1 = INFINITY, lo2 = INFINITY, hi1 = 0, hi2 = 0, wall_lo = INFINITY, wall_hi = 0;
   for (int i = 0; i < n; ++i) {
     const double m = s.mass[i];
-    if (m < m1) m2 = m1, m1 = m;
-    else if (m < m2) m2 = m;
+    if (m < lo1) lo2 = lo1, lo1 = m; else if (m < lo2) lo2 = m;
+    if (m > hi1) hi2 = hi1, hi1 = m; else if (m > hi2) hi2 = m;
   }
-  for (int i = n; i < s.size(); ++i) m_wall = std::min(m_wall, s.mass[i]);
-  double m_ij = INFINITY;
-  if (n >= 2) m_ij = law.reduced_mass(m1, m2);
-  if (std::isfinite(m_wall)) m_ij = std::min(m_ij, law.reduced_mass(m1, m_wall));
-  if (!std::isfinite(m_ij)) m_ij = m1;  // a lone grain in a periodic box: its own mass
-  const auto c = collision_closed_form(law.k_n, law.gamma_n, m_ij);
-  const double pi = std::acos(-1.0);
-  return c.overdamped ? pi / c.omega0 : c.t_col;
+  for (int i = n; i < s.size(); ++i) wall_lo = std::min(wall_lo, s.mass[i]), wall_hi = std::max(wall_hi, s.mass[i]);
+  auto red = [](double a, double b) { return a * b / (a + b); };
+  m_ij_min = INFINITY;
+  m_ij_max = 0.0;
+  if (n >= 2) m_ij_min = red(lo1, lo2), m_ij_max = red(hi1, hi2);
+  if (wall_hi > 0) {
+    m_ij_min = std::min(m_ij_min, red(lo1, wall_lo));
+    m_ij_max = std::max(m_ij_max, red(hi1, wall_hi));
+  }
+  if (!std::isfinite(m_ij_min)) m_ij_min = m_ij_max = lo1;  // a lone grain in a periodic box: its own mass
+}
+
+double smallest_pair_collision_time(const State& s, const ContactLaw& law) {
+  if (s.n_free == 0) return std::numeric_limits<double>::infinity();
+  double m_ij_min = 0, m_ij_max = 0;
+  reduced_mass_range(s, m_ij_min, m_ij_max);
+  return collision_time(law.k_n, law.gamma_n, m_ij_min);
 }
 
 }  // namespace granular

@@ -67,4 +67,12 @@ inline CollisionClosedForm collision_closed_form(double k_n, double gamma_n, dou
   return c;
 }
 
+// The collision time that time steps are measured against: the seed's t_col
+// (eq. 1.7) for an underdamped pair, the undamped pi / omega0 for an overdamped one
+// (which never ends on its own), so it stays finite for every gamma.
+inline double collision_time(double k_n, double gamma_n, double m_ij) {
+  const CollisionClosedForm c = collision_closed_form(k_n, gamma_n, m_ij);
+  return c.overdamped ? std::acos(-1.0) / c.omega0 : c.t_col;
+}
+
 }  // namespace granular

@@ -34,7 +34,4 @@ InitialScene build_scene(const Settings& s);
 // dashpot, 1 / gamma_n (explicit in the velocity). Refused above min of the two.
 double stability_bound(double k_n, double gamma_n, double m_ij_min);
 
-// The reduced-mass extremes among the pairs a state can form.
-void reduced_mass_range(const State& s, double& m_ij_min, double& m_ij_max);
-
 }  // namespace granular

@@ -120,4 +120,8 @@ class World {
 // the state (the stiffest, fastest contact): what dt is measured against.
 double smallest_pair_collision_time(const State& s, const ContactLaw& law);
 
+// The reduced-mass extremes among the pairs a state can form (free-free and
+// free-wall; wall-wall pairs never interact).
+void reduced_mass_range(const State& s, double& m_ij_min, double& m_ij_max);
+
 }  // namespace granular
