@@ -5,14 +5,11 @@
 //   granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]
 //
 // Design note. The run is a loop over slices of a few thousand MD steps
-// (Experiment::advance through advance_to_resume_point): between slices it writes
-// the rows recorded meanwhile to the CSV (flushed, so nothing is lost when the run
-// dies), redraws the progress and looks at the interrupt flag, which the SIGINT /
-// SIGTERM handler only sets. A checkpoint is exact only at a resume point (right
-// after a compression, checkpoint.hpp), so the loop keeps the checkpoint of the
-// latest one in memory and writes that when interrupted: the resumed run redoes at
-// most the steps of one relaxation and then writes byte for byte the CSV that an
-// uninterrupted run writes. Every output path is checked before the first step, so
+// (Experiment::advance): between slices it writes the rows recorded meanwhile to
+// the CSV (flushed, so nothing is lost when the run dies), redraws the progress and
+// looks at the interrupt flag, which the SIGINT / SIGTERM handler only sets. When
+// it is set, the checkpoint of this very step is written; the resumed run writes
+// byte for byte the CSV that an uninterrupted run writes. Every output path is checked before the first step, so
 // that an hour-long sweep does not die at its end on a typo in --dump.
 //
 // Testing aid (hidden from --help): --stop-after-steps K behaves exactly as if
@@ -248,9 +245,6 @@ int run_sweep(const RunOptions& o) {
   try {
     if (from) {
       e = resume(*from);
-      if (!resume_is_exact(*from, *e))
-        std::cerr << "granular: warning: the checkpoint was not taken right after a compression: the run continues, "
-                     "but its rows will not be bit-identical to an uninterrupted run's.\n";
     } else {
       e = std::make_unique<Experiment>(settings);
     }
@@ -270,7 +264,6 @@ int run_sweep(const RunOptions& o) {
     for (const Measurement& m : e->rows()) csv.line(results_row(m));  // a resumed run rewrites its rows
     Progress progress(!o.quiet, *e);
     double last_z = e->rows().empty() ? -1.0 : e->rows().back().z;
-    Checkpoint latest = make_checkpoint(*e, output);  // the start is a resume point
     const long long first_step = e->world().steps();
     bool stop_requested = false;
 
@@ -280,32 +273,29 @@ int run_sweep(const RunOptions& o) {
       const int sig = g_signal.load(std::memory_order_relaxed);
       if (sig != 0 || stop_requested) {
         progress.finish();
-        write_checkpoint(checkpoint_path, latest);
+        write_checkpoint(checkpoint_path, make_checkpoint(*e, output));
         const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
                           : sig != 0      ? "interrupted (Ctrl-C)"
                                           : "stopped by --stop-after-steps (as if Ctrl-C)";
         std::cerr << "granular: " << why << " at step " << e->world().steps() << ", nu = " << fixed4(e->nu()) << ".\n"
-                  << "granular: checkpoint written to " << checkpoint_path << ": it resumes at step "
-                  << latest.counters.steps << " (the start of the current relaxation; the "
-                  << e->world().steps() - latest.counters.steps << " steps since are redone). The " << csv.rows()
+                  << "granular: checkpoint written to " << checkpoint_path << "; the " << csv.rows()
                   << " rows so far are in " << output.csv << ".\n"
                   << "granular: to continue: granular run --resume " << shell_quote(checkpoint_path) << "\n";
         return kExitInterrupted;
       }
       long long slice = kSliceSteps;
       if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
-      const std::vector<Measurement> rows = advance_to_resume_point(*e, slice);
+      const std::vector<Measurement> rows = e->advance(slice);
       for (const Measurement& m : rows) {
         csv.line(results_row(m));
         last_z = m.z;
       }
-      // A slice ends at a relaxed state when the protocol compressed (a resume point)
-      // or finished; its nu is the row's, or the grid point before the new target.
+      // The nu of the last relaxed state: the row's, or during the unrecorded
+      // approach the grid point the walls are at (progress says the approach once).
       double relaxed_nu = std::numeric_limits<double>::quiet_NaN();
       if (!rows.empty()) relaxed_nu = rows.back().nu;
-      else if (is_resume_point(*e) && e->settings().protocol.step_unit == StepUnit::PackingFraction)
-        relaxed_nu = e->nu_of_grid(e->protocol_state().grid_index - 1);
-      if (is_resume_point(*e)) latest = make_checkpoint(*e, output);
+      else if (e->settings().protocol.step_unit == StepUnit::PackingFraction && e->protocol_state().grid_index < 0)
+        relaxed_nu = e->nu();
       progress.update(*e, csv.rows(), last_z, relaxed_nu, !rows.empty());
     }
     progress.finish();

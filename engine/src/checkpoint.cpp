@@ -505,27 +505,4 @@ std::unique_ptr<Experiment> resume(const Checkpoint& c) {
   return e;
 }
 
-bool resume_is_exact(const Checkpoint& c, const Experiment& resumed) {
-  const State& s = resumed.world().state();
-  if (s.size() != c.state.size()) return false;
-  const auto n = static_cast<std::size_t>(s.size()) * sizeof(double);
-  return std::memcmp(s.fx.data(), c.state.fx.data(), n) == 0 && std::memcmp(s.fy.data(), c.state.fy.data(), n) == 0;
-}
-
-bool is_resume_point(const Experiment& e) { return !e.done() && e.protocol_state().relax_steps == 0; }
-
-std::vector<Measurement> advance_to_resume_point(Experiment& e, long long max_steps) {
-  std::vector<Measurement> out;
-  long long left = max_steps;
-  while (left > 0 && !e.done()) {
-    // No state can count as relaxed before min_relax_steps: those steps go in bulk.
-    const long long safe = e.min_relax_steps() - e.protocol_state().relax_steps - 1;
-    const long long chunk = std::clamp<long long>(safe, 1, left);
-    for (Measurement& m : e.advance(chunk)) out.push_back(m);
-    left -= chunk;
-    if (is_resume_point(e)) break;
-  }
-  return out;
-}
-
 }  // namespace granular

@@ -30,8 +30,7 @@ Experiment::Experiment(const Settings& settings, State state, Box box, const Wor
   InitialScene scene = build_scene(settings_);  // validation and dt, as in the original run
   stability_ = scene.stability;
   warnings_ = std::move(scene.warnings);
-  world_ = std::make_unique<World>(std::move(state), box, scene.world);
-  world_->restore_counters(counters);
+  world_ = std::make_unique<World>(std::move(state), box, scene.world, counters);
   init_limits();
 }
 

@@ -47,6 +47,20 @@ World::World(State s, Box box, WorldSettings settings)
   ledger_.initial = ledger_.total();
 }
 
+World::World(State s, Box box, WorldSettings settings, const Counters& restore)
+    : s_(std::move(s)), box_(box), settings_(settings) {
+  list_.build(s_, box_, settings_.skin);
+  const int n = s_.n_free;
+  kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
+  wall_load_ = granular::wall_load(s_);
+  time_ = restore.time;
+  steps_ = restore.steps;
+  ledger_ = restore.ledger;
+  last_dissipation_ = restore.last_dissipation;
+  totals_.potential = ledger_.potential;  // what the next wall move books its work against
+  totals_.dissipation = last_dissipation_;
+}
+
 void World::step() {
   integrate_first_half();
   update_neighbours();
@@ -208,12 +222,6 @@ void World::scale_affine(double sx, double sy) {
   refresh_after_move();
 }
 
-void World::restore_counters(const Counters& c) {
-  time_ = c.time;
-  steps_ = c.steps;
-  ledger_ = c.ledger;
-  last_dissipation_ = c.last_dissipation;
-}
 
 void reduced_mass_range(const State& s, double& m_ij_min, double& m_ij_max) {
   const int n = s.n_free;

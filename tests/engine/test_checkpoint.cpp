@@ -122,9 +122,10 @@ void expect_checkpoint_bits(const Checkpoint& a, const Checkpoint& b) {
   expect_rows_bits(a.rows, b.rows);
 }
 
-// Runs to the first resume point at or after `steps` MD steps, and returns its checkpoint.
+// Runs to exactly `steps` MD steps (any step: inside a relaxation too) and returns
+// the checkpoint there.
 Checkpoint checkpoint_after(Experiment& e, long long steps) {
-  while (!e.done() && (e.world().steps() < steps || !is_resume_point(e))) advance_to_resume_point(e, 4096);
+  while (!e.done() && e.world().steps() < steps) e.advance(steps - e.world().steps());
   return make_checkpoint(e, outputs());
 }
 
@@ -155,10 +156,10 @@ const Checkpoint& sample() {
   return c;
 }
 
-TEST(Checkpoint, SampleIsTakenAtAResumePointWithRows) {
-  EXPECT_EQ(sample().protocol.relax_steps, 0);
+TEST(Checkpoint, SampleIsTakenInsideARelaxationWithRows) {
+  EXPECT_GT(sample().protocol.relax_steps, 0);
   EXPECT_GE(sample().rows.size(), 2u);
-  EXPECT_GT(sample().counters.steps, 40000);
+  EXPECT_EQ(sample().counters.steps, 40000);
 }
 
 TEST(Checkpoint, BytesRoundTripBitExact) {
@@ -196,14 +197,15 @@ TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   run_to_end(reference);
   ASSERT_EQ(reference.rows().size(), 4u);
 
-  // Once in the unrecorded approach (before any row), once between rows.
-  for (long long stop_at : {2000LL, 40000LL}) {
+  // In the unrecorded approach (before any row), between rows, and in the middle
+  // of a relaxation where the grains move and touch.
+  for (long long stop_at : {2000LL, 40000LL, 40777LL}) {
     SCOPED_TRACE("stopped at step " + std::to_string(stop_at));
     Experiment first(short_seed());
     const Checkpoint saved = checkpoint_after(first, stop_at);
     const Checkpoint loaded = parse_checkpoint(serialize_checkpoint(saved), "memory");
     std::unique_ptr<Experiment> resumed = resume(loaded);
-    EXPECT_TRUE(resume_is_exact(loaded, *resumed));
+    expect_state_bits(saved.state, resumed->world().state());  // forces kept, not recomputed
     EXPECT_EQ(resumed->world().steps(), saved.counters.steps);
     EXPECT_EQ(resumed->rows().size(), saved.rows.size());
     run_to_end(*resumed);
@@ -215,37 +217,18 @@ TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   }
 }
 
-// Why the resume points exist (checkpoint.hpp): World recomputes the forces with
-// the dashpot on v(t), while inside a relaxation they were computed on the
-// half-step velocity; resume_is_exact() tells the two apart. (Once World can keep
-// the forces it is given, the second expectation turns true and every step becomes
-// a resume point: change it then.)
-TEST(Checkpoint, ResumeIsExactOnlyAtResumePoints) {
+// Resuming keeps the saved forces: inside a relaxation they were computed with
+// the dashpot on the half-step velocity, which a fresh force pass on v(t) would
+// not repeat (the reason an earlier version could resume only after compressions).
+TEST(Checkpoint, ResumeKeepsTheSavedForcesInsideARelaxation) {
   Experiment e(short_seed());
-  const Checkpoint at_point = checkpoint_after(e, 20000);
-  e.advance(777);  // inside the next relaxation: the grains move and touch
-  ASSERT_FALSE(is_resume_point(e));
-  const Checkpoint inside = make_checkpoint(e, outputs());
-  EXPECT_TRUE(resume_is_exact(at_point, *resume(at_point)));
-  EXPECT_FALSE(resume_is_exact(inside, *resume(inside)));
-}
-
-TEST(Checkpoint, AdvanceToResumePointStopsRightAfterACompression) {
-  Experiment e(short_seed());
-  EXPECT_TRUE(is_resume_point(e));  // the start
-  long long points = 0, steps = 0;
-  while (!e.done() && points < 5) {
-    const long long before = e.world().steps();
-    advance_to_resume_point(e, 100000);
-    steps += e.world().steps() - before;
-    if (is_resume_point(e)) ++points;
-  }
-  EXPECT_EQ(points, 5);
-  EXPECT_EQ(steps, e.world().steps());
-  // Never more steps than asked for.
-  const long long before = e.world().steps();
-  advance_to_resume_point(e, 10);
-  EXPECT_LE(e.world().steps() - before, 10);
+  const Checkpoint inside = checkpoint_after(e, 20777);
+  ASSERT_GT(inside.protocol.relax_steps, 0);
+  const std::unique_ptr<Experiment> resumed = resume(inside);
+  expect_state_bits(inside.state, resumed->world().state());
+  e.advance(1000);
+  resumed->advance(1000);
+  expect_state_bits(e.world().state(), resumed->world().state());
 }
 
 TEST(Checkpoint, LiveGammaIsStoredInTheScene) {

@@ -3,19 +3,8 @@
 // Design note. A resumed run must write the same CSV, byte for byte, as one that
 // never stopped. The neighbour list's sorted partners make the force sums
 // independent of when the list was built, so positions, velocities, the box, the
-// counters and the protocol state are enough, with one exception: World's
-// constructor recomputes the forces from the positions with the dashpot seeing
-// v(t), while inside a relaxation the forces at t were computed with the dashpot
-// seeing the half-step (or predicted) velocity. Only right after a compression
-// (World::move_top_wall / scale_affine, which also evaluate the dashpot on v(t))
-// or at the start do the two agree. Those moments are *resume points*: a run keeps
-// the checkpoint of its latest resume point and writes that one when it is
-// stopped, redoing the steps since (at most one relaxation). advance_to_resume_point
-// drives an experiment so that it stops at each resume point to let the caller take
-// it. The file stores the whole State (forces included), so that once World can
-// restore its forces (an accessor, see the CLI's report) any step becomes a resume
-// point without a format change; resume_is_exact() says whether the forces World
-// recomputed equal the stored ones.
+// counters, the protocol state and the forces (which World keeps on resume rather
+// than recompute, World's restoring constructor) are enough, at any step.
 //
 // File format, version 1 (all integers int64/uint64 and all doubles IEEE-754
 // binary64, little-endian, whatever the host):
@@ -90,14 +79,5 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source_
 // re-derived world settings differ from the stored ones (for example a
 // grains.initial_configuration file that changed since: dt comes from its grains).
 std::unique_ptr<Experiment> resume(const Checkpoint& c);
-// True when the world's forces after resume() equal the checkpoint's bit for bit,
-// which is when the continued run is bit-identical to an uninterrupted one.
-bool resume_is_exact(const Checkpoint& c, const Experiment& resumed);
-
-// A resume point: right after a compression or at the start (see the note above).
-bool is_resume_point(const Experiment& e);
-// Advances like Experiment::advance(max_steps), but returns early right after a
-// compression, so that the caller can take the checkpoint of that resume point.
-std::vector<Measurement> advance_to_resume_point(Experiment& e, long long max_steps);
 
 }  // namespace granular

@@ -51,6 +51,18 @@ class World {
  public:
   World(State s, Box box, WorldSettings settings);
 
+  // Counters of a world as a checkpoint saves them.
+  struct Counters {
+    double time = 0.0;
+    long long steps = 0;
+    EnergyLedger ledger;
+    double last_dissipation = 0.0;
+  };
+  // Resume exactly: keeps the forces in `s` (they were computed with the velocity
+  // the damping scheme chose, which a fresh force pass could not repeat) and the
+  // counters, so the next step is bit for bit the one an uninterrupted run takes.
+  World(State s, Box box, WorldSettings settings, const Counters& restore);
+
   // One step; throws Error(Divergence) naming the step, the grain and a fix.
   void step();
 
@@ -80,15 +92,7 @@ class World {
   // The contacts now, computed on demand (observables, drawing).
   std::vector<Contact> contacts() const { return find_contacts(s_, box_, list_, settings_.law); }
 
-  // For checkpoints: restore counters and the ledger exactly.
-  struct Counters {
-    double time = 0.0;
-    long long steps = 0;
-    EnergyLedger ledger;
-    double last_dissipation = 0.0;
-  };
   Counters counters() const { return {time_, steps_, ledger_, last_dissipation_}; }
-  void restore_counters(const Counters& c);
 
  private:
   void integrate_first_half();
