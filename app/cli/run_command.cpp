@@ -285,11 +285,12 @@ int run_sweep(const RunOptions& o) {
       }
       long long slice = kSliceSteps;
       if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
-      const std::vector<Measurement> rows = e->advance(slice);
-      for (const Measurement& m : rows) {
+      // Each row goes to the file as it is recorded, so a divergence later in the
+      // slice loses none of them.
+      const std::vector<Measurement> rows = e->advance(slice, [&](const Measurement& m, const World&) {
         csv.line(results_row(m));
         last_z = m.z;
-      }
+      });
       // The nu of the last relaxed state: the row's, or during the unrecorded
       // approach the grid point the walls are at (progress says the approach once).
       double relaxed_nu = std::numeric_limits<double>::quiet_NaN();
