@@ -200,7 +200,11 @@ class GuiApp {
     if (!frame_) return;
     render_options_.title = settings_.name;
     try {
-      const Snapshot s = visible_snapshot();
+      // Copy the snapshot only when something is hidden: at 10^5 grains a copy per
+      // frame is megabytes.
+      std::optional<Snapshot> filtered;
+      if (!show_contacts_ || !show_walls_ || !show_rattlers_) filtered = visible_snapshot();
+      const Snapshot& s = filtered ? *filtered : frame_->snapshot;
       if (zoom_ != 1.0 || pan_x_ != 0.0 || pan_y_ != 0.0)
         renderer_.draw(s, render_options_, scene_w_, fb_h, current_view(scene_w_, fb_h));
       else

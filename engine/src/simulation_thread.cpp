@@ -141,7 +141,9 @@ void SimulationThread::publish() {
     f.snapshot = make_snapshot(w, SnapshotOptions{true, true});
     status_.done = experiment_->done();
     status_.nu = experiment_->nu();
-    status_.target_nu = experiment_->nu();
+    status_.target_nu = experiment_->settings().protocol.step_unit == StepUnit::PackingFraction
+                            ? experiment_->nu_of_grid(experiment_->protocol_state().grid_index)
+                            : experiment_->nu();
     status_.mean_kinetic_energy = w.mean_kinetic_energy();
     status_.relaxation_threshold = experiment_->settings().protocol.relaxation_threshold;
     status_.dt = w.settings().dt;
