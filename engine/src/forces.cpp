@@ -1,5 +1,6 @@
 #include "granular/forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace granular {
@@ -8,11 +9,14 @@ namespace {
 // One kernel, specialised at compile time for what the scene needs: a periodic y
 // axis, a dashpot at all (gamma = 0 skips it), the non-attractive clamp, and the
 // energy sums. The branch on the pair list is the only data-dependent one.
+//
+// It sums the pairs of free grains [i_begin, i_end) into fx, fy (zeroed by the
+// caller), so that threads can each take a range into a buffer of their own.
 template <bool PeriodicY, bool Damped, bool Clamp, bool Totals>
-ForceTotals kernel(State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
-                   const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy) {
+ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
+                   const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, int i_begin, int i_end, double* fx,
+                   double* fy) {
   ForceTotals t;
-  const int n_free = s.n_free;
   const double W = box.width, H = box.height;
   const double k = law.k_n, g = law.gamma_n;
   const int* start = list.start().data();
@@ -21,12 +25,8 @@ ForceTotals kernel(State& s, const Box& box, const NeighbourList& list, const Co
   const double* y = s.y.data();
   const double* rad = s.radius.data();
   const double* mass = s.mass.data();
-  double* fx = s.fx.data();
-  double* fy = s.fy.data();
-  s.fx.setZero();
-  s.fy.setZero();
 
-  for (int i = 0; i < n_free; ++i) {
+  for (int i = i_begin; i < i_end; ++i) {
     const double xi = x[i], yi = y[i], ri = rad[i], mi = mass[i];
     const double vxi = vx[i], vyi = vy[i];
     double fxi = 0.0, fyi = 0.0;
@@ -73,28 +73,81 @@ ForceTotals kernel(State& s, const Box& box, const NeighbourList& list, const Co
   return t;
 }
 
+struct Range {
+  int begin, end;
+  double* fx;
+  double* fy;
+};
+
 template <bool PeriodicY, bool Damped, bool Clamp>
-ForceTotals dispatch_totals(State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
-                            const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals) {
-  return totals ? kernel<PeriodicY, Damped, Clamp, true>(s, b, l, law, vx, vy)
-                : kernel<PeriodicY, Damped, Clamp, false>(s, b, l, law, vx, vy);
+ForceTotals dispatch_totals(const State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
+                            const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
+  return totals ? kernel<PeriodicY, Damped, Clamp, true>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy)
+                : kernel<PeriodicY, Damped, Clamp, false>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy);
 }
 
 template <bool PeriodicY>
-ForceTotals dispatch_law(State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
-                         const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals) {
-  if (law.gamma_n == 0.0) return dispatch_totals<PeriodicY, false, false>(s, b, l, law, vx, vy, totals);
-  if (law.non_attractive) return dispatch_totals<PeriodicY, true, true>(s, b, l, law, vx, vy, totals);
-  return dispatch_totals<PeriodicY, true, false>(s, b, l, law, vx, vy, totals);
+ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
+                         const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
+  if (law.gamma_n == 0.0) return dispatch_totals<PeriodicY, false, false>(s, b, l, law, vx, vy, totals, r);
+  if (law.non_attractive) return dispatch_totals<PeriodicY, true, true>(s, b, l, law, vx, vy, totals, r);
+  return dispatch_totals<PeriodicY, true, false>(s, b, l, law, vx, vy, totals, r);
+}
+
+ForceTotals dispatch(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
+                     const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
+  return box.periodic_y ? dispatch_law<true>(s, box, list, law, vx, vy, totals, r)
+                        : dispatch_law<false>(s, box, list, law, vx, vy, totals, r);
 }
 
 }  // namespace
 
+ForceWorkspace::ForceWorkspace(int threads) : pool(std::make_unique<ThreadPool>(std::max(1, threads))) {}
+ForceWorkspace::~ForceWorkspace() = default;
+
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
-                                   const Eigen::ArrayXd& vy, bool want_totals) {
-  return box.periodic_y ? dispatch_law<true>(s, box, list, law, vx, vy, want_totals)
-                        : dispatch_law<false>(s, box, list, law, vx, vy, want_totals);
+                                   const Eigen::ArrayXd& vy, bool want_totals, ForceWorkspace* workspace) {
+  s.fx.setZero();
+  s.fy.setZero();
+  const int threads = workspace ? workspace->pool->size() : 1;
+  if (threads == 1)
+    return dispatch(s, box, list, law, vx, vy, want_totals, Range{0, s.n_free, s.fx.data(), s.fy.data()});
+
+  // Thread 0 sums into the state, thread k > 0 into buffer k - 1; ranges of free
+  // grains hold equal numbers of listed pairs. Buffers are added in thread order.
+  ForceWorkspace& w = *workspace;
+  const int n = s.size();
+  w.fx.resize(threads - 1);
+  w.fy.resize(threads - 1);
+  w.totals.assign(threads, ForceTotals{});
+  std::vector<int> bounds(threads + 1, s.n_free);
+  bounds[0] = 0;
+  const auto& start = list.start();
+  for (int k = 1; k < threads; ++k) {
+    const long long target = static_cast<long long>(list.pair_count()) * k / threads;
+    bounds[k] = static_cast<int>(std::lower_bound(start.begin(), start.begin() + s.n_free + 1, target) - start.begin());
+    bounds[k] = std::clamp(bounds[k], bounds[k - 1], s.n_free);
+  }
+  w.pool->run([&](int k) {
+    double* fx = s.fx.data();
+    double* fy = s.fy.data();
+    if (k > 0) {
+      w.fx[k - 1].setZero(n);
+      w.fy[k - 1].setZero(n);
+      fx = w.fx[k - 1].data();
+      fy = w.fy[k - 1].data();
+    }
+    w.totals[k] = dispatch(s, box, list, law, vx, vy, want_totals, Range{bounds[k], bounds[k + 1], fx, fy});
+  });
+  ForceTotals t;
+  for (int k = 0; k < threads; ++k) {
+    if (k > 0) s.fx += w.fx[k - 1], s.fy += w.fy[k - 1];
+    t.potential += w.totals[k].potential;
+    t.dissipation += w.totals[k].dissipation;
+    t.contacts += w.totals[k].contacts;
+  }
+  return t;
 }
 
 std::vector<Contact> find_contacts(const State& s, const Box& box, const NeighbourList& list,

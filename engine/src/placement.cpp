@@ -9,6 +9,7 @@
 
 #include "granular/error.hpp"
 #include "granular/neighbour_list.hpp"
+#include "granular/spatial_order.hpp"
 
 namespace granular {
 
@@ -86,6 +87,7 @@ void place_grains(State& s, const Box& box, std::uint64_t seed) {
   }
   s.vx.head(n).setZero();
   s.vy.head(n).setZero();
+  sort_spatially(s, box);
 }
 
 }  // namespace granular

@@ -35,6 +35,7 @@ double wrap(double v, double period) {
 
 World::World(State s, Box box, WorldSettings settings)
     : s_(std::move(s)), box_(box), settings_(settings) {
+  if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
   list_.build(s_, box_, settings_.skin);
   totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
   last_dissipation_ = totals_.dissipation;
@@ -49,6 +50,7 @@ World::World(State s, Box box, WorldSettings settings)
 
 World::World(State s, Box box, WorldSettings settings, const Counters& restore)
     : s_(std::move(s)), box_(box), settings_(settings) {
+  if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
   list_.build(s_, box_, settings_.skin);
   const int n = s_.n_free;
   kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
@@ -103,10 +105,10 @@ void World::update_neighbours() {
 void World::compute_forces() {
   PhaseTimer timer(profile_.forces);
   if (settings_.damping == DampingVelocity::HalfStep) {
-    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger);
+    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
     return;
   }
-  totals_ = compute_contact_forces(s_, box_, list_, settings_.law, damp_vx_, damp_vy_, settings_.ledger);
+  totals_ = compute_contact_forces(s_, box_, list_, settings_.law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
 }
 
 // Second half of seed 1.2-1.3: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
@@ -122,7 +124,7 @@ void World::integrate_second_half() {
   s_.vy.head(n) += h * s_.fy.head(n) * s_.inv_mass.head(n);
   if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
-    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger);
+    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
     s_.vx.head(n) = half_vx_ + h * s_.fx.head(n) * s_.inv_mass.head(n);
     s_.vy.head(n) = half_vy_ + h * s_.fy.head(n) * s_.inv_mass.head(n);
   }

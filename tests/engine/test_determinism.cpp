@@ -50,7 +50,7 @@ std::uint64_t seed_hash_after(long long steps, long long slice) {
 
 // The value printed by this test's first run (engine at commit 1e6611e), confirmed
 // by a second run in a separate process.
-constexpr std::uint64_t kSeedHash20000 = 0x77812281f0390631ull;
+constexpr std::uint64_t kSeedHash20000 = 0x5614b3116ddcb90dull;  // after spatially sorted placement
 
 TEST(Determinism, SeedPresetStateHash) {
   const std::uint64_t a = seed_hash_after(20000, 20000);

@@ -238,7 +238,8 @@ TEST(Observables, MeasureCountsWallContactsOnce) {
 // nu_bulk over a real packing equals the sum of exact disk-band areas over the
 // band bulk_margin away from the walls' surfaces.
 TEST(Observables, BulkPackingFractionFromBandAreas) {
-  Experiment e(granular::load_preset("seed", {"protocol.nu_end=0.80"}));
+  // Jammed (nu = 0.88), so the grains are pressed against the rough walls.
+  Experiment e(granular::load_preset("seed", {"protocol.nu_end=0.88"}));
   while (!e.done()) e.advance(100000);
   const State& s = e.world().state();
   const granular::Box& box = e.world().box();
@@ -247,9 +248,14 @@ TEST(Observables, BulkPackingFractionFromBandAreas) {
   for (int i = 0; i < s.n_free; ++i) area += band_area_numeric(s.y[i], s.radius[i], a, b);
   const Measurement m = granular::measure(e.world(), 2.0);
   EXPECT_NEAR(m.nu_bulk, area / (box.width * (b - a)), 1e-12);
-  EXPECT_NEAR(m.nu, 0.80, 1e-12);
-  // The rough walls leave voids next to them: the bulk is denser than the average.
-  EXPECT_GT(m.nu_bulk, m.nu);
+  EXPECT_NEAR(m.nu, 0.88, 1e-12);
+  // A band reaching the wall rows' centre lines holds every grain whole (none
+  // reaches below a wall row's centre line, even nestled in a pocket), so the
+  // band areas add up to all the free grains' area. (Which of nu and nu_bulk is
+  // larger depends on the height convention: grains in the wall pockets count in
+  // nu but their pockets lie outside its height, so no ordering is asserted.)
+  const Measurement whole = granular::measure(e.world(), -box.wall_radius);
+  EXPECT_NEAR(whole.nu_bulk, m.nu * box.packing_height() / (box.y_top - box.y_bottom), 1e-12);
 }
 
 }  // namespace

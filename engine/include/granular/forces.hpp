@@ -1,9 +1,13 @@
 // Contact forces over the neighbour list (seed 1.1, Appendix B; physics.md).
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include "granular/contact_law.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/state.hpp"
+#include "granular/thread_pool.hpp"
 
 namespace granular {
 
@@ -15,12 +19,23 @@ struct ForceTotals {
   long long contacts = 0;
 };
 
+// Threads and buffers for a parallel force pass (WorldSettings::threads).
+struct ForceWorkspace {
+  explicit ForceWorkspace(int threads);
+  ~ForceWorkspace();
+  std::unique_ptr<ThreadPool> pool;
+  std::vector<Eigen::ArrayXd> fx, fy;  // one pair per thread after the first
+  std::vector<ForceTotals> totals;
+};
+
 // Overwrites s.fx, s.fy for every particle (walls too: their force is the wall
 // load). The dashpot sees the velocity (vx, vy), which the integrator chooses
-// (DampingVelocity); wall particles have velocity 0.
+// (DampingVelocity); wall particles have velocity 0. With a workspace of T > 1
+// threads the pass is split (deterministic for a given T).
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
-                                   const Eigen::ArrayXd& vy, bool want_totals);
+                                   const Eigen::ArrayXd& vy, bool want_totals,
+                                   ForceWorkspace* workspace = nullptr);
 
 // One touching pair, for observables and drawing.
 struct Contact {

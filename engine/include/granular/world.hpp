@@ -10,6 +10,7 @@
 //   observables (kinetic energy, energy ledger, divergence guard)
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "granular/contact_law.hpp"
@@ -45,6 +46,10 @@ struct WorldSettings {
   double skin = 0.3;           // Verlet-list skin, in x0
   bool ledger = true;          // energy sums in the force kernel (a few flops a contact)
   int containment_interval = 32;  // steps between wall-containment checks
+  // Threads for the force pass. With 1 the sums run in list order; with T > 1 each
+  // thread sums its share of grains into its own buffer and the buffers are added
+  // in thread order: deterministic for a given T, equal to 1 thread to round-off.
+  int threads = 1;
 };
 
 class World {
@@ -108,6 +113,7 @@ class World {
   Box box_;
   WorldSettings settings_;
   NeighbourList list_;
+  std::shared_ptr<ForceWorkspace> workspace_;  // threads > 1 only; shared by copies
   StepProfile profile_;
   EnergyLedger ledger_;
   WallLoad wall_load_;
