@@ -135,6 +135,9 @@ class GuiApp {
       run_script();
       glfwSwapBuffers(window_);
       ++frames_;
+      const auto now = std::chrono::steady_clock::now();
+      if (frames_ > 1) frame_seconds_.push_back(std::chrono::duration<double>(now - last_frame_).count());
+      last_frame_ = now;
     }
     glfwGetWindowSize(window_, &prefs_.window_width, &prefs_.window_height);
     prefs_.last_scene = scene_name_;
@@ -504,6 +507,20 @@ class GuiApp {
     }
   }
 
+  // Median frame time and rate, with the scene's size (the GUI's frame-rate benchmark).
+  void write_frame_times(const std::string& path) {
+    std::vector<double> t = frame_seconds_;
+    if (t.empty()) return;
+    std::sort(t.begin(), t.end());
+    const double median = t[t.size() / 2];
+    if (std::FILE* f = std::fopen(path.c_str(), "w")) {
+      std::fprintf(f, "grains,frames,median_frame_ms,fps,engine_steps_per_second\n%zu,%zu,%.3f,%.2f,%.4g\n",
+                   frame_ ? frame_->snapshot.x.size() : 0, t.size(), 1e3 * median, 1.0 / median,
+                   frame_ ? frame_->status.steps_per_second : 0.0);
+      std::fclose(f);
+    }
+  }
+
   void run_script() {
     using Clock = std::chrono::steady_clock;
     while (next_action_ < script_.size()) {
@@ -512,6 +529,10 @@ class GuiApp {
         if (!waiting_) waiting_ = true, wait_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.verb == "wait" ? a.number : 0)), wait_frames_ = frames_ + static_cast<long long>(a.verb == "frames" ? a.number : 0);
         if (Clock::now() < wait_until_ || frames_ < wait_frames_) return;
         waiting_ = false;
+      } else if (a.verb == "until_nu") {
+        if (!frame_ || (frame_->status.nu < a.number && !frame_->status.done)) return;
+      } else if (a.verb == "fps") {
+        write_frame_times(a.name);
       } else if (a.verb == "key") {
         press(a.name);
       } else if (a.verb == "set") {
@@ -555,6 +576,8 @@ class GuiApp {
   bool waiting_ = false;
   std::chrono::steady_clock::time_point wait_until_;
   long long wait_frames_ = 0, frames_ = 0;
+  std::vector<double> frame_seconds_;
+  std::chrono::steady_clock::time_point last_frame_;
   int exit_code_ = 0;
 };
 

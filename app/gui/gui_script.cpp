@@ -21,14 +21,14 @@ std::vector<ScriptAction> read_script(const std::string& path) {
     auto bad = [&](const char* why) {
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " + why + " in '" + line + "'");
     };
-    if (a.verb == "wait" || a.verb == "frames") {
+    if (a.verb == "wait" || a.verb == "frames" || a.verb == "until_nu") {
       if (!(words >> a.number) || a.number < 0) bad("expected a non-negative number");
-    } else if (a.verb == "key" || a.verb == "screenshot") {
+    } else if (a.verb == "key" || a.verb == "screenshot" || a.verb == "fps") {
       if (!(words >> a.name)) bad("expected a name");
     } else if (a.verb == "set") {
       if (!(words >> a.name >> a.number)) bad("expected a slider name and a number");
     } else if (a.verb != "quit") {
-      bad("unknown action (wait, frames, key, set, screenshot, quit)");
+      bad("unknown action (wait, frames, until_nu, key, set, screenshot, fps, quit)");
     }
     actions.push_back(a);
   }

@@ -4,7 +4,9 @@
 //   frames N              let N frames pass
 //   key NAME              press a shortcut: space (play/pause), s (single step), r (reset), p (screenshot)
 //   set NAME VALUE        move a slider: gamma, step, threshold, dt, speed
+//   until_nu NU           let the program run until the sweep's nu reaches NU
 //   screenshot PATH       save the window as PNG
+//   fps PATH              write the median frame time and rate so far (CSV) to PATH
 //   quit                  close the window, as the user would
 #pragma once
 
