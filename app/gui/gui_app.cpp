@@ -335,7 +335,7 @@ class GuiApp {
       if (ImGui::Checkbox("non-attractive clamp", &edit_.contact.non_attractive)) sim_->post(command::SetNonAttractive{edit_.contact.non_attractive});
     }
 
-    if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::CollapsingHeader("Scene")) {  // closed at first, so the plots fit a 900-pixel window
       const auto presets = preset_names();
       if (ImGui::BeginCombo("preset", scene_name_.c_str())) {
         for (const auto& p : presets)
@@ -362,7 +362,7 @@ class GuiApp {
       }
     }
 
-    if (ImGui::CollapsingHeader("Drawing", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::CollapsingHeader("Drawing")) {
       if (ImGui::BeginCombo("colour map", render_options_.colormap.c_str())) {
         for (const auto& n : render::colormap_names())
           if (ImGui::Selectable(n.c_str(), n == render_options_.colormap)) render_options_.colormap = n;
