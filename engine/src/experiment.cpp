@@ -48,6 +48,25 @@ void Experiment::init_limits() {
                   settings_.protocol.max_relax_steps, min_relax_steps_, 100 * min_relax_steps_);
     throw Error(ErrorKind::Scene, msg);
   }
+  if (settings_.protocol.relaxation == Relaxation::Fire) {
+    const double dt = world_->settings().dt;
+    fire_ = std::make_unique<FireRelaxation>(settings_.protocol.fire, dt);
+    // FIRE runs on the springs alone (fire.hpp), so its step is bounded by the
+    // scene's stability bound at gamma_n = 0 (scene_builder.hpp).
+    const double bound = stability_bound(world_->settings().law.k_n, 0.0, stability_.m_ij_min);
+    if (!(fire_->dt_max() < bound)) {
+      char msg[512];
+      std::snprintf(msg, sizeof msg,
+                    "protocol.fire.dt_max_factor = %.6g: FIRE's largest step, %.6g x dt = %.6g, must stay below "
+                    "the stability bound without the dashpot, %.6g, of the smallest pair (use dt_max_factor below "
+                    "%.6g, or a smaller time.dt / time.dt_fraction)",
+                    settings_.protocol.fire.dt_max_factor, settings_.protocol.fire.dt_max_factor, fire_->dt_max(),
+                    bound, bound / dt);
+      throw Error(ErrorKind::Scene, msg);
+    }
+    // After a live change of dt (GUI) dt_max_factor dt may reach the bound: cap it.
+    fire_dt_cap_ = 0.999 * bound;
+  }
 }
 
 double Experiment::nu() const { return free_area_ / world_->box().area(); }
@@ -63,13 +82,29 @@ bool Experiment::relaxed() const {
   // gas to relax through rare collisions took over 90% of a sweep; the first state
   // at nu_start is relaxed to the threshold like every measured one.
   if (settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index < 0) return true;
-  return world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold;
+  if (!(world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold)) return false;
+  // FIRE: its reset zeroes every velocity, so after one the state is not called
+  // relaxed before the slowest contact could act again, as after a wall jump (fire.hpp).
+  if (fire_active())
+    return fire_->time_since_reset() >= stability_.t_col_heaviest && fire_->forces_balanced(*world_);
+  return true;
+}
+
+bool Experiment::fire_active() const {
+  // Never on the approach to nu_start (k < 0): it is not relaxed, only compressed.
+  return fire_ && (settings_.protocol.step_unit != StepUnit::PackingFraction || protocol_.grid_index >= 0);
 }
 
 std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedObserver& observer) {
   std::vector<Measurement> out;
   for (long long i = 0; i < max_steps && !protocol_.done; ++i) {
-    world_->step();
+    const bool fire = fire_active();
+    if (fire) {
+      fire_->step(*world_);  // FIRE's dt, the dashpot suspended
+    } else {
+      world_->set_dashpot_suspended(false);
+      world_->step();
+    }
     ++protocol_.relax_steps;
     if (relaxed()) {
       on_relaxed(out, observer);
@@ -82,6 +117,8 @@ std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedO
                     settings_.protocol.max_relax_steps, nu(), world_->mean_kinetic_energy(),
                     settings_.protocol.relaxation_threshold);
       throw Error(ErrorKind::Relaxation, msg);
+    } else if (fire) {
+      fire_->update(*world_);  // Bitzek's F1 - F4 after the convergence check
     }
   }
   return out;
@@ -113,6 +150,7 @@ void Experiment::compress() {
   const ProtocolSettings& p = settings_.protocol;
   const Box& box = world_->box();
   protocol_.relax_steps = 0;
+  if (fire_) fire_->restart(world_->settings().dt, fire_dt_cap_);  // a new minimisation after each move
   if (p.step_unit == StepUnit::PackingFraction) {
     ++protocol_.grid_index;
     const double nu_k = nu_of_grid(protocol_.grid_index);

@@ -25,9 +25,25 @@ double free_area(const State& s) {
 
 }  // namespace
 
-double stability_bound(double k_n, double gamma_n, double m_ij_min) {
-  const double spring = 2.0 * std::sqrt(m_ij_min / k_n);
-  return gamma_n > 0.0 ? std::min(spring, 1.0 / gamma_n) : spring;
+namespace {
+double dashpot_limit(DampingVelocity damping) {
+  return damping == DampingVelocity::Predicted ? kDashpotLimitPredicted : kDashpotLimitHalfStep;
+}
+}  // namespace
+
+// (dt / dt_s)^2 + gamma_n dt / g = 1 solved for dt > 0 (scene_builder.hpp), in
+// the form that does not cancel: dt = 2 / (b + sqrt(b^2 + 4 a)), a = 1 / dt_s^2,
+// b = gamma_n / g.
+double stability_bound(double k_n, double gamma_n, double m_ij_min, DampingVelocity damping) {
+  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
+  const double a = 1.0 / (dt_s * dt_s), b = std::max(gamma_n, 0.0) / dashpot_limit(damping);
+  return 2.0 / (b + std::sqrt(b * b + 4.0 * a));
+}
+
+double stability_gamma_bound(double k_n, double dt, double m_ij_min, DampingVelocity damping) {
+  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
+  const double r = dt / dt_s;
+  return r < 1.0 ? dashpot_limit(damping) * (1.0 - r * r) / dt : 0.0;
 }
 
 InitialScene build_scene(const Settings& settings) {
@@ -135,9 +151,29 @@ InitialScene build_scene(const Settings& settings) {
   st.t_col_smallest = collision_time(law.k_n, law.gamma_n, st.m_ij_min);
   st.t_col_heaviest = collision_time(law.k_n, law.gamma_n, st.m_ij_max);
   st.dt = settings.time.dt > 0.0 ? settings.time.dt : settings.time.dt_fraction * st.t_col_smallest;
-  st.dt_max = stability_bound(law.k_n, law.gamma_n, st.m_ij_min);
-  if (st.dt >= st.dt_max)
-    problems.push_back(fmt("time.dt = %.6g cannot be stable: the smallest pair (reduced mass %.6g) needs dt < %.6g (2 sqrt(m_ij/k_n), and 1/gamma_n for the dashpot); use time.dt <= %.6g or time.dt_fraction = 0.02.", st.dt, st.m_ij_min, st.dt_max, 0.1 * st.t_col_smallest));
+  const DampingVelocity damping = settings.time.damping_velocity;
+  st.pair_bound = 2.0 * std::sqrt(st.m_ij_min / law.k_n);
+  st.dt_max = stability_bound(law.k_n, law.gamma_n, st.m_ij_min, damping);
+  st.gamma_max = stability_gamma_bound(law.k_n, st.dt, st.m_ij_min, damping);
+  if (!(st.dt < st.dt_max)) {
+    char buf[1024];
+    int len = std::snprintf(
+        buf, sizeof buf,
+        "time.dt = %.6g cannot be stable: with contact.gamma_n = %.6g and time.damping_velocity = \"%s\", "
+        "the stability bound is dt < %.6g. It comes from the smallest pair (reduced mass %.6g; one isolated "
+        "pair needs dt < 2 sqrt(m_ij/k_n) = %.6g), measured in dense packings, where a grain with several "
+        "contacts is stiffer: integration breaks above 0.6 x 2 sqrt(m_ij/k_n) undamped, above gamma_n dt = %.3g "
+        "for this dashpot, and earlier when both act; the bound keeps a margin of 1.5 to 2 below what was "
+        "measured (bench_stability): use time.dt <= %.4g "
+        "(time.dt_fraction <= %.3g%s)",
+        st.dt, law.gamma_n, to_string(damping), st.dt_max, st.m_ij_min, st.pair_bound,
+        damping == DampingVelocity::Predicted ? 0.36 : 0.72, 0.999 * st.dt_max, 0.999 * st.dt_max / st.t_col_smallest,
+        0.02 * st.t_col_smallest < st.dt_max ? "; the default 0.02 resolves collisions well" : "");
+    if (st.gamma_max > 0.0 && law.gamma_n > st.gamma_max && len > 0 && len < static_cast<int>(sizeof buf))
+      len += std::snprintf(buf + len, sizeof buf - len, ", or contact.gamma_n <= %.4g at this dt", 0.999 * st.gamma_max);
+    if (len > 0 && len < static_cast<int>(sizeof buf)) std::snprintf(buf + len, sizeof buf - len, ".");
+    problems.push_back(buf);
+  }
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
 
   if (st.dt > 0.1 * st.t_col_smallest)
@@ -154,6 +190,15 @@ InitialScene build_scene(const Settings& settings) {
   }
   if (law.gamma_n == 0.0)
     scene.warnings.push_back("contact.gamma_n = 0: nothing dissipates energy, so relaxation to protocol.relaxation_threshold can only end by protocol.max_relax_steps (an error). Use gamma_n = 0 for energy-conservation checks, not for sweeps.");
+  // Undamped, velocity Verlet heats a packing whose contacts open and close, at a
+  // rate that grows steeply with dt (bench_stability --long, seed preset at
+  // nu = 0.85 heated to E_k = 1e-3 a grain; multiples of 2 sqrt(m_ij,min/k_n)):
+  // +0.5% in 10^7 steps at the presets' 0.032 x, +0.3% per 10^6 steps at 0.05 x,
+  // +2% per 10^6 at 0.1 x and +32% by 8.5 10^6 steps (where the run-time guard
+  // stops it), doubled within 7 10^5 steps at 0.2 x and 2 10^4 at 0.4 x (the bound).
+  // Any dashpot outweighs it.
+  if (law.gamma_n == 0.0 && st.dt > 0.05 * st.pair_bound)
+    scene.warnings.push_back(fmt("time.dt = %.6g with contact.gamma_n = 0: stable, but velocity Verlet slowly heats a packing whose contacts open and close at this step (at 0.1 x 2 sqrt(m_ij/k_n) = %.6g a dense packing gains 2%% per 10^6 steps, faster as it heats, and the run stops as diverged once the energy has risen by a third); for long energy-conservation runs use time.dt <= %.4g (0.05 x 2 sqrt(m_ij/k_n)).", st.dt, 0.1 * st.pair_bound, 0.05 * st.pair_bound));
 
   scene.world.law = law;
   scene.world.dt = st.dt;

@@ -260,6 +260,18 @@ const std::vector<KeySpec>& schema() {
     k.push_back(make_int("protocol.max_relax_steps",
                          [](Settings& s) -> long long& { return s.protocol.max_relax_steps; },
                          "an integer in [1, 9223372036854775807]"));
+    k.push_back(make_enum("protocol.relaxation", [](Settings& s) -> Relaxation& { return s.protocol.relaxation; }));
+    k.push_back(make_int("protocol.fire.n_min", [](Settings& s) -> int& { return s.protocol.fire.n_min; },
+                         "an integer in [0, 2147483647]"));
+    k.push_back(float_key("protocol.fire.f_inc", [](Settings& s) -> double& { return s.protocol.fire.f_inc; }));
+    k.push_back(float_key("protocol.fire.f_dec", [](Settings& s) -> double& { return s.protocol.fire.f_dec; }));
+    k.push_back(float_key("protocol.fire.alpha_start",
+                          [](Settings& s) -> double& { return s.protocol.fire.alpha_start; }));
+    k.push_back(float_key("protocol.fire.f_alpha", [](Settings& s) -> double& { return s.protocol.fire.f_alpha; }));
+    k.push_back(float_key("protocol.fire.dt_max_factor",
+                          [](Settings& s) -> double& { return s.protocol.fire.dt_max_factor; }));
+    k.push_back(float_key("protocol.fire.force_tolerance",
+                          [](Settings& s) -> double& { return s.protocol.fire.force_tolerance; }));
     k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
     k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
     return k;
@@ -269,7 +281,7 @@ const std::vector<KeySpec>& schema() {
 
 const std::vector<std::string>& table_names() {
   static const std::vector<std::string> t = {"box", "grains", "grains.radii", "contact",
-                                             "time", "protocol", "output"};
+                                             "time", "protocol", "protocol.fire", "output"};
   return t;
 }
 

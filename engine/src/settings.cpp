@@ -52,6 +52,14 @@ const char* to_string(MassRule m) {
   return "unknown";
 }
 
+const char* to_string(Relaxation r) {
+  switch (r) {
+    case Relaxation::Dashpot: return "dashpot";
+    case Relaxation::Fire: return "fire";
+  }
+  return "unknown";
+}
+
 namespace {
 
 std::string num(double v) {
@@ -106,6 +114,32 @@ class Checker {
 constexpr int kMaxGrains = 10'000'000;
 
 }  // namespace
+
+std::vector<std::string> FireParameters::validate() const {
+  std::vector<std::string> problems;
+  Checker c(problems);
+  const FireParameters d;  // Bitzek et al.'s values, quoted in the fixes
+  const std::string bitzek = "Bitzek et al. use ";
+  if (n_min < 0)
+    c.fail("protocol.fire.n_min", static_cast<long long>(n_min), "an integer >= 0",
+           bitzek + num(static_cast<long long>(d.n_min)));
+  if (!(std::isfinite(f_inc) && f_inc > 1.0 && f_inc <= 2.0))
+    c.fail("protocol.fire.f_inc", f_inc, "a finite number in (1, 2]: the factor dt grows by",
+           bitzek + num(d.f_inc));
+  c.in_open("protocol.fire.f_dec", f_dec, 0.0, 1.0, "the factor dt is cut by after an uphill step; " + bitzek +
+                                                          num(d.f_dec));
+  c.in_open("protocol.fire.alpha_start", alpha_start, 0.0, 1.0,
+            "the velocity mixing after a reset; " + bitzek + num(d.alpha_start));
+  c.in_open_closed("protocol.fire.f_alpha", f_alpha, 0.0, 1.0,
+                   "the factor the mixing decays by; " + bitzek + num(d.f_alpha));
+  if (!(std::isfinite(dt_max_factor) && dt_max_factor >= 1.0))
+    c.fail("protocol.fire.dt_max_factor", dt_max_factor, "a finite number >= 1 (dt_max in units of the scene's dt)",
+           bitzek + "10; it must also keep dt_max below the stability bound");
+  c.non_negative("protocol.fire.force_tolerance", force_tolerance,
+                 "0 turns the force criterion off; otherwise the largest net force on a free grain "
+                 "a relaxed state may keep, in k_n x0");
+  return problems;
+}
 
 std::vector<std::string> Settings::validate() const {
   std::vector<std::string> problems;
@@ -190,6 +224,9 @@ std::vector<std::string> Settings::validate() const {
     c.add("protocol.mode has an unknown value: must be \"jump\" or \"affine\"");
   if (protocol.step_unit != StepUnit::PackingFraction && protocol.step_unit != StepUnit::WallDisplacement)
     c.add("protocol.step_unit has an unknown value: must be \"nu\" or \"displacement\"");
+  if (protocol.relaxation != Relaxation::Dashpot && protocol.relaxation != Relaxation::Fire)
+    c.add("protocol.relaxation has an unknown value: must be \"dashpot\" or \"fire\"");
+  for (auto& p : protocol.fire.validate()) c.add(std::move(p));
   if (box.boundary == Boundary::Periodic && !nu_unit)
     c.add(std::string("protocol.step_unit = \"") + to_string(protocol.step_unit) +
           "\": a periodic box (box.boundary = \"periodic\") has no wall to displace, so it is "

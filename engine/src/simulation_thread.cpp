@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "granular/error.hpp"
+#include "granular/scene_builder.hpp"
 
 namespace granular {
 namespace {
@@ -62,6 +63,12 @@ const Frame* SimulationThread::acquire() {
   return &buffers_[front_];
 }
 
+double SimulationThread::current_dt_max() const {
+  const World& w = experiment_->world();
+  return stability_bound(w.settings().law.k_n, w.settings().law.gamma_n, experiment_->stability().m_ij_min,
+                         w.settings().damping);
+}
+
 void SimulationThread::fail(const std::string& message) {
   status_.running = false;
   status_.message = message + "\nThe simulation is paused. Change the setting named above, or press Reset.";
@@ -97,11 +104,13 @@ void SimulationThread::apply(const Command& c) {
           },
           [&](const command::SetGamma& g) {
             if (!experiment_) return;
-            const double dt = experiment_->world().settings().dt;
-            if (!(g.gamma_n >= 0.0) || !std::isfinite(g.gamma_n) || g.gamma_n * dt >= 1.0)
-              return fail(format("contact.gamma_n = %.6g refused: it must be >= 0 and below 1/dt = %.6g "
-                                 "for the dashpot to stay stable.",
-                                 g.gamma_n, 1.0 / dt));
+            const World& w = experiment_->world();
+            const double gamma_max = stability_gamma_bound(w.settings().law.k_n, w.settings().dt,
+                                                           experiment_->stability().m_ij_min, w.settings().damping);
+            if (!(g.gamma_n >= 0.0) || !std::isfinite(g.gamma_n) || g.gamma_n >= gamma_max)
+              return fail(format("contact.gamma_n = %.6g refused: with dt = %.6g the dashpot stays stable "
+                                 "only below gamma_n = %.6g (scene validation's bound); lower dt first.",
+                                 g.gamma_n, w.settings().dt, gamma_max));
             experiment_->world().set_gamma(g.gamma_n);
           },
           [&](const command::SetNonAttractive& n) {
@@ -109,10 +118,10 @@ void SimulationThread::apply(const Command& c) {
           },
           [&](const command::SetDt& d) {
             if (!experiment_) return;
-            const double dt_max = experiment_->stability().dt_max;
+            const double dt_max = current_dt_max();  // for the gamma and scheme running now
             if (!(d.dt > 0.0) || !(d.dt < dt_max))
               return fail(format("time.dt = %.6g refused: it must be positive and below the stability "
-                                 "bound %.6g of the smallest pair.",
+                                 "bound %.6g for the smallest pair and the present gamma_n.",
                                  d.dt, dt_max));
             experiment_->world().set_dt(d.dt);
           },
@@ -147,7 +156,7 @@ void SimulationThread::publish() {
     status_.mean_kinetic_energy = w.mean_kinetic_energy();
     status_.relaxation_threshold = experiment_->settings().protocol.relaxation_threshold;
     status_.dt = w.settings().dt;
-    status_.dt_max = experiment_->stability().dt_max;
+    status_.dt_max = current_dt_max();
     status_.gamma_n = w.settings().law.gamma_n;
     status_.compression_step = experiment_->settings().protocol.step;
     status_.steps = w.steps();

@@ -1,11 +1,13 @@
 #include "granular/world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "granular/error.hpp"
+#include "granular/scene_builder.hpp"
 
 namespace granular {
 namespace {
@@ -63,14 +65,17 @@ World::World(State s, Box box, WorldSettings settings, const Counters& restore)
   totals_.dissipation = last_dissipation_;
 }
 
-void World::step() {
+void World::step() { step(settings_.dt); }
+
+void World::step(double dt) {
+  step_dt_ = dt;
   integrate_first_half();
   update_neighbours();
   compute_forces();
   integrate_second_half();
   update_walls();
   update_observables();
-  time_ += settings_.dt;
+  time_ += step_dt_;
   ++steps_;
   ++profile_.steps;
 }
@@ -80,7 +85,7 @@ void World::step() {
 void World::integrate_first_half() {
   PhaseTimer timer(profile_.integrate);
   const int n = s_.n_free;
-  const double h = 0.5 * settings_.dt, dt = settings_.dt;
+  const double h = 0.5 * step_dt_, dt = step_dt_;
   if (settings_.damping != DampingVelocity::HalfStep) {
     // The predicted velocity v(t) + a(t) dt needs a(t), which is still in f.
     // Walls keep velocity 0 in the tail of these arrays.
@@ -104,25 +109,27 @@ void World::update_neighbours() {
 
 void World::compute_forces() {
   PhaseTimer timer(profile_.forces);
+  ContactLaw law = settings_.law;
+  if (dashpot_suspended_) law.gamma_n = 0.0;  // set_dashpot_suspended: the springs alone
   if (settings_.damping == DampingVelocity::HalfStep) {
-    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
+    totals_ = compute_contact_forces(s_, box_, list_, law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
     return;
   }
-  totals_ = compute_contact_forces(s_, box_, list_, settings_.law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
+  totals_ = compute_contact_forces(s_, box_, list_, law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
 }
 
 // Second half of seed 1.2-1.3: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
 void World::integrate_second_half() {
   PhaseTimer timer(profile_.integrate);
   const int n = s_.n_free;
-  const double h = 0.5 * settings_.dt;
+  const double h = 0.5 * step_dt_;
   if (settings_.damping == DampingVelocity::Corrected) {
     half_vx_ = s_.vx.head(n);
     half_vy_ = s_.vy.head(n);
   }
   s_.vx.head(n) += h * s_.fx.head(n) * s_.inv_mass.head(n);
   s_.vy.head(n) += h * s_.fy.head(n) * s_.inv_mass.head(n);
-  if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0) {
+  if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0 && !dashpot_suspended_) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
     totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
     s_.vx.head(n) = half_vx_ + h * s_.fx.head(n) * s_.inv_mass.head(n);
@@ -130,20 +137,96 @@ void World::integrate_second_half() {
   }
 }
 
+// The divergence guard, part 1: grains through a wall (physics.md, Boundaries).
+//
+// A free grain whose centre is past a wall row's centre line has gone through
+// the wall. It is caught on the step it crosses, at no per-step cost: between two
+// builds of the Verlet list no grain moves more than skin/2 from where it was at
+// the build (needs_rebuild), so a grain farther than one skin from both rows when
+// the guard last looked during this list's life cannot have reached a row. At
+// each build the guard keeps the few grains within one skin of a row (in a normal
+// packing none: a grain resting on the rough wall sits more than 0.5 above its
+// row) and checks those every step. A full check every containment_interval steps
+// (a vectorised min and max of y) stays as a backstop that does not rely on the
+// list's rebuild rule. Moves of the top row are noted for the message.
 void World::update_walls() {
   if (box_.periodic_y) return;  // no wall code in a periodic box
   PhaseTimer timer(profile_.walls);
   wall_load_ = granular::wall_load(s_);
-  if (settings_.containment_interval > 0 && steps_ % settings_.containment_interval == 0) {
-    for (int i = 0; i < s_.n_free; ++i) {
-      if (s_.y[i] < box_.y_bottom)
-        diverged("went through the bottom wall (y = " + std::to_string(s_.y[i]) + ")", i);
-      if (s_.y[i] > box_.y_top)
-        diverged("went through the top wall (y = " + std::to_string(s_.y[i]) + ")", i);
-    }
+  if (!guard_.walls_seen) {
+    guard_.walls_seen = true;
+    guard_.y_top_seen = box_.y_top;
+  } else if (box_.y_top != guard_.y_top_seen) {
+    guard_.last_jump = guard_.y_top_seen - box_.y_top;
+    guard_.last_jump_step = steps_;
+    guard_.y_top_seen = box_.y_top;
   }
+  if (settings_.containment_interval <= 0) return;
+  const double yb = box_.y_bottom, yt = box_.y_top;
+  auto check = [&](int i) {
+    if (!(s_.y[i] < yb) && !(s_.y[i] > yt)) return;
+    const bool top = s_.y[i] > yt;
+    char what[512];
+    int len = std::snprintf(what, sizeof what, "went through the %s wall (y = %.6g, past the centre line of its row at %.6g)",
+                            top ? "top" : "bottom", s_.y[i], top ? yt : yb);
+    if (guard_.last_jump_step >= 0 && guard_.last_jump > 0.0 && len > 0 && len < static_cast<int>(sizeof what))
+      std::snprintf(what + len, sizeof what - len,
+                    "; the top wall moved down by %.4g (%.3g of the smallest grain's radius) before step %lld: "
+                    "if that is the cause, use a smaller protocol.step or protocol.mode = \"affine\"",
+                    guard_.last_jump, guard_.last_jump / s_.radius.head(s_.n_free).minCoeff(),
+                    guard_.last_jump_step + 1);
+    diverged(what, i);
+  };
+  const int n = s_.n_free;
+  if (list_.builds() != guard_.builds_seen) {
+    // One pass per build: the grains within one skin of a row (a grain past a
+    // row is among them).
+    const double margin = list_.skin();
+    guard_.near_wall.clear();
+    for (int i = 0; i < n; ++i)
+      if (s_.y[i] - yb < margin || yt - s_.y[i] < margin) guard_.near_wall.push_back(i);
+    guard_.builds_seen = list_.builds();
+  } else if (steps_ % settings_.containment_interval == 0 && n > 0 &&
+             (s_.y.head(n).minCoeff() < yb || s_.y.head(n).maxCoeff() > yt)) {
+    for (int i = 0; i < n; ++i) check(i);  // the backstop found one: name it
+  }
+  for (int i : guard_.near_wall) check(i);
 }
 
+// The divergence guard, part 2: NaN (every step), and runaway energy against the
+// energy ledger (every step, with the ledger on).
+//
+// The ledger books every energy input as work, and work is done only by external
+// moves (wall jumps, affine steps); between moves the dashpots only take energy
+// out. So after a move that leaves the grains with E_ref, exact dynamics has
+// E = E_k + E_p falling, and E + D = E_ref, D the energy dissipated since. Two
+// checks follow, each a few flops a step:
+//  (a) E > (1 + tol) E_min + floor, E_min the least E since the move: energy that
+//      rises without work. tol = 8 (omega0 dt)^2 within [0.1, 0.5], omega0 =
+//      sqrt(k_n / m_ij,min) of the stiffest pair, is velocity Verlet's bounded
+//      error with a wide margin: E differs from the conserved shadow energy by
+//      (omega dt)^2 / 4 of the energy in a mode of frequency omega, and the
+//      Conservation tests see |E - E0| / E0 < 0.6 (omega0 dt)^2. The cap, 0.5,
+//      covers the stiffest mode at the largest dt scene validation accepts:
+//      omega_max dt < 2 x 0.4 / 0.79 = 1.0 there (stability_bound), so that
+//      mode's energy error is below a quarter of its energy. With gamma_n > 0, whole
+//      preset sweeps at that dt never see E rise above E_min at all
+//      (bench_stability); undamped runs heat slowly at a large dt (see
+//      scene_builder.cpp's warning), which (a) reports once it is past tol.
+//  (b) E + D > 2 E_ref + floor: the ledger's residual since the move exceeds all
+//      the energy the move left. Just past the damped bound a stiff mode and the
+//      half-step dashpot can settle into a cycle that holds E level within 0.2%
+//      while the dashpot books more than E every few hundred steps, energy the
+//      integrator makes up; (a) alone misses that. The half-step dashpot's error is
+//      a fraction beta dt < 1 of what it dissipates (measured: under 0.1 beta dt
+//      over cycles of compression, bench_stability --long), so a stable run stays
+//      far below.
+// The floor, 1e-9 (N + 1), is round-off. The guard's first form allowed twice the
+// total work done since the start; after a sweep that is hundreds of times the
+// energy left in a relaxed packing, and an unstable mode grew that far before it
+// was reported, or never within thousands of steps (bench_stability). A
+// kinetic-energy check per grain could not fire earlier than (a): no grain's E_k
+// exceeds E.
 void World::update_observables() {
   PhaseTimer timer(profile_.observables);
   const int n = s_.n_free;
@@ -159,38 +242,98 @@ void World::update_observables() {
     diverged("has a non-finite position or velocity (NaN)", bad);
   }
   if (!settings_.ledger) return;
+  // The ledger still holds the energies before this step: after a move, what the
+  // move left (a move books its work, and nothing else does).
+  if (!guard_.primed || ledger_.external_work != guard_.work_seen) {
+    if (!guard_.primed) {
+      double m_ij_min = 0.0, m_ij_max = 0.0;
+      reduced_mass_range(s_, m_ij_min, m_ij_max);
+      guard_.omega0 = std::sqrt(settings_.law.k_n / m_ij_min);
+    }
+    guard_.primed = true;
+    guard_.energy_ref = guard_.energy_min = ledger_.total();
+    guard_.dissipated_ref = ledger_.dissipated;
+    guard_.work_seen = ledger_.external_work;
+  }
   ledger_.kinetic = kinetic_;
   ledger_.potential = totals_.potential;
-  ledger_.dissipated += 0.5 * settings_.dt * (last_dissipation_ + totals_.dissipation);
+  ledger_.dissipated += 0.5 * step_dt_ * (last_dissipation_ + totals_.dissipation);
   last_dissipation_ = totals_.dissipation;
-  // Energy can only come from the walls' work: more than twice that (plus a
-  // floor for round-off) means the integration is unstable.
-  const double budget = 2.0 * (ledger_.initial + ledger_.external_work) + 1e-9 * (n + 1);
-  if (ledger_.total() > budget) {
+  const double e = ledger_.total();
+  const double w = guard_.omega0 * step_dt_;
+  const double tol = std::clamp(8.0 * w * w, 0.1, 0.5);
+  const double floor = 1e-9 * (n + 1);
+  const double taken = ledger_.dissipated - guard_.dissipated_ref;
+  const bool rising = e > (1.0 + tol) * guard_.energy_min + floor;
+  const bool unbooked = e + taken > 2.0 * guard_.energy_ref + floor;
+  if (rising || unbooked) {
     int fastest = 0;
     double vmax = -1.0;
     for (int i = 0; i < n; ++i) {
       const double v2 = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
       if (v2 > vmax) vmax = v2, fastest = i;
     }
-    char what[256];
-    std::snprintf(what, sizeof what,
-                  "is the fastest (|v| = %.3g) while the total energy %.6g exceeds twice the work "
-                  "done on the grains (%.6g): runaway energy",
-                  std::sqrt(vmax), ledger_.total(), ledger_.initial + ledger_.external_work);
+    char what[512];
+    if (rising)
+      std::snprintf(what, sizeof what,
+                    "is the fastest (|v| = %.3g) while the energy E_k + E_p = %.6g exceeds the energy ledger's "
+                    "budget %.6g, %.3g times the least energy since the last wall move (%.6g; no work was done "
+                    "since, and the dashpots only take energy): runaway energy",
+                    std::sqrt(vmax), e, (1.0 + tol) * guard_.energy_min + floor, 1.0 + tol, guard_.energy_min);
+    else
+      std::snprintf(what, sizeof what,
+                    "is the fastest (|v| = %.3g) while the energy ledger does not balance: E_k + E_p = %.6g plus "
+                    "%.6g dissipated since the last wall move exceeds twice the %.6g the move left (residual "
+                    "%.6g): runaway energy",
+                    std::sqrt(vmax), e, taken, guard_.energy_ref, e + taken - guard_.energy_ref);
     diverged(what, fastest);
   }
+  guard_.energy_min = std::min(guard_.energy_min, e);
 }
 
+// Every divergence message names the step, the time, the grain, what went wrong
+// with its values, and a time step to try: half the current one, and at most half
+// the scene's stability bound (scene_builder.hpp), with gamma_n's own limit when
+// the dashpot is past it.
 void World::diverged(const std::string& what, int grain) const {
-  char msg[768];
+  const ContactLaw& law = settings_.law;
+  double m_ij_min = 0.0, m_ij_max = 0.0;
+  reduced_mass_range(s_, m_ij_min, m_ij_max);
+  const double dt = settings_.dt;
+  const double bound = stability_bound(law.k_n, law.gamma_n, m_ij_min, settings_.damping);
+  const double gamma_max = stability_gamma_bound(law.k_n, dt, m_ij_min, settings_.damping);
+  const double t_col = collision_time(law.k_n, law.gamma_n, m_ij_min);
+  const bool dt_ok = std::isfinite(dt) && dt > 0.0;
+  const double suggest = dt_ok ? std::min(0.5 * dt, 0.5 * bound) : 0.5 * bound;
+  char step_dt[64] = "";
+  if (step_dt_ != dt) std::snprintf(step_dt, sizeof step_dt, " (this step: %.6g)", step_dt_);
+  char gamma[160] = "";
+  if (law.gamma_n > gamma_max && gamma_max > 0.0)
+    std::snprintf(gamma, sizeof gamma, ", or contact.gamma_n <= %.4g (gamma_n dt = %.3g is past the dashpot's limit)",
+                  0.999 * gamma_max, law.gamma_n * dt);
+  char msg[2048];
   std::snprintf(msg, sizeof msg,
-                "step %lld (t = %.6g): grain %d %s. The integration is unstable: time.dt = %.6g is "
-                "too large for this scene (or the compression step too big); try time.dt = %.6g "
-                "(or time.dt_fraction halved), or a smaller protocol.step.",
-                steps_ + 1, time_ + settings_.dt, grain, what.c_str(), settings_.dt,
-                0.5 * settings_.dt);
+                "step %lld (t = %.6g): grain %d %s. The integration is unstable: time.dt = %.6g%s is %s this scene's "
+                "stability bound %.6g (%.3g of it; smallest pair: reduced mass %.4g, t_col = %.4g); try "
+                "time.dt = %.4g (time.dt_fraction = %.3g)%s, or a smaller protocol.step.",
+                steps_ + 1, time_ + step_dt_, grain, what.c_str(), dt, step_dt,
+                !dt_ok ? "not a step for" : dt >= bound ? "above" : "below",
+                bound, dt / bound, m_ij_min, t_col, suggest, suggest / t_col, gamma);
   throw Error(ErrorKind::Divergence, msg);
+}
+
+void World::blend_velocities(double a, double b) {
+  const int n = s_.n_free;
+  const double before = kinetic_;
+  s_.vx.head(n) = a * s_.vx.head(n) + b * s_.fx.head(n) * s_.inv_mass.head(n);
+  s_.vy.head(n) = a * s_.vy.head(n) + b * s_.fy.head(n) * s_.inv_mass.head(n);
+  kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
+  if (!settings_.ledger) return;
+  // Not work done by a force in the model: energy taken out of the grains (FIRE's
+  // mass-weighted mixing never raises the kinetic energy, its reset zeroes it),
+  // booked with the dashpots'.
+  ledger_.dissipated += before - kinetic_;
+  ledger_.kinetic = kinetic_;
 }
 
 void World::refresh_after_move() {

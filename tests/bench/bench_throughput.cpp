@@ -3,7 +3,7 @@
 // steps per second, the time of each phase of the step, and memory per particle.
 //
 //   bench_throughput [--csv PATH] [--sizes 1000,10000,...] [--threads 1,2]
-//                    [--work PARTICLE_STEPS] [--repeats R]
+//                    [--work PARTICLE_STEPS] [--repeats R] [--skin S] [--no-ledger]
 //
 // Each measurement runs about --work particle-steps (default 2e8) after a short
 // warm-up, from the same start, R times; the median is reported. The grains get
@@ -47,15 +47,19 @@ int main(int argc, char** argv) {
   std::vector<long long> sizes{1000, 10000, 100000, 1000000}, threads{1, 2};
   double work = 2e8;
   int repeats = 3;
+  double skin = -1;      // the scene's (0.3) unless given
+  bool ledger = true;    // --no-ledger: no energy sums, as LAMMPS's gran/hooke
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) sizes = parse_list(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = parse_list(argv[++i]);
     else if (!std::strcmp(argv[i], "--work") && i + 1 < argc) work = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--skin") && i + 1 < argc) skin = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-ledger")) ledger = false;
     else {
       std::fprintf(stderr, "usage: bench_throughput [--csv PATH] [--sizes N,N,...] [--threads T,T,...] "
-                           "[--work PARTICLE_STEPS] [--repeats R]\n");
+                           "[--work PARTICLE_STEPS] [--repeats R] [--skin S] [--no-ledger]\n");
       return 1;
     }
   }
@@ -77,6 +81,8 @@ int main(int argc, char** argv) {
       for (int i = 0; i < d.state.n_free; ++i) d.state.vx[i] = kick(gen), d.state.vy[i] = kick(gen);
       granular::WorldSettings ws = d.world;
       ws.threads = static_cast<int>(t);
+      if (skin > 0) ws.skin = skin;
+      ws.ledger = ledger;
       const int n = d.state.size();
       const long long steps = std::max<long long>(20, static_cast<long long>(work / n));
       std::vector<double> seconds;

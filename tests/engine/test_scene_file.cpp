@@ -54,6 +54,14 @@ void expect_settings_eq(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.protocol.nu_end, b.protocol.nu_end);
   EXPECT_EQ(a.protocol.relaxation_threshold, b.protocol.relaxation_threshold);
   EXPECT_EQ(a.protocol.max_relax_steps, b.protocol.max_relax_steps);
+  EXPECT_EQ(a.protocol.relaxation, b.protocol.relaxation);
+  EXPECT_EQ(a.protocol.fire.n_min, b.protocol.fire.n_min);
+  EXPECT_EQ(a.protocol.fire.f_inc, b.protocol.fire.f_inc);
+  EXPECT_EQ(a.protocol.fire.f_dec, b.protocol.fire.f_dec);
+  EXPECT_EQ(a.protocol.fire.alpha_start, b.protocol.fire.alpha_start);
+  EXPECT_EQ(a.protocol.fire.f_alpha, b.protocol.fire.f_alpha);
+  EXPECT_EQ(a.protocol.fire.dt_max_factor, b.protocol.fire.dt_max_factor);
+  EXPECT_EQ(a.protocol.fire.force_tolerance, b.protocol.fire.force_tolerance);
   EXPECT_EQ(a.output.csv, b.output.csv);
   EXPECT_EQ(a.output.dump, b.output.dump);
 }
@@ -208,6 +216,14 @@ Settings unusual_settings() {
   s.protocol.nu_end = 0.6;
   s.protocol.relaxation_threshold = 5e-300;
   s.protocol.max_relax_steps = 123456789012LL;
+  s.protocol.relaxation = Relaxation::Fire;
+  s.protocol.fire.n_min = 3;
+  s.protocol.fire.f_inc = 1.0 + 1.0 / 7.0;
+  s.protocol.fire.f_dec = 0.25;
+  s.protocol.fire.alpha_start = 0.2;
+  s.protocol.fire.f_alpha = 0.995;
+  s.protocol.fire.dt_max_factor = 7.5;
+  s.protocol.fire.force_tolerance = 1e-9;
   s.output.csv = "out/run.csv";
   s.output.dump = "out/final.csv";
   return s;
@@ -245,9 +261,10 @@ TEST(SceneFile, EveryFieldRoundTripsExactly) {
 
 TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
   const std::string text = scene_to_toml(Settings{});
-  for (const char* table : {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[output]"})
+  for (const char* table :
+       {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[protocol.fire]", "[output]"})
     EXPECT_NE(text.find(table), std::string::npos) << table;
-  EXPECT_EQ(scene_keys().size(), 32u);
+  EXPECT_EQ(scene_keys().size(), 40u);
   for (const auto& key : scene_keys()) {
     const auto dot = key.rfind('.');
     const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);

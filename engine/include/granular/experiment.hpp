@@ -9,6 +9,9 @@
 // slowest collision time (see relaxed()). With step_unit = displacement every relaxed state
 // is recorded instead. The experiment advances in slices of at most max_steps so
 // that a command line, a GUI thread or a test can drive it and stop anywhere.
+// With protocol.relaxation = "fire" every recorded state is relaxed by FIRE
+// (fire.hpp) instead of the dashpots; the approach, the walls and the compressions
+// are the same.
 #pragma once
 
 #include <functional>
@@ -16,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "granular/fire.hpp"
 #include "granular/observables.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/settings.hpp"
@@ -58,6 +62,8 @@ class Experiment {
   const std::vector<Measurement>& rows() const { return rows_; }
   const ProtocolState& protocol_state() const { return protocol_; }
   long long min_relax_steps() const { return min_relax_steps_; }
+  // FIRE's state when protocol.relaxation = "fire" (else null).
+  const FireRelaxation* fire() const { return fire_.get(); }
 
   // Live changes (GUI): take effect on the next step.
   void set_relaxation_threshold(double t) { settings_.protocol.relaxation_threshold = t; }
@@ -66,6 +72,7 @@ class Experiment {
  private:
   void init_limits();
   bool relaxed() const;
+  bool fire_active() const;  // FIRE relaxes the state the walls are at now
   void on_relaxed(std::vector<Measurement>& out, const RelaxedObserver& observer);
   void compress();
   void compress_to_height(double packing_height);
@@ -76,6 +83,8 @@ class Experiment {
   std::unique_ptr<World> world_;
   ProtocolState protocol_;
   std::vector<Measurement> rows_;
+  std::unique_ptr<FireRelaxation> fire_;
+  double fire_dt_cap_ = 0.0;  // below the stability bound without the dashpot
   double free_area_ = 0.0;
   long long min_relax_steps_ = 1;
 };

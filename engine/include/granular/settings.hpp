@@ -24,6 +24,11 @@ enum class DampingVelocity {
 enum class CompressionMode { Jump, Affine };
 enum class StepUnit { PackingFraction, WallDisplacement };
 enum class MassRule { Area, SeedLinear };
+// How a compressed packing is brought to rest (protocol.relaxation).
+enum class Relaxation {
+  Dashpot,  // the seed's: molecular dynamics, the dashpots dissipate
+  Fire,     // FIRE (Bitzek et al. 2006) on the springs; fire.hpp
+};
 
 struct RadiusDistribution {
   double mean = 0.5;  // seed 1.5
@@ -65,6 +70,23 @@ struct BoxSettings {
   double aspect = 1.0;        // periodic box: height / width
 };
 
+// FIRE's parameters (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201,
+// 2006: the values they recommend). fire.hpp says what each does.
+struct FireParameters {
+  int n_min = 5;              // steps with P = F.v > 0 before dt may grow
+  double f_inc = 1.1;         // dt growth
+  double f_dec = 0.5;         // dt cut when P <= 0
+  double alpha_start = 0.1;   // mixing after a reset
+  double f_alpha = 0.99;      // mixing decay
+  double dt_max_factor = 10;  // dt_max = dt_max_factor * the scene's dt
+  // Optional second stop criterion: also max |F_i| over free grains <= this, in
+  // k_n x0 (0 = off, the kinetic-energy threshold alone).
+  double force_tolerance = 0.0;
+
+  // Every problem, each naming protocol.fire.<key>, the value and the fix.
+  std::vector<std::string> validate() const;
+};
+
 struct ProtocolSettings {
   CompressionMode mode = CompressionMode::Jump;
   StepUnit step_unit = StepUnit::PackingFraction;
@@ -73,6 +95,8 @@ struct ProtocolSettings {
   double nu_end = 0.90;
   double relaxation_threshold = 1e-6;  // mean kinetic energy per free grain
   long long max_relax_steps = 2'000'000;
+  Relaxation relaxation = Relaxation::Dashpot;  // "fire": opt-in, fire.hpp
+  FireParameters fire;                          // used when relaxation = Fire
 };
 
 struct OutputSettings {
@@ -98,5 +122,6 @@ const char* to_string(DampingVelocity);
 const char* to_string(CompressionMode);
 const char* to_string(StepUnit);
 const char* to_string(MassRule);
+const char* to_string(Relaxation);
 
 }  // namespace granular

@@ -87,6 +87,7 @@ class SimulationThread {
   void apply(const Command& c);
   void publish();
   void fail(const std::string& message);
+  double current_dt_max() const;  // the stability bound for the live gamma_n and scheme
 
   // Engine-thread state.
   std::unique_ptr<Experiment> experiment_;

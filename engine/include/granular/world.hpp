@@ -70,6 +70,20 @@ class World {
 
   // One step; throws Error(Divergence) naming the step, the grain and a fix.
   void step();
+  // One step of length dt instead of settings().dt, which stays as it is: for a
+  // relaxation that chooses its own step (FIRE, fire.hpp). step() is step(settings().dt).
+  void step(double dt);
+
+  // A velocity move that is not the equations of motion (FIRE's mixing and reset,
+  // fire.hpp): v <- a v + b F / m for every free grain, F the force now. The kinetic
+  // energy it removes is booked as dissipated, so that the ledger residual stays
+  // the integrator's error.
+  void blend_velocities(double a, double b);
+  // While on, the force law has gamma_n = 0 (the spring alone): a minimiser that
+  // brings its own dissipation relaxes the springs' energy landscape. settings() is
+  // unchanged, and so are wall moves (they refresh the forces with the dashpot).
+  void set_dashpot_suspended(bool on) { dashpot_suspended_ = on; }
+  bool dashpot_suspended() const { return dashpot_suspended_; }
 
   // External moves by the protocol. Each refreshes the forces at the new
   // positions and books the change of potential energy as work done on the grains.
@@ -109,6 +123,24 @@ class World {
   void refresh_after_move();
   [[noreturn]] void diverged(const std::string& what, int grain) const;
 
+  // What the divergence guard remembers between steps (update_walls,
+  // update_observables; world.cpp explains the checks).
+  struct Guard {
+    bool primed = false;            // energy_ref taken
+    bool walls_seen = false;        // y_top_seen taken
+    double energy_ref = 0.0;        // E_k + E_p just after the last external move (or the start)
+    double dissipated_ref = 0.0;    // ledger_.dissipated then
+    double energy_min = 0.0;        // least E_k + E_p since
+    double work_seen = 0.0;         // ledger_.external_work when it was reset
+    double omega0 = 0.0;            // sqrt(k_n / m_ij,min): the energy tolerance's scale
+    long long builds_seen = -1;     // neighbour-list builds when near_wall was made
+    std::vector<int> near_wall;     // free grains within one skin of a wall row then
+    double y_top_seen = 0.0;        // the top row at the guard's last look
+    double last_jump = 0.0;         // the top row's last move (down > 0) ...
+    long long last_jump_step = -1;  // ... made before this step
+  };
+  Guard guard_;
+
   State s_;
   Box box_;
   WorldSettings settings_;
@@ -124,6 +156,8 @@ class World {
   double last_dissipation_ = 0.0;
   double time_ = 0.0;
   long long steps_ = 0;
+  double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
+  bool dashpot_suspended_ = false;  // set_dashpot_suspended
 };
 
 // t_col of the pair of smallest reduced mass among free-free and free-wall pairs of

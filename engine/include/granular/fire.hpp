@@ -1,0 +1,96 @@
+// FIRE, the fast inertial relaxation engine (Bitzek, Koskinen, Gaehler, Moseler &
+// Gumbsch, Phys. Rev. Lett. 97, 170201, 2006), as the relaxation of the protocol
+// (protocol.relaxation = "fire"; the default "dashpot" is the seed's MD).
+//
+// Design note.
+// - What is relaxed. FIRE minimises the springs' energy E_p = 1/2 k_n sum delta^2
+//   at fixed walls: while FIRE runs the world's dashpot is suspended
+//   (World::set_dashpot_suspended), because FIRE brings its own dissipation and a
+//   dashpot would fight its inertial descent (and make P = F.v see a force that is
+//   not -grad E_p). A state FIRE calls relaxed is force-balanced under the springs
+//   alone; the dashpot force vanishes at rest, so it is a relaxed state of the same
+//   model, which the measurement then reads with the full law (gamma_n included).
+//   gamma_n still acts everywhere else: on the approach to nu_start (which FIRE never
+//   runs: it is not relaxed, see Experiment) and in every force refresh after a
+//   wall move.
+// - The step. Velocity Verlet as World::step, with FIRE's own dt (the scene's dt
+//   stays in World::settings()). After each MD step that is not yet relaxed
+//   (Bitzek's order: MD step, convergence check, then F1 - F4):
+//     F1  P = sum_i F_i . v_i
+//     F2  v <- (1 - alpha) v + alpha |v| F^           (mass-weighted, below)
+//     F3  P > 0 for more than n_min steps: dt <- min(f_inc dt, dt_max), alpha <- f_alpha alpha
+//     F4  P <= 0: dt <- f_dec dt, v <- 0, alpha <- alpha_start
+//   The norms and the direction are taken in mass-weighted coordinates
+//   (u_i = sqrt(m_i) v_i, g_i = F_i / sqrt(m_i)): v <- (1 - alpha) v + alpha
+//   (|u| / |g|) F / m. For equal masses this is Bitzek's rule; with the
+//   polydisperse masses here it makes the mixing never raise the kinetic energy
+//   (|u'| <= |u|), so what F2 and F4 take out is a dissipation, booked into the
+//   ledger's E_diss (World::blend_velocities) and the residual stays the
+//   integrator's error.
+// - Parameters: Bitzek et al.'s n_min = 5, f_inc = 1.1, f_dec = 0.5, alpha_start =
+//   0.1, f_alpha = 0.99, and dt_max = 10 dt (FireParameters, protocol.fire.*). With
+//   the default dt = t_col/50 of the smallest pair, dt_max = t_col/5 of that pair:
+//   a third of one pair's Verlet bound 2/omega0 and 0.8 of the scene's stability
+//   bound without a dashpot (scene_builder.hpp, measured in dense packings with a
+//   margin of 1.6). A scene whose dt_max reaches that bound is refused
+//   (Experiment). FIRE restarts (dt, alpha, counters) at every compression.
+// - When it stops. The same criterion as the dashpot relaxation, so that the two
+//   compare: the mean kinetic energy per free grain (of the MD velocity, before F2)
+//   at or below protocol.relaxation_threshold, and not earlier than the slowest
+//   contact's collision time after the compression. FIRE's reset zeroes every
+//   velocity, which would meet any kinetic threshold at once: so the same wait
+//   (t_col of the heaviest pair, in simulated time) also applies after each reset.
+//   Optionally (protocol.fire.force_tolerance > 0) the largest net force on a free
+//   grain must also be at or below the tolerance.
+// - Not yet in a checkpoint: FIRE's dt, alpha and counters are not saved
+//   (checkpoint.hpp has no section for them), so a run resumed mid-relaxation
+//   restarts FIRE there: its rows are relaxed states as valid as any, but not bit
+//   for bit those of an uninterrupted run. The dashpot relaxation resumes exactly.
+#pragma once
+
+#include <cmath>
+
+#include "granular/settings.hpp"
+#include "granular/world.hpp"
+
+namespace granular {
+
+class FireRelaxation {
+ public:
+  // Throws Error(Scene) listing every problem of `p` (FireParameters::validate) or
+  // of dt.
+  FireRelaxation(const FireParameters& p, double dt);
+
+  // A new minimisation from the state the world is in: dt = the given one (the
+  // scene's), dt_max = dt_max_factor dt (at most dt_max_cap), alpha = alpha_start,
+  // counters zeroed.
+  void restart(double dt, double dt_max_cap = INFINITY);
+
+  // One MD step of the world with FIRE's dt, the dashpot suspended.
+  void step(World& w);
+  // F1 - F4 on the world as the last step left it.
+  void update(World& w);
+
+  // The force criterion (true when it is off): max |F_i| <= force_tolerance.
+  bool forces_balanced(const World& w) const;
+  // Simulated time since the restart or the last velocity reset, whichever is later.
+  double time_since_reset() const { return since_reset_; }
+
+  double dt() const { return dt_; }
+  double dt_max() const { return dt_max_; }
+  double alpha() const { return alpha_; }
+  long long resets() const { return resets_; }  // F4 events since the restart
+  const FireParameters& parameters() const { return p_; }
+
+  // The largest net force on a free grain.
+  static double max_force(const World& w);
+
+ private:
+  FireParameters p_;
+  double dt_ = 0, dt_max_ = 0, alpha_ = 0;
+  long long positive_steps_ = 0;  // consecutive steps with P > 0
+  long long resets_ = 0;
+  double since_reset_ = 0;
+};
+
+}  // namespace granular

@@ -1,0 +1,77 @@
+#include "granular/fire.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "granular/error.hpp"
+
+namespace granular {
+
+FireRelaxation::FireRelaxation(const FireParameters& p, double dt) : p_(p) {
+  std::vector<std::string> problems = p_.validate();
+  if (!(std::isfinite(dt) && dt > 0.0)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "FIRE needs a positive finite time step, got dt = %.6g (check time.dt)", dt);
+    problems.emplace_back(buf);
+  }
+  if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
+  restart(dt);
+}
+
+void FireRelaxation::restart(double dt, double dt_max_cap) {
+  dt_ = dt;
+  dt_max_ = std::min(p_.dt_max_factor * dt, dt_max_cap);
+  alpha_ = p_.alpha_start;
+  positive_steps_ = 0;
+  resets_ = 0;
+  since_reset_ = 0.0;
+}
+
+void FireRelaxation::step(World& w) {
+  w.set_dashpot_suspended(true);
+  w.step(dt_);
+  since_reset_ += dt_;
+}
+
+void FireRelaxation::update(World& w) {
+  const State& s = w.state();
+  const int n = s.n_free;
+  const auto fx = s.fx.head(n), fy = s.fy.head(n), vx = s.vx.head(n), vy = s.vy.head(n);
+  // F1: the power of the force (the springs' alone: the dashpot is suspended).
+  const double power = (fx * vx + fy * vy).sum();
+  // |u|^2 = sum m v^2, |g|^2 = sum F^2 / m (mass-weighted coordinates).
+  const double g = std::sqrt((s.inv_mass.head(n) * (fx.square() + fy.square())).sum());
+  if (g == 0.0) return;  // no force anywhere (no contacts): nothing to relax, keep the MD
+  if (power > 0.0) {
+    // F2
+    const double u = std::sqrt((s.mass.head(n) * (vx.square() + vy.square())).sum());
+    w.blend_velocities(1.0 - alpha_, alpha_ * u / g);
+    // F3
+    if (++positive_steps_ > p_.n_min) {
+      dt_ = std::min(dt_ * p_.f_inc, dt_max_);
+      alpha_ *= p_.f_alpha;
+    }
+  } else {
+    // F4: uphill; stop, cut the step, mix strongly again.
+    dt_ *= p_.f_dec;
+    w.blend_velocities(0.0, 0.0);
+    alpha_ = p_.alpha_start;
+    positive_steps_ = 0;
+    ++resets_;
+    since_reset_ = 0.0;
+  }
+}
+
+double FireRelaxation::max_force(const World& w) {
+  const State& s = w.state();
+  const int n = s.n_free;
+  if (n == 0) return 0.0;
+  return std::sqrt((s.fx.head(n).square() + s.fy.head(n).square()).maxCoeff());
+}
+
+bool FireRelaxation::forces_balanced(const World& w) const {
+  return p_.force_tolerance <= 0.0 || max_force(w) <= p_.force_tolerance;
+}
+
+}  // namespace granular

@@ -1,0 +1,469 @@
+// FIRE as the protocol's relaxation (fire.hpp; protocol.relaxation = "fire").
+//
+// What is checked:
+//  - the parameters: Bitzek et al.'s defaults, every bad value refused naming its
+//    key (FireParameters::validate, Settings::validate, the scene file, --set, the
+//    FireRelaxation constructor), and a dt_max at or above the Verlet bound refused
+//    by the experiment;
+//  - the key: "dashpot" stays the default, "fire" is opt-in, both round-trip;
+//  - the same landscape: from one relaxed packing, compressed by 0.001 in nu, FIRE
+//    and the dashpot MD (threshold 1e-12) end in the same minimum: E_p to 1e-6,
+//    the wall pressure to 1e-3 (relative), the same rattler-free Z;
+//  - force balance: FIRE's relaxed states (threshold 1e-10) have wall pressures
+//    top = bottom = virial sigma_yy, and a force tolerance is met when asked for;
+//  - short sweeps around nu_c, seed and teaching presets, same threshold (1e-6)
+//    both ways: nu_c, and Z_rattler_free and P at the densest state, agree within
+//    the error stated below; FIRE needs far fewer steps;
+//  - the energy ledger: FIRE's velocity moves are booked into E_diss (exactly) and
+//    the residual stays the integrator's error;
+//  - determinism, slicing, the approach (never FIRE's), and resume from a
+//    checkpoint.
+//
+// The error stated for sweeps (measured on the seed preset, radii seeds 1 - 8,
+// threshold 1e-6 both ways, and FIRE at 1e-10): FIRE's nu_c is lower than the
+// dashpot's by 0.016 on average (0.001 - 0.030, FIRE at 1e-10; the spread of
+// either over seeds is about 0.005). A minimiser quenches: it zeroes the
+// velocities at every uphill step, so no kinetic energy is left to compact the
+// packing while it relaxes, and the jamming density depends on the preparation
+// (e.g. Chaudhuri, Berthier & Sastry, PRL 104, 165701, 2010). Part of the gap is
+// the dashpot's own under-relaxation at 1e-6: at 1e-7 its nu_c on seed 1 drops
+// from 0.845 to 0.837 (FIRE: 0.829), and with gamma_n = 1.5 instead of 1 it is
+// 0.827. So a single sweep is held to |d nu_c| <= 0.03 (three grid steps), and,
+// far enough above both nu_c, to |d Z_rattler_free| <= 0.3 and |d P| / P <= 0.35
+// (P grows as a (nu - nu_c), so a shift of nu_c by 0.01 moves P at nu_c + 0.05 by
+// 20%). The same-start test above is the sharp one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "granular/checkpoint.hpp"
+#include "granular/configuration.hpp"
+#include "granular/error.hpp"
+#include "granular/experiment.hpp"
+#include "granular/fire.hpp"
+#include "granular/nu_c.hpp"
+#include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
+
+namespace {
+
+using namespace granular;
+namespace fs = std::filesystem;
+
+std::vector<Measurement> sweep(const Settings& s, long long slice = 1 << 20) {
+  Experiment e(s);
+  while (!e.done()) e.advance(slice);
+  return e.rows();
+}
+
+long long total_relax_steps(const std::vector<Measurement>& rows) {
+  long long n = 0;
+  for (const auto& r : rows) n += r.relax_steps;
+  return n;
+}
+
+double wall_pressure(const Measurement& m) { return 0.5 * (m.pressure_top + m.pressure_bottom); }
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_rows_identical(const std::vector<Measurement>& a, const std::vector<Measurement>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("row " + std::to_string(i));
+    EXPECT_EQ(a[i].step, b[i].step);
+    EXPECT_EQ(a[i].relax_steps, b[i].relax_steps);
+    EXPECT_EQ(a[i].contacts, b[i].contacts);
+    EXPECT_TRUE(same_bits(a[i].time, b[i].time));
+    EXPECT_TRUE(same_bits(a[i].z, b[i].z));
+    EXPECT_TRUE(same_bits(a[i].potential, b[i].potential));
+    EXPECT_TRUE(same_bits(a[i].kinetic, b[i].kinetic));
+    EXPECT_TRUE(same_bits(a[i].pressure_top, b[i].pressure_top));
+    EXPECT_TRUE(same_bits(a[i].dissipated, b[i].dissipated));
+    EXPECT_TRUE(same_bits(a[i].ledger_residual, b[i].ledger_residual));
+  }
+}
+
+std::optional<Error> error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "did not throw";
+  return std::nullopt;
+}
+
+bool mentions(const std::vector<std::string>& problems, const std::string& needle) {
+  for (const auto& p : problems)
+    if (p.find(needle) != std::string::npos) return true;
+  return false;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() / ("granular_fire_" + std::string(info->name()) + "_" +
+                                         std::to_string(std::random_device{}()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------ parameters and key
+
+TEST(FireParameters, DefaultsAreBitzeksAndTheDashpotStaysTheDefault) {
+  const FireParameters p;
+  EXPECT_EQ(p.n_min, 5);
+  EXPECT_EQ(p.f_inc, 1.1);
+  EXPECT_EQ(p.f_dec, 0.5);
+  EXPECT_EQ(p.alpha_start, 0.1);
+  EXPECT_EQ(p.f_alpha, 0.99);
+  EXPECT_EQ(p.dt_max_factor, 10.0);
+  EXPECT_EQ(p.force_tolerance, 0.0);
+  EXPECT_TRUE(p.validate().empty());
+  EXPECT_EQ(Settings{}.protocol.relaxation, Relaxation::Dashpot);
+  for (const auto& name : preset_names()) {
+    if (name == "large") continue;  // 100k grains: nothing to learn here
+    EXPECT_EQ(load_preset(name).protocol.relaxation, Relaxation::Dashpot) << name;
+  }
+  Experiment e(load_preset("seed"));
+  EXPECT_EQ(e.fire(), nullptr);
+}
+
+TEST(FireParameters, EveryBadValueIsRefusedNamingItsKey) {
+  struct Bad {
+    const char* key;
+    std::function<void(FireParameters&)> set;
+    const char* value;
+  };
+  const Bad cases[] = {
+      {"n_min", [](FireParameters& p) { p.n_min = -1; }, "-1"},
+      {"f_inc", [](FireParameters& p) { p.f_inc = 1.0; }, "1"},
+      {"f_inc", [](FireParameters& p) { p.f_inc = 2.5; }, "2.5"},
+      {"f_inc", [](FireParameters& p) { p.f_inc = NAN; }, "nan"},
+      {"f_dec", [](FireParameters& p) { p.f_dec = 0.0; }, "0"},
+      {"f_dec", [](FireParameters& p) { p.f_dec = 1.0; }, "1"},
+      {"alpha_start", [](FireParameters& p) { p.alpha_start = 0.0; }, "0"},
+      {"alpha_start", [](FireParameters& p) { p.alpha_start = 1.0; }, "1"},
+      {"f_alpha", [](FireParameters& p) { p.f_alpha = 0.0; }, "0"},
+      {"f_alpha", [](FireParameters& p) { p.f_alpha = 1.01; }, "1.01"},
+      {"dt_max_factor", [](FireParameters& p) { p.dt_max_factor = 0.5; }, "0.5"},
+      {"dt_max_factor", [](FireParameters& p) { p.dt_max_factor = INFINITY; }, "inf"},
+      {"force_tolerance", [](FireParameters& p) { p.force_tolerance = -1e-6; }, "-1e-06"},
+      {"force_tolerance", [](FireParameters& p) { p.force_tolerance = NAN; }, "nan"},
+  };
+  for (const Bad& b : cases) {
+    SCOPED_TRACE(std::string(b.key) + " = " + b.value);
+    FireParameters p;
+    b.set(p);
+    const std::string needle = std::string("protocol.fire.") + b.key + " = " + b.value;
+    const auto problems = p.validate();
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_NE(problems[0].find(needle), std::string::npos) << problems[0];
+    EXPECT_NE(problems[0].find("must be"), std::string::npos) << problems[0];
+    // Through the settings, and refused by the constructor.
+    Settings s;
+    s.protocol.fire = p;
+    EXPECT_TRUE(mentions(s.validate(), needle));
+    const auto e = error_of([&] { FireRelaxation f(p, 0.02); });
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind(), ErrorKind::Scene);
+    EXPECT_NE(std::string(e->what()).find(needle), std::string::npos) << e->what();
+  }
+  // Allowed edges: n_min = 0, f_alpha = 1 (constant mixing), dt_max_factor = 1.
+  FireParameters edge;
+  edge.n_min = 0;
+  edge.f_alpha = 1.0;
+  edge.dt_max_factor = 1.0;
+  EXPECT_TRUE(edge.validate().empty());
+  // A step FIRE cannot start from.
+  for (double dt : {0.0, -0.01, double(NAN)}) {
+    const auto e = error_of([&] { FireRelaxation f(FireParameters{}, dt); });
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  }
+}
+
+TEST(FireScene, KeysParseOverrideAndRoundTrip) {
+  const Settings s = parse_scene(
+      "[protocol]\nrelaxation = \"fire\"\n[protocol.fire]\nn_min = 7\nf_inc = 1.2\nf_dec = 0.4\n"
+      "alpha_start = 0.2\nf_alpha = 0.95\ndt_max_factor = 8\nforce_tolerance = 1e-7\n",
+      "fire.toml");
+  EXPECT_EQ(s.protocol.relaxation, Relaxation::Fire);
+  EXPECT_EQ(s.protocol.fire.n_min, 7);
+  EXPECT_EQ(s.protocol.fire.f_inc, 1.2);
+  EXPECT_EQ(s.protocol.fire.f_dec, 0.4);
+  EXPECT_EQ(s.protocol.fire.alpha_start, 0.2);
+  EXPECT_EQ(s.protocol.fire.f_alpha, 0.95);
+  EXPECT_EQ(s.protocol.fire.dt_max_factor, 8.0);
+  EXPECT_EQ(s.protocol.fire.force_tolerance, 1e-7);
+  const std::string text = scene_to_toml(s);
+  EXPECT_NE(text.find("relaxation = \"fire\""), std::string::npos) << text;
+  EXPECT_NE(text.find("[protocol.fire]"), std::string::npos) << text;
+  const Settings back = parse_scene(text, "back.toml");
+  EXPECT_EQ(back.protocol.relaxation, Relaxation::Fire);
+  EXPECT_EQ(back.protocol.fire.n_min, 7);
+  EXPECT_EQ(back.protocol.fire.force_tolerance, 1e-7);
+  EXPECT_EQ(scene_to_toml(back), text);
+  // Defaults are written and read back as the dashpot.
+  EXPECT_EQ(parse_scene(scene_to_toml(Settings{}), "d.toml").protocol.relaxation, Relaxation::Dashpot);
+
+  EXPECT_EQ(load_preset("seed", {"protocol.relaxation=fire"}).protocol.relaxation, Relaxation::Fire);
+  EXPECT_EQ(load_preset("seed", {"protocol.fire.f_inc=1.05"}).protocol.fire.f_inc, 1.05);
+
+  const auto unknown = error_of([] { parse_scene("[protocol]\nrelaxation = \"fir\"\n", "bad.toml"); });
+  ASSERT_TRUE(unknown.has_value());
+  EXPECT_EQ(unknown->kind(), ErrorKind::Scene);
+  EXPECT_NE(std::string(unknown->what()).find("\"dashpot\" or \"fire\""), std::string::npos) << unknown->what();
+  const auto bad = error_of([] { load_preset("seed", {"protocol.fire.f_dec=2"}); });
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_NE(std::string(bad->what()).find("protocol.fire.f_dec = 2"), std::string::npos) << bad->what();
+  const auto typo = error_of([] { parse_scene("[protocol.fire]\nf_inc2 = 1.1\n", "typo.toml"); });
+  ASSERT_TRUE(typo.has_value());
+  EXPECT_NE(std::string(typo->what()).find("did you mean protocol.fire.f_inc"), std::string::npos) << typo->what();
+}
+
+TEST(FireScene, DtMaxAtTheStabilityBoundIsRefused) {
+  // Seed preset: dt = t_col/50 of the smallest pair; the stability bound without
+  // the dashpot (scene_builder.hpp) is 12.5 dt, under 2/omega0 = 31 dt of one pair:
+  // dt_max_factor = 40 is past both.
+  const auto e = error_of([] { Experiment x(load_preset("seed", {"protocol.relaxation=fire", "protocol.fire.dt_max_factor=40"})); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->kind(), ErrorKind::Scene);
+  EXPECT_NE(std::string(e->what()).find("protocol.fire.dt_max_factor = 40"), std::string::npos) << e->what();
+  EXPECT_NE(std::string(e->what()).find("stability bound"), std::string::npos) << e->what();
+  // The dashpot never uses it; 12 is below the bound.
+  EXPECT_NO_THROW(Experiment x(load_preset("seed", {"protocol.fire.dt_max_factor=40"})));
+  Experiment ok(load_preset("seed", {"protocol.relaxation=fire", "protocol.fire.dt_max_factor=12"}));
+  ASSERT_NE(ok.fire(), nullptr);
+  EXPECT_DOUBLE_EQ(ok.fire()->dt_max(), 12.0 * ok.world().settings().dt);
+}
+
+// ------------------------------------------------------------------ the world's hooks
+
+// v <- a v + b F / m, the kinetic energy it removes booked as dissipated: the
+// residual does not move; the mass-weighted FIRE mixing never raises E_k.
+TEST(FireWorld, VelocityMovesAreBookedAsDissipation) {
+  Experiment e(load_preset("seed", {"protocol.nu_end=0.86"}));
+  while (!e.done()) e.advance(1 << 20);
+  World& w = e.world();
+  for (int k = 0; k < 50; ++k) w.step();  // a state with forces and velocities
+  const double residual = w.ledger().residual(), e_k = w.kinetic_energy();
+  ASSERT_GT(e_k, 0.0);
+  const State& s = w.state();
+  const int n = s.n_free;
+  for (double alpha : {0.1, 0.5, 0.9}) {
+    // Bitzek's F2 in mass-weighted coordinates, as FireRelaxation::update does it.
+    const double u = std::sqrt((s.mass.head(n) * (s.vx.head(n).square() + s.vy.head(n).square())).sum());
+    const double g = std::sqrt((s.inv_mass.head(n) * (s.fx.head(n).square() + s.fy.head(n).square())).sum());
+    const double before = w.kinetic_energy(), diss = w.ledger().dissipated;
+    w.blend_velocities(1.0 - alpha, alpha * u / g);
+    EXPECT_LE(w.kinetic_energy(), before * (1.0 + 1e-12)) << "mixing raised E_k at alpha " << alpha;
+    EXPECT_NEAR(w.ledger().dissipated - diss, before - w.kinetic_energy(), 1e-15 + 1e-12 * before);
+  }
+  w.blend_velocities(0.0, 0.0);
+  EXPECT_EQ(w.kinetic_energy(), 0.0);
+  EXPECT_TRUE((w.state().vx.head(n) == 0.0).all());
+  EXPECT_NEAR(w.ledger().residual(), residual, 1e-14 * (1.0 + std::abs(e_k)));
+
+  // The suspended dashpot: forces of the springs alone; settings() unchanged.
+  w.set_dashpot_suspended(true);
+  for (int k = 0; k < 20; ++k) w.step(0.5 * w.settings().dt);
+  EXPECT_EQ(w.settings().law.gamma_n, 1.0);
+  const double diss = w.ledger().dissipated;
+  for (int k = 0; k < 20; ++k) w.step();
+  EXPECT_EQ(w.ledger().dissipated, diss) << "a suspended dashpot dissipated";
+  w.set_dashpot_suspended(false);
+}
+
+// ------------------------------------------------------------------ the same landscape
+
+// One relaxed packing (FIRE, threshold 1e-14, at nu = 0.86), compressed affinely to
+// 0.861, relaxed both ways to 1e-12: the same minimum.
+TEST(Fire, FromOneStartFireAndTheDashpotFindTheSameMinimum) {
+  TempDir dir;
+  const std::string start = dir.file("start.csv");
+  {
+    Experiment e(load_preset("seed", {"protocol.nu_end=0.86", "protocol.relaxation=fire",
+                                      "protocol.relaxation_threshold=1e-14"}));
+    while (!e.done()) e.advance(1 << 20);
+    write_configuration(start, e.world().state());
+  }
+  auto relax = [&](const char* how) {
+    const Settings s = load_preset(
+        "seed", {"grains.initial_configuration=" + start, "protocol.nu_start=0.861", "protocol.nu_end=0.861",
+                 std::string("protocol.relaxation=") + how, "protocol.relaxation_threshold=1e-12",
+                 "protocol.max_relax_steps=20000000"});
+    const auto rows = sweep(s);
+    EXPECT_EQ(rows.size(), 1u);
+    return rows.back();
+  };
+  const Measurement d = relax("dashpot"), f = relax("fire");
+  std::printf("[fire] same start, nu 0.861: E_p %.9g / %.9g, P %.6e / %.6e, Z_rf %.4f / %.4f, steps %lld / %lld\n",
+              d.potential, f.potential, wall_pressure(d), wall_pressure(f), d.z_rattler_free, f.z_rattler_free,
+              d.relax_steps, f.relax_steps);
+  EXPECT_NEAR(f.nu, d.nu, 1e-12);
+  EXPECT_NEAR(f.potential / d.potential, 1.0, 1e-6);
+  EXPECT_NEAR(wall_pressure(f) / wall_pressure(d), 1.0, 1e-3);
+  EXPECT_NEAR(f.stress_yy / d.stress_yy, 1.0, 1e-3);
+  EXPECT_EQ(f.rattlers, d.rattlers);
+  EXPECT_DOUBLE_EQ(f.z_rattler_free, d.z_rattler_free);
+  EXPECT_LT(f.relax_steps * 20, d.relax_steps) << "FIRE should need far fewer steps";
+}
+
+// FIRE's relaxed states at 1e-10 are force-balanced: wall pressures top and bottom
+// and the virial agree; with a force tolerance every state meets it.
+TEST(Fire, RelaxedStatesAreForceBalanced) {
+  const Settings s = load_preset("seed", {"protocol.relaxation=fire", "protocol.relaxation_threshold=1e-10",
+                                          "protocol.fire.force_tolerance=1e-6"});
+  Experiment e(s);
+  int checked = 0;
+  double t_col_heaviest = e.stability().t_col_heaviest;
+  while (!e.done()) {
+    e.advance(1 << 20, [&](const Measurement& m, const World& w) {
+      SCOPED_TRACE("nu " + std::to_string(m.nu));
+      EXPECT_LE(FireRelaxation::max_force(w), 1e-6);
+      EXPECT_LE(m.kinetic / w.state().n_free, 1e-10);
+      ASSERT_NE(e.fire(), nullptr);
+      EXPECT_GE(e.fire()->time_since_reset(), t_col_heaviest) << "called relaxed right after a velocity reset";
+      const double p = wall_pressure(m);
+      if (p > 1e-3) {
+        EXPECT_NEAR(m.pressure_top / m.pressure_bottom, 1.0, 1e-3);
+        EXPECT_NEAR(m.stress_yy / p, 1.0, 1e-3);
+        ++checked;
+      }
+    });
+  }
+  EXPECT_GE(checked, 4);
+}
+
+// ------------------------------------------------------------------ sweeps around nu_c
+
+namespace {
+
+struct Comparison {
+  NuCEstimate dashpot, fire;
+  Measurement d_last, f_last;
+  long long d_steps = 0, f_steps = 0;
+};
+
+Comparison compare_sweeps(const std::string& preset, const std::vector<std::string>& overrides) {
+  Comparison c;
+  std::vector<std::string> d = overrides, f = overrides;
+  f.push_back("protocol.relaxation=fire");
+  const auto rd = sweep(load_preset(preset, d)), rf = sweep(load_preset(preset, f));
+  c.dashpot = estimate_nu_c(rd);
+  c.fire = estimate_nu_c(rf);
+  c.d_last = rd.back();
+  c.f_last = rf.back();
+  c.d_steps = total_relax_steps(rd);
+  c.f_steps = total_relax_steps(rf);
+  std::printf("[fire] %s: nu_c %.4f (dashpot) / %.4f (fire); at nu %.3f Z_rf %.3f / %.3f, P %.4e / %.4e; "
+              "relaxation steps %lld / %lld\n",
+              preset.c_str(), c.dashpot.nu_c, c.fire.nu_c, c.d_last.nu, c.d_last.z_rattler_free,
+              c.f_last.z_rattler_free, wall_pressure(c.d_last), wall_pressure(c.f_last), c.d_steps, c.f_steps);
+  return c;
+}
+
+void expect_agreement(const Comparison& c) {
+  ASSERT_TRUE(c.dashpot.found) << c.dashpot.summary;
+  ASSERT_TRUE(c.fire.found) << c.fire.summary;
+  EXPECT_LE(std::abs(c.fire.nu_c - c.dashpot.nu_c), 0.03);
+  // The densest state is above both nu_c by at least 0.03.
+  ASSERT_GE(c.d_last.nu, std::max(c.dashpot.nu_c, c.fire.nu_c) + 0.03);
+  EXPECT_NEAR(c.f_last.nu, c.d_last.nu, 1e-12);
+  EXPECT_LE(std::abs(c.f_last.z_rattler_free - c.d_last.z_rattler_free), 0.3);
+  EXPECT_LE(std::abs(wall_pressure(c.f_last) / wall_pressure(c.d_last) - 1.0), 0.35);
+  EXPECT_LT(c.f_steps * 5, c.d_steps) << "FIRE should relax in far fewer steps";
+}
+
+}  // namespace
+
+TEST(Fire, SeedSweepAroundNuCAgreesWithTheDashpot) {
+  expect_agreement(compare_sweeps("seed", {"protocol.nu_start=0.80", "protocol.nu_end=0.88"}));
+}
+
+TEST(Fire, TeachingSweepAroundNuCAgreesWithTheDashpot) {
+  expect_agreement(compare_sweeps("teaching", {"protocol.nu_start=0.82", "protocol.nu_end=0.88"}));
+}
+
+// ------------------------------------------------------------------ ledger, determinism
+
+TEST(Fire, LedgerBooksTheVelocityMovesAndTheResidualStaysSmall) {
+  const auto rows = sweep(load_preset("seed", {"protocol.relaxation=fire"}));
+  double worst = 0.0, last_diss = -1.0;
+  for (const Measurement& m : rows) {
+    worst = std::max(worst, std::abs(m.ledger_residual) / m.external_work);
+    EXPECT_GE(m.dissipated, last_diss) << "E_diss fell at nu " << m.nu;
+    last_diss = m.dissipated;
+  }
+  std::printf("[fire] seed sweep: worst |residual| / W_ext = %.2e\n", worst);
+  // The dashpot's half step measures 3.7e-3 here (test_energy_ledger.cpp). Without
+  // the booking the residual would be about E_diss itself, of the order of W_ext.
+  EXPECT_LT(worst, 5e-3);
+  EXPECT_GT(rows.back().dissipated, 0.5 * rows.back().external_work);
+}
+
+TEST(Fire, DeterministicAndIndependentOfSlicing) {
+  const Settings s = load_preset("seed", {"protocol.relaxation=fire"});
+  const auto a = sweep(s), b = sweep(s), c = sweep(s, 7);
+  expect_rows_identical(a, b);
+  expect_rows_identical(a, c);
+}
+
+// The approach to nu_start is the seed's (dashpot MD, affine): FIRE starts on the
+// same state, bit for bit, when the first measured relaxation begins.
+TEST(Fire, TheApproachIsNotFires) {
+  Experiment d(load_preset("seed")), f(load_preset("seed", {"protocol.relaxation=fire"}));
+  auto to_first_relaxation = [](Experiment& e) {
+    while (e.protocol_state().grid_index < 0) e.advance(1);
+  };
+  to_first_relaxation(d);
+  to_first_relaxation(f);
+  EXPECT_EQ(d.world().steps(), f.world().steps());
+  const State &a = d.world().state(), &b = f.world().state();
+  EXPECT_TRUE((a.x == b.x).all() && (a.y == b.y).all() && (a.vx == b.vx).all() && (a.vy == b.vy).all());
+}
+
+// A checkpoint taken as a relaxation starts (right after a compression) resumes bit
+// for bit: FIRE restarts there anyway. One taken mid-relaxation restarts FIRE
+// (fire.hpp): the run completes with valid relaxed states.
+TEST(Fire, ResumesFromACheckpoint) {
+  const Settings s = load_preset("seed", {"protocol.relaxation=fire"});
+  const auto straight = sweep(s);
+  OutputSettings out;
+  {
+    Experiment e(s);
+    while (!(e.protocol_state().grid_index == 5 && e.protocol_state().relax_steps == 0)) e.advance(1);
+    auto resumed = resume(parse_checkpoint(serialize_checkpoint(make_checkpoint(e, out)), "mem"));
+    while (!resumed->done()) resumed->advance(1 << 20);
+    expect_rows_identical(resumed->rows(), straight);
+  }
+  {
+    Experiment e(s);
+    while (!(e.protocol_state().grid_index == 5 && e.protocol_state().relax_steps == 40)) e.advance(1);
+    auto resumed = resume(parse_checkpoint(serialize_checkpoint(make_checkpoint(e, out)), "mem"));
+    while (!resumed->done()) resumed->advance(1 << 20);
+    ASSERT_EQ(resumed->rows().size(), straight.size());
+    for (const Measurement& m : resumed->rows())
+      EXPECT_LE(m.kinetic / resumed->world().state().n_free, s.protocol.relaxation_threshold);
+  }
+}
