@@ -1,0 +1,166 @@
+// granular export-lammps: a scene written out for LAMMPS (granular/lammps_export.hpp).
+//
+//   granular export-lammps SCENE DIR [--set key=value]... [--seed N] [--run K]
+//                          [--dump-every N] [--pair gran/hooke|granular]
+//
+// Writes DIR/data.granular (the grains and wall particles as build_scene places
+// them) and DIR/in.granular (the same model and, without --run, the same
+// compression protocol), plus DIR/mass.granular when some masses need it. Then
+//   cd DIR && lmp -in in.granular            (or mpirun -np K lmp -in in.granular)
+// runs it. The script's header says how every convention maps.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "granular/error.hpp"
+#include "granular/lammps_export.hpp"
+#include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
+
+namespace granular::app {
+namespace {
+
+struct ExportOptions {
+  std::string scene, dir;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 0;
+  bool has_seed = false;
+  long long run_steps = 0;
+  long long dump_every = 0;
+  std::string pair = "gran/hooke";
+  bool quiet = false;
+  std::string command_line;
+};
+
+void print_error(const std::string& message) {
+  std::istringstream lines(message);
+  std::string line;
+  while (std::getline(lines, line)) std::cerr << "granular: error: " << line << "\n";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+// SCENE: a TOML file, or a preset's name when no such file exists (as `granular run`).
+Settings load_settings(const ExportOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.has_seed) {
+    const bool fits = o.seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+    overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(o.seed) : "\"" + std::to_string(o.seed) + "\""));
+  }
+  std::error_code ec;
+  if (std::filesystem::exists(o.scene, ec)) return load_scene(o.scene, overrides);
+  const std::vector<std::string> presets = preset_names();
+  if (std::find(presets.begin(), presets.end(), o.scene) != presets.end()) return load_preset(o.scene, overrides);
+  throw Error(ErrorKind::Input, "scene '" + o.scene +
+                                    "' is neither a file nor a preset: give the path of a scene .toml file, or one "
+                                    "of the presets: " + join(presets, ", ") + ".");
+}
+
+int run_export(const ExportOptions& o) {
+  LammpsExportOptions lo;
+  if (o.pair == "gran/hooke") lo.pair = LammpsPairStyle::GranHooke;
+  else if (o.pair == "granular") lo.pair = LammpsPairStyle::Granular;
+  else {
+    std::cerr << "granular: error: --pair " << o.pair << ": must be gran/hooke or granular.\n";
+    return kExitUsage;
+  }
+  if (o.run_steps < 0 || o.dump_every < 0) {
+    std::cerr << "granular: error: --run and --dump-every take a step count >= 0.\n";
+    return kExitUsage;
+  }
+  if (o.dump_every > 0 && o.run_steps == 0) {
+    std::cerr << "granular: error: --dump-every needs --run K (the protocol run writes relaxed.granular.csv instead).\n";
+    return kExitUsage;
+  }
+  lo.run_steps = o.run_steps;
+  lo.dump_every = o.dump_every;
+  lo.command_line = o.command_line;
+  try {
+    const Settings settings = load_settings(o);
+    const LammpsExport e = export_lammps(settings, lo);
+    for (const std::string& w : e.warnings) std::cerr << "granular: warning: " << w << "\n";
+    write_lammps_export(o.dir, e);
+    if (!o.quiet) {
+      std::cout << "granular: wrote " << o.dir << "/data.granular (" << e.atoms << " atoms), " << o.dir
+                << "/in.granular (pair_style " << e.pair_style << ")";
+      if (!e.masses.empty())
+        std::cout << " and " << o.dir << "/mass.granular (" << e.atoms - e.exact_density_atoms << " exact masses)";
+      std::cout << ".\nRun it: cd " << o.dir << " && lmp -in in.granular   (or: mpirun -np K lmp -in in.granular)\n";
+    }
+  } catch (const Error& err) {
+    print_error(err.what());
+    return err.exit_code();
+  } catch (const std::exception& err) {
+    std::cerr << "granular: error: internal error: " << err.what() << "\n";
+    return kExitUsage;
+  }
+  return kExitOk;
+}
+
+std::string seed_check(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
+  return "'" + text + "' is not a seed: use a whole number from 0 to 18446744073709551615";
+}
+
+}  // namespace
+
+void register_export_command(CLI::App& app, Selected& selected) {
+  auto o = std::make_shared<ExportOptions>();
+  auto* sub = app.add_subcommand(
+      "export-lammps",
+      "Write a scene as a LAMMPS data file and input script (same model, same compression protocol)");
+  sub->add_option("scene", o->scene,
+                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
+      ->type_name("SCENE")
+      ->required();
+  sub->add_option("dir", o->dir, "Folder for data.granular, in.granular (and mass.granular); created if missing")
+      ->type_name("DIR")
+      ->required();
+  sub->add_option("--set", o->sets, "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  auto* seed = sub->add_option("--seed", o->seed, "Seed of the grain radii and placement (grains.radii.seed)")
+                   ->type_name("N")
+                   ->check(CLI::Validator(seed_check, "", "seed"));
+  sub->add_option("--run", o->run_steps, "Instead of the protocol: a plain `run K` from the initial state")
+      ->type_name("K");
+  sub->add_option("--dump-every", o->dump_every,
+                  "With --run: dump id type x y vx vy (%.17g) to dump.granular every N steps")
+      ->type_name("N");
+  sub->add_option("--pair", o->pair,
+                  "gran/hooke (default: gran/hooke k_n 0 gamma_n 0 0 0) or granular (hooke, damping "
+                  "mass_velocity: the same law); limit_damping is added when contact.non_attractive")
+      ->type_name("STYLE");
+  sub->add_flag("-q,--quiet", o->quiet, "Say nothing on success");
+  sub->footer(std::string(kExitCodeHelp) +
+              "\nRun the export with: cd DIR && lmp -in in.granular, or mpirun -np K lmp -in in.granular for scenes "
+              "too large for one machine.");
+  sub->callback([&selected, o, seed, sub] {
+    o->has_seed = seed->count() > 0;
+    std::string cl = "granular export-lammps " + o->scene + " " + o->dir;
+    for (const auto& s : o->sets) cl += " --set " + s;
+    if (o->has_seed) cl += " --seed " + std::to_string(o->seed);
+    if (o->run_steps > 0) cl += " --run " + std::to_string(o->run_steps);
+    if (o->dump_every > 0) cl += " --dump-every " + std::to_string(o->dump_every);
+    if (sub->count("--pair")) cl += " --pair " + o->pair;
+    o->command_line = cl;
+    selected = [o] { return run_export(*o); };
+  });
+}
+
+}  // namespace granular::app
