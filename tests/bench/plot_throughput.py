@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Throughput plot: time per particle-step against N for the engine (1 and 2
+threads, bench_throughput's CSV) and LAMMPS (serial and 2 MPI ranks,
+bench_lammps's CSV), log-log.
+
+    /usr/bin/python3 tests/bench/plot_throughput.py THROUGHPUT.csv LAMMPS.csv --out PNG
+"""
+import argparse
+import csv
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("throughput")
+    ap.add_argument("lammps", nargs="?")
+    ap.add_argument("--out", default="throughput.png")
+    args = ap.parse_args()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    t = rows(args.throughput)
+    for threads in sorted({r["threads"] for r in t}, key=int):
+        pts = sorted((int(r["particles"]), float(r["ns_per_particle_step"])) for r in t if r["threads"] == threads)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"granular, {threads} thread(s)")
+    if args.lammps:
+        lam = rows(args.lammps)
+        for key, label in (("lammps_particle_steps_per_second", "LAMMPS serial"),
+                           ("lammps_np_particle_steps_per_second", "LAMMPS, 2 MPI ranks")):
+            pts = sorted((int(r["particles"]), 1e9 / float(r[key])) for r in lam if float(r[key]) > 0)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "s--", label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("particles N")
+    ax.set_ylabel("ns per particle-step (lower is faster)")
+    ax.set_title("Dense packing near jamming, 2-core Intel Xeon")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
