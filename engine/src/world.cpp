@@ -93,18 +93,39 @@ void World::integrate_first_half() {
     damp_vx_.head(n) = s_.vx.head(n) + dt * s_.fx.head(n) * s_.inv_mass.head(n);
     damp_vy_.head(n) = s_.vy.head(n) + dt * s_.fy.head(n) * s_.inv_mass.head(n);
   }
-  s_.vx.head(n) += h * s_.fx.head(n) * s_.inv_mass.head(n);
-  s_.vy.head(n) += h * s_.fy.head(n) * s_.inv_mass.head(n);
-  s_.x.head(n) += dt * s_.vx.head(n);
-  s_.y.head(n) += dt * s_.vy.head(n);
-  for (int i = 0; i < n; ++i) s_.x[i] = wrap(s_.x[i], box_.width);
-  if (box_.periodic_y)
-    for (int i = 0; i < n; ++i) s_.y[i] = wrap(s_.y[i], box_.height);
+  // One pass: kick, drift, wrap, and the displacement since the neighbour list
+  // was built (what update_neighbours decides on), so the grains' arrays are read
+  // once a step here instead of five times.
+  double* x = s_.x.data();
+  double* y = s_.y.data();
+  double* vx = s_.vx.data();
+  double* vy = s_.vy.data();
+  const double* fx = s_.fx.data();
+  const double* fy = s_.fy.data();
+  const double* inv_m = s_.inv_mass.data();
+  const double W = box_.width, H = box_.height;
+  const bool periodic_y = box_.periodic_y;
+  const bool tracked = list_.valid() && list_.reference_x().size() == n;
+  const double* x0 = list_.reference_x().data();
+  const double* y0 = list_.reference_y().data();
+  double drift2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    vx[i] += h * fx[i] * inv_m[i];
+    vy[i] += h * fy[i] * inv_m[i];
+    x[i] = wrap(x[i] + dt * vx[i], W);
+    y[i] = periodic_y ? wrap(y[i] + dt * vy[i], H) : y[i] + dt * vy[i];
+    if (tracked) {
+      const double dx = minimum_image(x[i] - x0[i], W);
+      const double dy = periodic_y ? minimum_image(y[i] - y0[i], H) : y[i] - y0[i];
+      drift2 = std::max(drift2, dx * dx + dy * dy);
+    }
+  }
+  max_drift2_ = tracked ? drift2 : INFINITY;
 }
 
 void World::update_neighbours() {
   PhaseTimer timer(profile_.neighbours);
-  if (list_.needs_rebuild(s_, box_)) list_.build(s_, box_, settings_.skin);
+  if (list_.needs_rebuild(max_drift2_)) list_.build(s_, box_, settings_.skin);
 }
 
 void World::compute_forces() {

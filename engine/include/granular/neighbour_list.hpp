@@ -24,6 +24,12 @@ class NeighbourList {
  public:
   void build(const State& s, const Box& box, double skin);
   bool needs_rebuild(const State& s, const Box& box) const;
+  // The same test from the largest squared displacement since the build, which
+  // the integrator measures while it moves the grains (one pass instead of two).
+  bool needs_rebuild(double max_displacement2) const { return !valid_ || max_displacement2 > 0.25 * skin_ * skin_; }
+  // Free grains' positions at the last build.
+  const Eigen::ArrayXd& reference_x() const { return x0_; }
+  const Eigen::ArrayXd& reference_y() const { return y0_; }
   void invalidate() { valid_ = false; }
   bool valid() const { return valid_; }
 

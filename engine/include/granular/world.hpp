@@ -156,6 +156,7 @@ class World {
   double last_dissipation_ = 0.0;
   double time_ = 0.0;
   long long steps_ = 0;
+  double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
   double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
   bool dashpot_suspended_ = false;  // set_dashpot_suspended
 };
