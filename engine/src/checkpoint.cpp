@@ -19,13 +19,13 @@ namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'C', 'K', 'P', 'T'};
 constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8;
-constexpr int kRowFields = 22;
+const long long kRowFields = static_cast<long long>(measurement_fields().size());
 const char* const kSections[] = {"SCEN", "OUTP", "WRLD", "STAT", "BOX_", "CNTR", "PROT", "ROWS"};
 constexpr unsigned kSectionCount = sizeof kSections / sizeof kSections[0];
 
-// The rows section spells out every Measurement field; a new field must be added
-// there (and the version bumped). This catches a field added without doing so.
-static_assert(sizeof(Measurement) == 22 * 8, "Measurement changed: update the ROWS section and kCheckpointVersion");
+// Every Measurement field is 8 bytes and in the table (measurement.hpp); this
+// catches a field added to the struct but not to the table.
+static_assert(sizeof(Measurement) == 27 * 8, "Measurement changed: update measurement_fields() and kCheckpointVersion");
 
 std::uint64_t fnv1a64(const char* data, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -126,55 +126,21 @@ const char* kFix =
 
 void Reader::fail(const std::string& what) const { corrupt(source_, what); }
 
+// Every Measurement field in the table's order (measurement.hpp): a field added
+// there is saved without another edit here (but the version must be bumped).
 void write_row(Writer& w, const Measurement& m) {
-  w.i64(m.index);
-  w.i64(m.grid_index);
-  w.i64(m.step);
-  w.f64(m.time);
-  w.f64(m.nu);
-  w.f64(m.nu_bulk);
-  w.f64(m.height);
-  w.f64(m.z);
-  w.f64(m.z_rattler_free);
-  w.i64(m.rattlers);
-  w.i64(m.contacts);
-  w.i64(m.wall_contacts);
-  w.f64(m.potential);
-  w.f64(m.kinetic);
-  w.f64(m.pressure_top);
-  w.f64(m.pressure_bottom);
-  w.f64(m.pressure_virial);
-  w.f64(m.stress_yy);
-  w.f64(m.external_work);
-  w.f64(m.dissipated);
-  w.f64(m.ledger_residual);
-  w.i64(m.relax_steps);
+  for (const MeasurementField& f : measurement_fields()) {
+    if (f.real) w.f64(m.*f.real);
+    else w.i64(m.*f.integer);
+  }
 }
 
 Measurement read_row(Reader& r) {
   Measurement m;
-  m.index = r.i64();
-  m.grid_index = r.i64();
-  m.step = r.i64();
-  m.time = r.f64();
-  m.nu = r.f64();
-  m.nu_bulk = r.f64();
-  m.height = r.f64();
-  m.z = r.f64();
-  m.z_rattler_free = r.f64();
-  m.rattlers = static_cast<int>(r.i64());
-  m.contacts = r.i64();
-  m.wall_contacts = r.i64();
-  m.potential = r.f64();
-  m.kinetic = r.f64();
-  m.pressure_top = r.f64();
-  m.pressure_bottom = r.f64();
-  m.pressure_virial = r.f64();
-  m.stress_yy = r.f64();
-  m.external_work = r.f64();
-  m.dissipated = r.f64();
-  m.ledger_residual = r.f64();
-  m.relax_steps = r.i64();
+  for (const MeasurementField& f : measurement_fields()) {
+    if (f.real) m.*f.real = r.f64();
+    else m.*f.integer = r.i64();
+  }
   return m;
 }
 
@@ -223,12 +189,26 @@ std::string section_body(const Checkpoint& c, int which) {
       w.f64(c.counters.ledger.potential);
       w.f64(c.counters.last_dissipation);
       break;
-    case 6:
+    case 6: {
       w.i64(c.protocol.grid_index);
       w.i64(c.protocol.relax_steps);
       w.i64(c.protocol.rows_recorded);
       w.i64(c.protocol.done ? 1 : 0);
+      const Relaxer::Progress& r = c.protocol.relaxer;
+      w.i64(static_cast<long long>(r.phase));
+      w.i64(r.next_check);
+      w.i64(r.interval);
+      w.f64(r.force_scale);
+      w.f64(r.fire.dt);
+      w.f64(r.fire.dt_max);
+      w.f64(r.fire.dt_min);
+      w.f64(r.fire.alpha);
+      w.i64(r.fire.positive_steps);
+      w.i64(r.fire.resets);
+      w.i64(r.fire.steps);
+      w.f64(r.fire.since_reset);
       break;
+    }
     case 7:
       w.i64(static_cast<long long>(c.rows.size()));
       w.i64(kRowFields);
@@ -298,18 +278,35 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       c.counters.ledger.potential = r.f64();
       c.counters.last_dissipation = r.f64();
       break;
-    case 6:
+    case 6: {
       c.protocol.grid_index = r.i64();
       c.protocol.relax_steps = r.i64();
       c.protocol.rows_recorded = r.i64();
       c.protocol.done = r.i64() != 0;
+      Relaxer::Progress& p = c.protocol.relaxer;
+      const long long phase = r.i64();
+      if (phase != static_cast<long long>(RelaxPhase::Dashpot) && phase != static_cast<long long>(RelaxPhase::Fire))
+        r.fail("section PROT has an unknown relaxation phase " + std::to_string(phase));
+      p.phase = static_cast<RelaxPhase>(phase);
+      p.next_check = r.i64();
+      p.interval = r.i64();
+      p.force_scale = r.f64();
+      p.fire.dt = r.f64();
+      p.fire.dt_max = r.f64();
+      p.fire.dt_min = r.f64();
+      p.fire.alpha = r.f64();
+      p.fire.positive_steps = r.i64();
+      p.fire.resets = r.i64();
+      p.fire.steps = r.i64();
+      p.fire.since_reset = r.f64();
       break;
+    }
     case 7: {
       const long long count = r.i64(), fields = r.i64();
       if (fields != kRowFields)
         r.fail("section ROWS has " + std::to_string(fields) + " fields per row, this version reads " +
                std::to_string(kRowFields));
-      if (count < 0 || static_cast<unsigned long long>(count) * kRowFields * 8ULL != r.left())
+      if (count < 0 || static_cast<unsigned long long>(count) * static_cast<unsigned long long>(kRowFields) * 8ULL != r.left())
         r.fail("section ROWS holds " + std::to_string(r.left()) + " bytes, which does not fit " +
                std::to_string(count) + " rows");
       c.rows.reserve(static_cast<std::size_t>(count));

@@ -21,6 +21,7 @@ Experiment::Experiment(const Settings& settings) : settings_(settings) {
     compress();
   } else {
     protocol_.grid_index = -1;
+    relaxer_->restart(*world_, settings_.protocol);
   }
 }
 
@@ -32,40 +33,22 @@ Experiment::Experiment(const Settings& settings, State state, Box box, const Wor
   warnings_ = std::move(scene.warnings);
   world_ = std::make_unique<World>(std::move(state), box, scene.world, counters);
   init_limits();
+  relaxer_->restore(protocol_.relaxer);
 }
 
 void Experiment::init_limits() {
   const State& s = world_->state();
   free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
-  // Do not call a state relaxed before the slowest contact could act: a wall jump
-  // leaves velocities at 0 for a moment, with the overlap not yet felt.
-  min_relax_steps_ = std::max<long long>(1, std::llround(std::ceil(stability_.t_col_heaviest / world_->settings().dt)));
-  if (settings_.protocol.max_relax_steps < min_relax_steps_) {
+  relaxer_ = std::make_unique<Relaxer>(settings_.protocol, stability_, world_->settings());
+  if (!relaxer_->warning().empty()) warnings_.push_back(relaxer_->warning());
+  const long long min_steps = relaxer_->min_steps();
+  if (settings_.protocol.max_relax_steps < min_steps) {
     char msg[384];
     std::snprintf(msg, sizeof msg,
                   "protocol.max_relax_steps = %lld can never relax: a state is not called relaxed before "
                   "the slowest contact's collision time, %lld steps here; use max_relax_steps >= %lld.",
-                  settings_.protocol.max_relax_steps, min_relax_steps_, 100 * min_relax_steps_);
+                  settings_.protocol.max_relax_steps, min_steps, 100 * min_steps);
     throw Error(ErrorKind::Scene, msg);
-  }
-  if (settings_.protocol.relaxation == Relaxation::Fire) {
-    const double dt = world_->settings().dt;
-    fire_ = std::make_unique<FireRelaxation>(settings_.protocol.fire, dt);
-    // FIRE runs on the springs alone (fire.hpp), so its step is bounded by the
-    // scene's stability bound at gamma_n = 0 (scene_builder.hpp).
-    const double bound = stability_bound(world_->settings().law.k_n, 0.0, stability_.m_ij_min);
-    if (!(fire_->dt_max() < bound)) {
-      char msg[512];
-      std::snprintf(msg, sizeof msg,
-                    "protocol.fire.dt_max_factor = %.6g: FIRE's largest step, %.6g x dt = %.6g, must stay below "
-                    "the stability bound without the dashpot, %.6g, of the smallest pair (use dt_max_factor below "
-                    "%.6g, or a smaller time.dt / time.dt_fraction)",
-                    settings_.protocol.fire.dt_max_factor, settings_.protocol.fire.dt_max_factor, fire_->dt_max(),
-                    bound, bound / dt);
-      throw Error(ErrorKind::Scene, msg);
-    }
-    // After a live change of dt (GUI) dt_max_factor dt may reach the bound: cap it.
-    fire_dt_cap_ = 0.999 * bound;
   }
 }
 
@@ -75,50 +58,48 @@ double Experiment::nu_of_grid(long long k) const {
   return settings_.protocol.nu_start + static_cast<double>(k) * settings_.protocol.step;
 }
 
-bool Experiment::relaxed() const {
-  if (protocol_.relax_steps < min_relax_steps_) return false;
-  // The approach to nu_start (k < 0) is not measured: it is a continuous affine
-  // compression at one grid step per slowest collision time. Waiting for a dilute
-  // gas to relax through rare collisions took over 90% of a sweep; the first state
-  // at nu_start is relaxed to the threshold like every measured one.
-  if (settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index < 0) return true;
-  if (!(world_->mean_kinetic_energy() <= settings_.protocol.relaxation_threshold)) return false;
-  // FIRE: its reset zeroes every velocity, so after one the state is not called
-  // relaxed before the slowest contact could act again, as after a wall jump (fire.hpp).
-  if (fire_active())
-    return fire_->time_since_reset() >= stability_.t_col_heaviest && fire_->forces_balanced(*world_);
-  return true;
+bool Experiment::approaching() const {
+  return settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index < 0;
 }
 
-bool Experiment::fire_active() const {
-  // Never on the approach to nu_start (k < 0): it is not relaxed, only compressed.
-  return fire_ && (settings_.protocol.step_unit != StepUnit::PackingFraction || protocol_.grid_index >= 0);
+ProtocolState Experiment::protocol_state() const {
+  ProtocolState p = protocol_;
+  p.relaxer = relaxer_->progress();
+  return p;
 }
 
 std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedObserver& observer) {
   std::vector<Measurement> out;
+  const ProtocolSettings& p = settings_.protocol;
   for (long long i = 0; i < max_steps && !protocol_.done; ++i) {
-    const bool fire = fire_active();
-    if (fire) {
-      fire_->step(*world_);  // FIRE's dt, the dashpot suspended
-    } else {
-      world_->set_dashpot_suspended(false);
-      world_->step();
-    }
     ++protocol_.relax_steps;
-    if (relaxed()) {
+    if (approaching()) {
+      // The approach to nu_start (k < 0) is not measured: a continuous affine
+      // compression at one grid step per slowest collision time, with the
+      // dashpots on. Waiting for a dilute gas to relax through rare collisions
+      // took over 90% of a sweep; the first state at nu_start is relaxed like
+      // every measured one.
+      world_->step();
+      if (protocol_.relax_steps >= relaxer_->min_steps()) on_relaxed(out, observer);
+      continue;
+    }
+    if (relaxer_->step(*world_, p, protocol_.relax_steps)) {
       on_relaxed(out, observer);
-    } else if (protocol_.relax_steps >= settings_.protocol.max_relax_steps) {
-      char msg[512];
-      std::snprintf(msg, sizeof msg,
-                    "protocol.max_relax_steps = %lld reached at nu = %.6g without relaxing: the mean "
-                    "kinetic energy per grain is %.3g, above protocol.relaxation_threshold = %.3g. "
-                    "Raise max_relax_steps or the threshold, or use contact.gamma_n > 0.",
-                    settings_.protocol.max_relax_steps, nu(), world_->mean_kinetic_energy(),
-                    settings_.protocol.relaxation_threshold);
+    } else if (protocol_.relax_steps >= p.max_relax_steps) {
+      char msg[1024];
+      if (p.rest == RestCriterion::Kinetic)
+        std::snprintf(msg, sizeof msg,
+                      "protocol.max_relax_steps = %lld reached at nu = %.6g without relaxing: the mean "
+                      "kinetic energy per grain is %.3g, above protocol.relaxation_threshold = %.3g. "
+                      "Raise max_relax_steps or the threshold, or use contact.gamma_n > 0.",
+                      p.max_relax_steps, nu(), world_->mean_kinetic_energy(), p.relaxation_threshold);
+      else
+        std::snprintf(msg, sizeof msg,
+                      "protocol.max_relax_steps = %lld reached at nu = %.6g without reaching rest: %s. The state "
+                      "is not recorded. Raise max_relax_steps, loosen protocol.force_tolerance, or relax with "
+                      "protocol.relaxation = \"fire\" or \"dashpot-fire\".",
+                      p.max_relax_steps, nu(), relaxer_->residual(*world_, p).c_str());
       throw Error(ErrorKind::Relaxation, msg);
-    } else if (fire) {
-      fire_->update(*world_);  // Bitzek's F1 - F4 after the convergence check
     }
   }
   return out;
@@ -129,7 +110,8 @@ void Experiment::on_relaxed(std::vector<Measurement>& out, const RelaxedObserver
   const bool on_grid = p.step_unit == StepUnit::PackingFraction;
   const bool record = on_grid ? protocol_.grid_index >= 0 : nu() >= p.nu_start - 1e-12;
   if (record) {
-    Measurement m = measure(*world_, settings_.box.bulk_margin);
+    Measurement m = measure(*world_, settings_.box.bulk_margin,
+                            rest_tolerance(p));
     m.index = protocol_.rows_recorded++;
     m.grid_index = on_grid ? protocol_.grid_index : -1;
     m.relax_steps = protocol_.relax_steps;
@@ -150,7 +132,6 @@ void Experiment::compress() {
   const ProtocolSettings& p = settings_.protocol;
   const Box& box = world_->box();
   protocol_.relax_steps = 0;
-  if (fire_) fire_->restart(world_->settings().dt, fire_dt_cap_);  // a new minimisation after each move
   if (p.step_unit == StepUnit::PackingFraction) {
     ++protocol_.grid_index;
     const double nu_k = nu_of_grid(protocol_.grid_index);
@@ -168,6 +149,7 @@ void Experiment::compress() {
     }
     compress_to_height(h);
   }
+  relaxer_->restart(*world_, p);  // a new relaxation after each move
 }
 
 void Experiment::compress_to_height(double packing_height) {

@@ -22,16 +22,22 @@ FireRelaxation::FireRelaxation(const FireParameters& p, double dt) : p_(p) {
 void FireRelaxation::restart(double dt, double dt_max_cap) {
   dt_ = dt;
   dt_max_ = std::min(p_.dt_max_factor * dt, dt_max_cap);
+  dt_min_ = p_.dt_min_factor * dt;
   alpha_ = p_.alpha_start;
   positive_steps_ = 0;
   resets_ = 0;
+  steps_ = 0;
   since_reset_ = 0.0;
 }
 
 void FireRelaxation::step(World& w) {
+  // Suspended for this step only: whoever steps the world next (the MD phase, a
+  // test, the GUI's single step) gets the full law.
   w.set_dashpot_suspended(true);
   w.step(dt_);
+  w.set_dashpot_suspended(false);
   since_reset_ += dt_;
+  ++steps_;
 }
 
 void FireRelaxation::update(World& w) {
@@ -53,10 +59,13 @@ void FireRelaxation::update(World& w) {
       alpha_ *= p_.f_alpha;
     }
   } else {
-    // F4: uphill; stop, cut the step, mix strongly again.
-    dt_ *= p_.f_dec;
+    // F4: uphill; stop, cut the step (not below dt_min, and not in the first n_min
+    // steps of a minimisation: FIRE 2.0's initial delay), mix strongly again.
     w.blend_velocities(0.0, 0.0);
-    alpha_ = p_.alpha_start;
+    if (steps_ > p_.n_min) {
+      dt_ = std::max(dt_ * p_.f_dec, dt_min_);
+      alpha_ = p_.alpha_start;
+    }
     positive_steps_ = 0;
     ++resets_;
     since_reset_ = 0.0;
@@ -70,8 +79,15 @@ double FireRelaxation::max_force(const World& w) {
   return std::sqrt((s.fx.head(n).square() + s.fy.head(n).square()).maxCoeff());
 }
 
-bool FireRelaxation::forces_balanced(const World& w) const {
-  return p_.force_tolerance <= 0.0 || max_force(w) <= p_.force_tolerance;
+void FireRelaxation::restore(const Progress& p) {
+  dt_ = p.dt;
+  dt_max_ = p.dt_max;
+  dt_min_ = p.dt_min;
+  alpha_ = p.alpha;
+  positive_steps_ = p.positive_steps;
+  resets_ = p.resets;
+  steps_ = p.steps;
+  since_reset_ = p.since_reset;
 }
 
 }  // namespace granular

@@ -4,14 +4,9 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <numeric>
 
 namespace granular {
 namespace {
-
-// Z_rattler_free is 0 with no backbone and >= 3 with one (every grain kept has at
-// least 3 contacts); the tolerance only guards round-off.
-bool rigid(const Measurement& m) { return m.z_rattler_free >= 3.0 - 1e-9; }
 
 // Enough decimals to show `scale` (0.005 -> 3), at least 3.
 int decimals_for(double scale) {
@@ -35,27 +30,45 @@ double row_pressure(const Measurement& m, bool periodic) {
   return periodic ? m.pressure_virial : 0.5 * (m.pressure_top + m.pressure_bottom);
 }
 
+bool rigid_backbone(const Measurement& m) {
+  return std::isfinite(m.isostatic_excess) && m.isostatic_excess >= 0.0;  // NaN: no backbone
+}
+
 NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOptions& opt) {
   NuCEstimate r;
-  if (input.empty()) {
-    r.summary = "nu_c not found: no relaxed state was recorded.";
+  // Only states at rest; the sweep's order is increasing nu, but sort anyway
+  // (stable) so that any row order works.
+  std::vector<Measurement> rows;
+  for (const Measurement& m : input) {
+    if (m.at_rest) rows.push_back(m);
+    else ++r.rows_not_at_rest;
+  }
+  r.rows_at_rest = static_cast<int>(rows.size());
+  const std::string left_out =
+      r.rows_not_at_rest > 0
+          ? format(" (%d of %zu states were not at rest and are left out)", r.rows_not_at_rest, input.size())
+          : std::string();
+  if (rows.empty()) {
+    r.summary = input.empty() ? "nu_c not found: no relaxed state was recorded."
+                              : "nu_c not found: none of the " + std::to_string(input.size()) +
+                                    " recorded states is at rest (at_rest = 0; protocol.rest = \"kinetic\" records "
+                                    "states the force criterion would refuse): use protocol.rest = \"certified\".";
     return r;
   }
-  // The sweep's order is increasing nu; sort anyway (stable) so that any row order works.
-  std::vector<Measurement> rows = input;
   std::stable_sort(rows.begin(), rows.end(), [](const Measurement& a, const Measurement& b) { return a.nu < b.nu; });
   const std::size_t n = rows.size();
 
-  // (a) The first state with a rigid backbone, bracketed by the one before.
+  // (a) The first rigid state after the last one that is not.
   std::size_t onset = n;
-  for (std::size_t i = 0; i < n; ++i)
-    if (rigid(rows[i])) {
-      onset = i;
-      break;
-    }
+  for (std::size_t i = n; i-- > 0;) {
+    if (!rigid_backbone(rows[i])) break;
+    onset = i;
+  }
   if (onset < n) {
     r.z_found = true;
     r.z_above = rows[onset].nu;
+    r.z_c = rows[onset].z_rattler_free;
+    r.excess_at_onset = rows[onset].isostatic_excess;
     if (onset > 0) {
       r.z_bracketed = true;
       r.z_below = rows[onset - 1].nu;
@@ -71,7 +84,11 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   std::vector<const Measurement*> fit;
   for (std::size_t i = (onset < n ? onset : 0); i < n && static_cast<int>(fit.size()) < opt.fit_states; ++i)
     if (row_pressure(rows[i], opt.periodic) > opt.pressure_floor) fit.push_back(&rows[i]);
-  if (fit.size() >= 2) {
+  if (fit.size() < 2) {
+    r.p_reason = format("%zu state%s at rest %s have P > %g, and a line needs 2", fit.size(),
+                        fit.size() == 1 ? "" : "s", onset < n ? "from the onset on" : "in the sweep",
+                        opt.pressure_floor);
+  } else {
     double mx = 0, my = 0;
     for (const Measurement* m : fit) mx += m->nu, my += row_pressure(*m, opt.periodic);
     mx /= fit.size(), my /= fit.size();
@@ -81,7 +98,14 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
       sxx += dx * dx;
       sxy += dx * (row_pressure(*m, opt.periodic) - my);
     }
-    if (sxx > 0 && sxy > 0) {
+    if (!(sxx > 0)) {
+      r.p_reason = format("the %zu states above P = %g all have nu = %.4f", fit.size(),
+                          opt.pressure_floor, fit.front()->nu);
+    } else if (!(sxy > 0)) {
+      r.p_reason = format("over the %zu states from nu = %.4f to %.4f the pressure does not rise "
+                          "with nu (fitted slope %.3g), so they are not the jammed branch P = a (nu - nu_c)",
+                          fit.size(), fit.front()->nu, fit.back()->nu, sxy / sxx);
+    } else {
       r.p_found = true;
       r.p_states = static_cast<int>(fit.size());
       r.p_slope = sxy / sxx;
@@ -93,8 +117,8 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   const double last_nu = rows.back().nu;
   if (r.z_found && r.z_bracketed) {
     const int d = decimals_for(r.z_half_width);
-    r.summary = format("nu_c = %.*f +- %.*f (rattler-free Z onset between nu = %.*f and %.*f)", d, r.z_nu_c, d,
-                       r.z_half_width, d, r.z_below, d, r.z_above);
+    r.summary = format("nu_c = %.*f +- %.*f (isostatic backbone from nu = %.*f on, Z_rf = %.2f; not at %.*f)", d,
+                       r.z_nu_c, d, r.z_half_width, d, r.z_above, r.z_c, d, r.z_below);
     r.found = true;
     if (r.p_found) {
       r.nu_c = 0.5 * (r.z_nu_c + r.p_nu_c);
@@ -104,12 +128,12 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
     } else {
       r.nu_c = r.z_nu_c;
       r.uncertainty = r.z_half_width;
-      r.summary += format("; no pressure fit (fewer than 2 states above the onset with P > %g)", opt.pressure_floor);
+      r.summary += "; no pressure fit: " + r.p_reason;
     }
   } else if (r.z_found) {
     const int d = decimals_for(rows.size() > 1 ? rows[1].nu - rows[0].nu : 0.0);
-    r.summary = format("nu_c <= %.*f: the first recorded state (nu = %.*f) already has a rigid backbone, so the "
-                       "onset is not bracketed; start the sweep lower (protocol.nu_start)",
+    r.summary = format("nu_c <= %.*f: the first state at rest (nu = %.*f) already has an isostatic backbone, so "
+                       "the onset is not bracketed; start the sweep lower (protocol.nu_start)",
                        d, r.z_above, d, r.z_above);
     r.found = true;
     r.nu_c = r.z_above;
@@ -122,16 +146,15 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
     r.found = true;
     r.nu_c = r.p_nu_c;
     r.uncertainty = -1.0;
-    r.summary = format("nu_c = %.4f from a pressure fit over %d states, but no state up to nu = %.4f has a rigid "
-                       "backbone (Z_rattler_free stays 0); raise protocol.nu_end to see the Z onset",
+    r.summary = format("nu_c = %.4f from a pressure fit over %d states, but the last state at rest (nu = %.4f) has "
+                       "no isostatic backbone; raise protocol.nu_end to see the onset",
                        r.p_nu_c, r.p_states, last_nu);
   } else {
-    r.summary = format("nu_c not found: no relaxed state up to nu = %.4f has a rigid backbone (Z_rattler_free "
-                       "stays 0) and the pressure stays below %g, so the sweep ended below the transition; raise "
-                       "protocol.nu_end",
-                       last_nu, opt.pressure_floor);
+    r.summary = format("nu_c not found: the last state at rest (nu = %.4f) has no isostatic backbone and %s, so the "
+                       "sweep ended below the transition; raise protocol.nu_end",
+                       last_nu, r.p_reason.c_str());
   }
-  r.summary += ".";
+  r.summary += left_out + ".";
   return r;
 }
 

@@ -5,45 +5,6 @@
 
 namespace granular {
 
-Rattlers find_rattlers(const State& s, const std::vector<Contact>& contacts) {
-  const int n = s.n_free;
-  Rattlers r;
-  r.is_rattler.assign(static_cast<std::size_t>(n), 0);
-  // Free-free adjacency (CSR) and contact counts; wall contacts count but walls
-  // are never removed.
-  std::vector<int> degree(static_cast<std::size_t>(n), 0), first(static_cast<std::size_t>(n) + 1, 0);
-  for (const Contact& c : contacts) {
-    ++degree[c.i];
-    if (c.j < n) ++degree[c.j], ++first[c.i + 1], ++first[c.j + 1];
-  }
-  for (int i = 0; i < n; ++i) first[i + 1] += first[i];
-  std::vector<int> adj(static_cast<std::size_t>(first[n])), fill(first.begin(), first.end() - 1);
-  for (const Contact& c : contacts)
-    if (c.j < n) adj[fill[c.i]++] = c.j, adj[fill[c.j]++] = c.i;
-  std::vector<int> queue;
-  for (int i = 0; i < n; ++i)
-    if (degree[i] < 3) r.is_rattler[i] = 1, queue.push_back(i);
-  while (!queue.empty()) {
-    const int i = queue.back();
-    queue.pop_back();
-    for (int k = first[i]; k < first[i + 1]; ++k) {
-      const int j = adj[k];
-      if (!r.is_rattler[j] && --degree[j] < 3) r.is_rattler[j] = 1, queue.push_back(j);
-    }
-  }
-  for (int i = 0; i < n; ++i) r.count += r.is_rattler[i];
-  long long ends = 0;
-  for (const Contact& c : contacts) {
-    const bool wall = c.j >= n;
-    if (r.is_rattler[c.i] || (!wall && r.is_rattler[c.j])) continue;
-    ++r.backbone_contacts;
-    ends += wall ? 1 : 2;
-  }
-  const int kept = n - r.count;
-  r.z = kept > 0 ? static_cast<double>(ends) / kept : 0.0;
-  return r;
-}
-
 double disk_band_area(double yc, double r, double a, double b) {
   // Area of the disk below height yc + h: r^2 acos(-h/r) + h sqrt(r^2 - h^2).
   auto below = [r](double h) {
@@ -63,8 +24,9 @@ ContactSums sum_contacts(const State& s, const Box& box, const std::vector<Conta
     sums.wall_contacts += wall;
     ends += wall ? 1 : 2;
     sums.potential += 0.5 * k_n * c.overlap * c.overlap;
-    sxx += c.force * c.nx * c.branch_x;
-    syy += c.force * c.ny * c.branch_y;
+    const double f = k_n * c.overlap;  // the spring's share: the stress a packing at rest holds
+    sxx += f * c.nx * c.branch_x;
+    syy += f * c.ny * c.branch_y;
   }
   sums.z = s.n_free > 0 ? static_cast<double>(ends) / s.n_free : 0.0;
   const double virial_area = box.periodic_y ? box.width * box.height : box.width * (box.y_top - box.y_bottom);
@@ -73,7 +35,7 @@ ContactSums sum_contacts(const State& s, const Box& box, const std::vector<Conta
   return sums;
 }
 
-Measurement measure(const World& w, double bulk_margin) {
+Measurement measure(const World& w, double bulk_margin, const RestTolerance& tolerance) {
   const State& s = w.state();
   const Box& box = w.box();
   const int n = s.n_free;
@@ -111,9 +73,17 @@ Measurement measure(const World& w, double bulk_margin) {
   m.rattlers = r.count;
   m.z_rattler_free = r.z;
 
+  const RestCertificate rest =
+      certify_rest(s, box, contacts, r, w.settings().law.k_n, w.mean_kinetic_energy(), tolerance);
+  m.force_balance_max = rest.force_balance_max;
+  m.force_balance_rms = rest.force_balance_rms;
+  m.wall_pressure_mismatch = rest.wall_pressure_mismatch;
+  m.isostatic_excess = rest.isostatic_excess;
+  m.at_rest = rest.at_rest ? 1 : 0;
+
   if (!box.periodic_y) {
-    m.pressure_top = w.wall_load().top / box.width;
-    m.pressure_bottom = w.wall_load().bottom / box.width;
+    m.pressure_top = rest.load_top / box.width;
+    m.pressure_bottom = rest.load_bottom / box.width;
   } else {
     m.pressure_top = m.pressure_bottom = m.pressure_virial;
   }

@@ -25,27 +25,6 @@ double free_area(const State& s) {
 
 }  // namespace
 
-namespace {
-double dashpot_limit(DampingVelocity damping) {
-  return damping == DampingVelocity::Predicted ? kDashpotLimitPredicted : kDashpotLimitHalfStep;
-}
-}  // namespace
-
-// (dt / dt_s)^2 + gamma_n dt / g = 1 solved for dt > 0 (scene_builder.hpp), in
-// the form that does not cancel: dt = 2 / (b + sqrt(b^2 + 4 a)), a = 1 / dt_s^2,
-// b = gamma_n / g.
-double stability_bound(double k_n, double gamma_n, double m_ij_min, DampingVelocity damping) {
-  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
-  const double a = 1.0 / (dt_s * dt_s), b = std::max(gamma_n, 0.0) / dashpot_limit(damping);
-  return 2.0 / (b + std::sqrt(b * b + 4.0 * a));
-}
-
-double stability_gamma_bound(double k_n, double dt, double m_ij_min, DampingVelocity damping) {
-  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
-  const double r = dt / dt_s;
-  return r < 1.0 ? dashpot_limit(damping) * (1.0 - r * r) / dt : 0.0;
-}
-
 InitialScene build_scene(const Settings& settings) {
   std::vector<std::string> problems = settings.validate();
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
@@ -145,16 +124,15 @@ InitialScene build_scene(const Settings& settings) {
   // Time step from the smallest pair, never from the mean (physics.md).
   ContactLaw law{settings.contact.k_n, settings.contact.gamma_n, settings.contact.non_attractive};
   StabilityInfo& st = scene.stability;
-  reduced_mass_range(s, st.m_ij_min, st.m_ij_max);
-  const auto smallest = collision_closed_form(law.k_n, law.gamma_n, st.m_ij_min);
-  const auto heaviest = collision_closed_form(law.k_n, law.gamma_n, st.m_ij_max);
-  st.t_col_smallest = collision_time(law.k_n, law.gamma_n, st.m_ij_min);
-  st.t_col_heaviest = collision_time(law.k_n, law.gamma_n, st.m_ij_max);
-  st.dt = settings.time.dt > 0.0 ? settings.time.dt : settings.time.dt_fraction * st.t_col_smallest;
+  double m_ij_min = 0.0, m_ij_max = 0.0;
+  reduced_mass_range(s, m_ij_min, m_ij_max);
+  const auto smallest = collision_closed_form(law.k_n, law.gamma_n, m_ij_min);
+  const auto heaviest = collision_closed_form(law.k_n, law.gamma_n, m_ij_max);
+  const double t_col_smallest = collision_time(law.k_n, law.gamma_n, m_ij_min);
   const DampingVelocity damping = settings.time.damping_velocity;
-  st.pair_bound = 2.0 * std::sqrt(st.m_ij_min / law.k_n);
-  st.dt_max = stability_bound(law.k_n, law.gamma_n, st.m_ij_min, damping);
-  st.gamma_max = stability_gamma_bound(law.k_n, st.dt, st.m_ij_min, damping);
+  st = stability_info(m_ij_min, m_ij_max, law.k_n, law.gamma_n,
+                      settings.time.dt > 0.0 ? settings.time.dt : settings.time.dt_fraction * t_col_smallest,
+                      damping);
   if (!(st.dt < st.dt_max)) {
     char buf[1024];
     int len = std::snprintf(

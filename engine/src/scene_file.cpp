@@ -260,6 +260,10 @@ const std::vector<KeySpec>& schema() {
     k.push_back(make_int("protocol.max_relax_steps",
                          [](Settings& s) -> long long& { return s.protocol.max_relax_steps; },
                          "an integer in [1, 9223372036854775807]"));
+    k.push_back(make_enum("protocol.rest", [](Settings& s) -> RestCriterion& { return s.protocol.rest; }));
+    k.push_back(float_key("protocol.force_tolerance",
+                          [](Settings& s) -> double& { return s.protocol.force_tolerance; }));
+    k.push_back(float_key("protocol.force_floor", [](Settings& s) -> double& { return s.protocol.force_floor; }));
     k.push_back(make_enum("protocol.relaxation", [](Settings& s) -> Relaxation& { return s.protocol.relaxation; }));
     k.push_back(make_int("protocol.fire.n_min", [](Settings& s) -> int& { return s.protocol.fire.n_min; },
                          "an integer in [0, 2147483647]"));
@@ -270,8 +274,9 @@ const std::vector<KeySpec>& schema() {
     k.push_back(float_key("protocol.fire.f_alpha", [](Settings& s) -> double& { return s.protocol.fire.f_alpha; }));
     k.push_back(float_key("protocol.fire.dt_max_factor",
                           [](Settings& s) -> double& { return s.protocol.fire.dt_max_factor; }));
-    k.push_back(float_key("protocol.fire.force_tolerance",
-                          [](Settings& s) -> double& { return s.protocol.fire.force_tolerance; }));
+    k.push_back(float_key("protocol.fire.dt_min_factor",
+                          [](Settings& s) -> double& { return s.protocol.fire.dt_min_factor; }));
+
     k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
     k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
     return k;
@@ -296,8 +301,21 @@ bool is_table_name(std::string_view key) {
   return std::find(t.begin(), t.end(), key) != t.end();
 }
 
-// " (did you mean box.width?)"
+// Keys an earlier version read, with what replaced them.
+struct RetiredKey {
+  const char* key;
+  const char* instead;
+};
+const RetiredKey kRetired[] = {
+    {"protocol.fire.force_tolerance",
+     "it was replaced by protocol.force_tolerance, which is relative to the mean contact force and applies to "
+     "every relaxation (e.g. protocol.force_tolerance = 1e-3)"},
+};
+
+// " (did you mean box.width?)", or for a retired key what replaced it.
 std::string suggestion(std::string_view key) {
+  for (const RetiredKey& r : kRetired)
+    if (key == r.key) return std::string(": ") + r.instead;
   std::string best;
   std::size_t best_score = std::numeric_limits<std::size_t>::max();
   auto consider = [&](std::string_view cand, bool table) {

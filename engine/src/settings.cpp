@@ -56,6 +56,15 @@ const char* to_string(Relaxation r) {
   switch (r) {
     case Relaxation::Dashpot: return "dashpot";
     case Relaxation::Fire: return "fire";
+    case Relaxation::DashpotFire: return "dashpot-fire";
+  }
+  return "unknown";
+}
+
+const char* to_string(RestCriterion r) {
+  switch (r) {
+    case RestCriterion::Certified: return "certified";
+    case RestCriterion::Kinetic: return "kinetic";
   }
   return "unknown";
 }
@@ -118,8 +127,8 @@ constexpr int kMaxGrains = 10'000'000;
 std::vector<std::string> FireParameters::validate() const {
   std::vector<std::string> problems;
   Checker c(problems);
-  const FireParameters d;  // Bitzek et al.'s values, quoted in the fixes
-  const std::string bitzek = "Bitzek et al. use ";
+  const FireParameters d;  // FIRE 2.0's values, quoted in the fixes
+  const std::string bitzek = "FIRE 2.0 (Guenole et al. 2020) uses ";
   if (n_min < 0)
     c.fail("protocol.fire.n_min", static_cast<long long>(n_min), "an integer >= 0",
            bitzek + num(static_cast<long long>(d.n_min)));
@@ -135,9 +144,9 @@ std::vector<std::string> FireParameters::validate() const {
   if (!(std::isfinite(dt_max_factor) && dt_max_factor >= 1.0))
     c.fail("protocol.fire.dt_max_factor", dt_max_factor, "a finite number >= 1 (dt_max in units of the scene's dt)",
            bitzek + "10; it must also keep dt_max below the stability bound");
-  c.non_negative("protocol.fire.force_tolerance", force_tolerance,
-                 "0 turns the force criterion off; otherwise the largest net force on a free grain "
-                 "a relaxed state may keep, in k_n x0");
+  if (!(std::isfinite(dt_min_factor) && dt_min_factor > 0.0 && dt_min_factor <= 1.0))
+    c.fail("protocol.fire.dt_min_factor", dt_min_factor,
+           "a finite number in (0, 1] (the smallest FIRE step, in units of the scene's dt)", bitzek + num(d.dt_min_factor));
   return problems;
 }
 
@@ -224,8 +233,18 @@ std::vector<std::string> Settings::validate() const {
     c.add("protocol.mode has an unknown value: must be \"jump\" or \"affine\"");
   if (protocol.step_unit != StepUnit::PackingFraction && protocol.step_unit != StepUnit::WallDisplacement)
     c.add("protocol.step_unit has an unknown value: must be \"nu\" or \"displacement\"");
-  if (protocol.relaxation != Relaxation::Dashpot && protocol.relaxation != Relaxation::Fire)
-    c.add("protocol.relaxation has an unknown value: must be \"dashpot\" or \"fire\"");
+  if (protocol.relaxation != Relaxation::Dashpot && protocol.relaxation != Relaxation::Fire &&
+      protocol.relaxation != Relaxation::DashpotFire)
+    c.add("protocol.relaxation has an unknown value: must be \"dashpot\", \"fire\" or \"dashpot-fire\"");
+  if (protocol.rest != RestCriterion::Certified && protocol.rest != RestCriterion::Kinetic)
+    c.add("protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
+  c.in_open_closed("protocol.force_tolerance", protocol.force_tolerance, 0.0, 1.0,
+                   "the largest |net force| / mean contact force (and wall-pressure mismatch) a state at rest "
+                   "may keep; the default is " + num(d.protocol.force_tolerance) +
+                       "; protocol.rest = \"kinetic\" drops the force criterion (the seed's literal protocol)");
+  c.in_open_closed("protocol.force_floor", protocol.force_floor, 0.0, 1.0,
+                   "the smallest force scale the rest certificate resolves, in k_n x0 (a contact force of an "
+                   "overlap that many diameters); the default is " + num(d.protocol.force_floor));
   for (auto& p : protocol.fire.validate()) c.add(std::move(p));
   if (box.boundary == Boundary::Periodic && !nu_unit)
     c.add(std::string("protocol.step_unit = \"") + to_string(protocol.step_unit) +

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "granular/error.hpp"
-#include "granular/scene_builder.hpp"
+#include "granular/stability.hpp"
 
 namespace granular {
 namespace {
@@ -314,7 +314,7 @@ void World::update_observables() {
 
 // Every divergence message names the step, the time, the grain, what went wrong
 // with its values, and a time step to try: half the current one, and at most half
-// the scene's stability bound (scene_builder.hpp), with gamma_n's own limit when
+// the scene's stability bound (stability.hpp), with gamma_n's own limit when
 // the dashpot is past it.
 void World::diverged(const std::string& what, int grain) const {
   const ContactLaw& law = settings_.law;

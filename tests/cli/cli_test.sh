@@ -283,7 +283,7 @@ case "$CASE" in
   nu_c_full_sweep)
     g run seed --out s.csv --quiet
     expect_rc 0
-    grep -qE '^nu_c = 0\.8[0-9]+ \+- 0\.0[0-9]+ \(rattler-free Z onset between nu = 0\.8[0-9]+ and 0\.8[0-9]+\); pressure fit over [0-9] states: nu_c = 0\.8[0-9]+' out.txt ||
+    grep -qE '^nu_c = 0\.8[0-9]+ \+- 0\.0[0-9]+ \(isostatic backbone from nu = 0\.8[0-9]+ on, Z_rf = [34]\.[0-9]+; not at 0\.8[0-9]+\); pressure fit over [0-9] states: nu_c = 0\.8[0-9]+' out.txt ||
       fail "no nu_c line: $(cat out.txt)"
     ;;
 

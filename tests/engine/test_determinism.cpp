@@ -48,9 +48,10 @@ std::uint64_t seed_hash_after(long long steps, long long slice) {
   return fnv1a64(e.world().state());
 }
 
-// The value printed by this test's first run (engine at commit 1e6611e), confirmed
-// by a second run in a separate process.
-constexpr std::uint64_t kSeedHash20000 = 0x5614b3116ddcb90dull;  // after spatially sorted placement
+// The value printed by this test's first run, confirmed by a second run in a
+// separate process. Last changed when the seed preset's relaxation became
+// "dashpot-fire" with a certified rest (its first state now ends in FIRE).
+constexpr std::uint64_t kSeedHash20000 = 0x4715dfb4934d007dull;
 
 TEST(Determinism, SeedPresetStateHash) {
   const std::uint64_t a = seed_hash_after(20000, 20000);

@@ -1,23 +1,25 @@
 // FIRE as the protocol's relaxation (fire.hpp; protocol.relaxation = "fire").
 //
 // What is checked:
-//  - the parameters: Bitzek et al.'s defaults, every bad value refused naming its
+//  - the parameters: FIRE 2.0's defaults, every bad value refused naming its
 //    key (FireParameters::validate, Settings::validate, the scene file, --set, the
-//    FireRelaxation constructor), and a dt_max at or above the Verlet bound refused
-//    by the experiment;
-//  - the key: "dashpot" stays the default, "fire" is opt-in, both round-trip;
+//    FireRelaxation constructor), and a dt_max at or above the stability bound
+//    capped with a warning;
+//  - the key: "dashpot-fire" is the default, "dashpot" and "fire" one key away, all
+//    round-trip;
 //  - the same landscape: from one relaxed packing, compressed by 0.001 in nu, FIRE
 //    and the dashpot MD (threshold 1e-12) end in the same minimum: E_p to 1e-6,
 //    the wall pressure to 1e-3 (relative), the same rattler-free Z;
-//  - force balance: FIRE's relaxed states (threshold 1e-10) have wall pressures
-//    top = bottom = virial sigma_yy, and a force tolerance is met when asked for;
-//  - short sweeps around nu_c, seed and teaching presets, same threshold (1e-6)
-//    both ways: nu_c, and Z_rattler_free and P at the densest state, agree within
-//    the error stated below; FIRE needs far fewer steps;
+//  - force balance: FIRE's certified states have wall pressures top = bottom =
+//    virial sigma_yy and meet the force tolerance;
+//  - short sweeps around nu_c, seed and teaching presets, FIRE from every
+//    compression against the dashpot-prepared default ("dashpot-fire"), both
+//    certified: nu_c, and Z_rattler_free and P at the densest state, agree within
+//    the error stated below;
 //  - the energy ledger: FIRE's velocity moves are booked into E_diss (exactly) and
 //    the residual stays the integrator's error;
 //  - determinism, slicing, the approach (never FIRE's), and resume from a
-//    checkpoint.
+//    checkpoint bit for bit, also mid-minimisation.
 //
 // The error stated for sweeps (measured on the seed preset, radii seeds 1 - 8,
 // threshold 1e-6 both ways, and FIRE at 1e-10): FIRE's nu_c is lower than the
@@ -52,6 +54,7 @@
 #include "granular/nu_c.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_file.hpp"
+#include "granular/stability.hpp"
 
 namespace {
 
@@ -129,23 +132,23 @@ class TempDir {
 
 // ------------------------------------------------------------------ parameters and key
 
-TEST(FireParameters, DefaultsAreBitzeksAndTheDashpotStaysTheDefault) {
+TEST(FireParameters, DefaultsAreFire2AndTheSeedRelaxesByItsDashpotsFirst) {
   const FireParameters p;
-  EXPECT_EQ(p.n_min, 5);
+  EXPECT_EQ(p.n_min, 20);
   EXPECT_EQ(p.f_inc, 1.1);
   EXPECT_EQ(p.f_dec, 0.5);
-  EXPECT_EQ(p.alpha_start, 0.1);
+  EXPECT_EQ(p.alpha_start, 0.25);
   EXPECT_EQ(p.f_alpha, 0.99);
   EXPECT_EQ(p.dt_max_factor, 10.0);
-  EXPECT_EQ(p.force_tolerance, 0.0);
+  EXPECT_EQ(p.dt_min_factor, 0.02);
   EXPECT_TRUE(p.validate().empty());
-  EXPECT_EQ(Settings{}.protocol.relaxation, Relaxation::Dashpot);
-  for (const auto& name : preset_names()) {
-    if (name == "large") continue;  // 100k grains: nothing to learn here
-    EXPECT_EQ(load_preset(name).protocol.relaxation, Relaxation::Dashpot) << name;
-  }
-  Experiment e(load_preset("seed"));
+  EXPECT_EQ(Settings{}.protocol.relaxation, Relaxation::DashpotFire);
+  for (const char* name : {"seed", "seed-gamma1", "seed-gamma2"})
+    EXPECT_EQ(load_preset(name).protocol.relaxation, Relaxation::DashpotFire) << name;
+  Experiment e(load_preset("seed", {"protocol.relaxation=dashpot"}));
   EXPECT_EQ(e.fire(), nullptr);
+  Experiment f(load_preset("seed"));
+  ASSERT_NE(f.fire(), nullptr);
 }
 
 TEST(FireParameters, EveryBadValueIsRefusedNamingItsKey) {
@@ -167,8 +170,9 @@ TEST(FireParameters, EveryBadValueIsRefusedNamingItsKey) {
       {"f_alpha", [](FireParameters& p) { p.f_alpha = 1.01; }, "1.01"},
       {"dt_max_factor", [](FireParameters& p) { p.dt_max_factor = 0.5; }, "0.5"},
       {"dt_max_factor", [](FireParameters& p) { p.dt_max_factor = INFINITY; }, "inf"},
-      {"force_tolerance", [](FireParameters& p) { p.force_tolerance = -1e-6; }, "-1e-06"},
-      {"force_tolerance", [](FireParameters& p) { p.force_tolerance = NAN; }, "nan"},
+      {"dt_min_factor", [](FireParameters& p) { p.dt_min_factor = 0.0; }, "0"},
+      {"dt_min_factor", [](FireParameters& p) { p.dt_min_factor = 1.5; }, "1.5"},
+      {"dt_min_factor", [](FireParameters& p) { p.dt_min_factor = NAN; }, "nan"},
   };
   for (const Bad& b : cases) {
     SCOPED_TRACE(std::string(b.key) + " = " + b.value);
@@ -205,7 +209,7 @@ TEST(FireParameters, EveryBadValueIsRefusedNamingItsKey) {
 TEST(FireScene, KeysParseOverrideAndRoundTrip) {
   const Settings s = parse_scene(
       "[protocol]\nrelaxation = \"fire\"\n[protocol.fire]\nn_min = 7\nf_inc = 1.2\nf_dec = 0.4\n"
-      "alpha_start = 0.2\nf_alpha = 0.95\ndt_max_factor = 8\nforce_tolerance = 1e-7\n",
+      "alpha_start = 0.2\nf_alpha = 0.95\ndt_max_factor = 8\ndt_min_factor = 0.05\n",
       "fire.toml");
   EXPECT_EQ(s.protocol.relaxation, Relaxation::Fire);
   EXPECT_EQ(s.protocol.fire.n_min, 7);
@@ -214,17 +218,22 @@ TEST(FireScene, KeysParseOverrideAndRoundTrip) {
   EXPECT_EQ(s.protocol.fire.alpha_start, 0.2);
   EXPECT_EQ(s.protocol.fire.f_alpha, 0.95);
   EXPECT_EQ(s.protocol.fire.dt_max_factor, 8.0);
-  EXPECT_EQ(s.protocol.fire.force_tolerance, 1e-7);
+  EXPECT_EQ(s.protocol.fire.dt_min_factor, 0.05);
   const std::string text = scene_to_toml(s);
   EXPECT_NE(text.find("relaxation = \"fire\""), std::string::npos) << text;
   EXPECT_NE(text.find("[protocol.fire]"), std::string::npos) << text;
   const Settings back = parse_scene(text, "back.toml");
   EXPECT_EQ(back.protocol.relaxation, Relaxation::Fire);
   EXPECT_EQ(back.protocol.fire.n_min, 7);
-  EXPECT_EQ(back.protocol.fire.force_tolerance, 1e-7);
+  EXPECT_EQ(back.protocol.fire.dt_min_factor, 0.05);
   EXPECT_EQ(scene_to_toml(back), text);
-  // Defaults are written and read back as the dashpot.
-  EXPECT_EQ(parse_scene(scene_to_toml(Settings{}), "d.toml").protocol.relaxation, Relaxation::Dashpot);
+  // Defaults are written and read back.
+  EXPECT_EQ(parse_scene(scene_to_toml(Settings{}), "d.toml").protocol.relaxation, Relaxation::DashpotFire);
+  // The key FIRE's force criterion had is retired, with what replaced it.
+  const auto retired = error_of([] { parse_scene("[protocol.fire]\nforce_tolerance = 1e-7\n", "old.toml"); });
+  ASSERT_TRUE(retired.has_value());
+  EXPECT_NE(std::string(retired->what()).find("replaced by protocol.force_tolerance"), std::string::npos)
+      << retired->what();
 
   EXPECT_EQ(load_preset("seed", {"protocol.relaxation=fire"}).protocol.relaxation, Relaxation::Fire);
   EXPECT_EQ(load_preset("seed", {"protocol.fire.f_inc=1.05"}).protocol.fire.f_inc, 1.05);
@@ -232,7 +241,8 @@ TEST(FireScene, KeysParseOverrideAndRoundTrip) {
   const auto unknown = error_of([] { parse_scene("[protocol]\nrelaxation = \"fir\"\n", "bad.toml"); });
   ASSERT_TRUE(unknown.has_value());
   EXPECT_EQ(unknown->kind(), ErrorKind::Scene);
-  EXPECT_NE(std::string(unknown->what()).find("\"dashpot\" or \"fire\""), std::string::npos) << unknown->what();
+  EXPECT_NE(std::string(unknown->what()).find("\"dashpot\", \"fire\" or \"dashpot-fire\""), std::string::npos)
+      << unknown->what();
   const auto bad = error_of([] { load_preset("seed", {"protocol.fire.f_dec=2"}); });
   ASSERT_TRUE(bad.has_value());
   EXPECT_NE(std::string(bad->what()).find("protocol.fire.f_dec = 2"), std::string::npos) << bad->what();
@@ -241,20 +251,28 @@ TEST(FireScene, KeysParseOverrideAndRoundTrip) {
   EXPECT_NE(std::string(typo->what()).find("did you mean protocol.fire.f_inc"), std::string::npos) << typo->what();
 }
 
-TEST(FireScene, DtMaxAtTheStabilityBoundIsRefused) {
+TEST(FireScene, DtMaxAtTheStabilityBoundIsCappedWithAWarning) {
   // Seed preset: dt = t_col/50 of the smallest pair; the stability bound without
-  // the dashpot (scene_builder.hpp) is 12.5 dt, under 2/omega0 = 31 dt of one pair:
-  // dt_max_factor = 40 is past both.
-  const auto e = error_of([] { Experiment x(load_preset("seed", {"protocol.relaxation=fire", "protocol.fire.dt_max_factor=40"})); });
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->kind(), ErrorKind::Scene);
-  EXPECT_NE(std::string(e->what()).find("protocol.fire.dt_max_factor = 40"), std::string::npos) << e->what();
-  EXPECT_NE(std::string(e->what()).find("stability bound"), std::string::npos) << e->what();
-  // The dashpot never uses it; 12 is below the bound.
-  EXPECT_NO_THROW(Experiment x(load_preset("seed", {"protocol.fire.dt_max_factor=40"})));
+  // the dashpot (stability.hpp) is 12.5 dt, under 2/omega0 = 31 dt of one pair:
+  // dt_max_factor = 40 is past both. FIRE's step is derived, so it is capped and
+  // the scene still runs.
+  Experiment capped(load_preset("seed", {"protocol.relaxation=fire", "protocol.fire.dt_max_factor=40"}));
+  ASSERT_NE(capped.fire(), nullptr);
+  const double bound = stability_bound(capped.world().settings().law.k_n, 0.0, capped.stability().m_ij_min);
+  EXPECT_LT(capped.fire()->dt_max(), bound);
+  EXPECT_GT(capped.fire()->dt_max(), 0.99 * bound);
+  bool warned = false;
+  for (const auto& w : capped.warnings())
+    warned = warned || (w.find("protocol.fire.dt_max_factor = 40") != std::string::npos &&
+                        w.find("stability bound") != std::string::npos);
+  EXPECT_TRUE(warned);
+  // The dashpot alone never uses it, and says nothing; 12 is below the bound.
+  Experiment dashpot(load_preset("seed", {"protocol.relaxation=dashpot", "protocol.fire.dt_max_factor=40"}));
+  EXPECT_TRUE(dashpot.warnings().empty());
   Experiment ok(load_preset("seed", {"protocol.relaxation=fire", "protocol.fire.dt_max_factor=12"}));
   ASSERT_NE(ok.fire(), nullptr);
   EXPECT_DOUBLE_EQ(ok.fire()->dt_max(), 12.0 * ok.world().settings().dt);
+  EXPECT_TRUE(ok.warnings().empty());
 }
 
 // ------------------------------------------------------------------ the world's hooks
@@ -329,30 +347,37 @@ TEST(Fire, FromOneStartFireAndTheDashpotFindTheSameMinimum) {
   EXPECT_LT(f.relax_steps * 20, d.relax_steps) << "FIRE should need far fewer steps";
 }
 
-// FIRE's relaxed states at 1e-10 are force-balanced: wall pressures top and bottom
-// and the virial agree; with a force tolerance every state meets it.
-TEST(Fire, RelaxedStatesAreForceBalanced) {
-  const Settings s = load_preset("seed", {"protocol.relaxation=fire", "protocol.relaxation_threshold=1e-10",
-                                          "protocol.fire.force_tolerance=1e-6"});
+// FIRE's certified states are force-balanced: wall pressures top and bottom and
+// the virial agree, and every backbone grain meets the tolerance. With the
+// seed's kinetic criterion instead, FIRE is never called relaxed right after a
+// velocity reset (which zeroes the kinetic energy).
+TEST(Fire, CertifiedStatesAreForceBalanced) {
+  const Settings s = load_preset("seed", {"protocol.relaxation=fire", "protocol.force_tolerance=1e-4"});
   Experiment e(s);
   int checked = 0;
-  double t_col_heaviest = e.stability().t_col_heaviest;
   while (!e.done()) {
-    e.advance(1 << 20, [&](const Measurement& m, const World& w) {
+    e.advance(1 << 20, [&](const Measurement& m, const World&) {
       SCOPED_TRACE("nu " + std::to_string(m.nu));
-      EXPECT_LE(FireRelaxation::max_force(w), 1e-6);
-      EXPECT_LE(m.kinetic / w.state().n_free, 1e-10);
-      ASSERT_NE(e.fire(), nullptr);
-      EXPECT_GE(e.fire()->time_since_reset(), t_col_heaviest) << "called relaxed right after a velocity reset";
+      EXPECT_EQ(m.at_rest, 1);
+      EXPECT_LE(m.force_balance_max, 1e-4);
+      EXPECT_LE(m.kinetic / e.world().state().n_free, s.protocol.relaxation_threshold);
       const double p = wall_pressure(m);
       if (p > 1e-3) {
-        EXPECT_NEAR(m.pressure_top / m.pressure_bottom, 1.0, 1e-3);
-        EXPECT_NEAR(m.stress_yy / p, 1.0, 1e-3);
+        EXPECT_NEAR(m.pressure_top / m.pressure_bottom, 1.0, 1e-4);
+        EXPECT_NEAR(m.stress_yy / p, 1.0, 1e-4);
         ++checked;
       }
     });
   }
   EXPECT_GE(checked, 4);
+
+  Experiment k(load_preset("seed", {"protocol.relaxation=fire", "protocol.rest=kinetic"}));
+  const double t_col_heaviest = k.stability().t_col_heaviest;
+  while (!k.done())
+    k.advance(1 << 20, [&](const Measurement&, const World&) {
+      ASSERT_NE(k.fire(), nullptr);
+      EXPECT_GE(k.fire()->time_since_reset(), t_col_heaviest) << "called relaxed right after a velocity reset";
+    });
 }
 
 // ------------------------------------------------------------------ sweeps around nu_c
@@ -365,9 +390,12 @@ struct Comparison {
   long long d_steps = 0, f_steps = 0;
 };
 
+// The dashpot-prepared sweep ("dashpot-fire": the seed's dynamics, FIRE only for
+// the last approach to rest) against FIRE from every compression.
 Comparison compare_sweeps(const std::string& preset, const std::vector<std::string>& overrides) {
   Comparison c;
   std::vector<std::string> d = overrides, f = overrides;
+  d.push_back("protocol.relaxation=dashpot-fire");
   f.push_back("protocol.relaxation=fire");
   const auto rd = sweep(load_preset(preset, d)), rf = sweep(load_preset(preset, f));
   c.dashpot = estimate_nu_c(rd);
@@ -392,7 +420,6 @@ void expect_agreement(const Comparison& c) {
   EXPECT_NEAR(c.f_last.nu, c.d_last.nu, 1e-12);
   EXPECT_LE(std::abs(c.f_last.z_rattler_free - c.d_last.z_rattler_free), 0.3);
   EXPECT_LE(std::abs(wall_pressure(c.f_last) / wall_pressure(c.d_last) - 1.0), 0.35);
-  EXPECT_LT(c.f_steps * 5, c.d_steps) << "FIRE should relax in far fewer steps";
 }
 
 }  // namespace
@@ -443,27 +470,22 @@ TEST(Fire, TheApproachIsNotFires) {
   EXPECT_TRUE((a.x == b.x).all() && (a.y == b.y).all() && (a.vx == b.vx).all() && (a.vy == b.vy).all());
 }
 
-// A checkpoint taken as a relaxation starts (right after a compression) resumes bit
-// for bit: FIRE restarts there anyway. One taken mid-relaxation restarts FIRE
-// (fire.hpp): the run completes with valid relaxed states.
-TEST(Fire, ResumesFromACheckpoint) {
-  const Settings s = load_preset("seed", {"protocol.relaxation=fire"});
-  const auto straight = sweep(s);
-  OutputSettings out;
-  {
-    Experiment e(s);
-    while (!(e.protocol_state().grid_index == 5 && e.protocol_state().relax_steps == 0)) e.advance(1);
-    auto resumed = resume(parse_checkpoint(serialize_checkpoint(make_checkpoint(e, out)), "mem"));
-    while (!resumed->done()) resumed->advance(1 << 20);
-    expect_rows_identical(resumed->rows(), straight);
-  }
-  {
-    Experiment e(s);
-    while (!(e.protocol_state().grid_index == 5 && e.protocol_state().relax_steps == 40)) e.advance(1);
-    auto resumed = resume(parse_checkpoint(serialize_checkpoint(make_checkpoint(e, out)), "mem"));
-    while (!resumed->done()) resumed->advance(1 << 20);
-    ASSERT_EQ(resumed->rows().size(), straight.size());
-    for (const Measurement& m : resumed->rows())
-      EXPECT_LE(m.kinetic / resumed->world().state().n_free, s.protocol.relaxation_threshold);
+// A checkpoint resumes bit for bit wherever it was taken: right after a
+// compression, in the middle of FIRE's minimisation (its dt, mixing and counters
+// are saved), and during the dashpot phase of "dashpot-fire".
+TEST(Fire, ResumesFromACheckpointBitForBit) {
+  for (const char* how : {"fire", "dashpot-fire"}) {
+    SCOPED_TRACE(how);
+    const Settings s = load_preset("seed", {std::string("protocol.relaxation=") + how});
+    const auto straight = sweep(s);
+    OutputSettings out;
+    for (long long at : {0LL, 40LL, 700LL}) {
+      SCOPED_TRACE("relax step " + std::to_string(at));
+      Experiment e(s);
+      while (!(e.protocol_state().grid_index == 9 && e.protocol_state().relax_steps == at)) e.advance(1);
+      auto resumed = resume(parse_checkpoint(serialize_checkpoint(make_checkpoint(e, out)), "mem"));
+      while (!resumed->done()) resumed->advance(1 << 20);
+      expect_rows_identical(resumed->rows(), straight);
+    }
   }
 }

@@ -10,8 +10,9 @@
 // The guard may fire before that (lag <= 0): its energy budget is tighter at small
 // dt. Stable runs at the validated bound are in test_stability.cpp.
 //
-// The dense state is the seed preset's last relaxed state (nu = 0.90, Z = 4.5),
-// taken with the World as the sweep left it: its ledger holds the whole sweep's
+// The dense state is the seed preset's last relaxed state (nu = 0.90, Z = 4.5)
+// under the seed's literal protocol (dashpot MD to the kinetic threshold, the
+// dynamics the guard watches), taken with the World as the sweep left it: its ledger holds the whole sweep's
 // work (0.92), ten times the energy in the packing (0.09). The guard's first form
 // compared E with twice that work and let an unstable mode grow tenfold unseen
 // (bench_stability: "undetected" at dt just past the bound, for thousands of steps).
@@ -37,7 +38,7 @@ using granular::World;
 
 const World& dense_seed_world() {
   static const World w = [] {
-    granular::Experiment e(granular::load_preset("seed"));
+    granular::Experiment e(granular::load_preset("seed", {"protocol.relaxation=dashpot", "protocol.rest=kinetic"}));
     std::optional<World> last;
     while (!e.done()) e.advance(100000, [&](const granular::Measurement&, const World& wr) { last.emplace(wr); });
     return *last;

@@ -61,7 +61,10 @@ void expect_settings_eq(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.protocol.fire.alpha_start, b.protocol.fire.alpha_start);
   EXPECT_EQ(a.protocol.fire.f_alpha, b.protocol.fire.f_alpha);
   EXPECT_EQ(a.protocol.fire.dt_max_factor, b.protocol.fire.dt_max_factor);
-  EXPECT_EQ(a.protocol.fire.force_tolerance, b.protocol.fire.force_tolerance);
+  EXPECT_EQ(a.protocol.fire.dt_min_factor, b.protocol.fire.dt_min_factor);
+  EXPECT_EQ(a.protocol.rest, b.protocol.rest);
+  EXPECT_EQ(a.protocol.force_tolerance, b.protocol.force_tolerance);
+  EXPECT_EQ(a.protocol.force_floor, b.protocol.force_floor);
   EXPECT_EQ(a.output.csv, b.output.csv);
   EXPECT_EQ(a.output.dump, b.output.dump);
 }
@@ -223,7 +226,10 @@ Settings unusual_settings() {
   s.protocol.fire.alpha_start = 0.2;
   s.protocol.fire.f_alpha = 0.995;
   s.protocol.fire.dt_max_factor = 7.5;
-  s.protocol.fire.force_tolerance = 1e-9;
+  s.protocol.fire.dt_min_factor = 0.125;
+  s.protocol.rest = RestCriterion::Kinetic;
+  s.protocol.force_tolerance = 0.5 + 1.0 / 3.0;
+  s.protocol.force_floor = 3e-9;
   s.output.csv = "out/run.csv";
   s.output.dump = "out/final.csv";
   return s;
@@ -264,7 +270,7 @@ TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
   for (const char* table :
        {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[protocol.fire]", "[output]"})
     EXPECT_NE(text.find(table), std::string::npos) << table;
-  EXPECT_EQ(scene_keys().size(), 40u);
+  EXPECT_EQ(scene_keys().size(), 43u);
   for (const auto& key : scene_keys()) {
     const auto dot = key.rfind('.');
     const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);

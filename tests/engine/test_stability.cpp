@@ -55,6 +55,12 @@ const SeedStates& seed_states() {
   return st;
 }
 
+std::vector<granular::Measurement> sweep_rows(const granular::Settings& s) {
+  granular::Experiment e(s);
+  while (!e.done()) e.advance(100000);
+  return e.rows();
+}
+
 double m_ij_min_of(const World& w) {
   double lo = 0, hi = 0;
   granular::reduced_mass_range(w.state(), lo, hi);
@@ -208,8 +214,12 @@ TEST(StabilityBound, SafeOnTheDensestSeedState) {
 
 // The seed preset's whole sweep at 0.999 x the bound: it finishes with its 16
 // rows, nu_c near the default dt's 0.844, and E never rises between wall moves.
+// At dt just below the bound the seed's dashpot MD (its literal protocol) sweeps
+// with the energy never rising between wall moves; the default, certified
+// relaxation (FIRE's step capped at its own bound) finds nu_c where the default
+// dt does.
 TEST(StabilityBound, SeedSweepRunsAtTheBound) {
-  granular::Settings s = granular::load_preset("seed");
+  granular::Settings s = granular::load_preset("seed", {"protocol.relaxation=dashpot", "protocol.rest=kinetic"});
   s.time.dt = 0.999 * granular::build_scene(s).stability.dt_max;
   granular::Experiment e(s);
   double e_min = e.world().ledger().total(), w_seen = e.world().ledger().external_work, max_rise = 1.0;
@@ -220,15 +230,24 @@ TEST(StabilityBound, SeedSweepRunsAtTheBound) {
     max_rise = std::max(max_rise, l.total() / e_min);
     e_min = std::min(e_min, l.total());
   }
-  const granular::NuCEstimate nu_c = granular::estimate_nu_c(e.rows());
-  std::printf("[stability] seed sweep at dt = %.4g (%.1f x the preset's): %lld steps, nu_c = %.4f, max E / E_min "
+  std::printf("[stability] seed sweep (dashpot MD) at dt = %.4g (%.1f x the preset's): %lld steps, max E / E_min "
               "between wall moves %.6f\n",
-              s.time.dt, s.time.dt / granular::build_scene(granular::load_preset("seed")).stability.dt, e.world().steps(),
-              nu_c.nu_c, max_rise);
+              s.time.dt, s.time.dt / granular::build_scene(granular::load_preset("seed")).stability.dt,
+              e.world().steps(), max_rise);
   EXPECT_EQ(e.rows().size(), 16u);
-  ASSERT_TRUE(nu_c.found);
-  EXPECT_NEAR(nu_c.nu_c, 0.844, 0.01);
   EXPECT_LE(max_rise, 1.0 + 1e-9);
+
+  granular::Settings d = granular::load_preset("seed");
+  const granular::NuCEstimate at_default = granular::estimate_nu_c(sweep_rows(d));
+  d.time.dt = 0.999 * granular::build_scene(d).stability.dt_max;
+  const auto rows = sweep_rows(d);
+  const granular::NuCEstimate at_bound = granular::estimate_nu_c(rows);
+  std::printf("[stability] seed sweep (certified) at the bound: nu_c = %.4f (default dt: %.4f)\n", at_bound.nu_c,
+              at_default.nu_c);
+  EXPECT_EQ(rows.size(), 16u);
+  ASSERT_TRUE(at_bound.found);
+  ASSERT_TRUE(at_default.found);
+  EXPECT_NEAR(at_bound.nu_c, at_default.nu_c, 0.011);
 }
 
 // Undamped, 5 10^5 steps of the nu = 0.85 state heated to a mean kinetic energy

@@ -108,67 +108,57 @@ Agreement agreement(const std::vector<Measurement>& rows, long long from_grid_in
   return a;
 }
 
-// The seed preset to nu_end = 0.88, once with the seed's threshold 1e-6 and once
-// with 1e-10 from the grid index 9 (nu = 0.84, where the seed packing has jammed
-// and carries a load) on: below jamming the free grains lose energy only in rare
-// collisions, and 1e-10 would take millions of steps there.
+// The seed preset to nu_end = 0.88, three ways: the seed's literal protocol (the
+// kinetic threshold alone), certified at the default force tolerance, and
+// certified at 1e-5. At rest the wall load balances sigma_yy exactly (both are the
+// springs' forces and sigma_yy's area is between the wall rows' centre lines,
+// observables.hpp), so their difference is the certificate's residual.
 TEST(WallPressure, EqualsVirialStressAtRest) {
-  const long long jammed_from = 9;
-  std::vector<Measurement> loose, tight;
-  int n = 0;
-  double width = 0.0;
-  {
-    Experiment e(granular::load_preset("seed", {"protocol.nu_end=0.88"}));
+  const long long jammed_from = 9;  // nu = 0.84: the seed packing carries a load from about here
+  auto run = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> o = {"protocol.nu_end=0.88"};
+    o.insert(o.end(), extra.begin(), extra.end());
+    Experiment e(granular::load_preset("seed", o));
     while (!e.done()) e.advance(100000);
-    loose = e.rows();
-    n = e.world().state().n_free;
-    width = e.world().box().width;
-  }
-  {
-    Experiment e(granular::load_preset("seed", {"protocol.nu_end=0.88"}));
-    bool switched = false;
-    while (!e.done()) {
-      e.advance(1000);
-      if (!switched && e.protocol_state().grid_index >= jammed_from) {
-        e.set_relaxation_threshold(1e-10);
-        switched = true;
-      }
-    }
-    tight = e.rows();
-  }
-  ASSERT_EQ(loose.size(), 14u);
+    return e.rows();
+  };
+  const auto literal = run({"protocol.relaxation=dashpot", "protocol.rest=kinetic"});
+  const auto certified = run({});
+  const auto tight = run({"protocol.force_tolerance=1e-5"});
+  ASSERT_EQ(literal.size(), 14u);
+  ASSERT_EQ(certified.size(), 14u);
   ASSERT_EQ(tight.size(), 14u);
-  for (const Measurement& m : tight)
-    if (m.grid_index >= jammed_from) {
-      EXPECT_LE(m.kinetic / n, 1e-10);
+  struct Worst {
+    double virial = 0.0, walls = 0.0;
+    int rows = 0;
+  };
+  auto worst = [&](const std::vector<Measurement>& rows, const char* name) {
+    Worst w;
+    for (const Measurement& m : rows) {
+      const double p = 0.5 * (m.pressure_top + m.pressure_bottom);
+      if (m.grid_index < jammed_from || p <= 1e-4) continue;  // the fit's floor: loaded states
+      ++w.rows;
+      w.virial = std::max(w.virial, std::abs(p - m.stress_yy) / p);
+      w.walls = std::max(w.walls, std::abs(m.pressure_top - m.pressure_bottom) / p);
     }
-  const Agreement a = agreement(loose, jammed_from, 1e-6, n, width);
-  const Agreement b = agreement(tight, jammed_from, 1e-10, n, width);
-  std::printf("[pressure] threshold 1e-6: %d loaded rows, worst |P_top - sigma_yy| / P_top %.2e, |P_top - P_bottom| "
-              "/ P_top %.2e (abs %.2e, bound %.2e)\n",
-              a.rows, a.worst_rel_virial, a.worst_rel_walls, a.worst_abs, residue_bound(1e-6, n, width));
-  std::printf("[pressure] threshold 1e-10: %d loaded rows, worst |P_top - sigma_yy| / P_top %.2e, |P_top - P_bottom| "
-              "/ P_top %.2e (abs %.2e, bound %.2e); %d rows with P > 10 bound: worst relative %.2e\n",
-              b.rows, b.worst_rel_virial, b.worst_rel_walls, b.worst_abs, residue_bound(1e-10, n, width),
-              b.well_loaded, b.worst_rel_well_loaded);
-  for (const Measurement& m : tight)
-    if (m.grid_index >= jammed_from)
-      std::printf("[pressure]   nu %.2f: P_top %.6e  P_bottom %.6e  sigma_yy %.6e\n", m.nu, m.pressure_top,
-                  m.pressure_bottom, m.stress_yy);
-  ASSERT_GE(a.rows, 4);
+    std::printf("[pressure] %-22s %d loaded rows: worst |P - sigma_yy| / P %.2e, |P_top - P_bottom| / P %.2e\n",
+                name, w.rows, w.virial, w.walls);
+    return w;
+  };
+  const Worst a = worst(literal, "seed's kinetic rest");
+  const Worst b = worst(certified, "certified (1e-3)");
+  const Worst c = worst(tight, "certified (1e-5)");
   ASSERT_GE(b.rows, 4);
-  // Relative agreement where the load is well above the residue scale (at 1e-10,
-  // P > 5.7e-4: measured worst 6e-4 relative, over 4 rows). The barely jammed
-  // state at nu = 0.84 (P = 2e-4) meets only the absolute bound: there the
-  // wall-wall difference, the net force on the grains, i.e. the packing's softest
-  // (centre-of-mass) mode, is 1e-2 of P.
-  EXPECT_GE(b.well_loaded, 3);
-  EXPECT_LT(b.worst_rel_well_loaded, 5e-3);
-  // A threshold 10^4 times lower in energy (100 times in force amplitude, by the
-  // estimate above) must gain at least ten, relative and absolute, over all
-  // loaded rows.
-  EXPECT_LT(b.worst_rel_virial, a.worst_rel_virial / 10.0);
-  EXPECT_LT(b.worst_abs, a.worst_abs / 10.0);
+  ASSERT_GE(c.rows, 4);
+  // At rest: equal to 1e-3 (physics.md), and the walls to the tolerance the
+  // certificate holds them to.
+  EXPECT_LT(b.virial, 1e-3);
+  EXPECT_LE(b.walls, 1e-3 * (1 + 1e-9));
+  EXPECT_LT(c.virial, 1e-5 * 20);
+  EXPECT_LE(c.walls, 1e-5 * (1 + 1e-9));
+  // The kinetic threshold alone leaves the packing moving: far worse.
+  EXPECT_GT(a.walls, 10.0 * b.walls);
+  for (const Measurement& m : certified) EXPECT_EQ(m.at_rest, 1);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 // counters, the protocol state and the forces (which World keeps on resume rather
 // than recompute, World's restoring constructor) are enough, at any step.
 //
-// File format, version 1 (all integers int64/uint64 and all doubles IEEE-754
+// File format, version 2 (all integers int64/uint64 and all doubles IEEE-754
 // binary64, little-endian, whatever the host):
 //   "GRANCKPT"            8 bytes, magic
 //   version               uint32 (= kCheckpointVersion)
@@ -23,9 +23,12 @@
 //     BOX_  periodic_y, width, height, y_bottom, y_top, wall_radius
 //     CNTR  time, steps, ledger (initial, external_work, dissipated, kinetic,
 //           potential), last_dissipation
-//     PROT  grid_index, relax_steps, rows_recorded, done
-//     ROWS  row count, fields per row (22), then every Measurement field in
-//           declaration order (integers as int64, the rest as doubles)
+//     PROT  grid_index, relax_steps, rows_recorded, done, then the relaxation's
+//           progress (relaxation.hpp): phase, next_check, interval, force_scale,
+//           FIRE's dt, dt_max, dt_min, alpha, positive_steps, resets, steps,
+//           since_reset
+//     ROWS  row count, fields per row (27), then every Measurement field in
+//           measurement_fields() order (integers as int64, the rest as doubles)
 //   checksum              uint64, FNV-1a-64 over the payload bytes
 // A string is its byte length (uint64) and its bytes.
 #pragma once
@@ -39,7 +42,7 @@
 
 namespace granular {
 
-inline constexpr unsigned kCheckpointVersion = 1;
+inline constexpr unsigned kCheckpointVersion = 2;
 
 struct Checkpoint {
   Settings settings;       // the effective scene (what SCEN parses to)

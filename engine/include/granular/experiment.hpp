@@ -9,9 +9,11 @@
 // slowest collision time (see relaxed()). With step_unit = displacement every relaxed state
 // is recorded instead. The experiment advances in slices of at most max_steps so
 // that a command line, a GUI thread or a test can drive it and stop anywhere.
-// With protocol.relaxation = "fire" every recorded state is relaxed by FIRE
-// (fire.hpp) instead of the dashpots; the approach, the walls and the compressions
-// are the same.
+// How each state is brought to rest, and when it counts as rest, is the Relaxer's
+// (relaxation.hpp): by default the seed's dashpot dynamics, then FIRE until the
+// rest certificate (rest.hpp) holds. A state that cannot reach rest within
+// protocol.max_relax_steps is not recorded: advance() throws Error(Relaxation)
+// naming nu and the residual.
 #pragma once
 
 #include <functional>
@@ -19,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "granular/fire.hpp"
 #include "granular/observables.hpp"
+#include "granular/relaxation.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/settings.hpp"
 #include "granular/world.hpp"
@@ -33,12 +35,14 @@ struct ProtocolState {
   long long relax_steps = 0;       // steps since the last compression
   long long rows_recorded = 0;
   bool done = false;
+  Relaxer::Progress relaxer;       // inside the running relaxation
 };
 
 class Experiment {
  public:
   explicit Experiment(const Settings& settings);  // throws Error
-  // Resume: the world's state and counters and the protocol state as saved.
+  // Resume: the world's state and counters and the protocol state (with the
+  // relaxation's progress) as saved.
   Experiment(const Settings& settings, State state, Box box, const World::Counters& counters,
              const ProtocolState& protocol, std::vector<Measurement> rows);
 
@@ -60,19 +64,21 @@ class Experiment {
   const StabilityInfo& stability() const { return stability_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::vector<Measurement>& rows() const { return rows_; }
-  const ProtocolState& protocol_state() const { return protocol_; }
-  long long min_relax_steps() const { return min_relax_steps_; }
-  // FIRE's state when protocol.relaxation = "fire" (else null).
-  const FireRelaxation* fire() const { return fire_.get(); }
+  ProtocolState protocol_state() const;
+  long long min_relax_steps() const { return relaxer_->min_steps(); }
+  const Relaxer& relaxer() const { return *relaxer_; }
+  // FIRE's state when protocol.relaxation uses it (else null).
+  const FireRelaxation* fire() const { return relaxer_->fire(); }
+  // True while the walls approach nu_start (unrecorded, unrelaxed).
+  bool approaching() const;
 
   // Live changes (GUI): take effect on the next step.
   void set_relaxation_threshold(double t) { settings_.protocol.relaxation_threshold = t; }
+  void set_force_tolerance(double t) { settings_.protocol.force_tolerance = t; }
   void set_compression_step(double step) { settings_.protocol.step = step; }
 
  private:
   void init_limits();
-  bool relaxed() const;
-  bool fire_active() const;  // FIRE relaxes the state the walls are at now
   void on_relaxed(std::vector<Measurement>& out, const RelaxedObserver& observer);
   void compress();
   void compress_to_height(double packing_height);
@@ -83,10 +89,8 @@ class Experiment {
   std::unique_ptr<World> world_;
   ProtocolState protocol_;
   std::vector<Measurement> rows_;
-  std::unique_ptr<FireRelaxation> fire_;
-  double fire_dt_cap_ = 0.0;  // below the stability bound without the dashpot
+  std::unique_ptr<Relaxer> relaxer_;
   double free_area_ = 0.0;
-  long long min_relax_steps_ = 1;
 };
 
 }  // namespace granular

@@ -34,18 +34,10 @@
 //   bound without a dashpot (scene_builder.hpp, measured in dense packings with a
 //   margin of 1.6). A scene whose dt_max reaches that bound is refused
 //   (Experiment). FIRE restarts (dt, alpha, counters) at every compression.
-// - When it stops. The same criterion as the dashpot relaxation, so that the two
-//   compare: the mean kinetic energy per free grain (of the MD velocity, before F2)
-//   at or below protocol.relaxation_threshold, and not earlier than the slowest
-//   contact's collision time after the compression. FIRE's reset zeroes every
-//   velocity, which would meet any kinetic threshold at once: so the same wait
-//   (t_col of the heaviest pair, in simulated time) also applies after each reset.
-//   Optionally (protocol.fire.force_tolerance > 0) the largest net force on a free
-//   grain must also be at or below the tolerance.
-// - Not yet in a checkpoint: FIRE's dt, alpha and counters are not saved
-//   (checkpoint.hpp has no section for them), so a run resumed mid-relaxation
-//   restarts FIRE there: its rows are relaxed states as valid as any, but not bit
-//   for bit those of an uninterrupted run. The dashpot relaxation resumes exactly.
+// - When it stops is not FIRE's business: the relaxation around it (relaxation.hpp)
+//   decides, with the rest certificate (rest.hpp) or the seed's kinetic criterion.
+// - Checkpoints save FIRE's progress (dt, alpha, counters), so a run resumed in the
+//   middle of a minimisation continues it bit for bit.
 #pragma once
 
 #include <cmath>
@@ -62,8 +54,8 @@ class FireRelaxation {
   FireRelaxation(const FireParameters& p, double dt);
 
   // A new minimisation from the state the world is in: dt = the given one (the
-  // scene's), dt_max = dt_max_factor dt (at most dt_max_cap), alpha = alpha_start,
-  // counters zeroed.
+  // scene's), dt_max = dt_max_factor dt (at most dt_max_cap), dt_min =
+  // dt_min_factor dt, alpha = alpha_start, counters zeroed.
   void restart(double dt, double dt_max_cap = INFINITY);
 
   // One MD step of the world with FIRE's dt, the dashpot suspended.
@@ -71,8 +63,6 @@ class FireRelaxation {
   // F1 - F4 on the world as the last step left it.
   void update(World& w);
 
-  // The force criterion (true when it is off): max |F_i| <= force_tolerance.
-  bool forces_balanced(const World& w) const;
   // Simulated time since the restart or the last velocity reset, whichever is later.
   double time_since_reset() const { return since_reset_; }
 
@@ -82,14 +72,26 @@ class FireRelaxation {
   long long resets() const { return resets_; }  // F4 events since the restart
   const FireParameters& parameters() const { return p_; }
 
+  // Everything restart() resets, for checkpoints.
+  struct Progress {
+    double dt = 0, dt_max = 0, dt_min = 0, alpha = 0;
+    long long positive_steps = 0, resets = 0, steps = 0;
+    double since_reset = 0;
+  };
+  Progress progress() const {
+    return {dt_, dt_max_, dt_min_, alpha_, positive_steps_, resets_, steps_, since_reset_};
+  }
+  void restore(const Progress& p);
+
   // The largest net force on a free grain.
   static double max_force(const World& w);
 
  private:
   FireParameters p_;
-  double dt_ = 0, dt_max_ = 0, alpha_ = 0;
+  double dt_ = 0, dt_max_ = 0, dt_min_ = 0, alpha_ = 0;
   long long positive_steps_ = 0;  // consecutive steps with P > 0
   long long resets_ = 0;
+  long long steps_ = 0;           // since the restart
   double since_reset_ = 0;
 };
 

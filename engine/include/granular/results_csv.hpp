@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "granular/observables.hpp"
+#include "granular/measurement.hpp"
 
 namespace granular {
 

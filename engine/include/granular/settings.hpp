@@ -24,10 +24,16 @@ enum class DampingVelocity {
 enum class CompressionMode { Jump, Affine };
 enum class StepUnit { PackingFraction, WallDisplacement };
 enum class MassRule { Area, SeedLinear };
-// How a compressed packing is brought to rest (protocol.relaxation).
+// How a compressed packing is brought to rest (protocol.relaxation; relaxation.hpp).
 enum class Relaxation {
-  Dashpot,  // the seed's: molecular dynamics, the dashpots dissipate
-  Fire,     // FIRE (Bitzek et al. 2006) on the springs; fire.hpp
+  Dashpot,      // the seed's: molecular dynamics, the dashpots dissipate
+  Fire,         // FIRE (Bitzek et al. 2006) on the springs; fire.hpp
+  DashpotFire,  // the seed's MD down to the kinetic threshold, then FIRE to rest
+};
+// What counts as relaxed (protocol.rest; rest.hpp).
+enum class RestCriterion {
+  Certified,  // kinetic threshold and force balance (protocol.force_tolerance)
+  Kinetic,    // the seed's literal criterion: the kinetic threshold alone
 };
 
 struct RadiusDistribution {
@@ -70,18 +76,18 @@ struct BoxSettings {
   double aspect = 1.0;        // periodic box: height / width
 };
 
-// FIRE's parameters (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201,
-// 2006: the values they recommend). fire.hpp says what each does.
+// FIRE's parameters: the values of FIRE 2.0 (Guenole, Noehring, Vaid, Houlle, Xie,
+// Prakash & Bitzek, Comput. Mater. Sci. 175, 109584, 2020), which refines Bitzek,
+// Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201, 2006. fire.hpp says what
+// each does.
 struct FireParameters {
-  int n_min = 5;              // steps with P = F.v > 0 before dt may grow
+  int n_min = 20;             // steps with P = F.v > 0 before dt may grow; also the initial delay
   double f_inc = 1.1;         // dt growth
   double f_dec = 0.5;         // dt cut when P <= 0
-  double alpha_start = 0.1;   // mixing after a reset
+  double alpha_start = 0.25;  // mixing after a reset
   double f_alpha = 0.99;      // mixing decay
   double dt_max_factor = 10;  // dt_max = dt_max_factor * the scene's dt
-  // Optional second stop criterion: also max |F_i| over free grains <= this, in
-  // k_n x0 (0 = off, the kinetic-energy threshold alone).
-  double force_tolerance = 0.0;
+  double dt_min_factor = 0.02;  // dt_min = dt_min_factor * the scene's dt
 
   // Every problem, each naming protocol.fire.<key>, the value and the fix.
   std::vector<std::string> validate() const;
@@ -95,8 +101,14 @@ struct ProtocolSettings {
   double nu_end = 0.90;
   double relaxation_threshold = 1e-6;  // mean kinetic energy per free grain
   long long max_relax_steps = 2'000'000;
-  Relaxation relaxation = Relaxation::Dashpot;  // "fire": opt-in, fire.hpp
-  FireParameters fire;                          // used when relaxation = Fire
+  // A recorded state is at rest (rest.hpp): the kinetic threshold and, unless
+  // rest = Kinetic, |net force| / mean contact force and the wall pressures'
+  // mismatch at or below force_tolerance.
+  RestCriterion rest = RestCriterion::Certified;
+  double force_tolerance = 1e-3;
+  double force_floor = 1e-6;  // k_n x0: forces below it are no load (rest.hpp)
+  Relaxation relaxation = Relaxation::DashpotFire;
+  FireParameters fire;  // used when relaxation is Fire or DashpotFire
 };
 
 struct OutputSettings {
@@ -123,5 +135,6 @@ const char* to_string(CompressionMode);
 const char* to_string(StepUnit);
 const char* to_string(MassRule);
 const char* to_string(Relaxation);
+const char* to_string(RestCriterion);
 
 }  // namespace granular

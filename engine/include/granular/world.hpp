@@ -79,6 +79,7 @@ class World {
   // energy it removes is booked as dissipated, so that the ledger residual stays
   // the integrator's error.
   void blend_velocities(double a, double b);
+
   // While on, the force law has gamma_n = 0 (the spring alone): a minimiser that
   // brings its own dissipation relaxes the springs' energy landscape. settings() is
   // unchanged, and so are wall moves (they refresh the forces with the dashpot).

@@ -1,0 +1,131 @@
+#include "granular/relaxation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "granular/error.hpp"
+#include "granular/rattlers.hpp"
+
+namespace granular {
+namespace {
+
+constexpr long long kFirstInterval = 16;
+constexpr long long kLongestInterval = 512;
+
+}  // namespace
+
+Relaxer::Relaxer(const ProtocolSettings& protocol, const StabilityInfo& stability, const WorldSettings& world)
+    : stability_(stability) {
+  const double dt = world.dt;
+  min_steps_ = std::max<long long>(1, std::llround(std::ceil(stability_.t_col_heaviest / dt)));
+  if (protocol.relaxation == Relaxation::Dashpot) return;
+  fire_ = std::make_unique<FireRelaxation>(protocol.fire, dt);
+  // FIRE runs on the springs alone (fire.hpp), so its step is bounded by the
+  // scene's stability bound at gamma_n = 0 (stability.hpp). dt_max is derived
+  // (dt_max_factor dt), so a dt near the damped bound, or a large factor, is capped
+  // with a word rather than refused; the cap also holds after a live change of dt.
+  const double bound = stability_bound(world.law.k_n, 0.0, stability_.m_ij_min);
+  fire_dt_cap_ = 0.999 * bound;
+  if (!(fire_->dt_max() < bound)) {
+    char msg[512];
+    std::snprintf(msg, sizeof msg,
+                  "protocol.fire.dt_max_factor = %.6g: FIRE's largest step, %.6g x dt = %.6g, would pass the "
+                  "stability bound without the dashpot, %.6g, of the smallest pair; FIRE caps it at %.6g (%.3g dt). "
+                  "Set dt_max_factor below %.6g, or a smaller time.dt, to silence this.",
+                  protocol.fire.dt_max_factor, protocol.fire.dt_max_factor, fire_->dt_max(), bound, fire_dt_cap_,
+                  fire_dt_cap_ / dt, bound / dt);
+    warning_ = msg;
+  }
+}
+
+void Relaxer::restart(const World& w, const ProtocolSettings& protocol) {
+  progress_ = Progress{};  // nothing carries over: a relaxation depends only on the state it starts from
+  checks_ = 0;
+  certificate_ = RestCertificate{};
+  if (fire_) fire_->restart(w.settings().dt, fire_dt_cap_);
+  if (protocol.relaxation == Relaxation::Fire) progress_.phase = RelaxPhase::Fire;
+}
+
+void Relaxer::start_fire(World& w) {
+  progress_.phase = RelaxPhase::Fire;
+  progress_.interval = kFirstInterval;
+  fire_->restart(w.settings().dt, fire_dt_cap_);
+}
+
+bool Relaxer::step(World& w, const ProtocolSettings& protocol, long long steps) {
+  const bool fire = progress_.phase == RelaxPhase::Fire;
+  if (fire) fire_->step(w);  // FIRE's dt, the dashpot suspended
+  else w.step();
+  if (relaxed(w, protocol, steps)) return true;
+  if (progress_.phase == RelaxPhase::Fire && fire) fire_->update(w);  // Bitzek's F1 - F4 after the check
+  return false;
+}
+
+bool Relaxer::kinetic_met(const World& w, const ProtocolSettings& protocol, long long steps) const {
+  if (!(w.mean_kinetic_energy() <= protocol.relaxation_threshold)) return false;
+  const bool md = progress_.phase == RelaxPhase::Dashpot;
+  if (protocol.rest == RestCriterion::Kinetic) {
+    if (steps < min_steps_) return false;
+    // A reset zeroes every velocity: wait as after a wall jump (design note).
+    return md || fire_->time_since_reset() >= stability_.t_col_heaviest;
+  }
+  return !md || steps >= min_steps_;
+}
+
+bool Relaxer::relaxed(World& w, const ProtocolSettings& protocol, long long steps) {
+  if (!kinetic_met(w, protocol, steps)) return false;
+  const bool handoff = progress_.phase == RelaxPhase::Dashpot && protocol.relaxation == Relaxation::DashpotFire;
+  if (protocol.rest == RestCriterion::Kinetic) {
+    if (!handoff) return true;
+    start_fire(w);
+    return false;
+  }
+  if (handoff) {
+    // The dashpots brought it down to the threshold: at rest already, or FIRE finishes.
+    if (check(w, protocol, steps)) return true;
+    start_fire(w);
+    return false;
+  }
+  const State& s = w.state();
+  const int n = s.n_free;
+  const double proxy = n > 0 ? (s.fx.head(n).square() + s.fy.head(n).square()).maxCoeff() : 0.0;
+  const double limit = protocol.force_tolerance * progress_.force_scale;
+  if (!(proxy <= limit * limit) && steps < progress_.next_check) return false;
+  return check(w, protocol, steps);
+}
+
+bool Relaxer::check(const World& w, const ProtocolSettings& protocol, long long steps) {
+  certificate_ = certify(w, protocol);
+  ++checks_;
+  progress_.force_scale = certificate_.force_scale;
+  if (certificate_.at_rest) return true;
+  progress_.next_check = steps + progress_.interval;
+  progress_.interval = std::min(2 * progress_.interval, kLongestInterval);
+  return false;
+}
+
+RestCertificate Relaxer::certify(const World& w, const ProtocolSettings& protocol) {
+  const std::vector<Contact> contacts = w.contacts();
+  const Rattlers rattlers = find_rattlers(w.state(), contacts);
+  return certify_rest(w.state(), w.box(), contacts, rattlers, w.settings().law.k_n, w.mean_kinetic_energy(),
+                      rest_tolerance(protocol));
+}
+
+Relaxer::Progress Relaxer::progress() const {
+  Progress p = progress_;
+  if (fire_) p.fire = fire_->progress();
+  return p;
+}
+
+void Relaxer::restore(const Progress& p) {
+  progress_ = p;
+  if (fire_) fire_->restore(p.fire);
+}
+
+std::string Relaxer::residual(const World& w, const ProtocolSettings& protocol) const {
+  return describe_residual(certify(w, protocol),
+                           rest_tolerance(protocol));
+}
+
+}  // namespace granular

@@ -1,0 +1,45 @@
+#include "granular/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granular/contact_law.hpp"
+
+namespace granular {
+
+namespace {
+double dashpot_limit(DampingVelocity damping) {
+  return damping == DampingVelocity::Predicted ? kDashpotLimitPredicted : kDashpotLimitHalfStep;
+}
+}  // namespace
+
+// (dt / dt_s)^2 + gamma_n dt / g = 1 solved for dt > 0 (scene_builder.hpp), in
+// the form that does not cancel: dt = 2 / (b + sqrt(b^2 + 4 a)), a = 1 / dt_s^2,
+// b = gamma_n / g.
+double stability_bound(double k_n, double gamma_n, double m_ij_min, DampingVelocity damping) {
+  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
+  const double a = 1.0 / (dt_s * dt_s), b = std::max(gamma_n, 0.0) / dashpot_limit(damping);
+  return 2.0 / (b + std::sqrt(b * b + 4.0 * a));
+}
+
+double stability_gamma_bound(double k_n, double dt, double m_ij_min, DampingVelocity damping) {
+  const double dt_s = kSpringFraction * 2.0 * std::sqrt(m_ij_min / k_n);
+  const double r = dt / dt_s;
+  return r < 1.0 ? dashpot_limit(damping) * (1.0 - r * r) / dt : 0.0;
+}
+
+StabilityInfo stability_info(double m_ij_min, double m_ij_max, double k_n, double gamma_n, double dt,
+                             DampingVelocity damping) {
+  StabilityInfo st;
+  st.m_ij_min = m_ij_min;
+  st.m_ij_max = m_ij_max;
+  st.t_col_smallest = collision_time(k_n, gamma_n, m_ij_min);
+  st.t_col_heaviest = collision_time(k_n, gamma_n, m_ij_max);
+  st.dt = dt;
+  st.pair_bound = 2.0 * std::sqrt(m_ij_min / k_n);
+  st.dt_max = stability_bound(k_n, gamma_n, m_ij_min, damping);
+  st.gamma_max = stability_gamma_bound(k_n, dt, m_ij_min, damping);
+  return st;
+}
+
+}  // namespace granular
