@@ -17,5 +17,6 @@ void register_run_command(CLI::App& app, Selected& selected);     // app/cli/
 void register_render_command(CLI::App& app, Selected& selected);  // app/render/
 void register_gui_command(CLI::App& app, Selected& selected);     // app/gui/
 void register_export_command(CLI::App& app, Selected& selected);  // app/cli/export_command.cpp
+void register_jam_command(CLI::App& app, Selected& selected);     // app/cli/jam_command.cpp
 
 }  // namespace granular::app

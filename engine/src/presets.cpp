@@ -1,5 +1,8 @@
 #include "granular/presets.hpp"
 
+#include <algorithm>
+#include <filesystem>
+
 #include "granular/embedded.hpp"
 #include "granular/error.hpp"
 #include "granular/scene_file.hpp"
@@ -25,6 +28,21 @@ std::string_view preset_toml(std::string_view name) {
 
 Settings load_preset(std::string_view name, const std::vector<std::string>& overrides) {
   return parse_scene(preset_toml(name), "preset " + std::string(name), overrides);
+}
+
+Settings load_scene_or_preset(const std::string& scene, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::exists(scene, ec)) return load_scene(scene, overrides);
+  const std::vector<std::string> names = preset_names();
+  if (std::find(names.begin(), names.end(), scene) != names.end()) return load_preset(scene, overrides);
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  const bool path_like = scene.find('/') != std::string::npos ||
+                         (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".toml") == 0);
+  if (path_like)
+    throw Error(ErrorKind::Input, "no such file: '" + scene + "' (check the path; or give a preset: " + known + ")");
+  throw Error(ErrorKind::Input, "scene '" + scene + "' is neither a file nor a preset: give the path of a scene "
+                                    ".toml file, or one of the presets: " + known + ".");
 }
 
 }  // namespace granular

@@ -1,0 +1,100 @@
+#include "front_door.hpp"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "exit_codes.hpp"
+#include "granular/error.hpp"
+#include "granular/presets.hpp"
+
+namespace granular::app {
+
+namespace fs = std::filesystem;
+
+void print_error(const std::string& message) {
+  std::istringstream lines(message);
+  std::string line;
+  while (std::getline(lines, line)) std::cerr << "granular: error: " << line << "\n";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+Settings resolve_scene(const std::string& scene, std::vector<std::string> overrides,
+                       std::optional<std::uint64_t> seed) {
+  if (seed) {
+    // Above the TOML integer range the scene reader takes the seed as a decimal string.
+    const bool fits = *seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+    overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(*seed) : "\"" + std::to_string(*seed) + "\""));
+  }
+  return load_scene_or_preset(scene, overrides);
+}
+
+namespace {
+std::string seed_check(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
+  return "'" + text + "' is not a seed: use a whole number from 0 to 18446744073709551615";
+}
+}  // namespace
+
+CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed) {
+  return sub.add_option("--seed", seed, "Seed of the grain radii and placement (grains.radii.seed)")
+      ->type_name("N")
+      ->check(CLI::Validator(seed_check, "", "seed"));
+}
+
+std::string shell_quote(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_./-+=:,@%", c);
+  });
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string output_problem(const std::string& path, bool needs_folder) {
+  std::error_code ec;
+  const fs::path p(path);
+  const fs::file_status st = fs::status(p, ec);
+  const bool exists = fs::exists(st);
+  if (exists && fs::is_directory(st)) return "it is a folder";
+  if (exists && access(path.c_str(), W_OK) != 0) return std::string("the file is not writable (") + std::strerror(errno) + ")";
+  if (exists && !needs_folder) return "";
+  fs::path dir = p.parent_path();
+  if (dir.empty()) dir = ".";
+  const fs::file_status ds = fs::status(dir, ec);
+  if (!fs::exists(ds)) return "the folder '" + dir.string() + "' does not exist";
+  if (!fs::is_directory(ds)) return "'" + dir.string() + "' is not a folder";
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    return "the folder '" + dir.string() + "' is not writable (" + std::strerror(errno) + ")";
+  return "";
+}
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    print_error(e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << "granular: error: internal error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+}
+
+}  // namespace granular::app

@@ -1,0 +1,45 @@
+// What every subcommand shares at the door: the scene (one resolver, in the
+// engine: load_scene_or_preset), the seed option, error reporting and exit codes
+// (exit_codes.hpp), and checks of output paths before a long run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granular/settings.hpp"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
+namespace granular::app {
+
+// Each line of the message as "granular: error: <line>" on stderr.
+void print_error(const std::string& message);
+
+std::string join(const std::vector<std::string>& v, const char* sep);
+
+// SCENE with its --set overrides and --seed (grains.radii.seed).
+Settings resolve_scene(const std::string& scene, std::vector<std::string> overrides,
+                       std::optional<std::uint64_t> seed);
+
+// The --seed option, checked as a whole number in [0, 2^64 - 1] (parsed as uint64
+// directly, "-1" would wrap without a word).
+CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed);
+
+// A path as a shell reads it back: bare when it is plain, single-quoted otherwise.
+std::string shell_quote(const std::string& s);
+
+// Why `path` cannot be written, or "" when it can. `needs_folder`: the file is
+// replaced by a rename, so its folder must be writable too.
+std::string output_problem(const std::string& path, bool needs_folder);
+
+// Runs a subcommand's body: granular::Error becomes its message and exit code, any
+// other exception one line and exit code 1, never std::terminate.
+int guarded(const std::function<int()>& body);
+
+}  // namespace granular::app

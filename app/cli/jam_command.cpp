@@ -1,0 +1,145 @@
+// granular jam: the jamming point of one packing by bisection (jamming.hpp).
+//
+//   granular jam SCENE [--set KEY=VALUE]... [--seed N] [--tolerance DNU]
+//                      [--window LOW,HIGH] [--from NU] [--out CSV] [--quiet]
+//
+// The packing is the scene's state at rest at the window's low end (default
+// protocol.nu_start): the sweep's approach and relaxation, exactly as `granular
+// run` records its first row. From it the finder probes in steps of
+// protocol.step from --from (default: that packing's nu), then bisects. It prints
+// nu_J with Z and the isostatic excess there, and writes the state at nu_J as a
+// configuration CSV (grains.initial_configuration reads it back).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "front_door.hpp"
+#include "granular/configuration.hpp"
+#include "granular/error.hpp"
+#include "granular/experiment.hpp"
+#include "granular/jamming.hpp"
+#include "granular/presets.hpp"
+
+namespace granular::app {
+namespace {
+
+struct JamArgs {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 0;
+  bool has_seed = false;
+  double tolerance = 1e-4;
+  std::vector<double> window;
+  double from = NAN;
+  std::string out;
+  bool quiet = false;
+};
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+int run_jam(const JamArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Settings settings =
+      resolve_scene(a.scene, a.sets, a.has_seed ? std::optional<std::uint64_t>(a.seed) : std::nullopt);
+  JamOptions opt;
+  opt.tolerance = a.tolerance;
+  opt.nu_low = settings.protocol.nu_start;
+  opt.nu_high = settings.protocol.nu_end;
+  if (!a.window.empty()) {
+    if (a.window.size() != 2) {
+      print_error("--window takes two packing fractions, LOW,HIGH (e.g. --window 0.78,0.90)");
+      return kExitUsage;
+    }
+    opt.nu_low = a.window[0];
+    opt.nu_high = a.window[1];
+  }
+  opt.start_nu = a.from;
+  opt.step = settings.protocol.step;
+  if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
+  const std::string out = a.out.empty() ? settings.name + "_nu_J.csv" : a.out;
+  if (const std::string why = output_problem(out, false); !why.empty()) {
+    print_error("cannot write the state at nu_J to '" + out + "': " + why + ". Choose another path with --out CSV.");
+    return static_cast<int>(ErrorKind::Output);
+  }
+
+  // The packing: the scene at rest at the window's low end.
+  Settings start = settings;
+  start.protocol.nu_start = start.protocol.nu_end = opt.nu_low;
+  start.protocol.step_unit = StepUnit::PackingFraction;
+  Experiment e(start);
+  for (const std::string& w : e.warnings()) std::cerr << "granular: warning: " << w << "\n";
+  if (!a.quiet)
+    std::cerr << "granular: jam: relaxing '" << settings.name << "' at nu = " << fmt("%.4f", opt.nu_low)
+              << " (the packing every trial starts from)\n";
+  while (!e.done()) e.advance(4096);
+
+  JammingFinder finder(settings, e.stability(), e.world(), opt);
+  std::size_t said = 0;
+  while (!finder.advance(4096)) {
+    if (a.quiet) continue;
+    for (; said < finder.trials().size(); ++said) {
+      const JamTrial& t = finder.trials()[said];
+      std::cerr << "granular: jam: nu = " << fmt("%.6f", t.nu) << (t.jammed ? "  jammed  " : "  unjammed")
+                << "  P = " << fmt("%.3g", t.pressure) << "  Z_rf = " << fmt("%.3f", t.z_rattler_free)
+                << "  steps = " << t.steps << "\n";
+    }
+  }
+  const Measurement& m = finder.at_jamming();
+  write_configuration(out, finder.jammed_state().state());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool periodic = settings.box.boundary == Boundary::Periodic;
+  const double p = periodic ? m.pressure_virial : 0.5 * (m.pressure_top + m.pressure_bottom);
+  char line[768];
+  std::snprintf(line, sizeof line,
+                "nu_J = %.6f (jammed at %.6f, not at %.6f; tolerance %g): Z_rf = %.3f, isostatic_excess = %.0f, P = "
+                "%.3g; %zu relaxations, %lld steps in %.2f s; the state at nu_J is in %s",
+                finder.nu_j(), finder.nu_jammed(), finder.nu_unjammed(), opt.tolerance, m.z_rattler_free,
+                m.isostatic_excess, p, finder.trials().size(), finder.steps(), seconds, out.c_str());
+  std::cout << line << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_jam_command(CLI::App& app, Selected& selected) {
+  auto a = std::make_shared<JamArgs>();
+  auto* sub = app.add_subcommand("jam", "Find one packing's jamming point nu_J by bisection (after O'Hern et al. 2003)");
+  sub->add_option("scene", a->scene,
+                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
+      ->type_name("SCENE")
+      ->required();
+  sub->add_option("--set", a->sets, "Override a scene key, dotted as in the file; repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  auto* seed = add_seed_option(*sub, a->seed);
+  sub->add_option("--tolerance", a->tolerance, "Stop when the bracket is this narrow in nu (default 1e-4)")
+      ->type_name("DNU");
+  sub->add_option("--window", a->window,
+                  "Search between these packing fractions (default protocol.nu_start,protocol.nu_end); the packing "
+                  "is taken at rest at LOW")
+      ->type_name("LOW,HIGH")
+      ->delimiter(',')
+      ->expected(2);
+  sub->add_option("--from", a->from, "First probe at this nu (default: the packing's own, the window's low end)")
+      ->type_name("NU");
+  sub->add_option("--out", a->out, "Configuration CSV of the state at nu_J (default NAME_nu_J.csv)")->type_name("CSV");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  sub->footer(std::string(kExitCodeHelp));
+  sub->callback([&selected, a, seed] {
+    a->has_seed = seed->count() > 0;
+    selected = [a] { return guarded([a] { return run_jam(*a); }); };
+  });
+}
+
+}  // namespace granular::app

@@ -1,0 +1,101 @@
+// The jamming point of one packing, found by bisection (after O'Hern, Silbert, Liu
+// & Nagel, PRE 68, 011306, 2003).
+//
+// Design note. A packing R (a state at rest) is scaled affinely to a trial
+// packing fraction (walls: y about the bottom row with the top row; periodic: both
+// periods), relaxed to certified rest with FIRE, and asked whether it is jammed:
+// a rigid backbone (isostatic_excess >= 0, rest.hpp) holding a pressure above
+// protocol.force_floor. Below the jamming point FIRE takes every overlap away and
+// nothing holds a load.
+//   Probing. Trials at nu_R + k step (k = 0, +-1, ...: a grid anchored at R's own
+//   nu), from `start_nu`'s grid point, every one started from R: up while
+//   unjammed, down while jammed, until the answer changes. The grid and the start
+//   make the bracket [a, a + step] the same whichever side the search came from.
+//   Bisection. From then on each trial starts from the last unjammed state at
+//   rest (at first the one at a): a small compression of a packing that holds no
+//   load, as O'Hern et al. compress from their last unjammed state, so neighbouring
+//   trials see nearly the same packing. It stops when the bracket is narrower than
+//   `tolerance`. nu_J is the upper end: the least nu found jammed, whose state
+//   (certified) is the result.
+
+// The finder advances in slices like Experiment, so the command line, the GUI's
+// engine thread and tests can drive it and stop anywhere.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "granular/measurement.hpp"
+#include "granular/relaxation.hpp"
+#include "granular/settings.hpp"
+#include "granular/stability.hpp"
+#include "granular/world.hpp"
+
+namespace granular {
+
+struct JamOptions {
+  double tolerance = 1e-4;  // stop when nu_jammed - nu_unjammed <= tolerance
+  double nu_low = 0.5;      // the search never goes below or above these
+  double nu_high = 0.95;
+  double start_nu = NAN;    // first probe (its grid point); NaN: R's own nu
+  double step = 0.01;       // probe spacing before the bisection
+
+  // Every problem, each naming the option, the value and the fix.
+  std::vector<std::string> validate() const;
+};
+
+struct JamTrial {  // one relaxation, for progress and the report
+  double nu = 0.0;
+  bool jammed = false;
+  long long steps = 0;
+  double pressure = 0.0, z_rattler_free = 0.0, isostatic_excess = NAN;
+};
+
+class JammingFinder {
+ public:
+  // R: a world at rest (the reference), with the scene's settings and stability.
+  // Throws Error(Scene) for bad options or a reference outside the window.
+  JammingFinder(const Settings& settings, const StabilityInfo& stability, const World& reference,
+                const JamOptions& options);
+
+  // At most max_steps steps of relaxation; true when the search has ended.
+  // Throws Error(Relaxation) when a trial does not reach rest, Error(Scene) when
+  // the window holds no jamming point (naming which end to move and how).
+  bool advance(long long max_steps);
+  bool done() const { return done_; }
+
+  // The bracket so far (NaN until each end is known) and the trial running now.
+  double nu_unjammed() const { return nu_unjammed_; }
+  double nu_jammed() const { return nu_jammed_; }
+  double trial_nu() const { return trial_nu_; }
+  const std::vector<JamTrial>& trials() const { return trials_; }
+  long long steps() const { return steps_; }
+
+  // After done(): nu_J, the certified state there and its measurement.
+  double nu_j() const { return nu_jammed_; }
+  const World& jammed_state() const { return *jammed_; }
+  const Measurement& at_jamming() const { return at_jamming_; }
+  double reference_nu() const { return reference_nu_; }
+
+ private:
+  void begin_trial(double nu);
+  void finish_trial();
+  double nu_of(const World& w) const;
+  double grid_point(long long k) const;
+
+  Settings settings_;   // protocol.relaxation forced to FIRE
+  StabilityInfo stability_;
+  JamOptions options_;
+  std::unique_ptr<World> reference_, base_, trial_, jammed_;  // base_: trials start from it
+  std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest, not yet the base
+  std::unique_ptr<Relaxer> relaxer_;
+  double free_area_ = 0.0, reference_nu_ = 0.0;
+  double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
+  long long trial_steps_ = 0, steps_ = 0;
+  long long probe_ = 0;  // grid index of the probe running or last run
+  bool done_ = false;
+  std::vector<JamTrial> trials_;
+  Measurement at_jamming_;
+};
+
+}  // namespace granular

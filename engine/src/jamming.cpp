@@ -1,0 +1,152 @@
+#include "granular/jamming.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "granular/error.hpp"
+#include "granular/nu_c.hpp"
+#include "granular/observables.hpp"
+
+namespace granular {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> JamOptions::validate() const {
+  std::vector<std::string> p;
+  if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 0.1))
+    p.push_back("--tolerance " + num(tolerance) +
+                ": must be a packing-fraction width in (0, 0.1), the bracket the bisection stops at (e.g. 1e-4)");
+  const bool low_ok = std::isfinite(nu_low) && nu_low > 0.0 && nu_low < 1.0;
+  const bool high_ok = std::isfinite(nu_high) && nu_high > 0.0 && nu_high < 1.0;
+  if (!low_ok) p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the low end must be a packing fraction in (0, 1)");
+  if (!high_ok) p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the high end must be a packing fraction in (0, 1)");
+  if (low_ok && high_ok && !(nu_low < nu_high))
+    p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the window is " +
+                (nu_low == nu_high ? "empty" : "inverted") + "; give LOW,HIGH with LOW < HIGH (e.g. --window 0.78,0.90)");
+  if (!(std::isfinite(step) && step > 0.0 && step < 0.2))
+    p.push_back("probe step " + num(step) + ": must be in (0, 0.2) (protocol.step)");
+  if (!std::isnan(start_nu) && low_ok && high_ok && !(start_nu >= nu_low && start_nu <= nu_high))
+    p.push_back("--from " + num(start_nu) + ": must lie in the window [" + num(nu_low) + ", " + num(nu_high) +
+                "]; move it or widen --window");
+  return p;
+}
+
+JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stability, const World& reference,
+                             const JamOptions& options)
+    : settings_(settings), stability_(stability), options_(options) {
+  std::vector<std::string> problems = options_.validate();
+  if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
+  // O'Hern's protocol: every trial is a minimisation, certified like a sweep's state.
+  settings_.protocol.relaxation = Relaxation::Fire;
+  settings_.protocol.rest = RestCriterion::Certified;
+  reference_ = std::make_unique<World>(reference);
+  const State& s = reference_->state();
+  free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
+  reference_nu_ = nu_of(*reference_);
+  relaxer_ = std::make_unique<Relaxer>(settings_.protocol, stability_, reference_->settings());
+  const double start = std::isnan(options_.start_nu) ? reference_nu_ : options_.start_nu;
+  if (!(start >= options_.nu_low - 1e-12 && start <= options_.nu_high + 1e-12))
+    throw Error(ErrorKind::Scene, "the packing is at nu = " + num(start) + ", outside the window [" +
+                                      num(options_.nu_low) + ", " + num(options_.nu_high) +
+                                      "]: widen --window or start inside it with --from NU");
+  base_ = std::make_unique<World>(*reference_);
+  probe_ = std::llround((start - reference_nu_) / options_.step);
+  begin_trial(std::clamp(grid_point(probe_), options_.nu_low, options_.nu_high));
+}
+
+double JammingFinder::grid_point(long long k) const { return reference_nu_ + static_cast<double>(k) * options_.step; }
+
+double JammingFinder::nu_of(const World& w) const { return free_area_ / w.box().area(); }
+
+void JammingFinder::begin_trial(double nu) {
+  trial_ = std::make_unique<World>(*base_);
+  const Box& box = trial_->box();
+  if (box.periodic_y) {
+    const double scale = std::sqrt(nu_of(*base_) / nu);  // isotropic: both periods
+    trial_->scale_affine(scale, scale);
+  } else {
+    const double height = free_area_ / (box.width * nu);  // nu = A / (W H), exactly on target
+    const double y_top = box.y_bottom + height + 2.0 * box.wall_radius;
+    trial_->scale_affine(1.0, (y_top - box.y_bottom) / (box.y_top - box.y_bottom));
+  }
+  relaxer_->restart(*trial_, settings_.protocol);
+  trial_nu_ = nu;
+  trial_steps_ = 0;
+}
+
+bool JammingFinder::advance(long long max_steps) {
+  const ProtocolSettings& p = settings_.protocol;
+  for (long long i = 0; i < max_steps && !done_; ++i) {
+    ++trial_steps_;
+    ++steps_;
+    if (relaxer_->step(*trial_, p, trial_steps_)) {
+      finish_trial();
+    } else if (trial_steps_ >= p.max_relax_steps) {
+      char msg[1024];
+      std::snprintf(msg, sizeof msg,
+                    "jamming finder: protocol.max_relax_steps = %lld reached at nu = %.6g without reaching rest: %s. "
+                    "Raise max_relax_steps or loosen protocol.force_tolerance.",
+                    p.max_relax_steps, trial_nu_, relaxer_->residual(*trial_, p).c_str());
+      throw Error(ErrorKind::Relaxation, msg);
+    }
+  }
+  return done_;
+}
+
+void JammingFinder::finish_trial() {
+  const ProtocolSettings& p = settings_.protocol;
+  Measurement m = measure(*trial_, settings_.box.bulk_margin, rest_tolerance(p));
+  m.relax_steps = trial_steps_;
+  const bool periodic = trial_->box().periodic_y;
+  const double pressure = row_pressure(m, periodic);
+  const bool jammed = rigid_backbone(m) && pressure > p.force_floor;
+  trials_.push_back({trial_nu_, jammed, trial_steps_, pressure, m.z_rattler_free, m.isostatic_excess});
+  const double nu = trial_nu_;
+  if (jammed) {
+    if (std::isnan(nu_jammed_) || nu < nu_jammed_) {
+      nu_jammed_ = nu;
+      jammed_ = std::move(trial_);
+      at_jamming_ = m;
+    }
+  } else if (std::isnan(nu_unjammed_) || nu > nu_unjammed_) {
+    nu_unjammed_ = nu;
+    unjammed_ = std::move(trial_);
+  }
+
+  if (std::isnan(nu_unjammed_)) {  // jammed wherever looked so far: decompress
+    if (nu <= options_.nu_low + 1e-12)
+      throw Error(ErrorKind::Scene,
+                  "jamming finder: the packing is still jammed at nu = " + num(nu) + ", the window's low end (P = " +
+                      num(pressure) + ", isostatic_excess = " + num(m.isostatic_excess) +
+                      "), so it cannot be decompressed below its jamming point inside the window: lower --window's "
+                      "low end (or protocol.nu_start)");
+    begin_trial(std::max(grid_point(--probe_), options_.nu_low));  // from R still: the grid's next point
+    return;
+  }
+  if (std::isnan(nu_jammed_)) {  // unjammed wherever looked so far: compress
+    if (nu >= options_.nu_high - 1e-12)
+      throw Error(ErrorKind::Scene,
+                  "jamming finder: the packing is not jammed at nu = " + num(nu) +
+                      ", the window's high end (no rigid backbone holds a load), so its jamming point lies above the "
+                      "window: raise --window's high end (or protocol.nu_end)");
+    begin_trial(std::min(grid_point(++probe_), options_.nu_high));
+    return;
+  }
+  if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
+    done_ = true;
+    trial_.reset();
+    return;
+  }
+  if (unjammed_) base_ = std::move(unjammed_);  // bisect from the last unjammed state at rest
+  begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));
+}
+
+}  // namespace granular
