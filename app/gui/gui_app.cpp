@@ -311,7 +311,7 @@ class GuiApp {
       const Measurement* last = st->rows.empty() ? nullptr : &st->rows.back();
       ImGui::Text("nu %.4f   step %lld   t %.1f", st->nu, st->steps, frame_->snapshot.time);
       ImGui::Text("Z %.3f   Z rattler-free %.3f   p %.3g", frame_->snapshot.z, frame_->snapshot.z_rattler_free, frame_->snapshot.pressure);
-      ImGui::Text("mean E_k %.3g (threshold %.1e)", st->mean_kinetic_energy, st->relaxation_threshold);
+      ImGui::Text("mean E_k %.3g (threshold %.1e)", st->mean_kinetic_energy, st->settings.protocol.relaxation_threshold);
       ImGui::Text("%.3g steps/s   real-time factor %.3g (asked %s)", st->steps_per_second, st->real_time_factor,
                   st->target_real_time_factor > 0 ? std::to_string(st->target_real_time_factor).c_str() : "max");
       if (last) ImGui::Text("%zu relaxed states; last at nu %.4f", st->rows.size(), last->nu);
@@ -320,19 +320,19 @@ class GuiApp {
     }
 
     if (ImGui::CollapsingHeader("Live settings", ImGuiTreeNodeFlags_DefaultOpen) && st) {
-      double gamma = st->gamma_n;
-      if (slider_log("gamma_n", gamma, 1e-3, 10.0, "%.3g")) sim_->post(command::SetGamma{gamma});
-      double step = st->compression_step;
-      if (slider_log("compression step", step, 1e-4, 0.05, "%.4g")) sim_->post(command::SetCompressionStep{step});
-      double threshold = st->relaxation_threshold;
-      if (slider_log("relaxation threshold", threshold, 1e-12, 1e-2, "%.1e")) sim_->post(command::SetRelaxationThreshold{threshold});
-      double dt = st->dt;
-      if (slider_log("dt", dt, 1e-4, 0.99 * st->dt_max, "%.4g")) sim_->post(command::SetDt{dt});
-      ImGui::TextDisabled("dt is bounded by stability: < %.4g", st->dt_max);
+      for (const LiveValue& v : st->parameters) {
+        const LiveParameter& p = *v.parameter;
+        if (p.kind == LiveKind::Toggle) {
+          bool on = v.value != 0.0;
+          if (ImGui::Checkbox(p.label, &on)) sim_->post(command::SetParameter{p.key, on ? 1.0 : 0.0});
+          continue;
+        }
+        double value = v.value;
+        if (slider_log(p.label, value, v.lo, v.hi, "%.3g")) sim_->post(command::SetParameter{p.key, value});
+      }
       bool max_speed = st->target_real_time_factor <= 0;
       if (ImGui::Checkbox("as fast as possible", &max_speed)) sim_->post(command::SetSpeed{max_speed ? 0.0 : speed_});
       if (!max_speed && slider_log("real-time factor", speed_, 0.1, 1e5, "%.3g")) sim_->post(command::SetSpeed{speed_});
-      if (ImGui::Checkbox("non-attractive clamp", &edit_.contact.non_attractive)) sim_->post(command::SetNonAttractive{edit_.contact.non_attractive});
     }
 
     if (ImGui::CollapsingHeader("Scene")) {  // closed at first, so the plots fit a 900-pixel window
@@ -407,7 +407,7 @@ class GuiApp {
     line_plot({"p_plot", {0, 100}, false, std::nullopt, nu_c, "nu"}, {p});
     Series ke{{}, {}, IM_COL32(230, 230, 120, 255), "mean E_k"};
     for (const auto& [t, e] : st.kinetic_history) ke.x.push_back(t), ke.y.push_back(e);
-    line_plot({"ke_plot", {0, 100}, true, st.relaxation_threshold, std::nullopt, "time"}, {ke});
+    line_plot({"ke_plot", {0, 100}, true, st.settings.protocol.relaxation_threshold, std::nullopt, "time"}, {ke});
     line_plot({"ledger_plot", {0, 80}, false, std::nullopt, std::nullopt, "nu"}, {residual});
   }
 
@@ -418,17 +418,8 @@ class GuiApp {
     if (dismiss && ImGui::SmallButton("Dismiss")) dismiss->clear();
   }
 
-  Settings settings_with_live() const {
-    Settings s = settings_;
-    if (frame_) {
-      s.contact.gamma_n = frame_->status.gamma_n;
-      s.protocol.step = frame_->status.compression_step;
-      s.protocol.relaxation_threshold = frame_->status.relaxation_threshold;
-      s.time.dt = frame_->status.dt;
-    }
-    s.contact.non_attractive = edit_.contact.non_attractive;
-    return s;
-  }
+  // The running settings, live changes included (the engine's one truth).
+  Settings settings_with_live() const { return frame_ ? frame_->status.settings : settings_; }
 
   void toggle_play(bool running) { sim_->post(running ? Command{command::Pause{}} : Command{command::Play{}}); }
 
@@ -536,11 +527,8 @@ class GuiApp {
       } else if (a.verb == "key") {
         press(a.name);
       } else if (a.verb == "set") {
-        if (a.name == "gamma") sim_->post(command::SetGamma{a.number});
-        else if (a.name == "step") sim_->post(command::SetCompressionStep{a.number});
-        else if (a.name == "threshold") sim_->post(command::SetRelaxationThreshold{a.number});
-        else if (a.name == "dt") sim_->post(command::SetDt{a.number});
-        else if (a.name == "speed") sim_->post(command::SetSpeed{a.number});
+        if (a.name == "speed") sim_->post(command::SetSpeed{a.number});
+        else sim_->post(command::SetParameter{a.name, a.number});
       } else if (a.verb == "screenshot") {
         screenshot_request_ = a.name;
         ++next_action_;

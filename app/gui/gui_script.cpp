@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "granular/live_parameters.hpp"
+
 namespace granular::gui {
 
 std::vector<ScriptAction> read_script(const std::string& path) {
@@ -26,7 +28,12 @@ std::vector<ScriptAction> read_script(const std::string& path) {
     } else if (a.verb == "key" || a.verb == "screenshot" || a.verb == "fps") {
       if (!(words >> a.name)) bad("expected a name");
     } else if (a.verb == "set") {
-      if (!(words >> a.name >> a.number)) bad("expected a slider name and a number");
+      if (!(words >> a.name >> a.number)) bad("expected a parameter's scene key and a number");
+      if (a.name != "speed" && !find_live_parameter(a.name)) {
+        std::string known = "speed";
+        for (const LiveParameter& p : live_parameters()) known += std::string(", ") + p.key;
+        bad(("'" + a.name + "' is not a live parameter (" + known + ")").c_str());
+      }
     } else if (a.verb != "quit") {
       bad("unknown action (wait, frames, until_nu, key, set, screenshot, fps, quit)");
     }

@@ -3,7 +3,8 @@
 //   wait SECONDS          let the program run
 //   frames N              let N frames pass
 //   key NAME              press a shortcut: space (play/pause), s (single step), r (reset), p (screenshot)
-//   set NAME VALUE        move a slider: gamma, step, threshold, dt, speed
+//   set KEY VALUE         set a live parameter by its scene key (live_parameters.hpp),
+//                         e.g. contact.gamma_n, or speed (the real-time factor; 0: max)
 //   until_nu NU           let the program run until the sweep's nu reaches NU
 //   screenshot PATH       save the window as PNG
 //   fps PATH              write the median frame time and rate so far (CSV) to PATH

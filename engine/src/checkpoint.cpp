@@ -336,19 +336,8 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
   Checkpoint c;
   const World& w = e.world();
-  c.settings = e.settings();
+  c.settings = e.settings();  // the one truth: live changes are in it (Experiment::set_parameter)
   c.settings.output = output;
-  // Fold the world's live settings into the scene, so that resume re-derives them.
-  // dt follows from gamma_n (through t_col), so after any live change it is pinned
-  // as an absolute time.dt: the resumed world then steps with the same dt.
-  const WorldSettings& live = w.settings();
-  const bool changed = !same_bits(live.law.gamma_n, c.settings.contact.gamma_n) ||
-                       live.law.non_attractive != c.settings.contact.non_attractive ||
-                       live.damping != c.settings.time.damping_velocity || !same_bits(live.dt, e.stability().dt);
-  c.settings.contact.gamma_n = live.law.gamma_n;
-  c.settings.contact.non_attractive = live.law.non_attractive;
-  c.settings.time.damping_velocity = live.damping;
-  if (changed) c.settings.time.dt = live.dt;
   std::string& ic = c.settings.grains.initial_configuration;
   if (!ic.empty()) {
     std::error_code ec;

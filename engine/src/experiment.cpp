@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "granular/error.hpp"
+#include "granular/live_parameters.hpp"
 
 namespace granular {
 
@@ -66,6 +67,26 @@ ProtocolState Experiment::protocol_state() const {
   ProtocolState p = protocol_;
   p.relaxer = relaxer_->progress();
   return p;
+}
+
+void Experiment::set_parameter(std::string_view key, double value) {
+  const LiveParameter* p = find_live_parameter(key);
+  if (!p) {
+    std::string known;
+    for (const LiveParameter& q : live_parameters()) known += (known.empty() ? "" : ", ") + std::string(q.key);
+    throw Error(ErrorKind::Scene, "'" + std::string(key) + "' is not a live parameter; the live ones are " + known +
+                                      " (others need a new scene: Apply and reset)");
+  }
+  Settings next = settings_;
+  if (p->world && next.time.dt == 0.0) next.time.dt = world_->settings().dt;
+  p->set(next, value);
+  const std::vector<std::string> problems = validate_running(next, stability_);
+  if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
+  settings_ = next;
+  if (p->world) {
+    world_->set_law(ContactLaw{next.contact.k_n, next.contact.gamma_n, next.contact.non_attractive});
+    world_->set_dt(next.time.dt);
+  }
 }
 
 std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedObserver& observer) {

@@ -45,23 +45,21 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
       const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
       const double nx = r > 0.0 ? dx * inv_r : 0.0;
       const double ny = r > 0.0 ? dy * inv_r : 1.0;
-      const double spring = k * overlap;
-      double f = spring;
-      double v_n = 0.0;
+      double v_n = 0.0, m_ij = 0.0;
       if constexpr (Damped) {
         // The true normal projection v_n = (v_i - v_j) . n. The seed's Appendix B
         // damps rel_vel_x * nx and rel_vel_y * ny separately, which is not it.
         v_n = (vxi - vx[j]) * nx + (vyi - vy[j]) * ny;
-        const double m_ij = mi * mass[j] / (mi + mass[j]);  // reduced ("harmonic") mass
-        f -= g * m_ij * v_n;
+        m_ij = reduced_mass(mi, mass[j]);
       }
-      if constexpr (Clamp) f = f < 0.0 ? 0.0 : f;
+      const double f = normal_force<Damped, Clamp>(k, g, overlap, v_n, m_ij);
       const double fxp = f * nx, fyp = f * ny;
       fxi += fxp;
       fyi += fyp;
       fx[j] -= fxp;  // Newton's third law, seed 1.8-1.9
       fy[j] -= fyp;
       if constexpr (Totals) {
+        const double spring = k * overlap;
         t.potential += 0.5 * spring * overlap;
         t.dissipation -= (f - spring) * v_n;
         ++t.contacts;

@@ -120,32 +120,56 @@ void JammingFinder::finish_trial() {
     nu_unjammed_ = nu;
     unjammed_ = std::move(trial_);
   }
+  const bool at_low = nu <= options_.nu_low + 1e-12, at_high = nu >= options_.nu_high - 1e-12;
+  auto unjammed_at_high = [&] {
+    return Error(ErrorKind::Scene, "jamming finder: the packing is not jammed at nu = " + num(nu) +
+                                       ", the window's high end (no rigid backbone holds a load), so its jamming "
+                                       "point lies above the window: raise --window's high end (or protocol.nu_end)");
+  };
 
-  if (std::isnan(nu_unjammed_)) {  // jammed wherever looked so far: decompress
-    if (nu <= options_.nu_low + 1e-12)
-      throw Error(ErrorKind::Scene,
-                  "jamming finder: the packing is still jammed at nu = " + num(nu) + ", the window's low end (P = " +
-                      num(pressure) + ", isostatic_excess = " + num(m.isostatic_excess) +
-                      "), so it cannot be decompressed below its jamming point inside the window: lower --window's "
-                      "low end (or protocol.nu_start)");
-    begin_trial(std::max(grid_point(--probe_), options_.nu_low));  // from R still: the grid's next point
-    return;
-  }
-  if (std::isnan(nu_jammed_)) {  // unjammed wherever looked so far: compress
-    if (nu >= options_.nu_high - 1e-12)
-      throw Error(ErrorKind::Scene,
-                  "jamming finder: the packing is not jammed at nu = " + num(nu) +
-                      ", the window's high end (no rigid backbone holds a load), so its jamming point lies above the "
-                      "window: raise --window's high end (or protocol.nu_end)");
-    begin_trial(std::min(grid_point(++probe_), options_.nu_high));
-    return;
+  switch (phase_) {
+    case Phase::Probe:
+      if (std::isnan(nu_unjammed_)) {  // jammed wherever looked so far: decompress
+        if (at_low)
+          throw Error(ErrorKind::Scene,
+                      "jamming finder: the packing is still jammed at nu = " + num(nu) + ", the window's low end (P = " +
+                          num(pressure) + ", isostatic_excess = " + num(m.isostatic_excess) +
+                          "), so it cannot be decompressed below its jamming point inside the window: lower "
+                          "--window's low end (or protocol.nu_start)");
+        begin_trial(std::max(grid_point(--probe_), options_.nu_low));  // from R still: the grid's next point
+        return;
+      }
+      if (std::isnan(nu_jammed_)) {  // unjammed wherever looked so far: compress
+        if (at_high) throw unjammed_at_high();
+        begin_trial(std::min(grid_point(++probe_), options_.nu_high));
+        return;
+      }
+      // Bracketed on R's grid. From here on trials start from the unjammed state at
+      // the bracket's low end, and the high end is found again from it, so that both
+      // ends belong to one function of nu.
+      phase_ = Phase::Confirm;
+      base_ = std::move(unjammed_);
+      nu_jammed_ = NAN;
+      jammed_.reset();
+      begin_trial(std::min(nu_unjammed_ + options_.step, options_.nu_high));
+      return;
+    case Phase::Confirm:
+      if (!jammed) {  // compress on from the last unjammed state
+        if (at_high) throw unjammed_at_high();
+        base_ = std::move(unjammed_);
+        begin_trial(std::min(nu + options_.step, options_.nu_high));
+        return;
+      }
+      phase_ = Phase::Bisect;
+      break;
+    case Phase::Bisect:
+      break;
   }
   if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
     done_ = true;
     trial_.reset();
     return;
   }
-  if (unjammed_) base_ = std::move(unjammed_);  // bisect from the last unjammed state at rest
   begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));
 }
 

@@ -133,25 +133,7 @@ InitialScene build_scene(const Settings& settings) {
   st = stability_info(m_ij_min, m_ij_max, law.k_n, law.gamma_n,
                       settings.time.dt > 0.0 ? settings.time.dt : settings.time.dt_fraction * t_col_smallest,
                       damping);
-  if (!(st.dt < st.dt_max)) {
-    char buf[1024];
-    int len = std::snprintf(
-        buf, sizeof buf,
-        "time.dt = %.6g cannot be stable: with contact.gamma_n = %.6g and time.damping_velocity = \"%s\", "
-        "the stability bound is dt < %.6g. It comes from the smallest pair (reduced mass %.6g; one isolated "
-        "pair needs dt < 2 sqrt(m_ij/k_n) = %.6g), measured in dense packings, where a grain with several "
-        "contacts is stiffer: integration breaks above 0.6 x 2 sqrt(m_ij/k_n) undamped, above gamma_n dt = %.3g "
-        "for this dashpot, and earlier when both act; the bound keeps a margin of 1.5 to 2 below what was "
-        "measured (bench_stability): use time.dt <= %.4g "
-        "(time.dt_fraction <= %.3g%s)",
-        st.dt, law.gamma_n, to_string(damping), st.dt_max, st.m_ij_min, st.pair_bound,
-        damping == DampingVelocity::Predicted ? 0.36 : 0.72, 0.999 * st.dt_max, 0.999 * st.dt_max / st.t_col_smallest,
-        0.02 * st.t_col_smallest < st.dt_max ? "; the default 0.02 resolves collisions well" : "");
-    if (st.gamma_max > 0.0 && law.gamma_n > st.gamma_max && len > 0 && len < static_cast<int>(sizeof buf))
-      len += std::snprintf(buf + len, sizeof buf - len, ", or contact.gamma_n <= %.4g at this dt", 0.999 * st.gamma_max);
-    if (len > 0 && len < static_cast<int>(sizeof buf)) std::snprintf(buf + len, sizeof buf - len, ".");
-    problems.push_back(buf);
-  }
+  if (const std::string why = stability_problem(st, law.gamma_n, damping); !why.empty()) problems.push_back(why);
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
 
   if (st.dt > 0.1 * st.t_col_smallest)

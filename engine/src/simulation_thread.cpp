@@ -22,11 +22,6 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-std::string format(const char* f, double a, double b = 0, double c = 0) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
 
 }  // namespace
 
@@ -63,10 +58,10 @@ const Frame* SimulationThread::acquire() {
   return &buffers_[front_];
 }
 
-double SimulationThread::current_dt_max() const {
-  const World& w = experiment_->world();
-  return stability_bound(w.settings().law.k_n, w.settings().law.gamma_n, experiment_->stability().m_ij_min,
-                         w.settings().damping);
+double LiveStatus::parameter(std::string_view key) const {
+  for (const LiveValue& v : parameters)
+    if (v.parameter && key == v.parameter->key) return v.value;
+  return NAN;
 }
 
 void SimulationThread::fail(const std::string& message) {
@@ -94,6 +89,8 @@ void SimulationThread::apply(const Command& c) {
             try {
               auto fresh = std::make_unique<Experiment>(r.settings);
               experiment_ = std::move(fresh);
+              jam_.reset();
+              status_.jam = JamStatus{};
               status_.warnings = experiment_->warnings();
               status_.message.clear();
               status_.kinetic_history.clear();
@@ -102,41 +99,36 @@ void SimulationThread::apply(const Command& c) {
               fail(e.what());  // the old experiment stays, paused
             }
           },
-          [&](const command::SetGamma& g) {
+          [&](const command::SetParameter& p) {
             if (!experiment_) return;
-            const World& w = experiment_->world();
-            const double gamma_max = stability_gamma_bound(w.settings().law.k_n, w.settings().dt,
-                                                           experiment_->stability().m_ij_min, w.settings().damping);
-            if (!(g.gamma_n >= 0.0) || !std::isfinite(g.gamma_n) || g.gamma_n >= gamma_max)
-              return fail(format("contact.gamma_n = %.6g refused: with dt = %.6g the dashpot stays stable "
-                                 "only below gamma_n = %.6g (scene validation's bound); lower dt first.",
-                                 g.gamma_n, w.settings().dt, gamma_max));
-            experiment_->world().set_gamma(g.gamma_n);
+            try {
+              experiment_->set_parameter(p.key, p.value);  // validated as a scene file is
+            } catch (const Error& e) {
+              fail(std::string(e.what()) + " (refused; the old value stays)");
+            }
           },
-          [&](const command::SetNonAttractive& n) {
-            if (experiment_) experiment_->world().set_non_attractive(n.on);
-          },
-          [&](const command::SetDt& d) {
+          [&](const command::FindJamming& f) {
             if (!experiment_) return;
-            const double dt_max = current_dt_max();  // for the gamma and scheme running now
-            if (!(d.dt > 0.0) || !(d.dt < dt_max))
-              return fail(format("time.dt = %.6g refused: it must be positive and below the stability "
-                                 "bound %.6g for the smallest pair and the present gamma_n.",
-                                 d.dt, dt_max));
-            experiment_->world().set_dt(d.dt);
+            try {
+              JamOptions o;
+              o.tolerance = f.tolerance;
+              o.nu_low = 0.5;
+              o.nu_high = 0.95;
+              o.step = experiment_->settings().protocol.step_unit == StepUnit::PackingFraction
+                           ? experiment_->settings().protocol.step
+                           : 0.01;
+              jam_ = std::make_unique<JammingFinder>(experiment_->settings(), experiment_->stability(),
+                                                     experiment_->world(), o);
+              status_.jam = JamStatus{};
+              status_.jam.running = true;
+            } catch (const Error& e) {
+              status_.jam.result = e.what();
+            }
           },
-          [&](const command::SetCompressionStep& s) {
-            if (!experiment_) return;
-            if (!(s.step > 0.0) || !(s.step < 0.2))
-              return fail(format("protocol.step = %.6g refused: it must lie in (0, 0.2).", s.step));
-            experiment_->set_compression_step(s.step);
-          },
-          [&](const command::SetRelaxationThreshold& t) {
-            if (!experiment_) return;
-            if (!(t.threshold > 0.0) || !std::isfinite(t.threshold))
-              return fail(format("protocol.relaxation_threshold = %.6g refused: it must be positive.",
-                                 t.threshold));
-            experiment_->set_relaxation_threshold(t.threshold);
+          [&](const command::CancelJamming&) {
+            if (jam_) status_.jam.result = "jamming finder cancelled";
+            jam_.reset();
+            status_.jam.running = false;
           },
           [&](const command::SetSpeed& s) { status_.target_real_time_factor = s.real_time_factor; },
       },
@@ -154,11 +146,12 @@ void SimulationThread::publish() {
                             ? experiment_->nu_of_grid(experiment_->protocol_state().grid_index)
                             : experiment_->nu();
     status_.mean_kinetic_energy = w.mean_kinetic_energy();
-    status_.relaxation_threshold = experiment_->settings().protocol.relaxation_threshold;
-    status_.dt = w.settings().dt;
-    status_.dt_max = current_dt_max();
-    status_.gamma_n = w.settings().law.gamma_n;
-    status_.compression_step = experiment_->settings().protocol.step;
+    status_.settings = experiment_->settings();
+    status_.parameters = live_values(LiveContext{experiment_->settings(), experiment_->stability(), w.settings().dt});
+    status_.phase = experiment_->done()          ? "done"
+                    : experiment_->approaching() ? "approach to nu_start"
+                    : experiment_->relaxer().phase() == RelaxPhase::Fire ? "FIRE"
+                                                                         : "dashpot MD";
     status_.steps = w.steps();
     status_.profile = w.profile();
     status_.ledger = w.ledger();
@@ -171,8 +164,30 @@ void SimulationThread::publish() {
   fresh_ = true;
 }
 
+void SimulationThread::advance_jamming(long long steps) {
+  JamStatus& j = status_.jam;
+  try {
+    const bool finished = jam_->advance(steps);
+    j.nu_unjammed = jam_->nu_unjammed();
+    j.nu_jammed = jam_->nu_jammed();
+    j.trial_nu = jam_->trial_nu();
+    j.trials = static_cast<int>(jam_->trials().size());
+    if (!finished) return;
+    j.nu_j = jam_->nu_j();
+    j.at_jamming = jam_->at_jamming();
+    char line[256];
+    std::snprintf(line, sizeof line, "nu_J = %.5f (not jammed at %.5f): Z_rf = %.3f, isostatic_excess = %.0f; %d relaxations",
+                  j.nu_j, j.nu_unjammed, j.at_jamming.z_rattler_free, j.at_jamming.isostatic_excess, j.trials);
+    j.result = line;
+  } catch (const Error& e) {
+    j.result = std::string("jamming finder stopped: ") + e.what();
+  }
+  j.running = false;
+  jam_.reset();
+}
+
 void SimulationThread::loop() {
-  long long slice = 64;
+  long long slice = 64, jam_slice = 64;
   double measured_sps = 0, measured_rtf = 0;
   bool dirty = true;  // something changed since the last published frame
   while (!stop_.load(std::memory_order_acquire)) {
@@ -185,7 +200,14 @@ void SimulationThread::loop() {
     dirty = dirty || !commands.empty();
 
     const bool run = status_.running && experiment_ && !experiment_->done();
-    if (run) {
+    if (jam_) {
+      // The finder runs on its own copy of the packing; the sweep waits for it.
+      const auto t0 = Clock::now();
+      advance_jamming(jam_slice);
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (wall > 0) jam_slice = std::clamp<long long>(std::llround(jam_slice * kSliceSeconds / wall), 1, 1'000'000);
+      dirty = true;
+    } else if (run) {
       World& w = experiment_->world();
       long long n = slice;
       if (status_.target_real_time_factor > 0)  // a 60th of a second of display time per slice

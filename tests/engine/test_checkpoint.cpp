@@ -233,7 +233,9 @@ TEST(Checkpoint, ResumeKeepsTheSavedForcesInsideARelaxation) {
 
 TEST(Checkpoint, LiveGammaIsStoredInTheScene) {
   Experiment e(short_seed());
-  e.world().set_gamma(1.25);
+  e.set_parameter("contact.gamma_n", 1.25);
+  EXPECT_EQ(e.settings().contact.gamma_n, 1.25);  // the one truth
+  EXPECT_EQ(e.settings().time.dt, e.world().settings().dt);  // pinned: it derived from gamma_n
   const Checkpoint c = make_checkpoint(e, outputs());
   EXPECT_EQ(c.settings.contact.gamma_n, 1.25);
   const auto resumed = resume(c);

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include "granular/presets.hpp"
 #include "granular/simulation_thread.hpp"
@@ -32,8 +35,8 @@ TEST(SimulationThread, FramesAdvanceWhileCommandsArrive) {
   long long last_serial = 0, last_steps = -1;
   int frames = 0;
   for (int i = 0; i < 300; ++i) {
-    sim.post(command::SetGamma{i % 2 ? 1.0 : 1.5});
-    sim.post(command::SetRelaxationThreshold{1e-6 * (1 + i % 3)});
+    sim.post(command::SetParameter{"contact.gamma_n", i % 2 ? 1.0 : 1.5});
+    sim.post(command::SetParameter{"protocol.relaxation_threshold", 1e-6 * (1 + i % 3)});
     sim.request_frame();
     if (const Frame* f = sim.acquire()) {
       EXPECT_GT(f->serial, last_serial);
@@ -51,22 +54,26 @@ TEST(SimulationThread, FramesAdvanceWhileCommandsArrive) {
 
 TEST(SimulationThread, LiveSettingsTakeEffect) {
   SimulationThread sim(load_preset("seed"));
-  sim.post(command::SetGamma{1.25});
-  sim.post(command::SetCompressionStep{0.005});
-  const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return fr.status.gamma_n == 1.25; });
+  sim.post(command::SetParameter{"contact.gamma_n", 1.25});
+  sim.post(command::SetParameter{"protocol.step", 0.005});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return fr.status.parameter("contact.gamma_n") == 1.25; });
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->status.compression_step, 0.005);
+  EXPECT_EQ(f->status.parameter("protocol.step"), 0.005);
+  // One truth: the running settings say the same.
+  EXPECT_EQ(f->status.settings.contact.gamma_n, 1.25);
+  EXPECT_EQ(f->status.settings.protocol.step, 0.005);
   EXPECT_TRUE(f->status.running);
 }
 
 TEST(SimulationThread, UnstableDtPausesWithMessageAndKeepsRunningState) {
   SimulationThread sim(load_preset("seed"));
-  sim.post(command::SetDt{10.0});
+  sim.post(command::SetParameter{"time.dt", 10.0});
   const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return !fr.status.message.empty(); });
   ASSERT_NE(f, nullptr);
   EXPECT_FALSE(f->status.running);
   EXPECT_NE(f->status.message.find("time.dt = 10"), std::string::npos) << f->status.message;
-  EXPECT_LT(f->status.dt, 1.0);  // the old dt stays
+  EXPECT_NE(f->status.message.find("cannot be stable"), std::string::npos) << f->status.message;
+  EXPECT_LT(f->status.parameter("time.dt"), 1.0);  // the old dt stays
   sim.post(command::Play{});
   ASSERT_NE(wait_for_frame(sim, [](const Frame& fr) { return fr.status.running; }), nullptr);
 }
@@ -109,6 +116,43 @@ TEST(SimulationThread, RealTimeFactorIsHeld) {
     std::this_thread::sleep_for(5ms);
   }
   EXPECT_NEAR(rtf, 20.0, 8.0);
+}
+
+// Every live parameter is refused by the same rules as a scene file: a bad value
+// pauses with the key, the value and the fix, and changes nothing.
+TEST(SimulationThread, BadLiveValuesAreRefusedAsTheSceneFileRefusesThem) {
+  for (const auto& [key, value, needle] : std::vector<std::tuple<std::string, double, std::string>>{
+           {"contact.gamma_n", -1.0, "contact.gamma_n = -1"},
+           {"protocol.step", 0.3, "protocol.step = 0.3"},
+           {"protocol.relaxation_threshold", 0.0, "protocol.relaxation_threshold = 0"},
+           {"protocol.force_tolerance", 2.0, "protocol.force_tolerance = 2"},
+           {"time.dt", NAN, "time.dt = nan"},
+           {"no.such", 1.0, "is not a live parameter"}}) {
+    SCOPED_TRACE(key);
+    SimulationThread sim(load_preset("seed"));
+    sim.post(command::SetParameter{key, value});
+    const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return !fr.status.message.empty(); });
+    ASSERT_NE(f, nullptr);
+    EXPECT_NE(f->status.message.find(needle), std::string::npos) << f->status.message;
+    EXPECT_FALSE(f->status.running);
+    EXPECT_EQ(f->status.settings.contact.gamma_n, 1.0);
+    EXPECT_EQ(f->status.settings.protocol.step, 0.01);
+  }
+}
+
+// "Find nu_J" on the packing the sweep has reached: the sweep waits, the finder
+// reports its bracket as it goes and nu_J at the end.
+TEST(SimulationThread, FindsTheJammingPointOfThePackingNow) {
+  SimulationThread sim(load_preset("seed"));
+  ASSERT_NE(wait_for_frame(sim, [](const Frame& fr) { return fr.status.rows.size() >= 3; }), nullptr);
+  sim.post(command::FindJamming{1e-3});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return !fr.status.jam.running && !std::isnan(fr.status.jam.nu_j); });
+  ASSERT_NE(f, nullptr);
+  EXPECT_GT(f->status.jam.nu_j, 0.78);
+  EXPECT_LT(f->status.jam.nu_j, 0.88);
+  EXPECT_LE(f->status.jam.nu_j - f->status.jam.nu_unjammed, 1e-3 * (1 + 1e-9));
+  EXPECT_NE(f->status.jam.result.find("nu_J = "), std::string::npos) << f->status.jam.result;
+  EXPECT_EQ(f->status.jam.at_jamming.at_rest, 1);
 }
 
 TEST(SimulationThread, DestroyedMidRunWithoutReading) {

@@ -56,12 +56,10 @@ struct Checkpoint {
   std::vector<Measurement> rows;
 };
 
-// The experiment as it is now. Live changes the world carries (gamma_n, the
-// clamp, the damping velocity, dt) are folded into the stored scene, so that
-// resuming re-derives them (after such a change dt is pinned as time.dt, since it
-// would otherwise be re-derived from the new gamma_n); a relative
-// grains.initial_configuration is made absolute, so that a resume from another
-// folder finds it.
+// The experiment as it is now: its settings, live changes included
+// (Experiment::set_parameter keeps them the truth), so resuming re-derives the same
+// world; a relative grains.initial_configuration is made absolute, so that a resume
+// from another folder finds it.
 Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output);
 
 // Writes PATH.tmp, then renames it over PATH: a crash mid-write leaves the previous

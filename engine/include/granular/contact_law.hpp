@@ -11,18 +11,32 @@
 
 namespace granular {
 
+// The seed's "harmonic mass" m_ij (its code's red_mass).
+inline double reduced_mass(double m_i, double m_j) { return m_i * m_j / (m_i + m_j); }
+
+// The force magnitude along n (positive = repulsive): the one formula of the
+// model. The force kernel (forces.cpp) inlines it specialised at compile time, a
+// scene without a dashpot or clamp paying for neither; everything else goes
+// through ContactLaw::normal_force.
+template <bool Damped, bool Clamp>
+inline double normal_force(double k_n, double gamma_n, double overlap, double v_n, double m_ij) {
+  double f = k_n * overlap;
+  if constexpr (Damped) f -= gamma_n * m_ij * v_n;
+  if constexpr (Clamp) f = f < 0.0 ? 0.0 : f;
+  return f;
+}
+
 struct ContactLaw {
   double k_n = 1.0;
   double gamma_n = 0.0;
   bool non_attractive = false;
 
-  double reduced_mass(double m_i, double m_j) const { return m_i * m_j / (m_i + m_j); }
+  double reduced_mass(double m_i, double m_j) const { return granular::reduced_mass(m_i, m_j); }
 
   // Force magnitude along n (positive = repulsive) for overlap and normal velocity.
   double normal_force(double overlap, double v_n, double m_ij) const {
-    double f = k_n * overlap - gamma_n * m_ij * v_n;
-    if (non_attractive && f < 0.0) f = 0.0;
-    return f;
+    return non_attractive ? granular::normal_force<true, true>(k_n, gamma_n, overlap, v_n, m_ij)
+                          : granular::normal_force<true, false>(k_n, gamma_n, overlap, v_n, m_ij);
   }
 };
 

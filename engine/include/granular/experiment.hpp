@@ -19,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granular/observables.hpp"
@@ -72,10 +73,12 @@ class Experiment {
   // True while the walls approach nu_start (unrecorded, unrelaxed).
   bool approaching() const;
 
-  // Live changes (GUI): take effect on the next step.
-  void set_relaxation_threshold(double t) { settings_.protocol.relaxation_threshold = t; }
-  void set_force_tolerance(double t) { settings_.protocol.force_tolerance = t; }
-  void set_compression_step(double step) { settings_.protocol.step = step; }
+  // A live parameter (live_parameters.hpp) by its scene key, from the next step on.
+  // The settings are copied, changed and validated as a scene file is; only a
+  // valid copy replaces them and reaches the world. A change of the law or the
+  // step pins time.dt to the running step first (it would otherwise be re-derived
+  // from gamma_n), so settings() always says what runs. Throws Error(Scene).
+  void set_parameter(std::string_view key, double value);
 
  private:
   void init_limits();

@@ -11,12 +11,13 @@
 //   nu), from `start_nu`'s grid point, every one started from R: up while
 //   unjammed, down while jammed, until the answer changes. The grid and the start
 //   make the bracket [a, a + step] the same whichever side the search came from.
-//   Bisection. From then on each trial starts from the last unjammed state at
-//   rest (at first the one at a): a small compression of a packing that holds no
-//   load, as O'Hern et al. compress from their last unjammed state, so neighbouring
-//   trials see nearly the same packing. It stops when the bracket is narrower than
-//   `tolerance`. nu_J is the upper end: the least nu found jammed, whose state
-//   (certified) is the result.
+//   Bisection. From then on every trial starts from one state: the unjammed state
+//   at rest at the bracket's low end a, as O'Hern et al. compress from their last
+//   unjammed state. The high end is found again from it (a + step, and on while
+//   unjammed, each new unjammed state becoming the start), so that both ends of
+//   the bracket belong to one function of nu; then it bisects until the bracket
+//   is narrower than `tolerance`. nu_J is the upper end: the least nu found
+//   jammed, whose state (certified) is the result.
 
 // The finder advances in slices like Experiment, so the command line, the GUI's
 // engine thread and tests can drive it and stop anywhere.
@@ -87,12 +88,13 @@ class JammingFinder {
   StabilityInfo stability_;
   JamOptions options_;
   std::unique_ptr<World> reference_, base_, trial_, jammed_;  // base_: trials start from it
-  std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest, not yet the base
+  std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest
   std::unique_ptr<Relaxer> relaxer_;
   double free_area_ = 0.0, reference_nu_ = 0.0;
   double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
   long long trial_steps_ = 0, steps_ = 0;
   long long probe_ = 0;  // grid index of the probe running or last run
+  enum class Phase { Probe, Confirm, Bisect } phase_ = Phase::Probe;
   bool done_ = false;
   std::vector<JamTrial> trials_;
   Measurement at_jamming_;

@@ -15,12 +15,16 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <cmath>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <variant>
 #include <vector>
 
 #include "granular/experiment.hpp"
+#include "granular/jamming.hpp"
+#include "granular/live_parameters.hpp"
 #include "granular/settings.hpp"
 #include "granular/snapshot.hpp"
 
@@ -31,18 +35,28 @@ struct Play {};
 struct Pause {};
 struct SingleStep {};                  // one MD step, then pause
 struct Reset { Settings settings; };   // rebuild the experiment (new scene, N, W, seed...)
-struct SetGamma { double gamma_n; };
-struct SetNonAttractive { bool on; };
-struct SetDt { double dt; };
-struct SetCompressionStep { double step; };
-struct SetRelaxationThreshold { double threshold; };
+struct SetParameter {                  // a live parameter by its scene key (live_parameters.hpp)
+  std::string key;
+  double value = 0.0;
+};
 struct SetSpeed { double real_time_factor; };  // simulated time per wall second; <= 0: as fast as possible
+struct FindJamming { double tolerance = 1e-3; };  // the jamming finder on the packing now (jamming.hpp)
+struct CancelJamming {};
 }  // namespace command
 
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
-                             command::SetGamma, command::SetNonAttractive, command::SetDt,
-                             command::SetCompressionStep, command::SetRelaxationThreshold,
-                             command::SetSpeed>;
+                             command::SetParameter, command::SetSpeed, command::FindJamming,
+                             command::CancelJamming>;
+
+// The jamming finder running on a copy of the packing, while the sweep waits.
+struct JamStatus {
+  bool running = false;
+  double nu_unjammed = NAN, nu_jammed = NAN, trial_nu = NAN;
+  int trials = 0;
+  double nu_j = NAN;     // the last result (NaN: none yet)
+  Measurement at_jamming;  // the certified state there
+  std::string result;    // one line, or why it stopped
+};
 
 // What the GUI shows besides the picture: copied with each snapshot.
 struct LiveStatus {
@@ -52,14 +66,20 @@ struct LiveStatus {
   double steps_per_second = 0;   // measured
   double real_time_factor = 0;   // measured: simulated time per wall second
   double target_real_time_factor = 0;
-  double target_nu = 0, nu = 0, mean_kinetic_energy = 0, relaxation_threshold = 0;
-  double dt = 0, dt_max = 0, gamma_n = 0, compression_step = 0;
+  double target_nu = 0, nu = 0, mean_kinetic_energy = 0;
+  std::string phase;             // what the engine does now: "approach", "dashpot MD", "FIRE", "done"
   long long steps = 0;
+  Settings settings;                  // the running settings, live changes included
+  std::vector<LiveValue> parameters;  // each live parameter's value and range now
   StepProfile profile;
   EnergyLedger ledger;
   std::vector<Measurement> rows;            // every relaxed state so far
   std::vector<std::pair<double, double>> kinetic_history;  // (time, mean E_k), decimated
   std::vector<std::string> warnings;
+  JamStatus jam;
+
+  // The value of a live parameter by key (NaN when there is none).
+  double parameter(std::string_view key) const;
 };
 
 struct Frame {
@@ -87,10 +107,11 @@ class SimulationThread {
   void apply(const Command& c);
   void publish();
   void fail(const std::string& message);
-  double current_dt_max() const;  // the stability bound for the live gamma_n and scheme
+  void advance_jamming(long long steps);
 
   // Engine-thread state.
   std::unique_ptr<Experiment> experiment_;
+  std::unique_ptr<JammingFinder> jam_;
   LiveStatus status_;
   double kinetic_sample_time_ = 0;
 

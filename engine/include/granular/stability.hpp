@@ -3,6 +3,8 @@
 // the relaxation and the engine thread can ask without reaching up a layer.
 #pragma once
 
+#include <string>
+
 #include "granular/settings.hpp"
 
 namespace granular {
@@ -20,6 +22,11 @@ struct StabilityInfo {
 // From the state's pair extremes (reduced_mass_range), the law and the step.
 StabilityInfo stability_info(double m_ij_min, double m_ij_max, double k_n, double gamma_n, double dt,
                              DampingVelocity damping);
+
+// "" when st.dt is below the bound, else the refusal naming time.dt, the bound, the
+// smallest pair and the dt (and gamma_n) to use: the one text scene validation
+// and live changes give.
+std::string stability_problem(const StabilityInfo& st, double gamma_n, DampingVelocity damping);
 
 // The largest time step scene validation accepts (a scene is refused at or above
 // it), measured, with a margin, rather than taken from one pair.

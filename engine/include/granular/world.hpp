@@ -91,7 +91,10 @@ class World {
   void move_top_wall(double y_top);
   void scale_affine(double sx, double sy);  // about y_bottom (walls) or the origin
 
-  // Settings that take effect on the running simulation (GUI sliders).
+  // Settings that take effect on the next step. An experiment's live changes go
+  // through Experiment::set_parameter, which validates them and keeps its
+  // settings the one truth; these are the world's own, for tests and benchmarks.
+  void set_law(const ContactLaw& law) { settings_.law = law; }
   void set_gamma(double gamma_n) { settings_.law.gamma_n = gamma_n; }
   void set_non_attractive(bool on) { settings_.law.non_attractive = on; }
   void set_dt(double dt) { settings_.dt = dt; }
