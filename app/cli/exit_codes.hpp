@@ -6,6 +6,7 @@ namespace granular::app {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUsage = 1;
+inline constexpr int kExitNoGraphics = 7;  // no display, no OSMesa / OpenGL 3.3, no ffmpeg for --mp4
 inline constexpr int kExitInterrupted = 130;
 // 2 to 6 are granular::ErrorKind's values (error.hpp): Error::exit_code().
 
@@ -17,7 +18,8 @@ inline constexpr const char* kExitCodeHelp =
     "  3    unreadable or corrupt input file (scene, initial configuration CSV, checkpoint)\n"
     "  4    an output file cannot be written (--out, --dump, --checkpoint)\n"
     "  5    the run diverged (NaN, runaway energy, a grain through a wall)\n"
-    "  6    a relaxation did not converge within protocol.max_relax_steps\n"
+    "  6    a relaxation did not reach rest within protocol.max_relax_steps\n"
+    "  7    no display (gui), no OSMesa / OpenGL 3.3 or no ffmpeg for --mp4 (render)\n"
     "  130  interrupted by Ctrl-C (SIGINT) or SIGTERM; a checkpoint was written\n";
 
 }  // namespace granular::app

@@ -21,6 +21,7 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "front_door.hpp"
 #include "granular/error.hpp"
 #include "granular/lammps_export.hpp"
 #include "granular/presets.hpp"
@@ -40,34 +41,6 @@ struct ExportOptions {
   bool quiet = false;
   std::string command_line;
 };
-
-void print_error(const std::string& message) {
-  std::istringstream lines(message);
-  std::string line;
-  while (std::getline(lines, line)) std::cerr << "granular: error: " << line << "\n";
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
-  return out;
-}
-
-// SCENE: a TOML file, or a preset's name when no such file exists (as `granular run`).
-Settings load_settings(const ExportOptions& o) {
-  std::vector<std::string> overrides = o.sets;
-  if (o.has_seed) {
-    const bool fits = o.seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-    overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(o.seed) : "\"" + std::to_string(o.seed) + "\""));
-  }
-  std::error_code ec;
-  if (std::filesystem::exists(o.scene, ec)) return load_scene(o.scene, overrides);
-  const std::vector<std::string> presets = preset_names();
-  if (std::find(presets.begin(), presets.end(), o.scene) != presets.end()) return load_preset(o.scene, overrides);
-  throw Error(ErrorKind::Input, "scene '" + o.scene +
-                                    "' is neither a file nor a preset: give the path of a scene .toml file, or one "
-                                    "of the presets: " + join(presets, ", ") + ".");
-}
 
 int run_export(const ExportOptions& o) {
   LammpsExportOptions lo;
@@ -89,7 +62,8 @@ int run_export(const ExportOptions& o) {
   lo.dump_every = o.dump_every;
   lo.command_line = o.command_line;
   try {
-    const Settings settings = load_settings(o);
+    const Settings settings =
+        resolve_scene(o.scene, o.sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
     const LammpsExport e = export_lammps(settings, lo);
     for (const std::string& w : e.warnings) std::cerr << "granular: warning: " << w << "\n";
     write_lammps_export(o.dir, e);
@@ -103,18 +77,8 @@ int run_export(const ExportOptions& o) {
   } catch (const Error& err) {
     print_error(err.what());
     return err.exit_code();
-  } catch (const std::exception& err) {
-    std::cerr << "granular: error: internal error: " << err.what() << "\n";
-    return kExitUsage;
   }
   return kExitOk;
-}
-
-std::string seed_check(const std::string& text) {
-  const bool digits = !text.empty() && text.size() <= 20 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
-  return "'" + text + "' is not a seed: use a whole number from 0 to 18446744073709551615";
 }
 
 }  // namespace
@@ -134,9 +98,7 @@ void register_export_command(CLI::App& app, Selected& selected) {
   sub->add_option("--set", o->sets, "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  auto* seed = sub->add_option("--seed", o->seed, "Seed of the grain radii and placement (grains.radii.seed)")
-                   ->type_name("N")
-                   ->check(CLI::Validator(seed_check, "", "seed"));
+  auto* seed = add_seed_option(*sub, o->seed);
   sub->add_option("--run", o->run_steps, "Instead of the protocol: a plain `run K` from the initial state")
       ->type_name("K");
   sub->add_option("--dump-every", o->dump_every,
@@ -159,7 +121,7 @@ void register_export_command(CLI::App& app, Selected& selected) {
     if (o->dump_every > 0) cl += " --dump-every " + std::to_string(o->dump_every);
     if (sub->count("--pair")) cl += " --pair " + o->pair;
     o->command_line = cl;
-    selected = [o] { return run_export(*o); };
+    selected = [o] { return guarded([o] { return run_export(*o); }); };
   });
 }
 

@@ -37,6 +37,7 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "front_door.hpp"
 #include "granular/checkpoint.hpp"
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
@@ -58,15 +59,20 @@ constexpr long long kSliceSteps = 4096;
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
 
-void on_signal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
+// The first signal is kept; later ones change nothing. `timeout -s INT` signals
+// the run and then its process group, so a second SIGINT often follows the first
+// at once: with the default action restored it killed the run mid-save, exit 130
+// and no checkpoint. The loop answers within a slice.
+void on_signal(int sig) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig, std::memory_order_relaxed);
+}
 
 void install_signal_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  // A second Ctrl-C kills at once (the default action): the checkpoint is written
-  // to PATH.tmp and renamed, so that never leaves a broken one behind.
-  sa.sa_flags = SA_RESETHAND;
+  sa.sa_flags = 0;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
@@ -81,70 +87,12 @@ struct RunOptions {
   long long stop_after_steps = -1;  // testing aid: as if Ctrl-C came after K steps
 };
 
-void print_error(const std::string& message) {
-  std::istringstream lines(message);
-  std::string line;
-  while (std::getline(lines, line)) std::cerr << "granular: error: " << line << "\n";
-}
 
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
-  return out;
-}
 
 std::string fixed4(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4f", v);
   return buf;
-}
-
-// A path as a shell reads it back: bare when it is plain, single-quoted otherwise.
-std::string shell_quote(const std::string& s) {
-  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_./-+=:,@%", c);
-  });
-  if (plain) return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Why `path` cannot be written, or "" when it can. `needs_folder`: the file is
-// replaced by a rename (checkpoint), so its folder must be writable too.
-std::string output_problem(const std::string& path, bool needs_folder) {
-  std::error_code ec;
-  const fs::path p(path);
-  const fs::file_status st = fs::status(p, ec);
-  const bool exists = fs::exists(st);
-  if (exists && fs::is_directory(st)) return "it is a folder";
-  if (exists && access(path.c_str(), W_OK) != 0) return std::string("the file is not writable (") + std::strerror(errno) + ")";
-  if (exists && !needs_folder) return "";
-  fs::path dir = p.parent_path();
-  if (dir.empty()) dir = ".";
-  const fs::file_status ds = fs::status(dir, ec);
-  if (!fs::exists(ds)) return "the folder '" + dir.string() + "' does not exist";
-  if (!fs::is_directory(ds)) return "'" + dir.string() + "' is not a folder";
-  if (access(dir.c_str(), W_OK | X_OK) != 0)
-    return "the folder '" + dir.string() + "' is not writable (" + std::strerror(errno) + ")";
-  return "";
-}
-
-// SCENE: a TOML file, or a preset's name when no such file exists.
-Settings load_settings(const RunOptions& o) {
-  std::vector<std::string> overrides = o.sets;
-  if (o.has_seed) {
-    // Above the TOML integer range the scene reader takes the seed as a decimal string.
-    const bool fits = o.seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-    overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(o.seed) : "\"" + std::to_string(o.seed) + "\""));
-  }
-  std::error_code ec;
-  if (fs::exists(o.scene, ec)) return load_scene(o.scene, overrides);
-  const std::vector<std::string> presets = preset_names();
-  if (std::find(presets.begin(), presets.end(), o.scene) != presets.end()) return load_preset(o.scene, overrides);
-  throw Error(ErrorKind::Input, "scene '" + o.scene +
-                                    "' is neither a file nor a preset: give the path of a scene .toml file, or one "
-                                    "of the presets: " + join(presets, ", ") + ".");
 }
 
 // The results CSV: every row flushed as it is written, every write checked.
@@ -198,7 +146,7 @@ int run_sweep(const RunOptions& o) {
       settings = from->settings;
       output = from->output;
     } else {
-      settings = load_settings(o);
+      settings = resolve_scene(o.scene, o.sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
       output = settings.output;
     }
   } catch (const Error& e) {
@@ -320,15 +268,6 @@ int run_sweep(const RunOptions& o) {
   }
 }
 
-// --seed N: a whole number in [0, 2^64 - 1]. (Parsed as uint64 directly, "-1" would
-// wrap to 2^64 - 1 without a word.)
-std::string seed_check(const std::string& text) {
-  const bool digits = !text.empty() && text.size() <= 20 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
-  return "'" + text + "' is not a seed: use a whole number from 0 to 18446744073709551615";
-}
-
 // CLI11 2.1 has no App::usage(): the usage line of `granular run` comes from here.
 class RunFormatter : public CLI::Formatter {
  public:
@@ -338,20 +277,6 @@ class RunFormatter : public CLI::Formatter {
            "       granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]\n";
   }
 };
-
-// Errors the engine does not name (out of memory, a bug) still end in one line and
-// a non-zero code rather than std::terminate.
-int run(const RunOptions& o) {
-  try {
-    return run_sweep(o);
-  } catch (const Error& e) {
-    print_error(e.what());
-    return e.exit_code();
-  } catch (const std::exception& e) {
-    std::cerr << "granular: error: internal error: " << e.what() << "\n";
-    return kExitUsage;
-  }
-}
 
 }  // namespace
 
@@ -367,9 +292,7 @@ void register_run_command(CLI::App& app, Selected& selected) {
                               "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
                   ->type_name("KEY=VALUE")
                   ->allow_extra_args(false);
-  auto* seed = sub->add_option("--seed", o->seed, "Seed of the grain radii and placement (grains.radii.seed)")
-                   ->type_name("N")
-                   ->check(CLI::Validator(seed_check, "", "seed"));
+  auto* seed = add_seed_option(*sub, o->seed);
   sub->add_option("--out", o->out, "Results CSV, one row per relaxed state (overrides output.csv)")->type_name("CSV");
   sub->add_option("--dump", o->dump, "Write the final configuration here (a CSV that grains.initial_configuration reads)")
       ->type_name("CSV");
@@ -389,7 +312,7 @@ void register_run_command(CLI::App& app, Selected& selected) {
               "from a pressure fit.");
   sub->callback([&selected, o, seed] {
     o->has_seed = seed->count() > 0;
-    selected = [o] { return run(*o); };
+    selected = [o] { return guarded([o] { return run_sweep(*o); }); };
   });
 }
 

@@ -43,8 +43,7 @@ constexpr float kPanelWidth = 430.0f;
 std::string g_glfw_error;
 
 Settings resolve_scene(const std::string& scene, const std::vector<std::string>& overrides) {
-  if (std::filesystem::exists(scene)) return load_scene(scene, overrides);
-  return load_preset(scene, overrides);
+  return load_scene_or_preset(scene, overrides);
 }
 
 std::string timestamp() {

@@ -3,7 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 
+#include "cli/exit_codes.hpp"
+#include "cli/front_door.hpp"
 #include "commands.hpp"
+#include "granular/presets.hpp"
 #include "gui/gui_app.hpp"
 
 namespace granular::app {
@@ -11,14 +14,16 @@ namespace granular::app {
 void register_gui_command(CLI::App& app, Selected& selected) {
   auto options = std::make_shared<gui::GuiOptions>();
   auto* sub = app.add_subcommand("gui", "Open the live window on a scene (default: the last one used, first time the seed's)");
-  sub->add_option("scene", options->scene, "Scene file (TOML) or preset name");
+  sub->add_option("scene", options->scene,
+                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
+      ->type_name("SCENE");
   sub->add_option("--set", options->overrides, "Override a scene key, e.g. --set contact.gamma_n=1.5");
   sub->add_option("--script", options->script, "Scripted input (tests): wait/frames/key/set/screenshot/quit lines");
   sub->add_flag("--paused", options->start_paused, "Start paused");
   sub->callback([&selected, options] {
     selected = [options] {
       const int code = gui::run_gui(*options);
-      return code == gui::kNoDisplay ? 7 : code;
+      return code == gui::kNoDisplay ? kExitNoGraphics : code;
     };
   });
 }

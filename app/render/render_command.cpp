@@ -6,8 +6,6 @@
 // the row is recorded, before the compression that follows (Experiment::advance's
 // observer), so they show exactly the state the CSV row describes.
 #include <CLI/CLI.hpp>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +28,11 @@
 #include "granular/snapshot.hpp"
 #include "render/headless.hpp"
 #include "render/png_io.hpp"
+#include "render/process.hpp"
 #include "render/render_error.hpp"
+#include "render/video.hpp"
+#include "cli/exit_codes.hpp"
+#include "cli/front_door.hpp"
 
 namespace granular::app {
 
@@ -73,23 +75,6 @@ bool parse_size(const std::string& text, int& w, int& h) {
   } catch (const std::exception&) {
     return false;
   }
-}
-
-Settings load_settings(const RenderArgs& a) {
-  const auto names = preset_names();
-  const bool is_preset = std::find(names.begin(), names.end(), a.scene) != names.end();
-  std::error_code ec;
-  if (fs::is_regular_file(a.scene, ec) || !is_preset) {
-    if (!fs::exists(a.scene, ec) && a.scene.find('/') == std::string::npos &&
-        a.scene.find(".toml") == std::string::npos) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw Error(ErrorKind::Scene, "'" + a.scene + "' is neither a scene file nor a preset; the presets are " +
-                                        known + " (or give a path to a .toml file)");
-    }
-    return load_scene(a.scene, a.sets);
-  }
-  return load_preset(a.scene, a.sets);
 }
 
 // The packing fractions the sweep records, on its grid (StepUnit::PackingFraction),
@@ -136,37 +121,6 @@ void check_targets(const Settings& s, const std::vector<double>& targets) {
     }
     throw UsageError(msg);
   }
-}
-
-std::string find_on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return {};
-  std::string dirs = path;
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = dirs.substr(start, end - start);
-    const std::string candidate = (dir.empty() ? "." : dir) + "/" + program;
-    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
-    start = end + 1;
-  }
-  return {};
-}
-
-// Runs argv without a shell; returns the exit status (or -1).
-int run_program(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string nu_name(double nu) {
@@ -219,7 +173,7 @@ int Job::run() {
       {"none", ColorBy::None}, {"contacts", ColorBy::Contacts}, {"rattlers", ColorBy::Rattlers}, {"force", ColorBy::Force}};
   options_.color_by = color_by.at(args_.color_by);
 
-  settings_ = load_settings(args_);
+  settings_ = resolve_scene(args_.scene, args_.sets, std::nullopt);
   options_.title = settings_.name;
   std::vector<double> targets = args_.at_nu;
   std::sort(targets.begin(), targets.end());
@@ -242,7 +196,7 @@ int Job::run() {
   }
   std::string ffmpeg;
   if (args_.mp4) {
-    ffmpeg = find_on_path("ffmpeg");
+    ffmpeg = render::find_on_path("ffmpeg");
     if (ffmpeg.empty())
       std::fprintf(stderr,
                    "note: --mp4 needs ffmpeg, which is not on PATH (install it: apt-get install ffmpeg); the "
@@ -252,7 +206,7 @@ int Job::run() {
   headless_ = std::make_unique<render::Headless>(width, height);  // GL errors before the run, too
 
   Experiment exp(settings_);
-  for (const auto& w : exp.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const auto& w : exp.warnings()) std::fprintf(stderr, "granular: warning: %s\n", w.c_str());
   SnapshotOptions snap_options;
   snap_options.rattlers = true;
 
@@ -325,11 +279,9 @@ int Job::run() {
   if (frames_.empty()) std::fprintf(stderr, "note: the sweep ended before any chosen moment; no pictures\n");
   if (args_.mp4) {
     if (ffmpeg.empty()) {
-      std::fprintf(stderr,
-                   "granular render: no MP4: --mp4 needs ffmpeg on PATH (install it: apt-get install ffmpeg). "
-                   "The %zu PNG pictures are still in %s\n",
-                   frames_.size(), out_.c_str());
-      return render::kGraphicsExitCode;
+      print_error("no MP4: --mp4 needs ffmpeg on PATH (install it: apt-get install ffmpeg). The " +
+                  std::to_string(frames_.size()) + " PNG pictures are still in " + out_.string());
+      return kExitNoGraphics;
     }
     return make_mp4();
   }
@@ -338,24 +290,23 @@ int Job::run() {
 
 int Job::make_mp4() {
   if (frames_.empty()) return 0;
-  const fs::path list = out_ / "frames.ffconcat";
-  {
-    std::ofstream f(list);
-    f << "ffconcat version 1.0\n";
-    for (const auto& name : frames_) f << "file '" << name << "'\nduration 0.25\n";
-    f << "file '" << frames_.back() << "'\n";  // the concat demuxer drops the last duration otherwise
-    if (!f) throw Error(ErrorKind::Output, "cannot write " + list.string());
+  render::VideoJob job;
+  job.ffmpeg = render::find_on_path("ffmpeg");
+  job.folder = out_.string();
+  job.frames = frames_;
+  job.output = (out_ / (settings_.name + ".mp4")).string();
+  int rc = -1;
+  try {
+    rc = render::encode_video(job);
+  } catch (const std::runtime_error& e) {
+    throw Error(ErrorKind::Output, e.what());
   }
-  const fs::path mp4 = out_ / (settings_.name + ".mp4");
-  const int rc = run_program({find_on_path("ffmpeg"), "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i",
-                              list.string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2,fps=25", "-c:v", "libx264",
-                              "-pix_fmt", "yuv420p", mp4.string()});
   if (rc != 0) {
-    std::fprintf(stderr, "granular render: ffmpeg failed (exit %d) making %s; the PNGs are still in %s\n", rc,
-                 mp4.c_str(), out_.c_str());
-    return render::kGraphicsExitCode;
+    print_error("ffmpeg failed (exit " + std::to_string(rc) + ") making " + job.output + "; the PNGs are still in " +
+                out_.string());
+    return kExitNoGraphics;
   }
-  std::printf("%s\n", mp4.c_str());
+  std::printf("%s\n", job.output.c_str());
   return 0;
 }
 
@@ -371,11 +322,10 @@ void register_render_command(CLI::App& app, Selected& selected) {
   sub->footer(
       "Pictures: DIR/relaxed_NNNN_nu_X.XXX.png (each relaxed state), DIR/step_NNNNNNNNN.png (--every K),\n"
       "DIR/nu_X.XXX.png (--at-nu). GRANULAR_OSMESA_LIBRARY names another libOSMesa than libOSMesa.so.8.");
-  sub->add_option("scene", args->scene, "Scene file (TOML) or preset name (" + [] {
-    std::string s;
-    for (const auto& n : preset_names()) s += (s.empty() ? "" : ", ") + n;
-    return s;
-  }() + ")")->required();
+  sub->add_option("scene", args->scene,
+                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
+      ->type_name("SCENE")
+      ->required();
   sub->add_option("--out", args->out, "Folder for the pictures (made if missing)")->required();
   sub->add_option("--size", args->size, "Picture size WIDTHxHEIGHT in pixels")->capture_default_str();
   auto* relaxed = sub->add_flag("--every-relaxed", args->every_relaxed, "A picture of each relaxed state (the default)");
@@ -401,22 +351,21 @@ void register_render_command(CLI::App& app, Selected& selected) {
   sub->add_flag("--mp4", args->mp4, "Also assemble the pictures into DIR/<scene>.mp4 (needs ffmpeg)");
   sub->callback([&selected, args] {
     selected = [args] {
-      try {
-        Job job(*args);
-        return job.run();
-      } catch (const UsageError& e) {
-        std::cerr << "granular render: " << e.what() << "\n";
-        return kUsageExit;
-      } catch (const render::SizeError& e) {
-        std::cerr << "granular render: " << e.what() << "\n";
-        return kUsageExit;
-      } catch (const render::GraphicsError& e) {
-        std::cerr << "granular render: " << e.what() << "\n";
-        return render::kGraphicsExitCode;
-      } catch (const Error& e) {
-        std::cerr << "granular render: " << e.what() << "\n";
-        return e.exit_code();
-      }
+      return guarded([&] {
+        try {
+          Job job(*args);
+          return job.run();
+        } catch (const UsageError& e) {
+          print_error(e.what());
+          return kUsageExit;
+        } catch (const render::SizeError& e) {
+          print_error(e.what());
+          return kUsageExit;
+        } catch (const render::GraphicsError& e) {
+          print_error(e.what());
+          return kExitNoGraphics;
+        }
+      });
     };
   });
 }

@@ -21,7 +21,4 @@ class SizeError : public GraphicsError {
   using GraphicsError::GraphicsError;
 };
 
-// Exit code of `granular render` for a GraphicsError (the engine's kinds use 2-6).
-inline constexpr int kGraphicsExitCode = 7;
-
 }  // namespace granular::render

@@ -149,7 +149,7 @@ TEST(RenderCli, AMomentThatNeverComesIsRefusedBeforeRunning) {
 TEST(RenderCli, BadOptionsAreNamed) {
   const std::string out = " --out '" + fresh_dir("bad").string() + "'";
   Result r = render("bad_preset", "nosuchpreset" + out);
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 3);  // as `granular run nosuchpreset`: one resolver, one code
   EXPECT_TRUE(has(r.err, "teaching")) << "names the presets: " << r.err;
   r = render("bad_colormap", "seed" + out + " --colormap jet");
   EXPECT_NE(r.exit_code, 0);

@@ -1,0 +1,27 @@
+// PNG frames to an MP4 with ffmpeg: the one recipe `granular render --mp4` and the
+// GUI's recorder share.
+#pragma once
+
+#include <future>
+#include <string>
+#include <vector>
+
+namespace granular::render {
+
+struct VideoJob {
+  std::string ffmpeg;               // full path (find_on_path("ffmpeg"))
+  std::string folder;               // where the frames are
+  std::vector<std::string> frames;  // file names in the folder, in order
+  double seconds_per_frame = 0.25;
+  std::string output;               // the .mp4
+};
+
+// Writes folder/frames.ffconcat and the argv that encodes it (H.264, yuv420p, even
+// sizes, 25 fps). Throws std::runtime_error when the list cannot be written.
+std::vector<std::string> video_command(const VideoJob& job);
+
+// Runs the encoding; the exit status (0: the MP4 is there).
+int encode_video(const VideoJob& job);
+std::future<int> encode_video_async(const VideoJob& job);
+
+}  // namespace granular::render
