@@ -25,7 +25,7 @@ constexpr unsigned kSectionCount = sizeof kSections / sizeof kSections[0];
 
 // Every Measurement field is 8 bytes and in the table (measurement.hpp); this
 // catches a field added to the struct but not to the table.
-static_assert(sizeof(Measurement) == 27 * 8, "Measurement changed: update measurement_fields() and kCheckpointVersion");
+static_assert(sizeof(Measurement) == 28 * 8, "Measurement changed: update measurement_fields() and kCheckpointVersion");
 
 std::uint64_t fnv1a64(const char* data, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -194,6 +194,7 @@ std::string section_body(const Checkpoint& c, int which) {
       w.i64(c.protocol.relax_steps);
       w.i64(c.protocol.rows_recorded);
       w.i64(c.protocol.done ? 1 : 0);
+      w.i64(c.protocol.direction);
       const Relaxer::Progress& r = c.protocol.relaxer;
       w.i64(static_cast<long long>(r.phase));
       w.i64(r.next_check);
@@ -283,6 +284,9 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       c.protocol.relax_steps = r.i64();
       c.protocol.rows_recorded = r.i64();
       c.protocol.done = r.i64() != 0;
+      c.protocol.direction = r.i64();
+      if (c.protocol.direction != 1 && c.protocol.direction != -1)
+        r.fail("section PROT has a sweep direction of " + std::to_string(c.protocol.direction) + " (must be 1 or -1)");
       Relaxer::Progress& p = c.protocol.relaxer;
       const long long phase = r.i64();
       if (phase != static_cast<long long>(RelaxPhase::Dashpot) && phase != static_cast<long long>(RelaxPhase::Fire))

@@ -136,17 +136,59 @@ void Experiment::on_relaxed(std::vector<Measurement>& out, const RelaxedObserver
     m.index = protocol_.rows_recorded++;
     m.grid_index = on_grid ? protocol_.grid_index : -1;
     m.relax_steps = protocol_.relax_steps;
+    m.direction = protocol_.direction;
     rows_.push_back(m);
     out.push_back(m);
     if (observer) observer(m, *world_);
   }
-  const bool at_end = on_grid ? nu_of_grid(protocol_.grid_index) >= p.nu_end - 0.5 * p.step
-                              : nu() >= p.nu_end;
-  if (at_end) {
+  if (at_end()) {
     protocol_.done = true;
     return;
   }
   compress();
+}
+
+bool Experiment::at_end() const {
+  const ProtocolSettings& p = settings_.protocol;
+  const bool on_grid = p.step_unit == StepUnit::PackingFraction;
+  if (protocol_.direction < 0)
+    return on_grid ? nu_of_grid(protocol_.grid_index) <= p.nu_start + 0.5 * p.step : nu() <= p.nu_start;
+  return on_grid ? nu_of_grid(protocol_.grid_index) >= p.nu_end - 0.5 * p.step : nu() >= p.nu_end;
+}
+
+void Experiment::reverse() {
+  if (approaching())
+    throw Error(ErrorKind::Scene, "the sweep has not reached protocol.nu_start yet: there is nothing to decompress");
+  protocol_.direction = -protocol_.direction;
+  if (at_end()) {
+    protocol_.direction = -protocol_.direction;
+    throw Error(ErrorKind::Scene, protocol_.direction > 0
+                                      ? "the packing is at protocol.nu_start already: it cannot be decompressed below "
+                                        "where the sweep began (lower protocol.nu_start in a new scene)"
+                                      : "the packing is at protocol.nu_end already: raise protocol.nu_end (Extend) to "
+                                        "compress further");
+  }
+  protocol_.done = false;
+  compress();
+}
+
+void Experiment::extend(double nu_end) {
+  Settings next = settings_;
+  next.protocol.nu_end = nu_end;
+  const std::vector<std::string> problems = validate_running(next, stability_);
+  if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
+  settings_ = next;
+  if (protocol_.done && protocol_.direction > 0 && !at_end()) {
+    protocol_.done = false;
+    compress();
+  }
+}
+
+void Experiment::set_poke(const Poke& p) {
+  const bool was = world_->poke().active();
+  world_->set_poke(p);
+  protocol_.relax_steps = 0;  // a held grain is no relaxation failing
+  if (was && !world_->poke().active()) relaxer_->restart(*world_, settings_.protocol);
 }
 
 void Experiment::compress() {
@@ -154,16 +196,16 @@ void Experiment::compress() {
   const Box& box = world_->box();
   protocol_.relax_steps = 0;
   if (p.step_unit == StepUnit::PackingFraction) {
-    ++protocol_.grid_index;
+    protocol_.grid_index += protocol_.direction;
     const double nu_k = nu_of_grid(protocol_.grid_index);
     if (box.periodic_y) {
-      const double s = std::sqrt(nu() / nu_k);  // isotropic: both periods shrink by s
+      const double s = std::sqrt(nu() / nu_k);  // isotropic: both periods shrink (or grow) by s
       world_->scale_affine(s, s);
     } else {
       compress_to_height(free_area_ / (box.width * nu_k));
     }
   } else {
-    const double h = box.packing_height() - p.step;
+    const double h = box.packing_height() - static_cast<double>(protocol_.direction) * p.step;
     if (h <= 2.0 * world_->state().radius.head(world_->state().n_free).maxCoeff()) {
       protocol_.done = true;  // the walls cannot come closer than a grain
       return;
@@ -180,7 +222,8 @@ void Experiment::compress_to_height(double packing_height) {
   // moving every grain with the wall reaches nu_start without shocks, so the
   // dilute gas need not be relaxed by rare collisions after each wall jump.
   const bool approach = settings_.protocol.step_unit == StepUnit::PackingFraction && protocol_.grid_index <= 0;
-  if (settings_.protocol.mode == CompressionMode::Affine || approach)
+  // Decompression is affine too: a wall that jumps away leaves the packing behind.
+  if (settings_.protocol.mode == CompressionMode::Affine || approach || protocol_.direction < 0)
     world_->scale_affine(1.0, (y_top - box.y_bottom) / (box.y_top - box.y_bottom));
   else
     world_->move_top_wall(y_top);

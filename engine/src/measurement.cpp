@@ -40,6 +40,7 @@ const std::vector<MeasurementField>& measurement_fields() {
       real("wall_pressure_mismatch", &M::wall_pressure_mismatch, K::Optional),
       real("isostatic_excess", &M::isostatic_excess, K::Count),
       integer("at_rest", &M::at_rest),
+      integer("direction", &M::direction),
   };
   return fields;
 }

@@ -40,13 +40,15 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   // (stable) so that any row order works.
   std::vector<Measurement> rows;
   for (const Measurement& m : input) {
+    if (m.direction < 0) continue;  // a decompression branch (unjamming) is not the onset under compression
     if (m.at_rest) rows.push_back(m);
     else ++r.rows_not_at_rest;
   }
   r.rows_at_rest = static_cast<int>(rows.size());
   const std::string left_out =
       r.rows_not_at_rest > 0
-          ? format(" (%d of %zu states were not at rest and are left out)", r.rows_not_at_rest, input.size())
+          ? format(" (%d of %d states were not at rest and are left out)", r.rows_not_at_rest,
+                   r.rows_not_at_rest + r.rows_at_rest)
           : std::string();
   if (rows.empty()) {
     r.summary = input.empty() ? "nu_c not found: no relaxed state was recorded."

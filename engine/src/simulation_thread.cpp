@@ -125,6 +125,32 @@ void SimulationThread::apply(const Command& c) {
               status_.jam.result = e.what();
             }
           },
+          [&](const command::Reverse&) {
+            if (!experiment_) return;
+            try {
+              experiment_->reverse();
+              status_.running = true, status_.message.clear();
+            } catch (const Error& e) {
+              fail(e.what());
+            }
+          },
+          [&](const command::Extend& x) {
+            if (!experiment_) return;
+            try {
+              experiment_->extend(x.nu_end);
+              status_.running = true, status_.message.clear();
+            } catch (const Error& e) {
+              fail(e.what());
+            }
+          },
+          [&](const command::Poke& p) {
+            if (!experiment_) return;
+            try {
+              experiment_->set_poke(p.poke);
+            } catch (const Error& e) {
+              fail(e.what());
+            }
+          },
           [&](const command::CancelJamming&) {
             if (jam_) status_.jam.result = "jamming finder cancelled";
             jam_.reset();
@@ -148,6 +174,9 @@ void SimulationThread::publish() {
     status_.mean_kinetic_energy = w.mean_kinetic_energy();
     status_.settings = experiment_->settings();
     status_.parameters = live_values(LiveContext{experiment_->settings(), experiment_->stability(), w.settings().dt});
+    status_.direction = experiment_->direction();
+    status_.poke = w.poke();
+    status_.poke_force = w.poke_force();
     status_.phase = experiment_->done()          ? "done"
                     : experiment_->approaching() ? "approach to nu_start"
                     : experiment_->relaxer().phase() == RelaxPhase::Fire ? "FIRE"
@@ -200,7 +229,21 @@ void SimulationThread::loop() {
     dirty = dirty || !commands.empty();
 
     const bool run = status_.running && experiment_ && !experiment_->done();
-    if (jam_) {
+    const bool poke_only = experiment_ && experiment_->world().poke().active() && !run && !jam_;
+    if (poke_only) {
+      // Held while the sweep waits: plain MD, so the packing answers the pull.
+      World& w = experiment_->world();
+      const auto t0 = Clock::now();
+      try {
+        for (long long k = 0; k < slice; ++k) w.step();
+      } catch (const Error& e) {
+        experiment_->set_poke({});
+        fail(e.what());
+      }
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (wall > 0) slice = std::clamp<long long>(std::llround(static_cast<double>(slice) * kSliceSeconds / wall), 1, 1'000'000);
+      dirty = true;
+    } else if (jam_) {
       // The finder runs on its own copy of the packing; the sweep waits for it.
       const auto t0 = Clock::now();
       advance_jamming(jam_slice);

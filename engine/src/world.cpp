@@ -132,11 +132,62 @@ void World::compute_forces() {
   PhaseTimer timer(profile_.forces);
   ContactLaw law = settings_.law;
   if (dashpot_suspended_) law.gamma_n = 0.0;  // set_dashpot_suspended: the springs alone
-  if (settings_.damping == DampingVelocity::HalfStep) {
+  if (settings_.damping == DampingVelocity::HalfStep)
     totals_ = compute_contact_forces(s_, box_, list_, law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
-    return;
+  else
+    totals_ = compute_contact_forces(s_, box_, list_, law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
+  add_poke(totals_);
+}
+
+double World::poke_energy() const {
+  if (!poke_.active()) return 0.0;
+  const int i = poke_.grain;
+  const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
+  const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
+  return 0.5 * poke_.stiffness * (dx * dx + dy * dy);
+}
+
+void World::add_poke(ForceTotals& t) {
+  if (!poke_.active()) return;
+  const int i = poke_.grain;
+  const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
+  const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
+  s_.fx[i] += poke_.stiffness * dx;
+  s_.fy[i] += poke_.stiffness * dy;
+  t.potential += 0.5 * poke_.stiffness * (dx * dx + dy * dy);
+}
+
+double World::poke_force() const {
+  return poke_.active() ? std::sqrt(2.0 * poke_energy() * poke_.stiffness) : 0.0;
+}
+
+void World::set_poke(const Poke& p) {
+  if (p.grain >= s_.n_free || (p.grain >= 0 && !(std::isfinite(p.stiffness) && p.stiffness >= 0.0 &&
+                                                  std::isfinite(p.x) && std::isfinite(p.y)))) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "poke: grain %d with stiffness %.3g at (%.3g, %.3g) refused: only free grains (0 to %d) can be "
+                  "pulled, by a finite stiffness >= 0 towards a finite point",
+                  p.grain, p.stiffness, p.x, p.y, s_.n_free - 1);
+    throw Error(ErrorKind::Scene, msg);
   }
-  totals_ = compute_contact_forces(s_, box_, list_, law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
+  // Take the old spring's force off, put the new one on, and book the energy change
+  // (at fixed positions) as work done on the grains.
+  const double before = poke_energy();
+  if (poke_.active()) {
+    const int i = poke_.grain;
+    const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
+    const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
+    s_.fx[i] -= poke_.stiffness * dx;
+    s_.fy[i] -= poke_.stiffness * dy;
+  }
+  poke_ = p.grain >= 0 ? p : Poke{};
+  ForceTotals added;
+  add_poke(added);
+  const double change = added.potential - before;
+  totals_.potential += change;
+  ledger_.potential += change;
+  ledger_.external_work += change;
 }
 
 // Second half of seed 1.2-1.3: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
@@ -153,6 +204,7 @@ void World::integrate_second_half() {
   if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0 && !dashpot_suspended_) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
     totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
+    add_poke(totals_);
     s_.vx.head(n) = half_vx_ + h * s_.fx.head(n) * s_.inv_mass.head(n);
     s_.vy.head(n) = half_vy_ + h * s_.fy.head(n) * s_.inv_mass.head(n);
   }
@@ -361,6 +413,7 @@ void World::refresh_after_move() {
   const double before = totals_.potential;
   list_.build(s_, box_, settings_.skin);
   totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
+  add_poke(totals_);
   last_dissipation_ = totals_.dissipation;
   wall_load_ = granular::wall_load(s_);
   // Positions jumped with velocities unchanged: the work done is the jump in E_p.

@@ -23,11 +23,11 @@
 //     BOX_  periodic_y, width, height, y_bottom, y_top, wall_radius
 //     CNTR  time, steps, ledger (initial, external_work, dissipated, kinetic,
 //           potential), last_dissipation
-//     PROT  grid_index, relax_steps, rows_recorded, done, then the relaxation's
+//     PROT  grid_index, relax_steps, rows_recorded, done, direction, then the relaxation's
 //           progress (relaxation.hpp): phase, next_check, interval, force_scale,
 //           FIRE's dt, dt_max, dt_min, alpha, positive_steps, resets, steps,
 //           since_reset
-//     ROWS  row count, fields per row (27), then every Measurement field in
+//     ROWS  row count, fields per row (28), then every Measurement field in
 //           measurement_fields() order (integers as int64, the rest as doubles)
 //   checksum              uint64, FNV-1a-64 over the payload bytes
 // A string is its byte length (uint64) and its bytes.

@@ -36,6 +36,7 @@ struct ProtocolState {
   long long relax_steps = 0;       // steps since the last compression
   long long rows_recorded = 0;
   bool done = false;
+  long long direction = 1;         // +1: compressing towards nu_end; -1: decompressing towards nu_start
   Relaxer::Progress relaxer;       // inside the running relaxation
 };
 
@@ -80,11 +81,25 @@ class Experiment {
   // from gamma_n), so settings() always says what runs. Throws Error(Scene).
   void set_parameter(std::string_view key, double value);
 
+  // Unjamming: from here on the sweep runs the other way (decompressing, always
+  // affine, towards protocol.nu_start; or compressing again, towards nu_end),
+  // recording each state at rest on the same grid with Measurement::direction. A
+  // finished sweep continues. Throws Error(Scene) when there is nowhere to go.
+  void reverse();
+  int direction() const { return static_cast<int>(protocol_.direction); }
+  // Continue the sweep up to nu_end (validated as protocol.nu_end is); a finished
+  // sweep resumes compressing.
+  void extend(double nu_end);
+  // The poke spring (World::set_poke); clearing it starts the relaxation afresh,
+  // since the packing it leaves is not the one being relaxed.
+  void set_poke(const Poke& p);
+
  private:
   void init_limits();
   void on_relaxed(std::vector<Measurement>& out, const RelaxedObserver& observer);
   void compress();
   void compress_to_height(double packing_height);
+  bool at_end() const;
 
   Settings settings_;
   StabilityInfo stability_;

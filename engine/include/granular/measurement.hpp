@@ -30,6 +30,7 @@ struct Measurement {
   double wall_pressure_mismatch = NAN;  // NaN in a periodic box
   double isostatic_excess = NAN;        // NaN without a backbone
   long long at_rest = 0;                // 1 when the state meets the tolerances
+  long long direction = 1;              // +1 compressing, -1 decompressing (Experiment::reverse)
 };
 
 // A field: its CSV column name and where it lives. Exactly one of `real` and

@@ -42,11 +42,16 @@ struct SetParameter {                  // a live parameter by its scene key (liv
 struct SetSpeed { double real_time_factor; };  // simulated time per wall second; <= 0: as fast as possible
 struct FindJamming { double tolerance = 1e-3; };  // the jamming finder on the packing now (jamming.hpp)
 struct CancelJamming {};
+struct Reverse {};                     // decompress from here (or compress again): Experiment::reverse
+struct Extend { double nu_end; };      // continue a sweep up to this nu: Experiment::extend
+// A spring from a grain to a point (World's Poke): while held, the world steps
+// as plain MD even when the sweep is paused or done; `Poke{}` releases it.
+struct Poke { granular::Poke poke; };
 }  // namespace command
 
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
                              command::SetParameter, command::SetSpeed, command::FindJamming,
-                             command::CancelJamming>;
+                             command::CancelJamming, command::Reverse, command::Extend, command::Poke>;
 
 // The jamming finder running on a copy of the packing, while the sweep waits.
 struct JamStatus {
@@ -68,6 +73,9 @@ struct LiveStatus {
   double target_real_time_factor = 0;
   double target_nu = 0, nu = 0, mean_kinetic_energy = 0;
   std::string phase;             // what the engine does now: "approach", "dashpot MD", "FIRE", "done"
+  int direction = 1;             // the sweep's: +1 compressing, -1 decompressing
+  granular::Poke poke;           // the held grain, if any
+  double poke_force = 0;         // |F| of its spring
   long long steps = 0;
   Settings settings;                  // the running settings, live changes included
   std::vector<LiveValue> parameters;  // each live parameter's value and range now

@@ -39,6 +39,18 @@ struct EnergyLedger {
   double residual() const { return total() - (initial + external_work - dissipated); }
 };
 
+// A spring from one grain to a point the user drags (the GUI's "poke a grain"):
+// F = k (X - x_i), minimum image. Its energy 1/2 k |X - x_i|^2 counts as potential
+// energy, so setting, moving or clearing it is work done on the grains, booked in
+// the ledger as external work; while it holds, the ledger residual stays the
+// integrator's error.
+struct Poke {
+  int grain = -1;  // < 0: none
+  double x = 0.0, y = 0.0;
+  double stiffness = 0.0;
+  bool active() const { return grain >= 0 && stiffness > 0.0; }
+};
+
 struct WorldSettings {
   ContactLaw law;
   double dt = 0.02;
@@ -86,6 +98,13 @@ class World {
   void set_dashpot_suspended(bool on) { dashpot_suspended_ = on; }
   bool dashpot_suspended() const { return dashpot_suspended_; }
 
+  // Sets, moves or clears (grain < 0) the poke spring; throws Error(Scene) for a
+  // grain that is not free or a stiffness that is not finite and >= 0.
+  void set_poke(const Poke& p);
+  const Poke& poke() const { return poke_; }
+  // The poke's force on its grain now (0 when there is none).
+  double poke_force() const;
+
   // External moves by the protocol. Each refreshes the forces at the new
   // positions and books the change of potential energy as work done on the grains.
   void move_top_wall(double y_top);
@@ -125,6 +144,9 @@ class World {
   void update_walls();
   void update_observables();
   void refresh_after_move();
+  // Adds the poke's force to its grain and its energy to t.potential.
+  void add_poke(ForceTotals& t);
+  double poke_energy() const;
   [[noreturn]] void diverged(const std::string& what, int grain) const;
 
   // What the divergence guard remembers between steps (update_walls,
@@ -163,6 +185,7 @@ class World {
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
   double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
   bool dashpot_suspended_ = false;  // set_dashpot_suspended
+  Poke poke_;
 };
 
 // t_col of the pair of smallest reduced mass among free-free and free-wall pairs of
