@@ -51,6 +51,8 @@ target_link_libraries(granular PRIVATE granular_engine granular_render CLI11::CL
 # backends as sources) over the same renderer. GLFW loads libGL at run time and
 # ImGui's backend loads its GL entry points itself, so nothing here links libGL.
 pkg_check_modules(GRANULAR_GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(GRANULAR_X11 REQUIRED IMPORTED_TARGET x11)  # a window destroyed from outside (gui/input.cpp)
+find_package(nlohmann_json REQUIRED)  # the GUI's state for tests (GRANULAR_GUI_STATE)
 set(GRANULAR_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 file(GLOB GRANULAR_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 add_library(granular_gui STATIC ${GRANULAR_GUI_SOURCES}
@@ -58,7 +60,8 @@ add_library(granular_gui STATIC ${GRANULAR_GUI_SOURCES}
   ${GRANULAR_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(granular_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)
 target_link_libraries(granular_gui PUBLIC granular_render CLI11::CLI11
-  PRIVATE PkgConfig::GRANULAR_IMGUI PkgConfig::GRANULAR_GLFW tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+  PRIVATE PkgConfig::GRANULAR_IMGUI PkgConfig::GRANULAR_GLFW PkgConfig::GRANULAR_X11 tomlplusplus::tomlplusplus
+          nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # The backends are third-party sources: build them without our warnings.
 set_source_files_properties(${GRANULAR_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${GRANULAR_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
   PROPERTIES COMPILE_OPTIONS "-w")

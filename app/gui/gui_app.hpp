@@ -12,6 +12,7 @@ struct GuiOptions {
   std::vector<std::string> overrides;  // --set key=value
   std::string script;                  // scripted input (gui_script.hpp), for tests
   bool start_paused = false;
+  bool lesson = false;                 // lesson mode from the start (--lesson)
 };
 
 // Returned when no window can be opened (no display): the caller falls back to

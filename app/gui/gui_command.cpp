@@ -20,6 +20,8 @@ void register_gui_command(CLI::App& app, Selected& selected) {
   sub->add_option("--set", options->overrides, "Override a scene key, e.g. --set contact.gamma_n=1.5");
   sub->add_option("--script", options->script, "Scripted input (tests): wait/frames/key/set/screenshot/quit lines");
   sub->add_flag("--paused", options->start_paused, "Start paused");
+  sub->add_flag("--lesson", options->lesson,
+                "Lesson mode: three chapters (loose, jamming, rigid) and a pause when the packing turns rigid");
   sub->callback([&selected, options] {
     selected = [options] {
       const int code = gui::run_gui(*options);

@@ -5,67 +5,213 @@
 #include <cstdio>
 
 namespace granular::gui {
+namespace {
+
+constexpr ImU32 kAxis = IM_COL32(120, 120, 132, 255);
+constexpr ImU32 kText = IM_COL32(175, 175, 185, 255);
+constexpr ImU32 kGrid = IM_COL32(60, 60, 70, 255);
+
+std::string tick_text(double v, bool log) {
+  char buf[32];
+  if (log) std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(v)));
+  else if (v == 0) std::snprintf(buf, sizeof buf, "0");
+  else std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+struct Frame {
+  ImVec2 p0, p1;    // the data area
+  double x0, x1, y0, y1;  // in axis units (log10 for a log axis)
+  bool log_x, log_y;
+  float px(double x) const {
+    const double t = log_x ? std::log10(std::max(x, 1e-300)) : x;
+    return p0.x + static_cast<float>((t - x0) / (x1 - x0)) * (p1.x - p0.x);
+  }
+  float py(double y) const {
+    const double t = log_y ? std::log10(std::max(y, 1e-300)) : y;
+    return p1.y - static_cast<float>((t - y0) / (y1 - y0)) * (p1.y - p0.y);
+  }
+};
+
+// The title line, the box, ticks and titles; returns the data area's frame.
+Frame axes(const PlotSpec& spec, double x0, double x1, double y0, double y1, const std::vector<Series>* legend) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float line = ImGui::GetTextLineHeight();
+  const float width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton(spec.id, ImVec2(std::max(width, 50.0f), spec.height + 3.4f * line));
+  // Title and legend above the data: on one line when both fit, else the legend
+  // on the next (the plot is drawn a line lower, within the same height).
+  dl->AddText(origin, kText, spec.y_title.c_str());
+  float legend_w = 0;
+  if (legend)
+    for (const Series& s : *legend)
+      if (!s.label.empty() && !s.x.empty()) legend_w += ImGui::CalcTextSize(s.label.c_str()).x + 10;
+  const bool own_line = legend_w > 0 && ImGui::CalcTextSize(spec.y_title.c_str()).x + 12 + legend_w > width;
+  if (legend) {
+    float x = origin.x + width;
+    const float y = own_line ? origin.y + line : origin.y;
+    for (auto it = legend->rbegin(); it != legend->rend(); ++it) {
+      if (it->label.empty() || it->x.empty()) continue;  // no data, no entry
+      x -= ImGui::CalcTextSize(it->label.c_str()).x + 10;
+      dl->AddText({x, y}, it->colour, it->label.c_str());
+    }
+  }
+  const float label_w = ImGui::CalcTextSize("-0.0000").x;
+  const float top = origin.y + (own_line ? 2 : 1) * line + 2;
+  Frame f;
+  f.p0 = {origin.x + label_w + 6, top};
+  f.p1 = {origin.x + width - 4, top + spec.height - (own_line ? line : 0)};
+  f.log_x = spec.log_x, f.log_y = spec.log_y;
+  f.x0 = x0, f.x1 = x1, f.y0 = y0, f.y1 = y1;
+  dl->AddRectFilled(f.p0, f.p1, IM_COL32(20, 20, 24, 255));
+  for (double t : nice_ticks(y0, y1, spec.log_y)) {
+    const float y = f.p1.y - static_cast<float>((t - y0) / (y1 - y0)) * (f.p1.y - f.p0.y);
+    dl->AddLine({f.p0.x, y}, {f.p1.x, y}, kGrid);
+    dl->AddLine({f.p0.x - 4, y}, {f.p0.x, y}, kAxis);
+    const std::string s = tick_text(t, spec.log_y);
+    dl->AddText({f.p0.x - 6 - ImGui::CalcTextSize(s.c_str()).x, y - 0.5f * line}, kText, s.c_str());
+  }
+  for (double t : nice_ticks(x0, x1, spec.log_x)) {
+    const float x = f.p0.x + static_cast<float>((t - x0) / (x1 - x0)) * (f.p1.x - f.p0.x);
+    dl->AddLine({x, f.p0.y}, {x, f.p1.y}, kGrid);
+    dl->AddLine({x, f.p1.y}, {x, f.p1.y + 4}, kAxis);
+    const std::string s = tick_text(t, spec.log_x);
+    const float tw = ImGui::CalcTextSize(s.c_str()).x;
+    dl->AddText({std::clamp(x - 0.5f * tw, f.p0.x - label_w, f.p1.x - tw), f.p1.y + 4}, kText, s.c_str());
+  }
+  dl->AddRect(f.p0, f.p1, kAxis);
+  const float xt = ImGui::CalcTextSize(spec.x_title.c_str()).x;
+  dl->AddText({f.p1.x - xt, f.p1.y + 4 + line}, kText, spec.x_title.c_str());
+  return f;
+}
+
+void markers(const PlotSpec& spec, const Frame& f) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  float label_y = f.p0.y + 2;
+  for (const Marker& m : spec.markers) {
+    const float x = f.px(m.x);
+    if (!(x >= f.p0.x && x <= f.p1.x)) continue;
+    for (float y = f.p0.y; y < f.p1.y; y += 6) dl->AddLine({x, y}, {x, std::min(y + 3, f.p1.y)}, m.colour, 1.5f);
+    // Whole label on one side of the line, inside the box: never wrapped.
+    const float w = ImGui::CalcTextSize(m.label.c_str()).x;
+    const float lx = x + 3 + w < f.p1.x ? x + 3 : x - 3 - w;
+    dl->AddRectFilled({lx - 1, label_y}, {lx + w + 1, label_y + ImGui::GetTextLineHeight()}, IM_COL32(20, 20, 24, 200));
+    dl->AddText({lx, label_y}, m.colour, m.label.c_str());
+    label_y += ImGui::GetTextLineHeight();
+  }
+}
+
+}  // namespace
+
+std::vector<double> nice_ticks(double lo, double hi, bool log, int target) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  if (log) {  // lo, hi are exponents already
+    const int a = static_cast<int>(std::ceil(lo - 1e-9)), b = static_cast<int>(std::floor(hi + 1e-9));
+    const int stride = std::max(1, (b - a + 1 + target - 1) / target);
+    for (int e = a; e <= b; e += stride) ticks.push_back(e);
+    return ticks;
+  }
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double step = (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
+    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  return ticks;
+}
 
 void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
-  ImVec2 size = spec.size;
-  if (size.x <= 0) size.x = ImGui::GetContentRegionAvail().x;
-  const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  const ImVec2 p1{p0.x + size.x, p0.y + size.y};
-  ImGui::InvisibleButton(spec.id, size);
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->AddRectFilled(p0, p1, IM_COL32(20, 20, 24, 255));
-  dl->AddRect(p0, p1, IM_COL32(90, 90, 100, 255));
-
-  auto ty = [&](double v) { return spec.log_y ? std::log10(std::max(v, 1e-300)) : v; };
+  auto ok = [&](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!spec.log_x || x > 0) && (!spec.log_y || y > 0);
+  };
+  auto tx = [&](double v) { return spec.log_x ? std::log10(v) : v; };
+  auto ty = [&](double v) { return spec.log_y ? std::log10(v) : v; };
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const Series& s : series)
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (spec.log_y && s.y[i] <= 0)) continue;
-      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, ty(s.y[i])), y1 = std::max(y1, ty(s.y[i]));
-    }
-  if (spec.h_line) y0 = std::min(y0, ty(*spec.h_line)), y1 = std::max(y1, ty(*spec.h_line));
-  if (!std::isfinite(x0)) {
-    dl->AddText({p0.x + 6, p0.y + 6}, IM_COL32(150, 150, 160, 255), "no data yet");
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      if (ok(s.x[i], s.y[i])) {
+        x0 = std::min(x0, tx(s.x[i])), x1 = std::max(x1, tx(s.x[i]));
+        y0 = std::min(y0, ty(s.y[i])), y1 = std::max(y1, ty(s.y[i]));
+      }
+  if (spec.h_line && (!spec.log_y || *spec.h_line > 0)) y0 = std::min(y0, ty(*spec.h_line)), y1 = std::max(y1, ty(*spec.h_line));
+  for (const Marker& m : spec.markers)
+    if (std::isfinite(x0) && (!spec.log_x || m.x > 0)) x0 = std::min(x0, tx(m.x)), x1 = std::max(x1, tx(m.x));
+  if (!std::isfinite(x0) || !std::isfinite(y0)) {
+    const Frame f = axes(spec, 0, 1, 0, 1, &series);
+    ImGui::GetWindowDrawList()->AddText({f.p0.x + 6, f.p0.y + 6}, kText, "no data yet");
     return;
   }
-  if (x1 - x0 < 1e-12) x0 -= 0.5, x1 += 0.5;
-  if (y1 - y0 < 1e-12) y0 -= 0.5, y1 += 0.5;
-  const float pad = 4.0f;
-  auto px = [&](double x) { return p0.x + pad + static_cast<float>((x - x0) / (x1 - x0)) * (size.x - 2 * pad); };
-  auto py = [&](double y) { return p1.y - pad - static_cast<float>((ty(y) - y0) / (y1 - y0)) * (size.y - 2 * pad); };
-
-  if (spec.h_line) dl->AddLine({p0.x, py(*spec.h_line)}, {p1.x, py(*spec.h_line)}, IM_COL32(220, 80, 80, 200));
-  if (spec.v_line && *spec.v_line >= x0 && *spec.v_line <= x1)
-    dl->AddLine({px(*spec.v_line), p0.y}, {px(*spec.v_line), p1.y}, IM_COL32(240, 200, 60, 220), 1.5f);
-  float legend_y = p0.y + 4;
+  const double xpad = x1 - x0 < 1e-12 ? 0.5 : 0.03 * (x1 - x0);
+  const double ypad = y1 - y0 < 1e-12 ? 0.5 : 0.06 * (y1 - y0);
+  const Frame f = axes(spec, x0 - xpad, x1 + xpad, y0 - ypad, y1 + ypad, &series);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->PushClipRect(f.p0, f.p1, true);
+  if (spec.h_line && (!spec.log_y || *spec.h_line > 0)) {
+    const float y = f.py(*spec.h_line);
+    dl->AddLine({f.p0.x, y}, {f.p1.x, y}, IM_COL32(220, 80, 80, 200));
+    if (!spec.h_line_label.empty()) dl->AddText({f.p0.x + 4, y - ImGui::GetTextLineHeight()}, IM_COL32(220, 80, 80, 230), spec.h_line_label.c_str());
+  }
+  // The point nearest the mouse, for the read-out.
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const bool hover = ImGui::IsItemHovered() && mouse.x >= f.p0.x && mouse.x <= f.p1.x && mouse.y >= f.p0.y && mouse.y <= f.p1.y;
+  const Series* near_s = nullptr;
+  std::size_t near_i = 0;
+  float near_d = 12.0f;
   for (const Series& s : series) {
     ImVec2 prev{};
     bool have_prev = false;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (spec.log_y && s.y[i] <= 0)) {
+      if (!ok(s.x[i], s.y[i])) {
         have_prev = false;
         continue;
       }
-      const ImVec2 p{px(s.x[i]), py(s.y[i])};
-      if (have_prev) dl->AddLine(prev, p, s.colour, 1.5f);
-      dl->AddCircleFilled(p, 2.0f, s.colour);
+      const ImVec2 p{f.px(s.x[i]), f.py(s.y[i])};
+      if (have_prev && !s.points_only) dl->AddLine(prev, p, s.colour, 1.5f);
+      dl->AddCircleFilled(p, 2.2f, s.colour);
       prev = p, have_prev = true;
-    }
-    if (!s.label.empty()) {
-      dl->AddText({p1.x - 8 - ImGui::CalcTextSize(s.label.c_str()).x, legend_y}, s.colour, s.label.c_str());
-      legend_y += ImGui::GetTextLineHeight();
+      const float d = std::hypot(p.x - mouse.x, p.y - mouse.y);
+      if (hover && d < near_d) near_d = d, near_s = &s, near_i = i;
     }
   }
-  char buf[64];
-  auto label = [&](double v) {
-    std::snprintf(buf, sizeof buf, spec.log_y ? "1e%.0f" : "%.3g", v);
-    return buf;
-  };
-  dl->AddText({p0.x + 4, p0.y + 2}, IM_COL32(170, 170, 180, 255), label(y1));
-  dl->AddText({p0.x + 4, p1.y - ImGui::GetTextLineHeight() - 2}, IM_COL32(170, 170, 180, 255), label(y0));
-  std::snprintf(buf, sizeof buf, "%.3g .. %.3g %s", x0, x1, spec.x_label);
-  dl->AddText({p0.x + size.x * 0.35f, p1.y - ImGui::GetTextLineHeight() - 2}, IM_COL32(170, 170, 180, 255), buf);
+  dl->PopClipRect();
+  markers(spec, f);
+  if (near_s) {
+    const ImVec2 p{f.px(near_s->x[near_i]), f.py(near_s->y[near_i])};
+    dl->AddCircle(p, 5.0f, IM_COL32(255, 255, 255, 255), 12, 1.5f);
+    ImGui::SetTooltip("%s\n%s = %.5g\n%s = %.5g", near_s->label.c_str(), spec.x_title.c_str(), near_s->x[near_i],
+                      spec.y_title.c_str(), near_s->y[near_i]);
+  }
+}
+
+void histogram_plot(const PlotSpec& spec_in, const std::vector<double>& edges, const std::vector<double>& heights,
+                    ImU32 colour) {
+  PlotSpec spec = spec_in;
+  spec.log_y = true;
+  double y0 = INFINITY, y1 = -INFINITY;
+  for (double h : heights)
+    if (h > 0) y0 = std::min(y0, std::log10(h)), y1 = std::max(y1, std::log10(h));
+  if (edges.size() < 2 || !std::isfinite(y0)) {
+    const Frame f = axes(spec, 0, 1, 0, 1, nullptr);
+    ImGui::GetWindowDrawList()->AddText({f.p0.x + 6, f.p0.y + 6}, kText, "no contacts yet");
+    return;
+  }
+  if (y1 - y0 < 1) y0 = y1 - 1;
+  const Frame f = axes(spec, edges.front(), edges.back(), y0 - 0.2, y1 + 0.2, nullptr);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  int hovered = -1;
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  for (std::size_t k = 0; k + 1 < edges.size() && k < heights.size(); ++k) {
+    if (!(heights[k] > 0)) continue;
+    const float xa = f.px(edges[k]) + 1, xb = f.px(edges[k + 1]) - 1, y = f.py(heights[k]);
+    dl->AddRectFilled({xa, y}, {std::max(xa + 1, xb), f.p1.y}, colour);
+    if (ImGui::IsItemHovered() && mouse.x >= xa && mouse.x <= xb) hovered = static_cast<int>(k);
+  }
+  markers(spec, f);
+  if (hovered >= 0)
+    ImGui::SetTooltip("%s in [%.3g, %.3g)\n%s = %.4g", spec.x_title.c_str(), edges[hovered], edges[hovered + 1],
+                      spec.y_title.c_str(), heights[hovered]);
 }
 
 }  // namespace granular::gui

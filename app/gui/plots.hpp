@@ -1,4 +1,7 @@
-// Small line plots drawn with ImGui's draw list (Debian 12 has no ImPlot).
+// Line plots and a histogram drawn with ImGui's draw list (Debian 12 has no
+// ImPlot): ticks at round values (decades on a log axis), axis titles with units
+// outside the data, labelled vertical markers (nu_c, nu_J), a legend above the
+// data, and a read-out of the point under the mouse.
 #pragma once
 
 #include <imgui.h>
@@ -13,17 +16,33 @@ struct Series {
   std::vector<double> x, y;
   ImU32 colour = IM_COL32(255, 255, 255, 255);
   std::string label;
+  bool points_only = false;
+};
+
+struct Marker {
+  double x = 0;
+  std::string label;  // shown at the top of the line
+  ImU32 colour = IM_COL32(240, 200, 60, 230);
 };
 
 struct PlotSpec {
   const char* id = "plot";
-  ImVec2 size{0, 140};
-  bool log_y = false;
-  std::optional<double> h_line;  // e.g. the relaxation threshold
-  std::optional<double> v_line;  // e.g. nu_c
-  const char* x_label = "";
+  float height = 140;
+  bool log_x = false, log_y = false;
+  std::string x_title, y_title;        // with units, e.g. "nu (packing fraction)"
+  std::vector<Marker> markers;         // vertical
+  std::optional<double> h_line;        // horizontal, e.g. the relaxation threshold
+  std::string h_line_label;
 };
 
 void line_plot(const PlotSpec& spec, const std::vector<Series>& series);
+
+// Bars over [edges[k], edges[k+1]) with heights counts[k] (a density), log y.
+void histogram_plot(const PlotSpec& spec, const std::vector<double>& edges, const std::vector<double>& heights,
+                    ImU32 colour);
+
+// Round tick values covering [lo, hi]: 1, 2 or 5 times a power of ten apart, or
+// the decades of a log axis (exponents). Exposed for tests.
+std::vector<double> nice_ticks(double lo, double hi, bool log, int target = 5);
 
 }  // namespace granular::gui

@@ -71,7 +71,7 @@ struct Style {
   Rgb8 highlight{255, 255, 255};
   // Contacts use the colour map from this fraction up, so the weakest stay visible
   // on the dark background in every map (magma starts at black).
-  float colormap_floor = 0.0f;
+  float colormap_floor = 0.15f;
   // Contact half-width at |F| = 0 and at the scale, in mean grain radii.
   float min_half_width = 0.03f;
   float max_half_width = 0.45f;

@@ -136,21 +136,23 @@ Renderer::~Renderer() {
 }
 
 void Renderer::draw(const Snapshot& s, const RenderOptions& o, int width, int height,
-                    const std::optional<View>& view) {
+                    const std::optional<View>& view, int x, int y) {
   Impl& m = *impl_;
   const GlApi& gl = m.gl;
   const DrawList list = build_draw_list(s, o, style_, width, height, view, m.font_at(font_scale_for(width, height)));
   stats_ = list.stats;
   const Style& st = style_;
   gl.BindVertexArray(0);
-  gl.Viewport(0, 0, width, height);
+  gl.Viewport(x, y, width, height);
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_CULL_FACE);
-  gl.Disable(GL_SCISSOR_TEST);
+  gl.Enable(GL_SCISSOR_TEST);  // the clear stays inside the region
+  gl.Scissor(x, y, width, height);
   gl.Enable(GL_BLEND);
   gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   gl.ClearColor(st.background.r / 255.0f, st.background.g / 255.0f, st.background.b / 255.0f, 1.0f);
   gl.Clear(GL_COLOR_BUFFER_BIT);
+  gl.Disable(GL_SCISSOR_TEST);
   const auto& w = list.world_to_ndc;
   const auto& p = list.pixel_to_ndc;
   const float unit_per_px = static_cast<float>(1.0 / list.view.scale);
@@ -160,7 +162,7 @@ void Renderer::draw(const Snapshot& s, const RenderOptions& o, int width, int he
   m.draw_batch(m.quads, list.background);
 
   gl.Enable(GL_SCISSOR_TEST);
-  gl.Scissor(list.scissor.x, list.scissor.y, list.scissor.width, list.scissor.height);
+  gl.Scissor(x + list.scissor.x, y + list.scissor.y, list.scissor.width, list.scissor.height);
   gl.UseProgram(m.disk.id);
   gl.Uniform4f(m.disk.to_ndc, w[0], w[1], w[2], w[3]);
   gl.Uniform1f(m.disk.unit_per_px, unit_per_px);

@@ -22,10 +22,11 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Draws into the framebuffer bound now, of width x height pixels; the cell is
-  // fitted (make_layout), or `view` replaces that fit (a GUI's pan and zoom).
+  // Draws into the framebuffer bound now, into the width x height pixels whose
+  // bottom left corner is (x, y) (a GUI's drawing region), clearing only those; the
+  // cell is fitted (make_layout), or `view` replaces that fit (pan and zoom).
   void draw(const Snapshot& s, const RenderOptions& options, int width, int height,
-            const std::optional<View>& view = std::nullopt);
+            const std::optional<View>& view = std::nullopt, int x = 0, int y = 0);
   const FrameStats& last_frame() const { return stats_; }
   const Style& style() const { return style_; }
   void set_style(const Style& style) { style_ = style; }

@@ -14,10 +14,14 @@ struct VideoJob {
   std::vector<std::string> frames;  // file names in the folder, in order
   double seconds_per_frame = 0.25;
   std::string output;               // the .mp4
+  // Frames numbered by a printf pattern (frame_%05d.png) from 0: every one becomes
+  // one video frame at 1 / seconds_per_frame (a recording). Empty: the frames
+  // list is shown as a slide show, each picture seconds_per_frame long.
+  std::string pattern;
 };
 
 // Writes folder/frames.ffconcat and the argv that encodes it (H.264, yuv420p, even
-// sizes, 25 fps). Throws std::runtime_error when the list cannot be written.
+// sizes, at least 25 frames a second). Throws std::runtime_error when the list cannot be written.
 std::vector<std::string> video_command(const VideoJob& job);
 
 // Runs the encoding; the exit status (0: the MP4 is there).

@@ -195,6 +195,7 @@ std::string section_body(const Checkpoint& c, int which) {
       w.i64(c.protocol.rows_recorded);
       w.i64(c.protocol.done ? 1 : 0);
       w.i64(c.protocol.direction);
+      w.i64(c.protocol.holding ? 1 : 0);
       const Relaxer::Progress& r = c.protocol.relaxer;
       w.i64(static_cast<long long>(r.phase));
       w.i64(r.next_check);
@@ -287,6 +288,7 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       c.protocol.direction = r.i64();
       if (c.protocol.direction != 1 && c.protocol.direction != -1)
         r.fail("section PROT has a sweep direction of " + std::to_string(c.protocol.direction) + " (must be 1 or -1)");
+      c.protocol.holding = r.i64() != 0;
       Relaxer::Progress& p = c.protocol.relaxer;
       const long long phase = r.i64();
       if (phase != static_cast<long long>(RelaxPhase::Dashpot) && phase != static_cast<long long>(RelaxPhase::Fire))

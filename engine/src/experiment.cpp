@@ -92,7 +92,12 @@ void Experiment::set_parameter(std::string_view key, double value) {
 std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedObserver& observer) {
   std::vector<Measurement> out;
   const ProtocolSettings& p = settings_.protocol;
-  for (long long i = 0; i < max_steps && !protocol_.done; ++i) {
+  if (protocol_.holding) {  // stopped at a recorded state (stop_after): move on from it now
+    protocol_.holding = false;
+    if (at_end()) protocol_.done = true;
+    else compress();
+  }
+  for (long long i = 0; i < max_steps && !protocol_.done && !protocol_.holding; ++i) {
     ++protocol_.relax_steps;
     if (approaching()) {
       // The approach to nu_start (k < 0) is not measured: a continuous affine
@@ -140,6 +145,10 @@ void Experiment::on_relaxed(std::vector<Measurement>& out, const RelaxedObserver
     rows_.push_back(m);
     out.push_back(m);
     if (observer) observer(m, *world_);
+    if (stop_after_ && stop_after_(m)) {
+      protocol_.holding = true;
+      return;
+    }
   }
   if (at_end()) {
     protocol_.done = true;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "granular/error.hpp"
+#include "granular/nu_c.hpp"
 #include "granular/scene_builder.hpp"
 
 namespace granular {
@@ -73,7 +74,8 @@ void SimulationThread::apply(const Command& c) {
   std::visit(
       Overloaded{
           [&](const command::Play&) {
-            if (experiment_ && !experiment_->done()) status_.running = true, status_.message.clear();
+            if (experiment_ && !experiment_->done())
+              status_.running = true, status_.message.clear(), status_.paused_at_rigidity = false;
           },
           [&](const command::Pause&) { status_.running = false; },
           [&](const command::SingleStep&) {
@@ -89,6 +91,8 @@ void SimulationThread::apply(const Command& c) {
             try {
               auto fresh = std::make_unique<Experiment>(r.settings);
               experiment_ = std::move(fresh);
+              rigidity_seen_ = false;
+              arm_rigidity_pause();
               jam_.reset();
               status_.jam = JamStatus{};
               status_.warnings = experiment_->warnings();
@@ -151,6 +155,10 @@ void SimulationThread::apply(const Command& c) {
               fail(e.what());
             }
           },
+          [&](const command::PauseAtRigidity& p) {
+            pause_at_rigidity_ = p.on;
+            arm_rigidity_pause();
+          },
           [&](const command::CancelJamming&) {
             if (jam_) status_.jam.result = "jamming finder cancelled";
             jam_.reset();
@@ -191,6 +199,15 @@ void SimulationThread::publish() {
   f.serial = ++serial_;
   std::swap(back_, middle_);
   fresh_ = true;
+}
+
+void SimulationThread::arm_rigidity_pause() {
+  if (!experiment_) return;
+  if (!pause_at_rigidity_) return experiment_->stop_after({});
+  experiment_->stop_after([this](const Measurement& m) {
+    if (rigidity_seen_ || m.direction < 0 || !m.at_rest || !rigid_backbone(m)) return false;
+    return rigidity_seen_ = true;
+  });
 }
 
 void SimulationThread::advance_jamming(long long steps) {
@@ -259,6 +276,8 @@ void SimulationThread::loop() {
       const auto t0 = Clock::now();
       try {
         experiment_->advance(n);
+        if (experiment_->holding()) status_.running = false, status_.paused_at_rigidity = true;
+        if (experiment_->done()) status_.running = false;  // finished: Play says so (the GUI offers more)
       } catch (const Error& e) {
         fail(e.what());
       }

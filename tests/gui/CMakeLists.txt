@@ -9,3 +9,21 @@ target_compile_definitions(granular_gui_tests PRIVATE
   GRANULAR_GUI_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/smoke.script"
   GRANULAR_GUI_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(granular_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The GUI as a person uses it: real X events (xdotool, XTEST) under Xvfb, one
+# ctest test per case of gui_x11_test.py. send_wm_close sends the window manager's
+# close request, which no window manager is there to send.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GRANULAR_TEST_X11 REQUIRED IMPORTED_TARGET x11)
+add_executable(send_wm_close send_wm_close.cpp)
+target_link_libraries(send_wm_close PRIVATE PkgConfig::GRANULAR_TEST_X11)
+set(GRANULAR_GUI_X11_CASES
+  brisk_keys quit_key wm_close window_destroyed typed_values resize messages_do_not_move_controls
+  scene_switch_fits_view files finished_sweep picking_across_the_seam poke lesson plots_follow_the_boundary)
+foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
+  add_test(NAME gui.x11.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>
+                   $<TARGET_FILE:send_wm_close> ${case})
+  set_tests_properties(gui.x11.${case} PROPERTIES TIMEOUT 240 LABELS gui
+                       ENVIRONMENT "GRANULAR_GUI_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output/x11")
+endforeach()

@@ -2,6 +2,7 @@
 // snapshots, reference pictures, repeatability, and the GL-side checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -104,23 +105,43 @@ TEST(RenderPixels, GrainCentreHasTheGrainsColour) {
   EXPECT_NE(rgb(st.wall_grain), rgb(st.free_grain));
 }
 
+// The colour-map entry a contact of |F| / scale = t gets: the map from
+// Style::colormap_floor up (so the weakest never vanish into the background),
+// as the draw list and the shader compute it, in float.
+int entry_for(double t) {
+  const double floor = Style{}.colormap_floor;
+  const float tf = static_cast<float>(floor + (1.0 - floor) * t);
+  return static_cast<int>(std::clamp(tf, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
+
 TEST(RenderPixels, ContactMidpointHasTheColourMapsColour) {
   Headless h(kW, kH);
   const Snapshot s = hand_made();
-  // |F| / scale = 0.6 -> entry round(0.6 * 255) = 153
+  // |F| / scale = 0.6
   Picture p = draw(h, s, fixed_scale(1.0));
-  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("viridis", 153), 1));
+  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("viridis", entry_for(0.6)), 1));
   // auto: the scale is the snapshot's largest force, 0.6 -> the top entry
   p = draw(h, s, RenderOptions{});
   EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("viridis", 255), 1));
-  RenderOptions o = fixed_scale(2.0);  // 0.3 -> entry round(76.5) = 77 (76.5 + 0.5 in float is exact: 77)
+  RenderOptions o = fixed_scale(2.0);  // 0.3
   o.colormap = "magma";
   p = draw(h, s, o);
-  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("magma", 77), 1));
+  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("magma", entry_for(0.3)), 1));
   o.colormap = "cividis";
-  o.force_scale.value = 0.75;  // 0.8 -> 204
+  o.force_scale.value = 0.75;  // 0.8
   p = draw(h, s, o);
-  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("cividis", 204), 1));
+  EXPECT_TRUE(close(p.at_world(3.55, 4.0), csv_colour("cividis", entry_for(0.8)), 1));
+}
+
+// In magma the weakest contact is no longer black on the dark background: the
+// map starts at its floor, well clear of the cell's colour.
+TEST(RenderPixels, WeakestContactsStandOutInEveryMap) {
+  const Style st;
+  for (const std::string& name : render::colormap_names()) {
+    const auto c = csv_colour(name, entry_for(0.0));
+    const int d = std::abs(c[0] - st.cell.r) + std::abs(c[1] - st.cell.g) + std::abs(c[2] - st.cell.b);
+    EXPECT_GT(d, 60) << name << ": the weakest contact's colour is too close to the cell's";
+  }
 }
 
 TEST(RenderPixels, EmptySpaceHasTheBackgroundColour) {
@@ -136,7 +157,7 @@ TEST(RenderPixels, EmptySpaceHasTheBackgroundColour) {
 TEST(RenderPixels, ContactAcrossTheSeamShowsOnBothSides) {
   Headless h(kW, kH);
   const Picture p = draw(h, hand_made(), fixed_scale(1.0));
-  const auto want = csv_colour("viridis", 51);  // 0.2 * 255 = 51
+  const auto want = csv_colour("viridis", entry_for(0.2));
   EXPECT_TRUE(close(p.at_world(9.8, 2.0), want, 1)) << "right of the seam (i's side)";
   EXPECT_TRUE(close(p.at_world(0.2, 2.0), want, 1)) << "left of the seam (the image)";
   EXPECT_TRUE(close(p.at_world(0.2, 2.4), rgb(Style{}.free_grain), 1)) << "grain D beside the line";
@@ -170,7 +191,7 @@ TEST(RenderPixels, PeriodicBoxWrapsInBothDirections) {
   s.max_force = 0.5f;
   Headless h(400, 400);
   const Picture p = draw(h, s, fixed_scale(1.0));
-  const auto want = csv_colour("viridis", 128);  // 0.5 * 255 + 0.5 = 128
+  const auto want = csv_colour("viridis", entry_for(0.5));
   EXPECT_TRUE(close(p.at_world(4.0, 5.95), want, 1)) << "below the top seam";
   EXPECT_TRUE(close(p.at_world(4.0, 0.1), want, 1)) << "above the bottom seam (image)";
   EXPECT_TRUE(close(p.at_world(0.1, 3.0), rgb(Style{}.free_grain), 1)) << "grain 2's image at the left";
@@ -208,7 +229,8 @@ TEST(RenderPixels, TextLineAndColourBarAreDrawn) {
   const PixelRect& bar = p.layout.colour_bar;
   ASSERT_GT(bar.height(), 50);
   const double xm = 0.5 * (bar.x0 + bar.x1);
-  EXPECT_TRUE(close(at(p.img, xm, bar.y0 + 0.5), csv_colour("viridis", 0), 1)) << "bottom of the bar";
+  EXPECT_TRUE(close(at(p.img, xm, bar.y0 + 0.5), csv_colour("viridis", static_cast<int>(std::lround(Style{}.colormap_floor * 255))), 1))
+      << "bottom of the bar: the map's floor, where contacts start";
   EXPECT_TRUE(close(at(p.img, xm, bar.y1 - 0.5), csv_colour("viridis", 255), 1)) << "top of the bar";
   EXPECT_NE(status_line(hand_made()).find("\xCE\xBD = 0.841"), std::string::npos);
   EXPECT_NE(status_line(hand_made()).find("step 4321"), std::string::npos);

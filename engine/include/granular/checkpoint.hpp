@@ -23,7 +23,8 @@
 //     BOX_  periodic_y, width, height, y_bottom, y_top, wall_radius
 //     CNTR  time, steps, ledger (initial, external_work, dissipated, kinetic,
 //           potential), last_dissipation
-//     PROT  grid_index, relax_steps, rows_recorded, done, direction, then the relaxation's
+//     PROT  grid_index, relax_steps, rows_recorded, done, direction, holding, then
+//           the relaxation's
 //           progress (relaxation.hpp): phase, next_check, interval, force_scale,
 //           FIRE's dt, dt_max, dt_min, alpha, positive_steps, resets, steps,
 //           since_reset

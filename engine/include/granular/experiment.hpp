@@ -37,6 +37,7 @@ struct ProtocolState {
   long long rows_recorded = 0;
   bool done = false;
   long long direction = 1;         // +1: compressing towards nu_end; -1: decompressing towards nu_start
+  bool holding = false;            // stopped at a recorded state (stop_after); compresses on next
   Relaxer::Progress relaxer;       // inside the running relaxation
 };
 
@@ -90,6 +91,12 @@ class Experiment {
   // Continue the sweep up to nu_end (validated as protocol.nu_end is); a finished
   // sweep resumes compressing.
   void extend(double nu_end);
+  // Stop advancing right after recording a state `when` accepts, the world still
+  // in that state, until the next advance() (which compresses on): the GUI's
+  // lesson stops where the backbone first turns rigid. Empty: never.
+  void stop_after(std::function<bool(const Measurement&)> when) { stop_after_ = std::move(when); }
+  bool holding() const { return protocol_.holding; }
+
   // The poke spring (World::set_poke); clearing it starts the relaxation afresh,
   // since the packing it leaves is not the one being relaxed.
   void set_poke(const Poke& p);
@@ -108,6 +115,7 @@ class Experiment {
   ProtocolState protocol_;
   std::vector<Measurement> rows_;
   std::unique_ptr<Relaxer> relaxer_;
+  std::function<bool(const Measurement&)> stop_after_;
   double free_area_ = 0.0;
 };
 

@@ -47,11 +47,14 @@ struct Extend { double nu_end; };      // continue a sweep up to this nu: Experi
 // A spring from a grain to a point (World's Poke): while held, the world steps
 // as plain MD even when the sweep is paused or done; `Poke{}` releases it.
 struct Poke { granular::Poke poke; };
+// Pause by itself at the first state at rest whose backbone is rigid (the lesson).
+struct PauseAtRigidity { bool on; };
 }  // namespace command
 
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
                              command::SetParameter, command::SetSpeed, command::FindJamming,
-                             command::CancelJamming, command::Reverse, command::Extend, command::Poke>;
+                             command::CancelJamming, command::Reverse, command::Extend, command::Poke,
+                             command::PauseAtRigidity>;
 
 // The jamming finder running on a copy of the packing, while the sweep waits.
 struct JamStatus {
@@ -85,6 +88,7 @@ struct LiveStatus {
   std::vector<std::pair<double, double>> kinetic_history;  // (time, mean E_k), decimated
   std::vector<std::string> warnings;
   JamStatus jam;
+  bool paused_at_rigidity = false;  // the pause of PauseAtRigidity is on now
 
   // The value of a live parameter by key (NaN when there is none).
   double parameter(std::string_view key) const;
@@ -116,11 +120,13 @@ class SimulationThread {
   void publish();
   void fail(const std::string& message);
   void advance_jamming(long long steps);
+  void arm_rigidity_pause();
 
   // Engine-thread state.
   std::unique_ptr<Experiment> experiment_;
   std::unique_ptr<JammingFinder> jam_;
   LiveStatus status_;
+  bool pause_at_rigidity_ = false, rigidity_seen_ = false;
   double kinetic_sample_time_ = 0;
 
   // Exchange.

@@ -1,0 +1,515 @@
+#include "gui/app.hpp"
+
+#define GLFW_INCLUDE_NONE  // GL comes from render/gl_api.hpp (glcorearb)
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "granular/error.hpp"
+#include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
+#include "gui/input.hpp"
+#include "gui/picking.hpp"
+#include "render/png_io.hpp"
+
+namespace granular::gui {
+namespace {
+
+render::Image read_window(const render::GlApi& gl, int width, int height) {
+  render::Image img;
+  img.width = width;
+  img.height = height;
+  img.rgb.resize(static_cast<std::size_t>(width) * height * 3);
+  std::vector<std::uint8_t> rows(img.rgb.size());
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadBuffer(GL_BACK);
+  gl.ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  for (int y = 0; y < height; ++y)  // GL's first row is the bottom one
+    std::copy_n(&rows[static_cast<std::size_t>(height - 1 - y) * width * 3], width * 3,
+                &img.rgb[static_cast<std::size_t>(y) * width * 3]);
+  return img;
+}
+
+}  // namespace
+
+GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& options, Preferences prefs)
+    : window_(window), gl_(gl), renderer_(gl), options_(options), prefs_(std::move(prefs)) {
+  scene_name_ = options.scene.empty() ? prefs_.last_scene : options.scene;
+  try {
+    settings_ = load_scene_or_preset(scene_name_, options.overrides);
+  } catch (const Error& e) {
+    load_error_ = e.what();
+    scene_name_ = "seed";
+    settings_ = load_preset("seed");
+  }
+  edit_ = settings_;
+  std::snprintf(path_buffer_, sizeof path_buffer_, "%s",
+                std::filesystem::exists(scene_name_) ? scene_name_.c_str() : "my-scene.toml");
+  lesson_on_ = options.lesson;
+  if (lesson_on_) backbone_ = true;
+  sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
+  if (lesson_on_) sim_->post(command::PauseAtRigidity{true});
+  if (!options.script.empty()) script_ = read_script(options.script);
+  last_frame_ = std::chrono::steady_clock::now();
+}
+
+int GuiApp::run() {
+  const char* state_path = std::getenv("GRANULAR_GUI_STATE");  // for the X-event tests (tests/gui)
+  while (!quit_) {
+    begin_input_frame();
+    glfwPollEvents();
+    if (window_lost() || glfwWindowShouldClose(window_)) break;
+    int fb_w = 0, fb_h = 0;
+    glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+    if (fb_w <= 0 || fb_h <= 0) {  // minimised: draw nothing, ask for nothing
+      glfwWaitEventsTimeout(0.1);
+      continue;
+    }
+    frame();
+    if (window_lost()) break;
+    glfwSwapBuffers(window_);
+    ++frames_;
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last_frame_).count();
+    if (frames_ > 1) frame_seconds_.push_back(dt), fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1.0 / dt : 0.0);
+    last_frame_ = now;
+    if (state_path) write_state(state_path);
+  }
+  // Closed by Ctrl+Q, the window manager, the script or the window's loss: the
+  // same clean end, preferences kept.
+  if (!window_lost()) glfwGetWindowSize(window_, &prefs_.window_width, &prefs_.window_height);
+  prefs_.last_scene = scene_name_;
+  save_preferences(prefs_);
+  if (state_path) write_state(state_path);
+  return 0;
+}
+
+void GuiApp::frame() {
+  sim_->request_frame();
+  if (const Frame* f = sim_->acquire()) frame_ = f;
+  if (frame_ && lesson_on_) lesson_.update(frame_->status);
+  if (auto done = recorder_.poll()) notice(*done);
+
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  const ImGuiIO& io = ImGui::GetIO();
+  float scale_x = 1, scale_y = 1;
+  glfwGetWindowContentScale(window_, &scale_x, &scale_y);
+  regions_ = layout_regions(io.DisplaySize.x, io.DisplaySize.y, scale_x, ImGui::GetTextLineHeightWithSpacing());
+
+  widgets_.clear();
+  plot_titles_.clear();
+  process_keys();
+  draw_drawing();
+  handle_mouse();
+  draw_annotation();
+  draw_panel();
+  draw_status_bar();
+  ImGui::Render();
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+  gl_.Viewport(0, 0, fb_w, fb_h);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  after_frame();
+  run_script();
+}
+
+double GuiApp::fb_scale() const {
+  int w = 0, h = 0, fw = 0, fh = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  glfwGetFramebufferSize(window_, &fw, &fh);
+  return w > 0 ? static_cast<double>(fw) / w : 1.0;
+}
+
+// ---------------------------------------------------------------- the drawing
+
+render::View GuiApp::current_view() const {
+  const double k = fb_scale();
+  const int w = std::max(1, static_cast<int>(regions_.drawing.w * k));
+  const int h = std::max(1, static_cast<int>(regions_.drawing.h * k));
+  render::View v = render::make_layout(frame_->snapshot, render_options_, w, h).view;
+  if (zoom_ != 1.0 || pan_x_ != 0.0 || pan_y_ != 0.0) {
+    // Zoom about the centre of the drawing, then pan (world units).
+    const double cx = v.origin_x + 0.5 * w / v.scale, cy = v.origin_y + 0.5 * h / v.scale;
+    v.scale *= zoom_;
+    v.origin_x = cx - 0.5 * w / v.scale + pan_x_;
+    v.origin_y = cy - 0.5 * h / v.scale + pan_y_;
+  }
+  return v;
+}
+
+void GuiApp::note(const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  widgets_[name] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+void GuiApp::fit_view() {
+  zoom_ = 1.0, pan_x_ = pan_y_ = 0.0;
+  hover_ = -1;
+  selected_.reset();
+}
+
+void GuiApp::draw_drawing() {
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+  gl_.Viewport(0, 0, fb_w, fb_h);
+  gl_.ClearColor(0.094f, 0.094f, 0.11f, 1.0f);
+  gl_.Clear(GL_COLOR_BUFFER_BIT);
+  if (!frame_ || regions_.drawing.w < 2 || regions_.drawing.h < 2) return;
+  const double k = fb_scale();
+  const int w = static_cast<int>(regions_.drawing.w * k), h = static_cast<int>(regions_.drawing.h * k);
+  const int y0 = fb_h - static_cast<int>((regions_.drawing.y + regions_.drawing.h) * k);  // GL's y is up
+  render::RenderOptions o = render_options_;
+  o.title = settings_.name;
+  o.dim_rattlers = backbone_;
+  o.highlight_grain = hover_;
+  if (selected_) o.highlight_contact = std::make_pair(selected_->i, selected_->j);
+  try {
+    Snapshot filtered;
+    const Snapshot* s = &frame_->snapshot;
+    if (!show_contacts_ || !show_walls_) {  // a copy only when something is hidden
+      filtered = frame_->snapshot;
+      if (!show_contacts_) filtered.contacts.clear();
+      if (!show_walls_)
+        for (int i = filtered.n_free; i < static_cast<int>(filtered.radius.size()); ++i) filtered.radius[i] = 0;
+      s = &filtered;
+    }
+    renderer_.draw(*s, o, w, h, current_view(), static_cast<int>(regions_.drawing.x * k), y0);
+  } catch (const std::exception& e) {
+    render_error_ = e.what();
+  }
+}
+
+std::optional<std::pair<double, double>> GuiApp::mouse_world() const {
+  if (!frame_) return std::nullopt;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!regions_.drawing.contains(io.MousePos.x, io.MousePos.y)) return std::nullopt;
+  const double k = fb_scale();
+  const render::View v = current_view();
+  const double px = (io.MousePos.x - regions_.drawing.x) * k;
+  const double py = (regions_.drawing.y + regions_.drawing.h - io.MousePos.y) * k;
+  return std::make_pair(v.origin_x + px / v.scale, v.origin_y + py / v.scale);
+}
+
+// Wheel: zoom about the cursor. Right or middle drag: pan. Hover: a grain's
+// numbers. Click: a contact's force. Drag a grain: pull it (the poke).
+void GuiApp::handle_mouse() {
+  ImGuiIO& io = ImGui::GetIO();
+  hover_ = -1;
+  const auto at = mouse_world();
+  const bool over = at && !io.WantCaptureMouse;
+  if (poke_grain_ >= 0) {  // the hold outlives leaving the drawing
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      sim_->post(command::Poke{});
+      poke_grain_ = -1;
+      poke_dragging_ = false;
+    } else if (at) {
+      if (!poke_dragging_ && std::hypot(io.MousePos.x - poke_press_x_, io.MousePos.y - poke_press_y_) > 3.0)
+        poke_dragging_ = true;
+      if (poke_dragging_) sim_->post(command::Poke{Poke{poke_grain_, at->first, at->second, kPokeStiffness}});
+    }
+  }
+  if (!over) return;
+  const double wx = at->first, wy = at->second;
+  const double k = fb_scale();
+  render::View v = current_view();
+  if (io.MouseWheel != 0.0f) {
+    zoom_ = std::clamp(zoom_ * std::pow(1.15, io.MouseWheel), 0.2, 200.0);
+    // Keep the world point under the cursor where it is.
+    if (const auto after = mouse_world()) pan_x_ += wx - after->first, pan_y_ += wy - after->second;
+    v = current_view();
+  }
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
+    pan_x_ -= io.MouseDelta.x * k / v.scale;
+    pan_y_ += io.MouseDelta.y * k / v.scale;
+  }
+  const Snapshot& s = frame_->snapshot;
+  hover_ = pick_grain(s, wx, wy);
+  if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    selected_ = pick_contact(s, wx, wy, 8.0 * k / v.scale);  // within 8 pixels
+    if (hover_ >= 0 && hover_ < s.n_free) {
+      poke_grain_ = hover_;
+      poke_dragging_ = false;
+      poke_press_x_ = io.MousePos.x, poke_press_y_ = io.MousePos.y;
+    }
+  }
+  if (hover_ >= 0 && poke_grain_ < 0) {
+    ImGui::BeginTooltip();
+    ImGui::Text("grain %d (%s)", hover_,
+                s.kind[hover_] == GrainKind::Free ? "free" : s.kind[hover_] == GrainKind::Top ? "top wall" : "bottom wall");
+    ImGui::Text("radius %.4f x0", s.radius[hover_]);
+    ImGui::Text("contacts %d", s.contact_count[hover_]);
+    ImGui::Text("|net contact force| %.4g k_n x0", s.force_sum[hover_]);
+    if (hover_ < static_cast<int>(s.rattler.size()))
+      ImGui::Text("%s", s.rattler[hover_] ? "rattler (held by nothing)" : "on the rigid backbone");
+    if (hover_ < s.n_free) ImGui::TextDisabled("drag to pull it");
+    ImGui::EndTooltip();
+  }
+}
+
+// The lesson's note at the onset of rigidity, and the pull while a grain is held.
+void GuiApp::draw_annotation() {
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const LiveStatus* st = status();
+  if (st && st->poke.active()) {
+    const Snapshot& s = frame_->snapshot;
+    const render::View v = current_view();
+    const double k = fb_scale();
+    auto to_screen = [&](double x, double y) {
+      const auto p = v.to_pixel(x, y);
+      return ImVec2(static_cast<float>(regions_.drawing.x + p[0] / k),
+                    static_cast<float>(regions_.drawing.y + regions_.drawing.h - p[1] / k));
+    };
+    const int g = st->poke.grain;
+    if (g < static_cast<int>(s.x.size())) {
+      const ImVec2 a = to_screen(s.x[g], s.y[g]), b = to_screen(st->poke.x, st->poke.y);
+      dl->AddLine(a, b, IM_COL32(255, 255, 255, 220), 2.0f);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "pull %.3g k_n x0", st->poke_force);
+      dl->AddText({b.x + 8, b.y - 8}, IM_COL32(255, 255, 255, 255), buf);
+    }
+  }
+  if (!lesson_on_ || lesson_.annotation().empty()) return;
+  const Rect& r = regions_.drawing;
+  const float wrap = std::min(r.w - 40, 520.0f * regions_.scale);
+  const ImVec2 size = ImGui::CalcTextSize(lesson_.annotation().c_str(), nullptr, false, wrap);
+  const ImVec2 p0{r.x + 20, r.y + 3.0f * ImGui::GetTextLineHeightWithSpacing()};  // under the title line
+  dl->AddRectFilled(p0, {p0.x + size.x + 20, p0.y + size.y + 20}, IM_COL32(20, 24, 40, 235), 6.0f);
+  dl->AddRect(p0, {p0.x + size.x + 20, p0.y + size.y + 20}, IM_COL32(240, 200, 60, 255), 6.0f, 0, 2.0f);
+  dl->AddText(ImGui::GetFont(), ImGui::GetFontSize(), {p0.x + 10, p0.y + 10}, IM_COL32(255, 240, 200, 255),
+              lesson_.annotation().c_str(), nullptr, wrap);
+}
+
+// ---------------------------------------------------------------- keys
+
+void GuiApp::process_keys() {
+  const bool typing = ImGui::GetIO().WantTextInput;  // a text field has the keys
+  for (const KeyPress& k : take_key_presses()) {
+    if ((k.mods & GLFW_MOD_CONTROL) && k.key == GLFW_KEY_Q) {
+      quit_ = true;  // Ctrl+Q quits even from a text field
+      continue;
+    }
+    if (!typing) press(k.key, k.mods);
+  }
+}
+
+void GuiApp::press(int key, int mods) {
+  if (mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) return;
+  switch (key) {
+    case GLFW_KEY_SPACE: toggle_play(); break;
+    case GLFW_KEY_S: single_step(); break;
+    case GLFW_KEY_R: reset(settings_); break;
+    case GLFW_KEY_P: request_screenshot(); break;
+    case GLFW_KEY_F: fit_view(); break;
+    default: break;
+  }
+}
+
+// ---------------------------------------------------------------- actions
+
+void GuiApp::toggle_play() {
+  const LiveStatus* st = status();
+  if (st && st->done) {
+    notice("The sweep is finished (nu_end reached): extend it or decompress (above).");
+    return;
+  }
+  sim_->post(st && st->running ? Command{command::Pause{}} : Command{command::Play{}});
+}
+
+void GuiApp::single_step() {
+  const LiveStatus* st = status();
+  if (st && st->done) {
+    notice("The sweep is finished (nu_end reached): a step would do nothing; extend it or decompress (above).");
+    return;
+  }
+  sim_->post(command::SingleStep{});
+}
+
+void GuiApp::reset(const Settings& s) {
+  settings_ = s;
+  edit_ = s;
+  lesson_.restart();
+  fit_view();
+  sim_->post(command::Reset{s});
+  sim_->post(command::Play{});
+}
+
+void GuiApp::load_named(const std::string& name) {
+  try {
+    const Settings s = load_scene_or_preset(name, {});
+    scene_name_ = name;
+    reset(s);
+    load_error_.clear();
+    const bool file = std::filesystem::exists(name);
+    notice("loaded " + (file ? std::filesystem::absolute(name).lexically_normal().string() : "preset " + name) +
+           " (" + std::to_string(s.grains.count) + " grains)");
+  } catch (const Error& e) {
+    load_error_ = e.what();
+  }
+}
+
+// Saving never loses what was there: the old file is kept as .bak, and the new
+// one is written aside and renamed over.
+void GuiApp::save_scene() {
+  const std::string path = path_buffer_;
+  const Settings s = status() ? status()->settings : settings_;  // live changes included
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec))
+    std::filesystem::copy_file(path, path + ".bak", std::filesystem::copy_options::overwrite_existing, ec);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << scene_to_toml(s);
+    if (!out) return notice("cannot write " + tmp + ": choose a folder you can write to");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return notice("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  notice("saved " + std::filesystem::absolute(path).lexically_normal().string() +
+         " (the previous file, if any, kept as .bak)");
+}
+
+void GuiApp::toggle_recording() {
+  try {
+    if (!recorder_.recording()) notice("recording frames to " + recorder_.start());
+    else notice(recorder_.stop());
+  } catch (const std::exception& e) {
+    notice(e.what());
+  }
+}
+
+void GuiApp::after_frame() {
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+  if (screenshot_wanted_ || !script_screenshot_.empty()) {
+    try {
+      const render::Image img = read_window(gl_, fb_w, fb_h);
+      if (!script_screenshot_.empty()) {
+        render::write_png(script_screenshot_, img);
+        script_screenshot_.clear();
+      }
+      if (screenshot_wanted_) notice("screenshot " + save_screenshot(img));
+    } catch (const std::exception& e) {
+      notice(e.what());
+    }
+    screenshot_wanted_ = false;
+  }
+  if (recorder_.recording()) {
+    try {
+      recorder_.add(read_window(gl_, fb_w, fb_h));
+    } catch (const std::exception& e) {
+      notice(e.what());
+      recorder_.stop();
+    }
+  }
+}
+
+// ---------------------------------------------------------------- scripts and state (tests)
+
+void GuiApp::run_script() {
+  using Clock = std::chrono::steady_clock;
+  while (next_action_ < script_.size()) {
+    const ScriptAction& a = script_[next_action_];
+    if (a.verb == "wait" || a.verb == "frames") {
+      if (!waiting_) {
+        waiting_ = true;
+        wait_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(a.verb == "wait" ? a.number : 0));
+        wait_frames_ = frames_ + static_cast<long long>(a.verb == "frames" ? a.number : 0);
+      }
+      if (Clock::now() < wait_until_ || frames_ < wait_frames_) return;
+      waiting_ = false;
+    } else if (a.verb == "until_nu") {
+      if (!frame_ || (frame_->status.nu < a.number && !frame_->status.done)) return;
+    } else if (a.verb == "fps") {
+      std::vector<double> t = frame_seconds_;
+      if (!t.empty()) {
+        std::sort(t.begin(), t.end());
+        const double median = t[t.size() / 2];
+        if (std::FILE* f = std::fopen(a.name.c_str(), "w")) {
+          std::fprintf(f, "grains,frames,median_frame_ms,fps,engine_steps_per_second\n%zu,%zu,%.3f,%.2f,%.4g\n",
+                       frame_ ? frame_->snapshot.x.size() : 0, t.size(), 1e3 * median, 1.0 / median,
+                       frame_ ? frame_->status.steps_per_second : 0.0);
+          std::fclose(f);
+        }
+      }
+    } else if (a.verb == "key") {
+      const int key = a.name == "space" ? GLFW_KEY_SPACE : a.name.size() == 1 ? GLFW_KEY_A + (a.name[0] - 'a') : 0;
+      press(key, 0);
+    } else if (a.verb == "set") {
+      if (a.name == "speed") sim_->post(command::SetSpeed{a.number});
+      else sim_->post(command::SetParameter{a.name, a.number});
+    } else if (a.verb == "screenshot") {
+      script_screenshot_ = a.name;
+      ++next_action_;
+      return;  // taken after the next frame is drawn
+    } else if (a.verb == "quit") {
+      quit_ = true;
+    }
+    ++next_action_;
+  }
+}
+
+// What a test reads back after sending X events: the GUI's state as JSON,
+// written aside and renamed, so a reader never sees half of it.
+void GuiApp::write_state(const std::string& path) const {
+  nlohmann::json j;
+  int ww = 0, wh = 0;
+  if (!window_lost()) glfwGetWindowSize(window_, &ww, &wh);
+  j["window"] = {ww, wh};
+  auto rect = [](const Rect& r) { return nlohmann::json::array({r.x, r.y, r.w, r.h}); };
+  j["regions"] = {{"drawing", rect(regions_.drawing)}, {"panel", rect(regions_.panel)}, {"status", rect(regions_.status)}};
+  j["frames"] = frames_;
+  j["fps"] = fps_;
+  j["scene"] = scene_name_;
+  j["zoom"] = zoom_;
+  j["pan"] = {pan_x_, pan_y_};
+  j["hover"] = hover_;
+  j["selected"] = selected_ ? nlohmann::json::array({selected_->i, selected_->j}) : nlohmann::json();
+  j["notice"] = notice_;
+  j["load_error"] = load_error_;
+  j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;
+  j["annotation"] = lesson_.annotation();
+  j["recording"] = recorder_.recording();
+  nlohmann::json w;
+  for (const auto& [name, r] : widgets_) w[name] = rect(r);
+  j["widgets"] = w;
+  j["plots"] = plot_titles_;
+  const render::View v = frame_ ? current_view() : render::View{};
+  j["view"] = {{"origin", {v.origin_x, v.origin_y}}, {"scale", v.scale}, {"fb_scale", fb_scale()}};
+  if (frame_) j["cell"] = {frame_->snapshot.width, frame_->snapshot.periodic_y ? frame_->snapshot.height : 0.0,
+                           frame_->snapshot.y_bottom, frame_->snapshot.y_top};
+  if (const LiveStatus* st = status()) {
+    j["running"] = st->running;
+    j["done"] = st->done;
+    j["message"] = st->message;
+    j["steps"] = st->steps;
+    j["nu"] = st->nu;
+    j["rows"] = st->rows.size();
+    j["direction"] = st->direction;
+    j["grains"] = st->settings.grains.count;
+    j["poke_force"] = st->poke_force;
+    j["nu_j"] = std::isnan(st->jam.nu_j) ? nlohmann::json() : nlohmann::json(st->jam.nu_j);
+    nlohmann::json p;
+    for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value;
+    j["parameters"] = p;
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(1) << "\n";
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+}
+
+}  // namespace granular::gui

@@ -1,0 +1,140 @@
+// The window's application: one frame at a time, the engine on its own thread.
+//
+// Design note. The main thread owns the window, ImGui and the renderer; the
+// engine runs on a SimulationThread. Each frame the GUI asks for a frame, takes
+// the newest one if there is one (a pointer swap under a lock), and draws it; it
+// never touches the engine's state and never waits for it. Every control becomes
+// a Command: live parameters by their scene key (the engine's table,
+// live_parameters.hpp), settings that need a new experiment edited on a copy and
+// sent as a Reset. The window is three regions (layout.hpp) that resize together;
+// messages have a fixed place at the top of the panel, so no control moves when
+// one appears. Keys are read as events (input.hpp). Errors from the engine arrive
+// in the frame's status: the engine is paused, the reason is shown, the GUI runs on.
+//
+// app.cpp has the frame loop, the drawing, the mouse and the keys; panel.cpp the
+// panel's sections and the status bar.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "granular/settings.hpp"
+#include "granular/simulation_thread.hpp"
+#include "gui/controls.hpp"
+#include "gui/gui_app.hpp"
+#include "gui/gui_prefs.hpp"
+#include "gui/gui_script.hpp"
+#include "gui/layout.hpp"
+#include "gui/lesson.hpp"
+#include "gui/output.hpp"
+#include "render/renderer.hpp"
+
+struct GLFWwindow;
+
+namespace granular::gui {
+
+class GuiApp {
+ public:
+  GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& options, Preferences prefs);
+  int run();  // until the window closes; 0, preferences saved
+
+ private:
+  // app.cpp
+  void frame();
+  void draw_drawing();
+  void handle_mouse();
+  void draw_annotation();
+  void process_keys();
+  void press(int key, int mods);
+  void after_frame();
+  void run_script();
+  render::View current_view() const;
+  std::optional<std::pair<double, double>> mouse_world() const;
+  void fit_view();
+  double fb_scale() const;
+  void write_state(const std::string& path) const;
+
+  // panel.cpp
+  void draw_panel();
+  void draw_status_bar();
+  void section_messages();
+  void section_run();
+  void section_lesson();
+  void section_live();
+  void section_scene();
+  void section_drawing();
+  void section_plots();
+
+  // actions
+  void toggle_play();
+  void single_step();
+  void reset(const Settings& s);
+  void load_named(const std::string& name);
+  void save_scene();
+  void request_screenshot() { screenshot_wanted_ = true; }
+  void toggle_recording();
+  void notice(std::string text) { notice_ = std::move(text); }
+  // Where the last ImGui item is, under a name the X-event tests can click on
+  // (written to GRANULAR_GUI_STATE with the rest of the state).
+  void note(const std::string& name);
+
+  const LiveStatus* status() const { return frame_ ? &frame_->status : nullptr; }
+
+  GLFWwindow* window_;
+  const render::GlApi& gl_;
+  render::Renderer renderer_;
+  GuiOptions options_;
+  Preferences prefs_;
+  std::string scene_name_;
+  Settings settings_, edit_;
+  std::unique_ptr<SimulationThread> sim_;
+  const Frame* frame_ = nullptr;
+  Regions regions_;
+
+  // Drawing and picking.
+  render::RenderOptions render_options_;
+  bool show_contacts_ = true, show_walls_ = true, backbone_ = false;
+  double zoom_ = 1.0, pan_x_ = 0.0, pan_y_ = 0.0;
+  int hover_ = -1;
+  std::optional<SnapshotContact> selected_;
+  // Poke: the grain held by the mouse.
+  int poke_grain_ = -1;
+  bool poke_dragging_ = false;
+  double poke_press_x_ = 0, poke_press_y_ = 0;
+  static constexpr double kPokeStiffness = 0.1;  // in k_n: a pull of one diameter is 0.1 k_n x0
+
+  // Panel.
+  LiveControls controls_;
+  Lesson lesson_;
+  bool lesson_on_ = false;
+  double speed_ = 100.0;
+  double jam_tolerance_ = 1e-3;
+  bool plots_from_nu_j_ = false;
+  char path_buffer_[512] = {};
+  std::string load_error_, render_error_, notice_;
+
+  // Output.
+  bool screenshot_wanted_ = false;
+  std::string script_screenshot_;  // a script's screenshot path, else the output folder
+  Recorder recorder_;
+
+  // Script (tests) and timing.
+  std::vector<ScriptAction> script_;
+  std::size_t next_action_ = 0;
+  bool waiting_ = false;
+  std::chrono::steady_clock::time_point wait_until_;
+  long long wait_frames_ = 0, frames_ = 0;
+  std::vector<double> frame_seconds_;
+  std::chrono::steady_clock::time_point last_frame_;
+  double fps_ = 0;
+  bool quit_ = false;
+  std::map<std::string, Rect> widgets_;
+  std::vector<std::string> plot_titles_;
+};
+
+}  // namespace granular::gui

@@ -1,0 +1,385 @@
+// The panel's sections and the status bar (app.hpp).
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "granular/nu_c.hpp"
+#include "granular/presets.hpp"
+#include "gui/app.hpp"
+#include "gui/plots.hpp"
+#include "render/colormap.hpp"
+
+namespace granular::gui {
+namespace {
+
+const ImVec4 kRed{1.0f, 0.45f, 0.4f, 1.0f};
+const ImVec4 kGreen{0.5f, 0.9f, 0.5f, 1.0f};
+const ImVec4 kWatch{1.0f, 0.85f, 0.3f, 1.0f};
+
+// SameLine() only if an item `width` wide still fits the window; else a new line.
+void same_line_if_fits(float width) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + width <= right) ImGui::SameLine();
+}
+float button_width(const char* label) {
+  return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// The certificate of a recorded state, in one line.
+std::string certificate_line(const Measurement& m) {
+  char buf[256];
+  const int n = std::snprintf(buf, sizeof buf, "nu %.4f: %s  |F|/<f> %.1e (rms %.1e)", m.nu,
+                              m.at_rest ? "at rest" : "NOT at rest", m.force_balance_max, m.force_balance_rms);
+  int len = n;
+  if (std::isfinite(m.wall_pressure_mismatch))
+    len += std::snprintf(buf + len, sizeof buf - len, "  walls %.1e", m.wall_pressure_mismatch);
+  if (std::isfinite(m.isostatic_excess))
+    std::snprintf(buf + len, sizeof buf - len, "  isostatic excess %+.0f", m.isostatic_excess);
+  else
+    std::snprintf(buf + len, sizeof buf - len, "  no backbone");
+  return buf;
+}
+
+}  // namespace
+
+void GuiApp::draw_panel() {
+  const Rect& r = regions_.panel;
+  ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
+  ImGui::SetNextWindowSize({r.w, r.h}, ImGuiCond_Always);
+  ImGui::Begin("granular", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoSavedSettings);
+  section_messages();
+  section_run();
+  if (lesson_on_) section_lesson();
+  section_live();
+  section_scene();
+  section_drawing();
+  section_plots();
+  ImGui::End();
+}
+
+// A fixed box: what went wrong or what just happened, and what to do when the
+// sweep is finished. Its height never changes, so the controls below never move.
+void GuiApp::section_messages() {
+  const LiveStatus* st = status();
+  const float h = 5.2f * ImGui::GetTextLineHeightWithSpacing();
+  ImGui::BeginChild("messages", {0, h}, true);
+  if (!load_error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("Could not load the scene: %s", load_error_.c_str());
+    ImGui::PopStyleColor();
+    if (ImGui::SmallButton("Dismiss##load")) load_error_.clear();
+  }
+  if (st && !st->message.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("Paused: %s", st->message.c_str());
+    ImGui::PopStyleColor();
+  }
+  if (!render_error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("Drawing failed: %s", render_error_.c_str());
+    ImGui::PopStyleColor();
+  }
+  if (st && st->done) {
+    const double nu_end = st->settings.protocol.nu_end;
+    ImGui::TextColored(kGreen, "Sweep finished at nu = %.4f (%s).", st->nu,
+                       st->direction > 0 ? "nu_end reached" : "back at nu_start");
+    if (st->direction > 0) {
+      const double next = std::min(0.99, nu_end + 0.05);
+      if (ImGui::Button(("Extend to nu = " + fmt("%.2f", next)).c_str())) sim_->post(command::Extend{next});
+      note("extend");
+      ImGui::SameLine();
+    }
+    if (ImGui::Button(st->direction > 0 ? "Decompress" : "Compress again")) sim_->post(command::Reverse{});
+    note("reverse");
+  }
+  if (st && st->jam.running)
+    ImGui::Text("Finding nu_J: between %.5f and %.5f, trial %d at %.5f", st->jam.nu_unjammed, st->jam.nu_jammed,
+                st->jam.trials + 1, st->jam.trial_nu);
+  else if (st && !st->jam.result.empty())
+    ImGui::TextWrapped("%s", st->jam.result.c_str());
+  if (!notice_.empty()) ImGui::TextWrapped("%s", notice_.c_str());
+  if (load_error_.empty() && (!st || st->message.empty()) && render_error_.empty() && notice_.empty() &&
+      !(st && (st->done || st->jam.running || !st->jam.result.empty())))
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled)),
+        ImGui::TextWrapped("Messages appear here: why the engine paused, what was saved where."),
+        ImGui::PopStyleColor();
+  ImGui::EndChild();
+}
+
+void GuiApp::section_run() {
+  const LiveStatus* st = status();
+  const bool running = st && st->running;
+  if (ImGui::Button(running ? "Pause (space)" : "Play (space)")) toggle_play();
+  note("play");
+  same_line_if_fits(button_width("Step (s)"));
+  if (ImGui::Button("Step (s)")) single_step();
+  note("step");
+  same_line_if_fits(button_width("Reset (r)"));
+  if (ImGui::Button("Reset (r)")) reset(settings_);
+  note("reset");
+  same_line_if_fits(button_width("Screenshot (p)"));
+  if (ImGui::Button("Screenshot (p)")) request_screenshot();
+  note("screenshot");
+  if (ImGui::Button(recorder_.recording() ? "Stop recording" : "Record")) toggle_recording();
+  note("record");
+  if (recorder_.recording()) ImGui::SameLine(), ImGui::Text("%d frames", recorder_.frames());
+  same_line_if_fits(button_width("Cancel nu_J"));
+  if (st && st->jam.running) {
+    if (ImGui::Button("Cancel nu_J")) sim_->post(command::CancelJamming{});
+  } else if (ImGui::Button("Find nu_J")) {
+    sim_->post(command::FindJamming{jam_tolerance_});
+  }
+  note("find_nu_j");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The jamming point of the packing now: compress and decompress copies of it, each relaxed to "
+                      "rest, bisecting to %.0e in nu (O'Hern et al. 2003). The sweep waits meanwhile.", jam_tolerance_);
+  same_line_if_fits(button_width("Lesson") + ImGui::GetFrameHeight());
+  if (ImGui::Checkbox("Lesson", &lesson_on_)) {
+    lesson_.restart();
+    backbone_ = lesson_on_ || backbone_;
+    sim_->post(command::PauseAtRigidity{lesson_on_});
+  }
+  note("lesson");
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("quit: Ctrl+Q   fit view: f   drag a grain to pull it");
+  ImGui::PopTextWrapPos();
+}
+
+void GuiApp::section_lesson() {
+  const Chapter c = lesson_.chapter();
+  ImGui::Separator();
+  ImGui::TextColored(kWatch, "%s", c.title);
+  ImGui::TextWrapped("%s", c.text);
+  ImGui::Separator();
+}
+
+void GuiApp::section_live() {
+  const LiveStatus* st = status();
+  if (!ImGui::CollapsingHeader("Live settings", ImGuiTreeNodeFlags_DefaultOpen) || !st) return;
+  controls_.draw(
+      st->parameters, [&](const std::string& key, double value) { sim_->post(command::SetParameter{key, value}); },
+      [&](const std::string& key) { note(key); });
+  bool max_speed = st->target_real_time_factor <= 0;
+  if (ImGui::Checkbox("as fast as possible", &max_speed)) sim_->post(command::SetSpeed{max_speed ? 0.0 : speed_});
+  if (!max_speed) {
+    const double lo = 0.1, hi = 1e5;
+    if (ImGui::SliderScalar("real-time factor", ImGuiDataType_Double, &speed_, &lo, &hi, "%.3g",
+                            ImGuiSliderFlags_Logarithmic) ||
+        ImGui::IsItemDeactivatedAfterEdit())
+      sim_->post(command::SetSpeed{speed_});
+  }
+}
+
+void GuiApp::section_scene() {
+  const bool open = ImGui::CollapsingHeader("Scene");
+  note("scene_header");
+  if (!open) return;
+  if (ImGui::BeginCombo("preset", scene_name_.c_str())) {
+    for (const auto& p : preset_names())
+      if (ImGui::Selectable(p.c_str(), p == scene_name_)) load_named(p);
+    ImGui::EndCombo();
+  }
+  ImGui::InputText("file", path_buffer_, sizeof path_buffer_);
+  note("file");
+  if (ImGui::Button("Load")) load_named(path_buffer_);
+  note("load");
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) save_scene();
+  note("save");
+  ImGui::InputInt("N grains", &edit_.grains.count);
+  ImGui::InputDouble("W width", &edit_.box.width, 1.0, 5.0, "%.2f");
+  int seed = static_cast<int>(edit_.grains.radii.seed);
+  if (ImGui::InputInt("seed", &seed)) edit_.grains.radii.seed = static_cast<std::uint64_t>(std::max(0, seed));
+  int mode = edit_.protocol.mode == CompressionMode::Jump ? 0 : 1;
+  if (ImGui::Combo("compression", &mode, "jump (seed)\0affine\0"))
+    edit_.protocol.mode = mode == 0 ? CompressionMode::Jump : CompressionMode::Affine;
+  int relax = static_cast<int>(edit_.protocol.relaxation);
+  if (ImGui::Combo("relaxation", &relax, "dashpot\0FIRE\0dashpot then FIRE\0"))
+    edit_.protocol.relaxation = static_cast<Relaxation>(relax);
+  if (ImGui::Button("Apply and reset")) {
+    const auto problems = edit_.validate();
+    if (problems.empty()) reset(edit_);
+    else load_error_ = problems.front();
+  }
+}
+
+void GuiApp::section_drawing() {
+  const bool open = ImGui::CollapsingHeader("Drawing");
+  note("drawing_header");
+  if (!open) return;
+  if (ImGui::BeginCombo("colour map", render_options_.colormap.c_str())) {
+    for (const auto& n : render::colormap_names())
+      if (ImGui::Selectable(n.c_str(), n == render_options_.colormap)) render_options_.colormap = n;
+    ImGui::EndCombo();
+  }
+  bool fixed = render_options_.force_scale.mode == render::ForceScale::Mode::Fixed;
+  if (ImGui::Checkbox("fixed force scale", &fixed)) {
+    render_options_.force_scale.mode = fixed ? render::ForceScale::Mode::Fixed : render::ForceScale::Mode::Max;
+    if (fixed && render_options_.force_scale.value <= 0)
+      render_options_.force_scale.value = frame_ ? std::max(1e-6f, frame_->snapshot.max_force) : 0.1;
+  }
+  if (fixed) {
+    const double lo = 1e-6, hi = 10.0;
+    ImGui::SliderScalar("force scale", ImGuiDataType_Double, &render_options_.force_scale.value, &lo, &hi,
+                        "%.3g k_n x0", ImGuiSliderFlags_Logarithmic);
+  }
+  int by = static_cast<int>(render_options_.color_by);
+  if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0"))
+    render_options_.color_by = static_cast<render::ColorBy>(by);
+  ImGui::Checkbox("contacts", &show_contacts_);
+  ImGui::SameLine();
+  ImGui::Checkbox("walls", &show_walls_);
+  ImGui::SameLine();
+  ImGui::Checkbox("backbone (rattlers faint)", &backbone_);
+  note("backbone");
+  if (ImGui::Button("Fit view (f)")) fit_view();
+  ImGui::TextDisabled("wheel: zoom   right drag: pan   hover: grain   click: contact");
+}
+
+void GuiApp::section_plots() {
+  const LiveStatus* st = status();
+  if (!ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen) || !st) return;
+  const bool periodic = st->settings.box.boundary == Boundary::Periodic;
+  const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
+  auto emphasis = [&](Watch w, ImU32 c) { return lesson_on_ && watch == w ? IM_COL32(255, 220, 80, 255) : c; };
+  std::vector<Marker> marks;
+  std::optional<double> nu_c;
+  if (st->rows.size() >= 2) {
+    const NuCEstimate est = estimate_nu_c(st->rows, NuCOptions{periodic});
+    if (est.found) {
+      nu_c = est.nu_c;
+      marks.push_back({est.nu_c, "nu_c " + fmt("%.4f", est.nu_c), IM_COL32(240, 200, 60, 230)});
+    }
+  }
+  const double nu_j = st->jam.nu_j;
+  if (!std::isnan(nu_j)) marks.push_back({nu_j, "nu_J " + fmt("%.4f", nu_j), IM_COL32(120, 220, 255, 230)});
+  if (!std::isnan(nu_j)) ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
+  const bool from_j = plots_from_nu_j_ && !std::isnan(nu_j);
+
+  Series z{{}, {}, emphasis(Watch::Z, IM_COL32(120, 190, 255, 255)), "Z"};
+  Series zrf{{}, {}, emphasis(Watch::ZRattlerFree, IM_COL32(255, 170, 60, 255)), "Z rattler-free"};
+  Series z_down{{}, {}, IM_COL32(120, 190, 255, 140), "Z, decompressing", true};
+  Series p{{}, {}, emphasis(Watch::Pressure, IM_COL32(140, 220, 140, 255)), periodic ? "P (virial)" : "P (walls)"};
+  Series p_down{{}, {}, IM_COL32(140, 220, 140, 140), "decompressing", true};
+  Series residual{{}, {}, IM_COL32(220, 140, 220, 255), "ledger residual"};
+  for (const Measurement& m : st->rows) {
+    const double x = from_j ? m.nu - nu_j : m.nu;
+    const double pressure = row_pressure(m, periodic);
+    if (m.direction > 0) {
+      z.x.push_back(x), z.y.push_back(from_j ? m.z_rattler_free - 4.0 : m.z);
+      if (!from_j) zrf.x.push_back(x), zrf.y.push_back(m.z_rattler_free);
+      p.x.push_back(x), p.y.push_back(pressure);
+    } else {
+      z_down.x.push_back(x), z_down.y.push_back(m.z);
+      p_down.x.push_back(x), p_down.y.push_back(pressure);
+    }
+    residual.x.push_back(m.nu), residual.y.push_back(m.ledger_residual);
+  }
+  const std::string nu_axis = from_j ? "nu - nu_J" : "nu (packing fraction)";
+  PlotSpec zs{"z_plot", 110, from_j, from_j, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)", from_j ? std::vector<Marker>{} : marks};
+  if (from_j) z.label = "Z_rf - 4";
+  line_plot(zs, from_j ? std::vector<Series>{z} : std::vector<Series>{z, zrf, z_down});
+  note("z_plot");
+  plot_titles_.push_back(zs.y_title);
+  PlotSpec ps{"p_plot", 110, from_j, from_j, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)", from_j ? std::vector<Marker>{} : marks};
+  line_plot(ps, {p, p_down});
+  note("p_plot");
+  plot_titles_.push_back(ps.y_title);
+
+  // The contact forces now: P(f / <f>), log-linear (its exponential tail is the
+  // classic signature of a jammed packing).
+  const Snapshot& snap = frame_->snapshot;
+  if (!snap.contacts.empty()) {
+    double mean = 0;
+    for (const SnapshotContact& c : snap.contacts) mean += std::abs(c.force);
+    mean /= static_cast<double>(snap.contacts.size());
+    const int bins = 24;
+    const double top = 6.0;
+    std::vector<double> edges(bins + 1), heights(bins, 0.0);
+    for (int k = 0; k <= bins; ++k) edges[k] = top * k / bins;
+    if (mean > 0)
+      for (const SnapshotContact& c : snap.contacts) {
+        const int k = static_cast<int>(std::abs(c.force) / mean / top * bins);
+        if (k >= 0 && k < bins) heights[k] += 1.0;
+      }
+    for (double& h : heights) h /= static_cast<double>(snap.contacts.size()) * (top / bins);
+    histogram_plot({"f_plot", 90, false, true, "f / <f>", "P(f / <f>), contacts now"}, edges, heights,
+                   IM_COL32(200, 160, 255, 255));
+  }
+
+  Series ke{{}, {}, IM_COL32(230, 230, 120, 255), "mean E_k per grain"};
+  for (const auto& [t, e] : st->kinetic_history) ke.x.push_back(t), ke.y.push_back(e);
+  PlotSpec ks{"ke_plot", 90, false, true, "time (t0)", "mean E_k per grain (k_n x0^2)"};
+  ks.h_line = st->settings.protocol.relaxation_threshold;
+  ks.h_line_label = "relaxation threshold";
+  line_plot(ks, {ke});
+  line_plot({"ledger_plot", 70, false, false, "nu (packing fraction)", "ledger residual (k_n x0^2)"}, {residual});
+}
+
+void GuiApp::draw_status_bar() {
+  const Rect& r = regions_.status;
+  ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
+  ImGui::SetNextWindowSize({r.w, r.h}, ImGuiCond_Always);
+  ImGui::Begin("status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const LiveStatus* st = status();
+  if (!st) {
+    ImGui::Text("starting...");
+    ImGui::End();
+    return;
+  }
+  const Snapshot& s = frame_->snapshot;
+  const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
+  // In order of importance; what no longer fits the bar's width is left out.
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  bool first = true, full = false;
+  auto item = [&](bool watched, const char* text) {
+    if (full) return;
+    const float w = ImGui::CalcTextSize(text).x;
+    if (!first) {
+      if (ImGui::GetItemRectMax().x + 18 + w > right) return void(full = true);
+      ImGui::SameLine(0, 18);
+    }
+    first = false;
+    if (lesson_on_ && watched) ImGui::TextColored(kWatch, "%s", text);
+    else ImGui::TextUnformatted(text);
+  };
+  item(false, st->done ? "finished" : st->running ? "running" : "paused");
+  item(false, fmt("nu %.4f", st->nu).c_str());
+  item(watch == Watch::Z, fmt("Z %.3f", s.z).c_str());
+  item(watch == Watch::ZRattlerFree, fmt("Z rattler-free %.3f", s.z_rattler_free).c_str());
+  item(watch == Watch::Pressure, fmt("P %.3g", s.pressure).c_str());
+  item(false, (st->phase + (st->direction < 0 ? " (decompressing)" : "")).c_str());
+  item(false, fmt("%.0f fps", fps_).c_str());
+  item(false, fmt("%.3g steps/s", st->steps_per_second).c_str());
+  item(false, fmt("real-time x%.3g", st->real_time_factor).c_str());
+  if (!st->rows.empty()) {
+    const Measurement& m = st->rows.back();
+    ImGui::PushStyleColor(ImGuiCol_Text, m.at_rest ? ImVec4(0.75f, 0.75f, 0.8f, 1) : kRed);
+    first = true, full = false;
+    item(false, ("last state " + certificate_line(m)).c_str());
+    ImGui::PopStyleColor();
+  } else {
+    ImGui::TextDisabled("no state at rest recorded yet (%s)", st->phase.c_str());
+  }
+  if (selected_) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "| contact %d-%d: force %.5g k_n x0", selected_->i, selected_->j, selected_->force);
+    item(false, buf);
+  }
+  ImGui::End();
+}
+
+}  // namespace granular::gui

@@ -1,0 +1,423 @@
+#!/usr/bin/python3
+"""The GUI as a person uses it: real X events under Xvfb.
+
+    gui_x11_test.py GRANULAR_BINARY SEND_WM_CLOSE CASE
+
+Each case starts its own Xvfb and `granular gui`, drives it with xdotool (XTEST:
+the events a keyboard and a mouse make), and checks what a user would see: the
+state the GUI writes for tests (GRANULAR_GUI_STATE: values, messages, where each
+control is) and screenshots taken with the p key. Widget positions come from that
+state, so a test clicks where the control is drawn now, not at a guessed pixel.
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+from PIL import Image
+
+BINARY, WM_CLOSE, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+
+
+class Fail(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Fail(what)
+
+
+class Session:
+    def __init__(self, scene, args=(), screen="1600x900", window=None, env_extra=None):
+        self.tmp = tempfile.mkdtemp(prefix="granular_gui_" + CASE + "_")
+        self.config = os.path.join(self.tmp, "config")
+        self.out = os.path.join(self.tmp, "out")
+        self.state_path = os.path.join(self.tmp, "state.json")
+        os.makedirs(os.path.join(self.config, "granular"))
+        if window:
+            with open(os.path.join(self.config, "granular", "gui.toml"), "w") as f:
+                f.write("window_width = %d\nwindow_height = %d\nlast_scene = \"seed\"\n" % window)
+        r, w = os.pipe()
+        self.xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", screen + "x24", "-nolisten", "tcp"],
+                                     pass_fds=(w,), stderr=subprocess.DEVNULL)
+        os.close(w)
+        number = b""
+        while not number.endswith(b"\n"):
+            chunk = os.read(r, 16)
+            check(chunk, "Xvfb did not start")
+            number += chunk
+        os.close(r)
+        self.env = dict(os.environ, DISPLAY=":" + number.decode().strip(), XDG_CONFIG_HOME=self.config,
+                        GRANULAR_OUTPUT_DIR=self.out, GRANULAR_GUI_STATE=self.state_path)
+        self.env.update(env_extra or {})
+        self.log = open(os.path.join(self.tmp, "gui.log"), "w")
+        self.proc = subprocess.Popen([BINARY, "gui", scene, *args], env=self.env, stdout=self.log,
+                                     stderr=subprocess.STDOUT, cwd=self.tmp)
+        self.wait(lambda s: s.get("frames", 0) >= 5 and "widgets" in s, 60, "the window to come up")
+        self.window = self.xdo("search", "--sync", "--onlyvisible", "--pid", str(self.proc.pid)).split()[0]
+        self.xdo("windowfocus", "--sync", self.window)
+
+    # --- reading
+    def state(self):
+        for _ in range(50):
+            try:
+                with open(self.state_path) as f:
+                    return json.load(f)
+            except (OSError, ValueError):
+                time.sleep(0.02)
+        raise Fail("no readable state from the GUI")
+
+    def wait(self, pred, timeout, what):
+        end = time.time() + timeout
+        while time.time() < end:
+            if self.proc.poll() is not None:
+                raise Fail("the GUI exited (%d) while waiting for %s; log:\n%s" % (self.proc.returncode, what, self.logtext()))
+            try:
+                s = self.state()
+                if pred(s):
+                    return s
+            except Fail:
+                pass
+            time.sleep(0.05)
+        raise Fail("timed out waiting for " + what + "; last state: " + json.dumps(self.state())[:1500])
+
+    def logtext(self):
+        self.log.flush()
+        with open(os.path.join(self.tmp, "gui.log")) as f:
+            return f.read()[-3000:]
+
+    # --- acting, with XTEST events
+    def xdo(self, *args):
+        return subprocess.run(["xdotool", *args], env=self.env, check=True, capture_output=True, text=True).stdout
+
+    def widget(self, name, state=None):
+        s = state or self.wait(lambda s: name in s.get("widgets", {}), 10, "control " + name)
+        x, y, w, h = s["widgets"][name]
+        return x + w / 2, y + h / 2
+
+    def move(self, x, y):
+        self.xdo("mousemove", "--window", self.window, str(int(round(x))), str(int(round(y))))
+        time.sleep(0.08)  # a frame or two: ImGui sees the pointer there
+
+    def click(self, name=None, at=None, ctrl=False):
+        x, y = at if at else self.widget(name)
+        self.move(x, y)
+        if ctrl:
+            self.xdo("keydown", "ctrl")
+        self.xdo("mousedown", "1")
+        time.sleep(0.03)
+        self.xdo("mouseup", "1")
+        if ctrl:
+            self.xdo("keyup", "ctrl")
+        time.sleep(0.15)
+
+    def tap(self, key, ms=12):
+        self.xdo("keydown", key)
+        time.sleep(ms / 1000.0)
+        self.xdo("keyup", key)
+
+    def type_value(self, name, text):
+        """Ctrl+click a slider, type a value, Enter: as a user types a number."""
+        self.click(name, ctrl=True)
+        self.xdo("key", "ctrl+a")
+        self.xdo("type", "--delay", "30", "--", text)
+        self.xdo("key", "Return")
+        time.sleep(0.3)
+
+    def screenshot(self):
+        before = set(os.listdir(self.out)) if os.path.isdir(self.out) else set()
+        old = self.state().get("notice", "")
+        self.tap("p", 30)
+        self.wait(lambda s: s.get("notice", "").startswith("screenshot ") and s["notice"] != old, 10, "the screenshot")
+        path = self.state()["notice"][len("screenshot "):]
+        check(os.path.isfile(path) and os.path.basename(path) not in before, "no new screenshot at " + path)
+        keep = os.path.join(os.environ.get("GRANULAR_GUI_TEST_OUTPUT", self.tmp), CASE + "_" + os.path.basename(path))
+        os.makedirs(os.path.dirname(keep), exist_ok=True)
+        shutil.copy(path, keep)  # for a person to look at
+        return Image.open(path).convert("RGB")
+
+    def finish(self, expect_exit=0, timeout=20):
+        try:
+            rc = self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            raise Fail("the GUI did not exit within %d s" % timeout)
+        check(rc == expect_exit, "exit code %d, expected %d; log:\n%s" % (rc, expect_exit, self.logtext()))
+        return rc
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGKILL)
+            self.proc.wait()
+        self.xvfb.terminate()
+        self.xvfb.wait()
+        self.log.close()
+
+
+# ---------------------------------------------------------------- cases
+
+def case_brisk_keys(s):
+    """Space, s and r tapped for 12 ms each take effect, every time."""
+    running = s.state()["running"]
+    for k in range(6):
+        s.tap("space", 12)
+        running = s.wait(lambda st, r=running: st["running"] != r, 5, "space tap %d" % k)["running"]
+    if running:
+        s.tap("space", 12)
+        s.wait(lambda st: not st["running"], 5, "paused")
+    for k in range(3):
+        before = s.state()["steps"]
+        s.tap("s", 12)
+        s.wait(lambda st, b=before: st["steps"] == b + 1, 5, "one step after tap %d" % k)
+    s.tap("space", 12)
+    s.wait(lambda st: st["running"] and st["steps"] > 2000, 20, "running on")
+    before = s.state()["steps"]
+    s.tap("r", 12)
+    s.wait(lambda st, b=before: st["steps"] < b, 10, "the reset")
+
+
+def case_quit_key(s):
+    """Ctrl+Q quits with 0 and keeps the preferences."""
+    s.xdo("key", "ctrl+q")
+    s.finish(0)
+    prefs = os.path.join(s.config, "granular", "gui.toml")
+    check(os.path.isfile(prefs), "no preferences saved")
+    check("window_width" in open(prefs).read(), "preferences without the window size")
+
+
+def case_wm_close(s):
+    """The window manager's close request quits with 0 and keeps the preferences."""
+    subprocess.run([WM_CLOSE, s.window], env=s.env, check=True)
+    s.finish(0)
+    check(os.path.isfile(os.path.join(s.config, "granular", "gui.toml")), "no preferences saved")
+
+
+def case_window_destroyed(s):
+    """A window destroyed from outside (xdotool windowclose) ends cleanly too."""
+    s.xdo("windowclose", s.window)
+    s.finish(0)
+    check(os.path.isfile(os.path.join(s.config, "granular", "gui.toml")), "no preferences saved")
+
+
+def case_typed_values(s):
+    """A typed value is the value typed, applied on Enter, checked like any other."""
+    s.type_value("time.dt", "0.005")
+    st = s.wait(lambda st: abs(st["parameters"]["time.dt"] - 0.005) < 1e-12, 5, "dt = 0.005")
+    check(st["message"] == "", "a good value paused: " + st["message"])
+    s.type_value("contact.gamma_n", "2")
+    s.wait(lambda st: abs(st["parameters"]["contact.gamma_n"] - 2.0) < 1e-12, 5, "gamma_n = 2")
+    s.type_value("time.dt", "5")
+    st = s.wait(lambda st: "time.dt = 5" in st["message"], 5, "dt = 5 refused by name")
+    check(abs(st["parameters"]["time.dt"] - 0.005) < 1e-12, "a refused value was applied")
+    check(not st["running"], "not paused by a refused value")
+    s.type_value("time.dt", "-2")
+    s.wait(lambda st: "time.dt = -2" in st["message"], 5, "dt = -2 refused by name")
+
+
+def case_resize(s):
+    """The regions follow the window: small, and large, none covering another."""
+    for w, h in ((800, 600), (2400, 1400), (1280, 720)):
+        s.xdo("windowsize", "--sync", s.window, str(w), str(h))
+        st = s.wait(lambda st: st["window"] == [w, h] and abs(st["regions"]["status"][2] - w) < 1, 10,
+                    "the window at %dx%d" % (w, h))
+        d, p, b = st["regions"]["drawing"], st["regions"]["panel"], st["regions"]["status"]
+        check(abs(d[2] + p[2] - w) < 1 and d[0] + d[2] <= p[0] + 0.5, "drawing and panel overlap at %dx%d" % (w, h))
+        check(p[2] >= 299 and d[2] >= 0.35 * w, "panel %g, drawing %g wide at %dx%d" % (p[2], d[2], w, h))
+        check(abs(b[1] + b[3] - h) < 1 and b[1] >= d[1] + d[3] - 0.5, "status bar misplaced at %dx%d" % (w, h))
+        play = st["widgets"]["play"]
+        check(play[0] >= p[0] and play[0] + play[2] <= w, "Play is off the panel at %dx%d" % (w, h))
+        img = s.screenshot()
+        check(img.size == (w, h), "screenshot %s at %dx%d" % (img.size, w, h))
+        # The colour bar's top label is in the drawing, not under the panel: bright
+        # text pixels just left of the panel's edge, in the top quarter.
+        px = img.load()
+        bright = sum(1 for x in range(int(p[0]) - 120, int(p[0]) - 2) for y in range(0, h // 4)
+                     if sum(px[x, y]) > 600)
+        check(bright > 5, "no colour-bar label left of the panel at %dx%d" % (w, h))
+
+
+def case_messages_do_not_move_controls(s):
+    """An error message has a fixed place: no control moves when one appears."""
+    before = s.state()["widgets"]
+    s.type_value("time.dt", "5")
+    st = s.wait(lambda st: "time.dt = 5" in st["message"], 5, "the refusal")
+    for name in ("play", "step", "time.dt", "contact.gamma_n", "scene_header"):
+        check(st["widgets"][name] == before[name], name + " moved: %s -> %s" % (before[name], st["widgets"][name]))
+
+
+def case_scene_switch_fits_view(s):
+    """A new scene fits the view; hover and selection are cleared."""
+    s.move(300, 400)
+    for _ in range(8):
+        s.xdo("click", "4")  # wheel up: zoom in
+        time.sleep(0.05)
+    s.wait(lambda st: st["zoom"] > 2.0, 5, "zoomed in")
+    s.click("scene_header")
+    s.click("file")
+    s.xdo("key", "ctrl+a")
+    s.xdo("type", "--delay", "20", "seed-gamma2")
+    s.click("load")
+    st = s.wait(lambda st: st["scene"] == "seed-gamma2", 10, "the new scene")
+    check(st["zoom"] == 1.0 and st["pan"] == [0.0, 0.0], "view not fitted: zoom %g pan %s" % (st["zoom"], st["pan"]))
+    check(st["selected"] is None, "a selection carried over")
+    check("loaded preset seed-gamma2" in st["notice"], "no confirmation: " + st["notice"])
+    img = s.screenshot()
+    d = st["regions"]["drawing"]
+    px = img.load()
+    grey = sum(1 for x in range(int(d[0]) + 10, int(d[0] + d[2]) - 10, 4) for y in range(40, int(d[3]) - 10, 4)
+               if abs(px[x, y][0] - px[x, y][1]) < 12 and 55 <= px[x, y][1] <= 150)
+    check(grey > 500, "the canvas is blank after switching (%d grain pixels)" % grey)
+    # A missing file says so.
+    s.click("file")
+    s.xdo("key", "ctrl+a")
+    s.xdo("type", "--delay", "20", "no/such/scene.toml")
+    s.click("load")
+    s.wait(lambda st: "no such file" in st["load_error"], 5, "'no such file'")
+
+
+def case_files(s):
+    """Screenshots and recordings go to one folder, named in full; the MP4 is real."""
+    img = s.screenshot()
+    check(img.size[0] > 800, "a screenshot of %s" % (img.size,))
+    st = s.state()
+    check(st["notice"].split()[1].startswith(s.out), "not in the output folder: " + st["notice"])
+    s.click("record")
+    s.wait(lambda st: st["recording"], 5, "recording")
+    time.sleep(1.5)
+    s.click("record")
+    st = s.wait(lambda st: st["notice"].startswith("recorded "), 60, "the MP4")
+    mp4 = st["notice"].split()[1]
+    check(mp4.startswith(s.out) and os.path.isfile(mp4), "no MP4 at " + mp4)
+    frames = int(st["notice"].split("(")[1].split()[0])
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames", "-of", "csv=p=0", mp4], capture_output=True, text=True, check=True)
+    counted = int(probe.stdout.strip())
+    check(frames > 10 and abs(counted - frames) <= 1, "MP4 has %d frames, %d recorded" % (counted, frames))
+
+
+def case_finished_sweep(s):
+    """After nu_end, Play says so and offers to extend or decompress; both work."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep to finish")
+    s.tap("space", 30)
+    st = s.wait(lambda st: "finished" in st["notice"], 5, "a word on Play")
+    check("extend" in st["notice"] and "decompress" in st["notice"], st["notice"])
+    rows = st["rows"]
+    s.click("extend")
+    st = s.wait(lambda st: st["rows"] > rows and st["nu"] > 0.895, 60, "the extended sweep")
+    st = s.wait(lambda st: st.get("done"), 60, "the extended sweep to finish")
+    s.click("reverse")
+    st = s.wait(lambda st: st["direction"] == -1 and st["nu"] < 0.93, 30, "decompression")
+
+
+def case_picking_across_the_seam(s):
+    """In a periodic box, hovering just inside the top edge finds grains (images of
+    the bottom ones), and a click selects a contact."""
+    st = s.wait(lambda st: st.get("rows", 0) >= 1, 60, "a relaxed state")
+    s.tap("space", 30)  # pause: the grains stay put
+    st = s.wait(lambda st: not st["running"], 5, "paused")
+    v, cell, d = st["view"], st["cell"], st["regions"]["drawing"]
+    k = v["fb_scale"]
+    def screen(wx, wy):
+        px = (wx - v["origin"][0]) * v["scale"] / k
+        py = (wy - v["origin"][1]) * v["scale"] / k
+        return d[0] + px, d[1] + d[3] - py
+    found = 0
+    for i in range(20):
+        x, y = screen(cell[0] * (i + 0.5) / 20, cell[1] - 0.15)
+        s.move(x, y)
+        found += s.state()["hover"] >= 0
+    check(found >= 10, "only %d of 20 points just under the top seam found a grain" % found)
+    clicks = 0
+    for i in range(10):
+        x, y = screen(cell[0] * (i + 0.5) / 10, cell[1] * 0.5)
+        s.click(at=(x, y))
+        clicks += s.state()["selected"] is not None
+    check(clicks >= 3, "no contact selected in 10 clicks")
+    img = s.screenshot()
+    check(img.size[0] > 0, "screenshot")
+
+
+def case_poke(s):
+    """Dragging a grain pulls it through a spring; letting go releases it."""
+    st = s.wait(lambda st: st.get("rows", 0) >= 6, 60, "a packing")
+    v, cell, d = st["view"], st["cell"], st["regions"]["drawing"]
+    k = v["fb_scale"]
+    cx = d[0] + d[2] / 2
+    grabbed = None
+    for dy in range(0, 200, 7):  # find a grain near the middle
+        s.move(cx, d[1] + d[3] / 2 + dy)
+        if s.state()["hover"] >= 0:
+            grabbed = (cx, d[1] + d[3] / 2 + dy)
+            break
+    check(grabbed, "no grain under the pointer")
+    s.xdo("mousedown", "1")
+    for step in range(1, 8):
+        s.move(grabbed[0] + 12 * step, grabbed[1])
+    st = s.wait(lambda st: st["poke_force"] > 0, 5, "the pull")
+    s.xdo("mouseup", "1")
+    s.wait(lambda st: st["poke_force"] == 0, 5, "the release")
+
+
+def case_lesson(s):
+    """Lesson mode pauses where the packing turns rigid and says so on the drawing;
+    Play goes on to the next chapter."""
+    st = s.wait(lambda st: st["annotation"] != "" and not st["running"], 120, "the onset pause")
+    check(st["lesson"] == 2, "chapter %d at the onset" % st["lesson"])
+    check("rigid" in st["annotation"], st["annotation"])
+    img = s.screenshot()
+    s.tap("space", 30)
+    s.wait(lambda st: st["annotation"] == "" and st["running"], 10, "the note cleared on Play")
+    s.wait(lambda st: st["lesson"] == 3, 120, "chapter 3")
+
+
+def case_plots_follow_the_boundary(s):
+    """The periodic box's pressure plot is the virial's, with a unit."""
+    st = s.wait(lambda st: st.get("plots"), 30, "the plots")
+    check(any("virial" in t for t in st["plots"]), "plots: %s" % st["plots"])
+    check(not any("walls" in t for t in st["plots"]), "a wall-less scene says walls: %s" % st["plots"])
+
+
+CASES = {
+    "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
+    "quit_key": ("seed", ()),
+    "wm_close": ("seed", ()),
+    "window_destroyed": ("seed", ()),
+    "typed_values": ("seed", ("--paused",)),
+    "resize": ("teaching", ()),
+    "messages_do_not_move_controls": ("seed", ("--paused",)),
+    "scene_switch_fits_view": ("teaching", ()),
+    "files": ("seed", ()),
+    "finished_sweep": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.88")),
+    "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
+    "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
+    "lesson": ("seed", ("--lesson",)),
+    "plots_follow_the_boundary": ("periodic", ()),
+}
+
+
+def main():
+    scene, args = CASES[CASE]
+    screen = "2560x1600" if CASE == "resize" else "1600x900"
+    session = Session(scene, args, screen=screen, window=(1600, 900))
+    try:
+        globals()["case_" + CASE](session)
+        if session.proc.poll() is None:
+            session.xdo("key", "ctrl+q")
+            session.finish(0)
+        print("PASS", CASE)
+        return 0
+    except Fail as e:
+        print("FAIL [%s]: %s" % (CASE, e))
+        print("(files in %s)" % session.tmp)
+        return 1
+    finally:
+        session.close()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
