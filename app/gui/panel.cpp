@@ -7,6 +7,7 @@
 
 #include "granular/nu_c.hpp"
 #include "granular/presets.hpp"
+#include "granular/rest.hpp"
 #include "gui/app.hpp"
 #include "gui/plots.hpp"
 #include "render/colormap.hpp"
@@ -36,17 +37,9 @@ std::string fmt(const char* f, double v) {
 
 // The certificate of a recorded state, in one line.
 std::string certificate_line(const Measurement& m) {
-  char buf[256];
-  const int n = std::snprintf(buf, sizeof buf, "nu %.4f: %s  |F|/<f> %.1e (rms %.1e)", m.nu,
-                              m.at_rest ? "at rest" : "NOT at rest", m.force_balance_max, m.force_balance_rms);
-  int len = n;
-  if (std::isfinite(m.wall_pressure_mismatch))
-    len += std::snprintf(buf + len, sizeof buf - len, "  walls %.1e", m.wall_pressure_mismatch);
-  if (std::isfinite(m.isostatic_excess))
-    std::snprintf(buf + len, sizeof buf - len, "  isostatic excess %+.0f", m.isostatic_excess);
-  else
-    std::snprintf(buf + len, sizeof buf - len, "  no backbone");
-  return buf;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "nu %.4f: ", m.nu);
+  return buf + rest_summary(m);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
+#include "granular/rest.hpp"
 #include "granular/scene_file.hpp"
 #include "granular/snapshot.hpp"
 #include "render/headless.hpp"
@@ -135,7 +136,8 @@ class Job {
   int run();
 
  private:
-  void frame(const Snapshot& snap, const std::string& file);
+  // `note`: the line under the status (the state's rest certificate).
+  void frame(const Snapshot& snap, const std::string& file, const std::string& note);
   int make_mp4();
 
   const RenderArgs& args_;
@@ -146,8 +148,10 @@ class Job {
   std::vector<std::string> frames_;
 };
 
-void Job::frame(const Snapshot& snap, const std::string& file) {
-  const render::Image img = headless_->render(snap, options_);
+void Job::frame(const Snapshot& snap, const std::string& file, const std::string& note) {
+  render::RenderOptions o = options_;
+  o.note = note;
+  const render::Image img = headless_->render(snap, o);
   const fs::path path = out_ / file;
   render::write_png(path.string(), img);
   frames_.push_back(file);
@@ -217,10 +221,11 @@ int Job::run() {
     double nu;
     double tolerance = 0;
     std::optional<Snapshot> best;
+    std::string note;
     bool written = false;
   };
   std::vector<Pending> pending;
-  for (double t : targets) pending.push_back(Pending{t, 0, std::nullopt, false});
+  for (double t : targets) pending.push_back(Pending{t, 0, std::nullopt, "", false});
   auto tolerance_at = [&](const Snapshot& snap) {
     const ProtocolSettings& p = settings_.protocol;
     if (p.step_unit == StepUnit::PackingFraction) return 0.5 * p.step * (1 + 1e-9);
@@ -230,7 +235,7 @@ int Job::run() {
   auto flush_pending = [&](double nu_now, bool at_end) {
     for (Pending& p : pending)
       if (!p.written && p.best && (at_end || nu_now > p.nu + p.tolerance)) {
-        frame(*p.best, nu_name(p.nu));
+        frame(*p.best, nu_name(p.nu), p.note);
         p.written = true;
         p.best.reset();
       }
@@ -244,7 +249,7 @@ int Job::run() {
       if (exp.world().steps() % args_.every == 0) {
         char name[64];
         std::snprintf(name, sizeof name, "step_%09lld.png", exp.world().steps());
-        frame(make_snapshot(exp.world(), snap_options), name);
+        frame(make_snapshot(exp.world(), snap_options), name, "moving: a step of the sweep, not a state at rest");
       }
       continue;
     }
@@ -255,13 +260,13 @@ int Job::run() {
           if (p.written) continue;
           p.tolerance = tolerance_at(snap);
           const double d = std::abs(snap.nu - p.nu);
-          if (d <= p.tolerance && (!p.best || d < std::abs(p.best->nu - p.nu))) p.best = snap;
+          if (d <= p.tolerance && (!p.best || d < std::abs(p.best->nu - p.nu))) p.best = snap, p.note = rest_summary(row);
         }
         flush_pending(snap.nu, false);
       } else {
         char name[64];
         std::snprintf(name, sizeof name, "relaxed_%04lld_nu_%.3f.png", row.index, row.nu);
-        frame(snap, name);
+        frame(snap, name, rest_summary(row));
       }
     });
   }

@@ -1,5 +1,7 @@
 #include "granular/rest.hpp"
 
+#include "granular/measurement.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +74,21 @@ RestCertificate certify_rest(const State& s, const Box& box, const std::vector<C
                (box.periodic_y || c.wall_pressure_mismatch <= tolerance.force);
   c.at_rest = c.balanced && mean_kinetic_energy <= tolerance.kinetic;
   return c;
+}
+
+std::string rest_summary(const Measurement& m) {
+  char buf[256];
+  int len = std::snprintf(buf, sizeof buf, "%s: |F|/<f> %.1e (rms %.1e)", m.at_rest ? "at rest" : "NOT at rest",
+                          m.force_balance_max, m.force_balance_rms);
+  if (std::isfinite(m.wall_pressure_mismatch))
+    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", walls %.1e",
+                         m.wall_pressure_mismatch);
+  if (std::isfinite(m.isostatic_excess))
+    std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", isostatic excess %+.0f",
+                  m.isostatic_excess);
+  else
+    std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", no backbone");
+  return buf;
 }
 
 std::string describe_residual(const RestCertificate& c, const RestTolerance& tolerance) {

@@ -71,6 +71,11 @@ RestCertificate certify_rest(const State& s, const Box& box, const std::vector<C
                              const Rattlers& rattlers, double k_n, double mean_kinetic_energy,
                              const RestTolerance& tolerance);
 
+struct Measurement;
+// A recorded state's certificate in one line, for pictures and status bars: "at
+// rest: |F|/<f> 1.0e-03 (rms 1.1e-04), walls 3.4e-04, isostatic excess +12".
+std::string rest_summary(const Measurement& m);
+
 // The residual in words, for a relaxation that did not reach rest: "max |F| / <f> =
 // 0.013 (tolerance 0.001), wall pressures differ by 2.1% (...), E_k per grain ...".
 std::string describe_residual(const RestCertificate& c, const RestTolerance& tolerance);

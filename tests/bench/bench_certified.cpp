@@ -1,0 +1,104 @@
+// The speed of certified work (README, "Rest, and how nu_c is found"), one
+// thread, medians of R repeats, each task from scratch:
+//   teaching_certified   the teaching preset's sweep as it ships (FIRE to certified
+//                        rest, nu 0.78 -> 0.88, step 0.01)
+//   teaching_seed_literal the same sweep relaxed the seed's way (dashpot MD to the
+//                        kinetic threshold alone): the baseline, same process
+//   teaching_jam         `granular jam teaching` to dnu = 1e-4: the packing at rest
+//                        at nu_start, then the finder
+//   seed_certified, seed_jam   the same for the seed's scene
+//
+//   bench_certified [--csv PATH] [--repeats R] [--task NAME]...
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "granular/experiment.hpp"
+#include "granular/jamming.hpp"
+#include "granular/presets.hpp"
+
+namespace {
+
+using namespace granular;
+
+struct Outcome {
+  long long steps = 0;
+  double value = 0;  // nu_c of the sweep's estimate, or nu_J
+};
+
+Outcome sweep(const std::string& preset, const std::vector<std::string>& o) {
+  Experiment e(load_preset(preset, o));
+  while (!e.done()) e.advance(1 << 16);
+  return {e.world().steps(), e.rows().empty() ? 0.0 : e.rows().back().nu};
+}
+
+Outcome jam(const std::string& preset) {
+  Settings s = load_preset(preset);
+  JamOptions opt;
+  opt.tolerance = 1e-4;
+  opt.nu_low = s.protocol.nu_start;
+  opt.nu_high = s.protocol.nu_end;
+  opt.step = s.protocol.step;
+  Settings start = s;
+  start.protocol.nu_end = start.protocol.nu_start;
+  Experiment e(start);
+  while (!e.done()) e.advance(1 << 16);
+  JammingFinder f(s, e.stability(), e.world(), opt);
+  while (!f.advance(1 << 16)) {
+  }
+  return {e.world().steps() + f.steps(), f.nu_j()};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string csv = "bench_certified.csv";
+  int repeats = 3;
+  std::vector<std::string> only;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--task") && i + 1 < argc) only.push_back(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: bench_certified [--csv PATH] [--repeats R] [--task NAME]...\n");
+      return 1;
+    }
+  }
+  const std::vector<std::pair<std::string, std::function<Outcome()>>> tasks = {
+      {"seed_certified", [] { return sweep("seed", {}); }},
+      {"seed_jam", [] { return jam("seed"); }},
+      {"teaching_certified", [] { return sweep("teaching", {}); }},
+      {"teaching_seed_literal",
+       [] { return sweep("teaching", {"protocol.relaxation=dashpot", "protocol.rest=kinetic"}); }},
+      {"teaching_jam", [] { return jam("teaching"); }},
+  };
+  std::FILE* out = std::fopen(csv.c_str(), "w");
+  if (!out) {
+    std::fprintf(stderr, "bench_certified: cannot write %s\n", csv.c_str());
+    return 4;
+  }
+  std::printf("machine: %s\n", bench::machine().c_str());
+  std::fprintf(out, "task,repeats,median_seconds,min_seconds,steps,result\n");
+  for (const auto& [name, run] : tasks) {
+    if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
+    std::vector<double> seconds;
+    Outcome o;
+    for (int r = 0; r < repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      o = run();
+      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const double med = bench::median(seconds), lo = *std::min_element(seconds.begin(), seconds.end());
+    std::fprintf(out, "%s,%d,%.4f,%.4f,%lld,%.6f\n", name.c_str(), repeats, med, lo, o.steps, o.value);
+    std::fflush(out);
+    std::printf("%-22s median %7.3f s (min %.3f) over %d, %lld steps, result %.6f\n", name.c_str(), med, lo, repeats,
+                o.steps, o.value);
+    std::fflush(stdout);
+  }
+  std::fclose(out);
+  return 0;
+}
