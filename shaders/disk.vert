@@ -13,7 +13,7 @@ out vec4 v_colour;
 
 void main() {
   vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-  float extent = a_disk.z + 1.5 * u_unit_per_px;
+  float extent = a_disk.z + 1.0 * u_unit_per_px;  // the edge ramps over half a pixel either side
   v_local = corner * extent;
   v_radius = a_disk.z;
   v_colour = a_colour;

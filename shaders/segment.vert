@@ -21,7 +21,7 @@ void main() {
   vec2 n = vec2(-u.y, u.x);
   // At least one pixel wide, so that the weakest contact still shows.
   float hw = max(a_strength.y, 0.5 * u_unit_per_px);
-  float extent = hw + 1.5 * u_unit_per_px;
+  float extent = hw + 1.0 * u_unit_per_px;  // the edge ramps over half a pixel either side
   int corner = gl_VertexID;
   float s = (corner & 1) == 0 ? -extent : len + extent;
   float q = (corner >> 1) == 0 ? -extent : extent;

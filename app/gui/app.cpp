@@ -175,16 +175,27 @@ void GuiApp::draw_drawing() {
   o.highlight_grain = hover_;
   if (selected_) o.highlight_contact = std::make_pair(selected_->i, selected_->j);
   try {
-    Snapshot filtered;
-    const Snapshot* s = &frame_->snapshot;
-    if (!show_contacts_ || !show_walls_) {  // a copy only when something is hidden
-      filtered = frame_->snapshot;
-      if (!show_contacts_) filtered.contacts.clear();
-      if (!show_walls_)
-        for (int i = filtered.n_free; i < static_cast<int>(filtered.radius.size()); ++i) filtered.radius[i] = 0;
-      s = &filtered;
+    const render::View view = current_view();
+    char key[512];
+    std::snprintf(key, sizeof key, "%lld %d %d %.17g %.17g %.17g %s %d %.9g %d %d %d %d %d %d %d %s", frame_->serial, w, h,
+                  view.origin_x, view.origin_y, view.scale, o.colormap.c_str(), static_cast<int>(o.force_scale.mode),
+                  o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
+                  o.highlight_contact ? o.highlight_contact->first : -1, o.highlight_contact ? o.highlight_contact->second : -1,
+                  show_contacts_, show_walls_, o.title.c_str());
+    if (key != list_key_) {
+      Snapshot filtered;
+      const Snapshot* s = &frame_->snapshot;
+      if (!show_contacts_ || !show_walls_) {  // a copy only when something is hidden
+        filtered = frame_->snapshot;
+        if (!show_contacts_) filtered.contacts.clear();
+        if (!show_walls_)
+          for (int i = filtered.n_free; i < static_cast<int>(filtered.radius.size()); ++i) filtered.radius[i] = 0;
+        s = &filtered;
+      }
+      list_ = renderer_.build(*s, o, w, h, view);
+      list_key_ = key;
     }
-    renderer_.draw(*s, o, w, h, current_view(), static_cast<int>(regions_.drawing.x * k), y0);
+    renderer_.submit(list_, static_cast<int>(regions_.drawing.x * k), y0);
   } catch (const std::exception& e) {
     render_error_ = e.what();
   }

@@ -96,8 +96,12 @@ class GuiApp {
   const Frame* frame_ = nullptr;
   Regions regions_;
 
-  // Drawing and picking.
+  // Drawing and picking. The draw list is rebuilt only when what it shows changed
+  // (a new engine frame, the view, the options, the size): at 10^5 grains building
+  // it costs more than drawing it.
   render::RenderOptions render_options_;
+  render::DrawList list_;
+  std::string list_key_;
   bool show_contacts_ = true, show_walls_ = true, backbone_ = false;
   double zoom_ = 1.0, pan_x_ = 0.0, pan_y_ = 0.0;
   int hover_ = -1;

@@ -137,9 +137,18 @@ Renderer::~Renderer() {
 
 void Renderer::draw(const Snapshot& s, const RenderOptions& o, int width, int height,
                     const std::optional<View>& view, int x, int y) {
+  submit(build(s, o, width, height, view), x, y);
+}
+
+DrawList Renderer::build(const Snapshot& s, const RenderOptions& o, int width, int height,
+                         const std::optional<View>& view) {
+  return build_draw_list(s, o, style_, width, height, view, impl_->font_at(font_scale_for(width, height)));
+}
+
+void Renderer::submit(const DrawList& list, int x, int y) {
   Impl& m = *impl_;
   const GlApi& gl = m.gl;
-  const DrawList list = build_draw_list(s, o, style_, width, height, view, m.font_at(font_scale_for(width, height)));
+  const int width = list.width, height = list.height;
   stats_ = list.stats;
   const Style& st = style_;
   gl.BindVertexArray(0);

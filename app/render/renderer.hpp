@@ -27,6 +27,12 @@ class Renderer {
   // cell is fitted (make_layout), or `view` replaces that fit (pan and zoom).
   void draw(const Snapshot& s, const RenderOptions& options, int width, int height,
             const std::optional<View>& view = std::nullopt, int x = 0, int y = 0);
+  // The two halves of draw(), for a caller that redraws one list many times (the
+  // GUI between engine frames): the list, with this renderer's font and style...
+  DrawList build(const Snapshot& s, const RenderOptions& options, int width, int height,
+                 const std::optional<View>& view = std::nullopt);
+  // ...and its upload and drawing into the region at (x, y).
+  void submit(const DrawList& list, int x = 0, int y = 0);
   const FrameStats& last_frame() const { return stats_; }
   const Style& style() const { return style_; }
   void set_style(const Style& style) { style_ = style; }

@@ -104,9 +104,13 @@ std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedO
       // compression at one grid step per slowest collision time, with the
       // dashpots on. Waiting for a dilute gas to relax through rare collisions
       // took over 90% of a sweep; the first state at nu_start is relaxed like
-      // every measured one.
+      // every measured one. While no two grains touch (the placement leaves them
+      // apart) there is nothing to wait for, moving or not: the next grid step
+      // follows at once, so a large scene reaches its first contacts in a few
+      // steps instead of minutes.
       world_->step();
-      if (protocol_.relax_steps >= relaxer_->min_steps()) on_relaxed(out, observer);
+      const bool touching = world_->ledger().potential > 0.0;
+      if (protocol_.relax_steps >= relaxer_->min_steps() || !touching) on_relaxed(out, observer);
       continue;
     }
     if (relaxer_->step(*world_, p, protocol_.relax_steps)) {

@@ -59,7 +59,10 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
                                       "]: widen --window or start inside it with --from NU");
   base_ = std::make_unique<World>(*reference_);
   probe_ = std::llround((start - reference_nu_) / options_.step);
-  begin_trial(std::clamp(grid_point(probe_), options_.nu_low, options_.nu_high));
+  // The lowest grid point inside the window (a scan down ends there).
+  low_index_ = static_cast<long long>(std::ceil((options_.nu_low - reference_nu_) / options_.step - 1e-9));
+  probe_ = std::max(probe_, low_index_);
+  begin_trial(std::min(grid_point(probe_), options_.nu_high));
 }
 
 double JammingFinder::grid_point(long long k) const { return reference_nu_ + static_cast<double>(k) * options_.step; }
@@ -110,6 +113,60 @@ void JammingFinder::finish_trial() {
   const bool jammed = rigid_backbone(m) && pressure > p.force_floor;
   trials_.push_back({trial_nu_, jammed, trial_steps_, pressure, m.z_rattler_free, m.isostatic_excess});
   const double nu = trial_nu_;
+  const bool at_high = nu >= options_.nu_high - 1e-12;
+  const bool at_low = probe_ <= low_index_;
+  auto unjammed_at_high = [&] {
+    return Error(ErrorKind::Scene, "jamming finder: the packing is not jammed at nu = " + num(nu) +
+                                       ", the window's high end (no rigid backbone holds a load), so its jamming "
+                                       "point lies above the window: raise --window's high end (or protocol.nu_end)");
+  };
+  auto bracketed = [&](std::unique_ptr<World> unjammed_state, long long unjammed_index) {
+    // Bracketed on R's grid. From here on trials start from the unjammed state at
+    // the bracket's low end, and the high end is found again from it, so that both
+    // ends belong to one function of nu.
+    phase_ = Phase::Confirm;
+    base_ = std::move(unjammed_state);
+    nu_unjammed_ = grid_point(unjammed_index);
+    nu_jammed_ = NAN;
+    jammed_.reset();
+    begin_trial(std::min(nu_unjammed_ + options_.step, options_.nu_high));
+  };
+
+  if (phase_ == Phase::Probe) {
+    if (trials_.size() == 1) scanning_down_ = jammed;  // the first probe decides the direction
+    if (!scanning_down_) {
+      // Up from an unjammed packing: the first jammed grid point ends the scan.
+      if (!jammed) {
+        if (at_high) throw unjammed_at_high();
+        unjammed_ = std::move(trial_);
+        begin_trial(std::min(grid_point(++probe_), options_.nu_high));
+        return;
+      }
+      return bracketed(std::move(unjammed_), probe_ - 1);
+    }
+    // Down from a jammed one, through every grid point to the window's low end:
+    // the bracket is the lowest jammed point and the unjammed one below it, which
+    // is what a scan from below finds even where the answer changes more than once.
+    if (jammed) {
+      lowest_jammed_index_ = probe_;
+      unjammed_.reset();
+    } else if (probe_ == lowest_jammed_index_ - 1) {
+      unjammed_ = std::move(trial_);
+    }
+    if (!at_low) {
+      begin_trial(grid_point(--probe_));
+      return;
+    }
+    if (!unjammed_)
+      throw Error(ErrorKind::Scene,
+                  "jamming finder: the packing is still jammed at nu = " + num(grid_point(lowest_jammed_index_)) +
+                      ", the window's low end (P = " + num(pressure) + ", isostatic_excess = " +
+                      num(m.isostatic_excess) +
+                      "), so it cannot be decompressed below its jamming point inside the window: lower --window's "
+                      "low end (or protocol.nu_start)");
+    return bracketed(std::move(unjammed_), lowest_jammed_index_ - 1);
+  }
+
   if (jammed) {
     if (std::isnan(nu_jammed_) || nu < nu_jammed_) {
       nu_jammed_ = nu;
@@ -120,50 +177,14 @@ void JammingFinder::finish_trial() {
     nu_unjammed_ = nu;
     unjammed_ = std::move(trial_);
   }
-  const bool at_low = nu <= options_.nu_low + 1e-12, at_high = nu >= options_.nu_high - 1e-12;
-  auto unjammed_at_high = [&] {
-    return Error(ErrorKind::Scene, "jamming finder: the packing is not jammed at nu = " + num(nu) +
-                                       ", the window's high end (no rigid backbone holds a load), so its jamming "
-                                       "point lies above the window: raise --window's high end (or protocol.nu_end)");
-  };
-
-  switch (phase_) {
-    case Phase::Probe:
-      if (std::isnan(nu_unjammed_)) {  // jammed wherever looked so far: decompress
-        if (at_low)
-          throw Error(ErrorKind::Scene,
-                      "jamming finder: the packing is still jammed at nu = " + num(nu) + ", the window's low end (P = " +
-                          num(pressure) + ", isostatic_excess = " + num(m.isostatic_excess) +
-                          "), so it cannot be decompressed below its jamming point inside the window: lower "
-                          "--window's low end (or protocol.nu_start)");
-        begin_trial(std::max(grid_point(--probe_), options_.nu_low));  // from R still: the grid's next point
-        return;
-      }
-      if (std::isnan(nu_jammed_)) {  // unjammed wherever looked so far: compress
-        if (at_high) throw unjammed_at_high();
-        begin_trial(std::min(grid_point(++probe_), options_.nu_high));
-        return;
-      }
-      // Bracketed on R's grid. From here on trials start from the unjammed state at
-      // the bracket's low end, and the high end is found again from it, so that both
-      // ends belong to one function of nu.
-      phase_ = Phase::Confirm;
+  if (phase_ == Phase::Confirm) {
+    if (!jammed) {  // compress on from the last unjammed state
+      if (at_high) throw unjammed_at_high();
       base_ = std::move(unjammed_);
-      nu_jammed_ = NAN;
-      jammed_.reset();
-      begin_trial(std::min(nu_unjammed_ + options_.step, options_.nu_high));
+      begin_trial(std::min(nu + options_.step, options_.nu_high));
       return;
-    case Phase::Confirm:
-      if (!jammed) {  // compress on from the last unjammed state
-        if (at_high) throw unjammed_at_high();
-        base_ = std::move(unjammed_);
-        begin_trial(std::min(nu + options_.step, options_.nu_high));
-        return;
-      }
-      phase_ = Phase::Bisect;
-      break;
-    case Phase::Bisect:
-      break;
+    }
+    phase_ = Phase::Bisect;
   }
   if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
     done_ = true;

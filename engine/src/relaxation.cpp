@@ -12,6 +12,8 @@ namespace {
 
 constexpr long long kFirstInterval = 16;
 constexpr long long kLongestInterval = 512;
+// The longest dashpot phase of "dashpot-fire", in slowest collision times.
+constexpr long long kDashpotPhaseLimit = 200;
 
 }  // namespace
 
@@ -74,8 +76,15 @@ bool Relaxer::kinetic_met(const World& w, const ProtocolSettings& protocol, long
 }
 
 bool Relaxer::relaxed(World& w, const ProtocolSettings& protocol, long long steps) {
+  const bool dashpot_fire = progress_.phase == RelaxPhase::Dashpot && protocol.relaxation == Relaxation::DashpotFire;
+  if (dashpot_fire && steps >= kDashpotPhaseLimit * min_steps_) {
+    // The dashpots did not bring the kinetic energy down in that long: a grain
+    // that touches nothing keeps its speed for ever. FIRE stops it.
+    start_fire(w);
+    return false;
+  }
   if (!kinetic_met(w, protocol, steps)) return false;
-  const bool handoff = progress_.phase == RelaxPhase::Dashpot && protocol.relaxation == Relaxation::DashpotFire;
+  const bool handoff = dashpot_fire;
   if (protocol.rest == RestCriterion::Kinetic) {
     if (!handoff) return true;
     start_fire(w);

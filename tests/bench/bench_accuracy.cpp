@@ -346,7 +346,7 @@ void sweeps(std::FILE* csv, bool quick, long long max_relax, int max_repeats) {
   const std::string preset = "seed";
   const std::string cap = "protocol.max_relax_steps=" + std::to_string(max_relax);
   auto settings = [&](const char* method, DampingVelocity d, double dt_fraction, double threshold) {
-    return std::vector<std::string>{std::string("protocol.relaxation=") + method,
+    return std::vector<std::string>{std::string("protocol.relaxation=") + method, "protocol.rest=kinetic",
                                     std::string("time.damping_velocity=") + to_string(d),
                                     "time.dt_fraction=" + num(dt_fraction),
                                     "protocol.relaxation_threshold=" + num(threshold), cap};
@@ -447,7 +447,7 @@ void floor_part(std::FILE* csv, int max_repeats) {
   };
   for (const Base b : {Base{"fire", 1e-10}, Base{"dashpot", 1e-6}}) {
     auto overrides = [&](double f) {
-      return std::vector<std::string>{std::string("protocol.relaxation=") + b.method,
+      return std::vector<std::string>{std::string("protocol.relaxation=") + b.method, "protocol.rest=kinetic",
                                       "protocol.relaxation_threshold=" + num(b.threshold),
                                       "time.dt_fraction=" + num(f)};
     };
@@ -475,7 +475,7 @@ void floor_part(std::FILE* csv, int max_repeats) {
 void agreement(std::FILE* csv, int max_repeats) {
   for (const char* preset : {"seed", "teaching"}) {
     std::printf("\n== %s (its own sweep): dashpot vs FIRE, errors = disagreement with the dashpot's sweep\n", preset);
-    const Sweep dash = run_sweep(preset, {}, max_repeats);
+    const Sweep dash = run_sweep(preset, {"protocol.relaxation=dashpot", "protocol.rest=kinetic"}, max_repeats);
     struct Case {
       const char* method;
       double threshold;
@@ -484,7 +484,8 @@ void agreement(std::FILE* csv, int max_repeats) {
       const Sweep s = std::string(c.method) == "dashpot"
                           ? dash
                           : run_sweep(preset,
-                                      {"protocol.relaxation=fire", "protocol.relaxation_threshold=" + num(c.threshold)},
+                                      {"protocol.relaxation=fire", "protocol.rest=kinetic",
+                                       "protocol.relaxation_threshold=" + num(c.threshold)},
                                       max_repeats);
       Row r;
       r.part = "agreement";

@@ -49,9 +49,10 @@ std::uint64_t seed_hash_after(long long steps, long long slice) {
 }
 
 // The value printed by this test's first run, confirmed by a second run in a
-// separate process. Last changed when the seed preset's relaxation became
-// "dashpot-fire" with a certified rest (its first state now ends in FIRE).
-constexpr std::uint64_t kSeedHash20000 = 0x4715dfb4934d007dull;
+// separate process. Last changed when the approach to nu_start stopped waiting
+// while no two grains touch (after the seed preset's relaxation became
+// "dashpot-fire" with a certified rest).
+constexpr std::uint64_t kSeedHash20000 = 0xde79b44652ae60eaull;
 
 TEST(Determinism, SeedPresetStateHash) {
   const std::uint64_t a = seed_hash_after(20000, 20000);

@@ -100,9 +100,15 @@ class Session:
         x, y, w, h = s["widgets"][name]
         return x + w / 2, y + h / 2
 
+    def frames(self, n=2):
+        """Let the GUI draw n more frames: what it does with an event shows then,
+        however slow a loaded machine makes each frame."""
+        now = self.state()["frames"]
+        self.wait(lambda s: s["frames"] >= now + n, 30, "%d more frames" % n)
+
     def move(self, x, y):
         self.xdo("mousemove", "--window", self.window, str(int(round(x))), str(int(round(y))))
-        time.sleep(0.08)  # a frame or two: ImGui sees the pointer there
+        self.frames(2)  # ImGui sees the pointer there
 
     def click(self, name=None, at=None, ctrl=False):
         x, y = at if at else self.widget(name)
@@ -113,8 +119,9 @@ class Session:
         time.sleep(0.03)
         self.xdo("mouseup", "1")
         if ctrl:
+            self.frames(1)
             self.xdo("keyup", "ctrl")
-        time.sleep(0.15)
+        self.frames(2)
 
     def tap(self, key, ms=12):
         self.xdo("keydown", key)
@@ -127,7 +134,7 @@ class Session:
         self.xdo("key", "ctrl+a")
         self.xdo("type", "--delay", "30", "--", text)
         self.xdo("key", "Return")
-        time.sleep(0.3)
+        self.frames(3)
 
     def screenshot(self):
         before = set(os.listdir(self.out)) if os.path.isdir(self.out) else set()
@@ -255,12 +262,13 @@ def case_scene_switch_fits_view(s):
     s.move(300, 400)
     for _ in range(8):
         s.xdo("click", "4")  # wheel up: zoom in
-        time.sleep(0.05)
+        s.frames(1)
     s.wait(lambda st: st["zoom"] > 2.0, 5, "zoomed in")
     s.click("scene_header")
     s.click("file")
     s.xdo("key", "ctrl+a")
     s.xdo("type", "--delay", "20", "seed-gamma2")
+    s.frames(2)
     s.click("load")
     st = s.wait(lambda st: st["scene"] == "seed-gamma2", 10, "the new scene")
     check(st["zoom"] == 1.0 and st["pan"] == [0.0, 0.0], "view not fitted: zoom %g pan %s" % (st["zoom"], st["pan"]))
@@ -276,6 +284,7 @@ def case_scene_switch_fits_view(s):
     s.click("file")
     s.xdo("key", "ctrl+a")
     s.xdo("type", "--delay", "20", "no/such/scene.toml")
+    s.frames(2)
     s.click("load")
     s.wait(lambda st: "no such file" in st["load_error"], 5, "'no such file'")
 
@@ -370,8 +379,9 @@ def case_lesson(s):
     check(st["lesson"] == 2, "chapter %d at the onset" % st["lesson"])
     check("rigid" in st["annotation"], st["annotation"])
     img = s.screenshot()
+    rows = st["rows"]
     s.tap("space", 30)
-    s.wait(lambda st: st["annotation"] == "" and st["running"], 10, "the note cleared on Play")
+    s.wait(lambda st: st["annotation"] == "" and st["rows"] > rows, 20, "the note cleared on Play, the sweep going on")
     s.wait(lambda st: st["lesson"] == 3, 120, "chapter 3")
 
 

@@ -8,9 +8,13 @@
 // protocol.force_floor. Below the jamming point FIRE takes every overlap away and
 // nothing holds a load.
 //   Probing. Trials at nu_R + k step (k = 0, +-1, ...: a grid anchored at R's own
-//   nu), from `start_nu`'s grid point, every one started from R: up while
-//   unjammed, down while jammed, until the answer changes. The grid and the start
-//   make the bracket [a, a + step] the same whichever side the search came from.
+//   nu), from `start_nu`'s grid point, every one started from R. From an unjammed
+//   start the scan goes up to the first jammed point; from a jammed one it goes
+//   down through every grid point to the window's low end and keeps the lowest
+//   jammed point. Either way the bracket [a, a + step] is the lowest jammed grid
+//   point and the one below it, whichever side the search came from (expanded
+//   copies of R below its own nu hold no load; near nu_J the answer can change
+//   more than once, and the lowest change is the jamming point).
 //   Bisection. From then on every trial starts from one state: the unjammed state
 //   at rest at the bracket's low end a, as O'Hern et al. compress from their last
 //   unjammed state. The high end is found again from it (a + step, and on while
@@ -94,6 +98,9 @@ class JammingFinder {
   double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
   long long trial_steps_ = 0, steps_ = 0;
   long long probe_ = 0;  // grid index of the probe running or last run
+  long long low_index_ = 0;  // the lowest grid index inside the window
+  long long lowest_jammed_index_ = 0;
+  bool scanning_down_ = false;
   enum class Phase { Probe, Confirm, Bisect } phase_ = Phase::Probe;
   bool done_ = false;
   std::vector<JamTrial> trials_;

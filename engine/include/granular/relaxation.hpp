@@ -8,7 +8,10 @@
 //   "dashpot-fire"  the seed's dynamics until the kinetic threshold, then FIRE.
 //                   The dashpots decide which packing the grains fall into (gamma_n
 //                   matters, as the seed's gamma_1 / gamma_2 runs need); FIRE only
-//                   finishes the last, slow approach to force balance.
+//                   finishes the last, slow approach to force balance. A dashpot
+//                   phase that has not reached the threshold after 200 of the
+//                   slowest collision times hands over too: a grain that touches
+//                   nothing coasts for ever, and no dashpot can stop it.
 //   rest = "certified" (default): the mean kinetic energy per free grain at or
 //       below protocol.relaxation_threshold and the rest certificate (rest.hpp) at
 //       or below protocol.force_tolerance.

@@ -1,0 +1,265 @@
+#!/usr/bin/python3
+"""Regenerates every number the README quotes, from the binaries at this commit.
+
+    /usr/bin/python3 tests/readme/update_readme.py [--build build/release] [--only NAME,...] [--list]
+
+The README's numbers live between markers, <!-- begin:NAME --> ... <!-- end:NAME -->;
+each NAME below runs its commands and writes its block (the prose around the
+blocks carries no numbers of its own). Fast blocks take seconds; `front`,
+`accuracy`, `stability`, `throughput` and `gui` run benchmarks for minutes each
+(a quiet machine: nothing else running). The CSVs are kept in build/readme/.
+"""
+import argparse
+import csv
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def sh(cmd, cwd=None, env=None):
+    r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit("update_readme: %s failed (%d):\n%s%s" % (" ".join(cmd), r.returncode, r.stdout, r.stderr))
+    return r.stdout
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+
+
+def machine():
+    model = "unknown CPU"
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    return "%s, %d cores, %s" % (model, os.cpu_count(), platform.platform(terse=True))
+
+
+class Ctx:
+    def __init__(self, build):
+        self.build = os.path.abspath(build)
+        self.bin = os.path.join(self.build, "app", "granular")
+        self.bench = os.path.join(self.build, "tests", "bench")
+        self.out = os.path.join(self.build, "readme")
+        os.makedirs(self.out, exist_ok=True)
+
+
+# ---------------------------------------------------------------- blocks
+
+def block_machine(c):
+    return "Machine: %s; Release build, one engine thread unless said.\n" % machine()
+
+
+def block_runs(c):
+    tmp = tempfile.mkdtemp()
+    out = []
+    for scene in ("seed", "seed-gamma2"):
+        line = sh([c.bin, "run", scene, "--quiet", "--out", os.path.join(tmp, scene + ".csv")]).strip()
+        out.append("    $ granular run %s --quiet\n    %s" % (scene, line))
+    return "\n".join(out) + "\n"
+
+
+def block_jam(c):
+    tmp = tempfile.mkdtemp()
+    out = []
+    for scene in ("seed", "periodic", "teaching"):
+        line = sh([c.bin, "jam", scene, "--quiet", "--out", os.path.join(tmp, scene + ".csv")], cwd=tmp).strip()
+        line = line.replace(os.path.join(tmp, ""), "")
+        out.append("    $ granular jam %s --quiet\n    %s" % (scene, line))
+    return "\n".join(out) + "\n"
+
+
+def block_certified(c):
+    path = os.path.join(c.out, "certified.csv")
+    sh([os.path.join(c.bench, "bench_certified"), "--csv", path, "--repeats", "3"])
+    r = {x["task"]: x for x in rows(path)}
+    def t(name):
+        return "%.2f s" % float(r[name]["median_seconds"])
+    lines = ["| task | median of 3 | MD steps | target |", "|---|---|---|---|"]
+    lines.append("| certified seed sweep (nu 0.75 -> 0.90) | %s | %s | |" % (t("seed_certified"), r["seed_certified"]["steps"]))
+    lines.append("| `granular jam seed` to dnu = 1e-4 | %s | %s | |" % (t("seed_jam"), r["seed_jam"]["steps"]))
+    lines.append("| certified teaching sweep (nu 0.78 -> 0.88, step 0.01) | %s | %s | <= 2 s |"
+                 % (t("teaching_certified"), r["teaching_certified"]["steps"]))
+    lines.append("| the same sweep, the seed's literal relaxation (baseline) | %s | %s | |"
+                 % (t("teaching_seed_literal"), r["teaching_seed_literal"]["steps"]))
+    lines.append("| `granular jam teaching` to dnu = 1e-4 | %s | %s | <= 5 s |" % (t("teaching_jam"), r["teaching_jam"]["steps"]))
+    ratio = float(r["teaching_certified"]["median_seconds"]) / float(r["teaching_seed_literal"]["median_seconds"])
+    lines.append("")
+    lines.append("The certified teaching sweep takes %.2f times the seed's literal one, measured in the same process; "
+                 "`bench_certified --csv certified.csv` (%s)." % (ratio, machine()))
+    return "\n".join(lines) + "\n"
+
+
+def block_front(c):
+    path = os.path.join(c.out, "rest.csv")
+    sh([os.path.join(c.bench, "bench_rest"), "--csv", path, "--seeds", "4"])
+    data = rows(path)
+    groups = {}
+    for r in data:
+        groups.setdefault((r["scene"], r["method"], r["tolerance"]), []).append(r)
+    def med(v):
+        v = [float(x) for x in v if x not in ("", "nan") and x == x]
+        v = [x for x in v if x == x]
+        return statistics.median(v) if v else float("nan")
+    lines = ["| scene | relaxation | tolerance | sweeps at rest | median time | worst \\|F\\|/<f> | worst wall mismatch | Z_rf at onset | nu_c (onset) | transients |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    order = {"seed-literal": 0, "dashpot": 1, "fire": 2, "dashpot-fire": 3}
+    for key in sorted(groups, key=lambda k: (k[0], order.get(k[1], 9), -float(k[2]) if k[2] != "nan" else 1)):
+        g = groups[key]
+        ok = [r for r in g if r["status"] == "ok"]
+        rest = sum(1 for r in ok if r["at_rest"] == r["states"])
+        tol = "kinetic only" if key[2] == "nan" else key[2]
+        def f(name, fmtstr):
+            v = med([r[name] for r in ok])
+            return fmtstr % v if v == v else "-"
+        worst = lambda name: max([float(r[name]) for r in ok if r[name] not in ("nan", "")] or [float("nan")])
+        wm = worst("mismatch_max")
+        lines.append("| %s | %s | %s | %d of %d | %.2f s | %s | %s | %s | %s | %d |" % (
+            key[0], key[1], tol, rest, len(g), med([r["seconds"] for r in g]),
+            "%.2g" % worst("fb_max") if ok else "-", "%.2g" % wm if wm == wm else "-",
+            f("z_c", "%.2f"), f("nu_c_onset", "%.3f"), sum(int(r["transients"]) for r in ok)))
+    lines.append("")
+    lines.append("Radii seeds 1-4 each; a sweep not at rest in every state counts against 'sweeps at rest' (the seed's "
+                 "literal protocol is judged by the certificate it does not ask for); 'dashpot' runs capped at 2e5 "
+                 "relaxation steps a state. `bench_rest --csv rest.csv` (%s)." % machine())
+    return "\n".join(lines) + "\n"
+
+
+def block_throughput(c):
+    tp = os.path.join(c.out, "throughput.csv")
+    lm = os.path.join(c.out, "lammps.csv")
+    sh([os.path.join(c.bench, "bench_throughput"), "--csv", tp])
+    sh([os.path.join(c.bench, "bench_lammps"), "--csv", lm])
+    sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_throughput.py"), tp, lm, "--out",
+        os.path.join(ROOT, "assets", "readme", "throughput.png")])
+    t = rows(tp)
+    l = rows(lm)
+    by = {}
+    for r in t:
+        by.setdefault(int(r["particles"]), {})[int(r["threads"])] = float(r["particle_steps_per_second"])
+    lines = ["| N | granular, 1 thread | granular, 2 threads | ns per particle-step (1 thread) |", "|---|---|---|---|"]
+    for n in sorted(by):
+        one, two = by[n].get(1), by[n].get(2)
+        lines.append("| %d | %.3g | %s | %.1f |" % (n, one, "%.3g" % two if two else "", 1e9 / one))
+    lines += ["", "Against LAMMPS on the same scene, both timed in one run (`bench_lammps`), particle-steps per second:",
+              "", "| N | granular, 1 thread | LAMMPS serial | ratio | LAMMPS, %s ranks | granular / that |" %
+              (l[0]["lammps_np"] if l else "2"), "|---|---|---|---|---|---|"]
+    for r in l:
+        lines.append("| %s | %.3g | %.3g | %.2fx | %.3g | %.2fx |" % (
+            r["particles"], float(r["engine_particle_steps_per_second"]), float(r["lammps_particle_steps_per_second"]),
+            float(r["ratio_engine_to_lammps"]), float(r["lammps_np_particle_steps_per_second"]),
+            float(r["ratio_engine_to_lammps_np"])))
+    lines.append("")
+    lines.append("(%s)" % machine())
+    return "\n".join(lines) + "\n"
+
+
+def block_accuracy(c):
+    path = os.path.join(c.out, "accuracy.csv")
+    sh([os.path.join(c.bench, "bench_accuracy"), "--csv", path])
+    data = rows(path)
+    lines = ["Collisions, dt = t_col/50 of the smallest pair (the default):", "",
+             "| pair | damping velocity | e_n | e_n exact | worst error over onset phases | mean error |", "|---|---|---|---|---|---|"]
+    for r in data:
+        if r["part"] == "collisions" and abs(float(r["dt_fraction"]) - 0.02) < 1e-9:
+            lines.append("| %s | %s | %.5f | %.5f | %.2g | %.2g |" % (r["pair"], r["scheme"], float(r["e_n"]),
+                                                                    float(r["e_n_exact"]), float(r["e_n_error"]),
+                                                                    float(r["e_n_bias"])))
+    lines += ["", "The presets' own sweeps, the seed's dashpot relaxation against FIRE (kinetic thresholds):", "",
+              "| scene | method | threshold | time | nu_c | \\|nu_c - dashpot's\\| |", "|---|---|---|---|---|---|"]
+    for r in data:
+        if r["part"] == "agreement":
+            lines.append("| %s | %s | %s | %.2f s | %.4f | %s |" % (r["preset"], r["method"], r["threshold"], float(r["time_s"]),
+                                                                 float(r["nu_c"]), r["err_nu_c"]))
+    floor = [r for r in data if r["part"] == "floor"]
+    if floor:
+        worst = max(float(r["err_nu_c"]) for r in floor if r["err_nu_c"] not in ("nan", ""))
+        lines += ["", "Noise floor: dt changed by 0.25-0.5%% moves one 100-grain sweep's nu_c by up to %.3f." % worst]
+    lines += ["", "`bench_accuracy --csv accuracy.csv` (%s)." % machine()]
+    sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_accuracy.py"), path, "--out",
+        os.path.join(ROOT, "assets", "readme", "accuracy_front.png")])
+    return "\n".join(lines) + "\n"
+
+
+def block_stability(c):
+    path = os.path.join(c.out, "stability.csv")
+    sh([os.path.join(c.bench, "bench_stability"), "--csv", path, "--quick"])
+    data = rows(path)
+    lines = ["| scene | nu | pushed | damping | conditions | last stable | first unstable | unit |", "|---|---|---|---|---|---|---|---|"]
+    for r in data:
+        if r.get("parameter") in ("dt", "gamma", "jump", "strain"):
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (r["preset"], r["nu"], r["parameter"], r["damping"],
+                                                                      r["conditions"], r["last_stable"],
+                                                                      r["first_unstable"], r["scaled_unit"]))
+    lines += ["", "`bench_stability --quick --csv envelope.csv` (%s)." % machine()]
+    return "\n".join(lines) + "\n"
+
+
+def block_gui(c):
+    path = os.path.join(c.out, "gui.csv")
+    sh(["bash", os.path.join(ROOT, "tests", "bench", "bench_gui.sh"), c.build, "2000,10000,100000", path])
+    lines = ["| grains | median frame | frames per second | engine steps per second | Pause to screen |", "|---|---|---|---|---|"]
+    for r in rows(path):
+        lines.append("| %s | %s ms | %s | %s | %s |" % (r["grains"], r["median_frame_ms"], r["fps"],
+                                                       r["engine_steps_per_second"], r.get("pause_latency_ms", "") + " ms"))
+    lines += ["", "Under Xvfb (software GL, llvmpipe), the engine running flat out on its own thread; "
+              "`tests/bench/bench_gui.sh build/release 2000,10000,100000 gui.csv` (%s)." % machine()]
+    return "\n".join(lines) + "\n"
+
+
+def block_pictures(c):
+    sh([c.bin, "render", "teaching", "--out", os.path.join(ROOT, "assets", "readme"), "--at-nu", "0.80,0.85,0.88",
+        "--size", "960x720"])
+    for nu in ("0.800", "0.850", "0.880"):
+        src = os.path.join(ROOT, "assets", "readme", "nu_%s.png" % nu)
+        os.replace(src, os.path.join(ROOT, "assets", "readme", "teaching_nu_%s.png" % nu))
+    env = dict(os.environ, XDG_CONFIG_HOME=tempfile.mkdtemp())
+    sh(["xvfb-run", "-a", "-s", "-screen 0 1600x900x24", c.bin, "gui", "teaching", "--lesson", "--script",
+        os.path.join(ROOT, "assets", "readme", "gui_screenshot.script")], cwd=ROOT, env=env)
+    return "Pictures made at this commit: `granular render teaching --at-nu 0.80,0.85,0.88` and the GUI under Xvfb " \
+           "(`assets/readme/gui_screenshot.script`).\n"
+
+
+BLOCKS = {
+    "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
+    "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
+    "stability": block_stability, "gui": block_gui, "pictures": block_pictures,
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--only", default="")
+    ap.add_argument("--list", action="store_true")
+    a = ap.parse_args()
+    if a.list:
+        print("\n".join(BLOCKS))
+        return 0
+    c = Ctx(a.build)
+    readme = os.path.join(ROOT, "README.md")
+    text = open(readme).read()
+    names = [n for n in a.only.split(",") if n] or list(BLOCKS)
+    for name in names:
+        pattern = re.compile(r"(<!-- begin:%s -->\n)(.*?)(<!-- end:%s -->)" % (name, name), re.S)
+        if not pattern.search(text):
+            print("update_readme: no block %s in README.md" % name, file=sys.stderr)
+            continue
+        print("update_readme: %s ..." % name, file=sys.stderr)
+        body = BLOCKS[name](c)
+        text = pattern.sub(lambda m: m.group(1) + body + m.group(3), text)
+        open(readme, "w").write(text)  # after each block: a long run interrupted keeps what it made
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
