@@ -103,10 +103,11 @@ int run_jam(const JamArgs& a) {
   char line[768];
   std::snprintf(line, sizeof line,
                 "nu_J = %.6f (jammed at %.6f, not at %.6f; tolerance %g): Z_rf = %.3f, isostatic_excess = %.0f, P = "
-                "%.3g; %zu relaxations, %lld steps in %.2f s; the state at nu_J is in %s",
+                "%.3g; %zu relaxations, %lld steps; the state at nu_J is in %s",
                 finder.nu_j(), finder.nu_jammed(), finder.nu_unjammed(), opt.tolerance, m.z_rattler_free,
-                m.isostatic_excess, p, finder.trials().size(), finder.steps(), seconds, out.c_str());
+                m.isostatic_excess, p, finder.trials().size(), finder.steps(), out.c_str());
   std::cout << line << "\n";
+  if (!a.quiet) std::fprintf(stderr, "granular: jam: %.2f s\n", seconds);  // stdout stays the same run to run
   return kExitOk;
 }
 

@@ -60,20 +60,17 @@ def block_machine(c):
 
 
 def block_runs(c):
-    tmp = tempfile.mkdtemp()
     out = []
     for scene in ("seed", "seed-gamma2"):
-        line = sh([c.bin, "run", scene, "--quiet", "--out", os.path.join(tmp, scene + ".csv")]).strip()
+        line = sh([c.bin, "run", scene, "--quiet"], cwd=tempfile.mkdtemp()).strip()  # exactly as quoted
         out.append("    $ granular run %s --quiet\n    %s" % (scene, line))
     return "\n".join(out) + "\n"
 
 
 def block_jam(c):
-    tmp = tempfile.mkdtemp()
     out = []
     for scene in ("seed", "periodic", "teaching"):
-        line = sh([c.bin, "jam", scene, "--quiet", "--out", os.path.join(tmp, scene + ".csv")], cwd=tmp).strip()
-        line = line.replace(os.path.join(tmp, ""), "")
+        line = sh([c.bin, "jam", scene, "--quiet"], cwd=tempfile.mkdtemp()).strip()  # exactly as quoted
         out.append("    $ granular jam %s --quiet\n    %s" % (scene, line))
     return "\n".join(out) + "\n"
 
