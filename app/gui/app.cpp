@@ -334,7 +334,17 @@ void GuiApp::toggle_play() {
     notice("The sweep is finished (nu_end reached): extend it or decompress (above).");
     return;
   }
-  sim_->post(st && st->running ? Command{command::Pause{}} : Command{command::Play{}});
+  const bool running = shown_running();
+  sim_->post(running ? Command{command::Pause{}} : Command{command::Play{}});
+  pending_running_ = !running;
+  pending_serial_ = frame_ ? frame_->serial : 0;
+}
+
+bool GuiApp::shown_running() const {
+  const LiveStatus* st = status();
+  // Until a frame made after the press arrives, the press is what the user sees.
+  if (pending_running_ && (!frame_ || frame_->serial <= pending_serial_ + 1)) return *pending_running_;
+  return st && st->running;
 }
 
 void GuiApp::single_step() {
@@ -500,7 +510,8 @@ void GuiApp::write_state(const std::string& path) const {
   if (frame_) j["cell"] = {frame_->snapshot.width, frame_->snapshot.periodic_y ? frame_->snapshot.height : 0.0,
                            frame_->snapshot.y_bottom, frame_->snapshot.y_top};
   if (const LiveStatus* st = status()) {
-    j["running"] = st->running;
+    j["running"] = st->running;          // the engine's own word
+    j["shown_running"] = shown_running();  // what the Play/Pause button says
     j["done"] = st->done;
     j["message"] = st->message;
     j["steps"] = st->steps;

@@ -84,6 +84,9 @@ class GuiApp {
   void note(const std::string& name);
 
   const LiveStatus* status() const { return frame_ ? &frame_->status : nullptr; }
+  // Running as the window shows it: a Play or Pause just pressed shows at once,
+  // before the engine's next frame confirms it.
+  bool shown_running() const;
 
   GLFWwindow* window_;
   const render::GlApi& gl_;
@@ -117,6 +120,8 @@ class GuiApp {
   Lesson lesson_;
   bool lesson_on_ = false;
   double speed_ = 100.0;
+  std::optional<bool> pending_running_;
+  long long pending_serial_ = 0;  // the frame that was newest when it was pressed
   double jam_tolerance_ = 1e-3;
   bool plots_from_nu_j_ = false;
   char path_buffer_[512] = {};

@@ -11,26 +11,23 @@ namespace {
 
 // All GLFW callbacks run on the main thread, inside glfwPollEvents.
 std::deque<KeyPress> g_presses;
-std::vector<int> g_pressed_this_frame;
+bool g_pressed_this_frame = false;  // some key went down in this frame's events
 struct Release {
   GLFWwindow* window;
   int key, scancode, mods;
 };
 std::vector<Release> g_deferred;
 
-bool pressed_this_frame(int key) {
-  for (int k : g_pressed_this_frame)
-    if (k == key) return true;
-  return false;
-}
-
 void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
   if (action == GLFW_PRESS) {
     g_presses.push_back({key, mods});
-    g_pressed_this_frame.push_back(key);
-  } else if (action == GLFW_RELEASE && pressed_this_frame(key)) {
+    g_pressed_this_frame = true;
+  } else if (action == GLFW_RELEASE && (g_pressed_this_frame || !g_deferred.empty())) {
     // ImGui 1.86 reads keys as state once a frame: a press and release between
-    // two frames would never be seen down. Hold the release for one frame.
+    // two frames would never be seen down. While any key went down this frame,
+    // hold every release for one frame, in order: a tap is seen down, and a
+    // chord stays a chord (xdotool's Ctrl+A can release Ctrl before A, and Ctrl
+    // may have gone down a frame earlier).
     g_deferred.push_back({window, key, scancode, mods});
     return;
   }
@@ -47,7 +44,7 @@ void install_input(GLFWwindow* window) {
 void begin_input_frame() {
   std::vector<Release> due;
   due.swap(g_deferred);
-  g_pressed_this_frame.clear();
+  g_pressed_this_frame = false;
   for (const Release& r : due) ImGui_ImplGlfw_KeyCallback(r.window, r.key, r.scancode, GLFW_RELEASE, r.mods);
 }
 

@@ -112,7 +112,7 @@ void GuiApp::section_messages() {
 
 void GuiApp::section_run() {
   const LiveStatus* st = status();
-  const bool running = st && st->running;
+  const bool running = shown_running();
   if (ImGui::Button(running ? "Pause (space)" : "Play (space)")) toggle_play();
   note("play");
   same_line_if_fits(button_width("Step (s)"));
@@ -349,7 +349,7 @@ void GuiApp::draw_status_bar() {
     if (lesson_on_ && watched) ImGui::TextColored(kWatch, "%s", text);
     else ImGui::TextUnformatted(text);
   };
-  item(false, st->done ? "finished" : st->running ? "running" : "paused");
+  item(false, st->done ? "finished" : shown_running() ? "running" : "paused");
   item(false, fmt("nu %.4f", st->nu).c_str());
   item(watch == Watch::Z, fmt("Z %.3f", s.z).c_str());
   item(watch == Watch::ZRattlerFree, fmt("Z rattler-free %.3f", s.z_rattler_free).c_str());

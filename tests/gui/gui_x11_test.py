@@ -20,7 +20,7 @@ import time
 
 from PIL import Image
 
-BINARY, WM_CLOSE, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+BINARY, WM_CLOSE, CASE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
 
 
 class Fail(Exception):
@@ -33,12 +33,16 @@ def check(cond, what):
 
 
 class Session:
-    def __init__(self, scene, args=(), screen="1600x900", window=None, env_extra=None):
+    def __init__(self):
+        self.proc = self.xvfb = self.log = None
         self.tmp = tempfile.mkdtemp(prefix="granular_gui_" + CASE + "_")
         self.config = os.path.join(self.tmp, "config")
         self.out = os.path.join(self.tmp, "out")
         self.state_path = os.path.join(self.tmp, "state.json")
         os.makedirs(os.path.join(self.config, "granular"))
+
+    def start(self, scene, args=(), screen="1600x900", window=None, env_extra=None):
+        """Xvfb, then the GUI on it; close() stops whatever of it started."""
         if window:
             with open(os.path.join(self.config, "granular", "gui.toml"), "w") as f:
                 f.write("window_width = %d\nwindow_height = %d\nlast_scene = \"seed\"\n" % window)
@@ -158,12 +162,15 @@ class Session:
         return rc
 
     def close(self):
-        if self.proc.poll() is None:
+        """Whatever was started is stopped, however far the start got."""
+        if self.proc and self.proc.poll() is None:
             self.proc.send_signal(signal.SIGKILL)
             self.proc.wait()
-        self.xvfb.terminate()
-        self.xvfb.wait()
-        self.log.close()
+        if self.xvfb:
+            self.xvfb.terminate()
+            self.xvfb.wait()
+        if self.log:
+            self.log.close()
 
 
 # ---------------------------------------------------------------- cases
@@ -173,7 +180,9 @@ def case_brisk_keys(s):
     running = s.state()["running"]
     for k in range(6):
         s.tap("space", 12)
-        running = s.wait(lambda st, r=running: st["running"] != r, 5, "space tap %d" % k)["running"]
+        # The engine's word and the button agree once the press has landed.
+        running = s.wait(lambda st, r=running: st["running"] != r and st["shown_running"] == st["running"], 5,
+                         "space tap %d" % k)["running"]
     if running:
         s.tap("space", 12)
         s.wait(lambda st: not st["running"], 5, "paused")
@@ -411,10 +420,13 @@ CASES = {
 
 
 def main():
+    # A timeout's SIGTERM still runs the finally below: no Xvfb is left behind.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
     scene, args = CASES[CASE]
     screen = "2560x1600" if CASE == "resize" else "1600x900"
-    session = Session(scene, args, screen=screen, window=(1600, 900))
+    session = Session()
     try:
+        session.start(scene, args, screen=screen, window=(1600, 900))
         globals()["case_" + CASE](session)
         if session.proc.poll() is None:
             session.xdo("key", "ctrl+q")

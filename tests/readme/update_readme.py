@@ -203,13 +203,14 @@ def block_stability(c):
 
 def block_gui(c):
     path = os.path.join(c.out, "gui.csv")
-    sh(["bash", os.path.join(ROOT, "tests", "bench", "bench_gui.sh"), c.build, "2000,10000,100000", path])
-    lines = ["| grains | median frame | frames per second | engine steps per second | Pause to screen |", "|---|---|---|---|---|"]
+    sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_gui.py"), c.build, "2000,10000,100000", path])
+    lines = ["| grains | median frame | frames per second | engine steps per second | Pause to screen | engine stopped |", "|---|---|---|---|---|---|"]
     for r in rows(path):
-        lines.append("| %s | %s ms | %s | %s | %s |" % (r["grains"], r["median_frame_ms"], r["fps"],
-                                                       r["engine_steps_per_second"], r.get("pause_latency_ms", "") + " ms"))
+        lines.append("| %s | %s ms | %s | %s | %s ms | %s ms |" % (r["grains"], r["median_frame_ms"], r["fps"],
+                                                                  r["engine_steps_per_second"], r["pause_latency_ms"],
+                                                                  r["engine_pause_ms"]))
     lines += ["", "Under Xvfb (software GL, llvmpipe), the engine running flat out on its own thread; "
-              "`tests/bench/bench_gui.sh build/release 2000,10000,100000 gui.csv` (%s)." % machine()]
+              "`tests/bench/bench_gui.py build/release 2000,10000,100000 gui.csv` (%s)." % machine()]
     return "\n".join(lines) + "\n"
 
 
