@@ -19,6 +19,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)  # every message and label that carries a number
 find_package(Threads REQUIRED)
 
 add_subdirectory(engine)

@@ -16,5 +16,5 @@ add_custom_command(
 
 add_library(granular_engine STATIC ${GRANULAR_ENGINE_SOURCES} ${GRANULAR_PRESETS_CPP})
 target_include_directories(granular_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(granular_engine PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_link_libraries(granular_engine PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_definitions(granular_engine PRIVATE TOML_EXCEPTIONS=1)

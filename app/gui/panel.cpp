@@ -35,6 +35,15 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+PlotSpec plot_spec(const char* id, float height, std::string x_title, std::string y_title) {
+  PlotSpec p;
+  p.id = id;
+  p.height = height;
+  p.x_title = std::move(x_title);
+  p.y_title = std::move(y_title);
+  return p;
+}
+
 // The certificate of a recorded state, in one line.
 std::string certificate_line(const Measurement& m) {
   char buf[32];
@@ -280,12 +289,16 @@ void GuiApp::section_plots() {
     residual.x.push_back(m.nu), residual.y.push_back(m.ledger_residual);
   }
   const std::string nu_axis = from_j ? "nu - nu_J" : "nu (packing fraction)";
-  PlotSpec zs{"z_plot", 110, from_j, from_j, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)", from_j ? std::vector<Marker>{} : marks};
+  PlotSpec zs = plot_spec("z_plot", 110, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)");
+  zs.log_x = zs.log_y = from_j;
+  if (!from_j) zs.markers = marks;
   if (from_j) z.label = "Z_rf - 4";
   line_plot(zs, from_j ? std::vector<Series>{z} : std::vector<Series>{z, zrf, z_down});
   note("z_plot");
   plot_titles_.push_back(zs.y_title);
-  PlotSpec ps{"p_plot", 110, from_j, from_j, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)", from_j ? std::vector<Marker>{} : marks};
+  PlotSpec ps = plot_spec("p_plot", 110, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)");
+  ps.log_x = ps.log_y = from_j;
+  if (!from_j) ps.markers = marks;
   line_plot(ps, {p, p_down});
   note("p_plot");
   plot_titles_.push_back(ps.y_title);
@@ -307,17 +320,20 @@ void GuiApp::section_plots() {
         if (k >= 0 && k < bins) heights[k] += 1.0;
       }
     for (double& h : heights) h /= static_cast<double>(snap.contacts.size()) * (top / bins);
-    histogram_plot({"f_plot", 90, false, true, "f / <f>", "P(f / <f>), contacts now"}, edges, heights,
+    PlotSpec fs = plot_spec("f_plot", 90, "f / <f>", "P(f / <f>), contacts now");
+    fs.log_y = true;
+    histogram_plot(fs, edges, heights,
                    IM_COL32(200, 160, 255, 255));
   }
 
   Series ke{{}, {}, IM_COL32(230, 230, 120, 255), "mean E_k per grain"};
   for (const auto& [t, e] : st->kinetic_history) ke.x.push_back(t), ke.y.push_back(e);
-  PlotSpec ks{"ke_plot", 90, false, true, "time (t0)", "mean E_k per grain (k_n x0^2)"};
+  PlotSpec ks = plot_spec("ke_plot", 90, "time (t0)", "mean E_k per grain (k_n x0^2)");
+  ks.log_y = true;
   ks.h_line = st->settings.protocol.relaxation_threshold;
   ks.h_line_label = "relaxation threshold";
   line_plot(ks, {ke});
-  line_plot({"ledger_plot", 70, false, false, "nu (packing fraction)", "ledger residual (k_n x0^2)"}, {residual});
+  line_plot(plot_spec("ledger_plot", 70, "nu (packing fraction)", "ledger residual (k_n x0^2)"), {residual});
 }
 
 void GuiApp::draw_status_bar() {

@@ -1,8 +1,9 @@
 #include "render/draw_list.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 
@@ -79,11 +80,9 @@ double ForceScale::resolve(const Snapshot& s) const {
 }
 
 std::string status_line(const Snapshot& s) {
-  char buf[256];
-  int n = std::snprintf(buf, sizeof buf, "\xCE\xBD = %.3f   Z = %.2f", s.nu, s.z);
-  if (!s.rattler.empty()) n += std::snprintf(buf + n, sizeof buf - n, "   Z (rattler-free) = %.2f", s.z_rattler_free);
-  std::snprintf(buf + n, sizeof buf - n, "   p = %.3g   step %lld", s.pressure, s.step);
-  return buf;
+  std::string out = fmt::format("\xCE\xBD = {:.3f}   Z = {:.2f}", s.nu, s.z);
+  if (!s.rattler.empty()) out += fmt::format("   Z (rattler-free) = {:.2f}", s.z_rattler_free);
+  return out + fmt::format("   p = {:.3g}   step {}", s.pressure, s.step);
 }
 
 namespace {
@@ -179,15 +178,10 @@ double tick_step(double top) {
 }
 
 std::string tick_label(double v, double step) {
-  char buf[32];
   const int decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  if (v == 0)
-    std::snprintf(buf, sizeof buf, "0");
-  else if (step >= 1e-4 && v < 1e6)
-    std::snprintf(buf, sizeof buf, "%.*f", std::max(0, decimals), v);
-  else
-    std::snprintf(buf, sizeof buf, "%.2g", v);
-  return buf;
+  if (v == 0) return "0";
+  if (step >= 1e-4 && v < 1e6) return fmt::format("{:.{}f}", v, std::max(0, decimals));
+  return fmt::format("{:.2g}", v);
 }
 
 }  // namespace
@@ -240,236 +234,277 @@ struct Painter {
 
 }  // namespace
 
+namespace {
+
+// The steps of build_draw_list, in drawing order; each fills its part of the list.
+class Builder {
+ public:
+  Builder(DrawList& list, const Snapshot& s, const RenderOptions& o, const Style& st, const FontAtlas& font)
+      : list_(list), s_(s), o_(o), st_(st), cmap_(colormap(o.colormap)), paint_{list, font}, font_(font) {}
+
+  // world -> NDC for the grains and contacts, pixel -> NDC for the overlay, and
+  // the visible rectangle in world units (everything else is culled).
+  void transforms() {
+    const View& v = list_.view;
+    const double w = list_.width, h = list_.height;
+    list_.world_to_ndc = {static_cast<float>(2.0 * v.scale / w), static_cast<float>(2.0 * v.scale / h),
+                          static_cast<float>(-2.0 * v.origin_x * v.scale / w - 1.0),
+                          static_cast<float>(-2.0 * v.origin_y * v.scale / h - 1.0)};
+    list_.pixel_to_ndc = {2.0f / list_.width, 2.0f / list_.height, -1.0f, -1.0f};
+    unit_per_px_ = 1.0 / v.scale;
+    vis_x0_ = v.origin_x, vis_x1_ = v.origin_x + w * unit_per_px_;
+    vis_y0_ = v.origin_y, vis_y1_ = v.origin_y + h * unit_per_px_;
+    force_scale_ = o_.force_scale.resolve(s_);
+    list_.stats.force_scale = force_scale_;
+  }
+
+  void cell_background() {
+    const Layout& L = list_.layout;
+    const auto a = list_.view.to_pixel(L.cell_x0, L.cell_y0), b = list_.view.to_pixel(L.cell_x1, L.cell_y1);
+    paint_.rect(list_.background, a[0], a[1], b[0], b[1], st_.cell);
+  }
+
+  void grains() {
+    const int n = static_cast<int>(s_.x.size());
+    if (o_.color_by == ColorBy::Force)
+      for (int i = 0; i < std::min<int>(s_.n_free, static_cast<int>(s_.force_sum.size())); ++i)
+        max_force_sum_ = std::max(max_force_sum_, s_.force_sum[i]);
+    list_.disks.reserve(static_cast<std::size_t>(n) + n / 8);
+    double sum_r = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = s_.x[i], y = s_.y[i], r = s_.radius[i];
+      if (i < s_.n_free) sum_r += r;
+      const Rgb8 c = grain_colour(i);
+      const bool faint = o_.dim_rattlers && i < static_cast<int>(s_.rattler.size()) && s_.rattler[i];
+      for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
+        DiskInstance d{static_cast<float>(x + sx), static_cast<float>(y + sy), static_cast<float>(r), {}};
+        put_rgba(d.rgba, c, faint ? 70 : 255);
+        list_.disks.push_back(d);
+      });
+    }
+    mean_radius_ = s_.n_free > 0 ? sum_r / s_.n_free : 0.5;
+    list_.stats.disks = list_.disks.size();
+  }
+
+  // The cell's periodic sides (pixels), within the framebuffer: each side of a
+  // seam shows its half of a grain that crosses it.
+  void scissor() {
+    const View& v = list_.view;
+    const auto a = v.to_pixel(0.0, s_.periodic_y ? 0.0 : vis_y0_);
+    const auto b = v.to_pixel(s_.width, s_.periodic_y ? s_.height : vis_y1_);
+    const int x0 = std::clamp(static_cast<int>(std::floor(a[0])), 0, list_.width);
+    const int x1 = std::clamp(static_cast<int>(std::ceil(b[0])), 0, list_.width);
+    const int y0 = std::clamp(static_cast<int>(std::floor(a[1])), 0, list_.height);
+    const int y1 = std::clamp(static_cast<int>(std::ceil(b[1])), 0, list_.height);
+    list_.scissor = {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+  }
+
+  // Weakest first, so that the chains lie on top.
+  void contacts() {
+    const std::size_t nc = s_.contacts.size();
+    std::vector<std::uint32_t> order(nc);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const float fa = std::abs(s_.contacts[a].force), fb = std::abs(s_.contacts[b].force);
+      return fa < fb || (fa == fb && a < b);
+    });
+    list_.segments.reserve(nc + nc / 8);
+    const double hw0 = st_.min_half_width * mean_radius_, hw1 = max_half_width();
+    const double floor = st_.colormap_floor;
+    for (std::uint32_t k : order) {
+      const SnapshotContact& c = s_.contacts[k];
+      const double t = std::min(1.0, std::abs(c.force) / force_scale_);
+      const double hw = std::max(hw0 + (hw1 - hw0) * t, 0.5 * unit_per_px_);  // never thinner than a pixel
+      const double bx0 = std::min(c.xi, c.xj) - hw, bx1 = std::max(c.xi, c.xj) + hw;
+      const double by0 = std::min(c.yi, c.yj) - hw, by1 = std::max(c.yi, c.yj) + hw;
+      for_images(bx0, by0, bx1, by1, [&](double sx, double sy) {
+        list_.segments.push_back({static_cast<float>(c.xi + sx), static_cast<float>(c.yi + sy),
+                                  static_cast<float>(c.xj + sx), static_cast<float>(c.yj + sy),
+                                  static_cast<float>(floor + (1.0 - floor) * t), static_cast<float>(hw)});
+      });
+    }
+    list_.stats.contacts = list_.segments.size();
+  }
+
+  // The picked grain, and the picked contact as a row of dots.
+  void marks() {
+    auto mark = [&](double x, double y, double r, std::uint8_t alpha) {
+      for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
+        DiskInstance d{static_cast<float>(x + sx), static_cast<float>(y + sy), static_cast<float>(r), {}};
+        put_rgba(d.rgba, st_.highlight, alpha);
+        list_.marks.push_back(d);
+      });
+    };
+    const int g = o_.highlight_grain;
+    if (g >= 0 && g < static_cast<int>(s_.x.size())) mark(s_.x[g], s_.y[g], s_.radius[g], 90);
+    if (o_.highlight_contact)
+      for (const SnapshotContact& c : s_.contacts)
+        if (c.i == o_.highlight_contact->first && c.j == o_.highlight_contact->second)
+          for (int q = 0; q <= 8; ++q)
+            mark(c.xi + (c.xj - c.xi) * q / 8.0, c.yi + (c.yj - c.yi) * q / 8.0, 1.2 * max_half_width(), 160);
+  }
+
+  // Around the cell and its walls: the lines cross no grain centre.
+  void outline() {
+    const Layout& L = list_.layout;
+    const auto a = list_.view.to_pixel(L.cell_x0, L.cell_y0);
+    const auto b = list_.view.to_pixel(L.cell_x1, L.cell_y1);
+    const double t = L.font_scale;  // line thickness
+    const std::uint8_t alpha = 150;
+    paint_.rect(a[0] - t / 2, a[1] - t / 2, b[0] + t / 2, a[1] + t / 2, st_.outline, alpha);
+    paint_.rect(a[0] - t / 2, b[1] - t / 2, b[0] + t / 2, b[1] + t / 2, st_.outline, alpha);
+    paint_.rect(a[0] - t / 2, a[1] + t / 2, a[0] + t / 2, b[1] - t / 2, st_.outline, alpha);
+    paint_.rect(b[0] - t / 2, a[1] + t / 2, b[0] + t / 2, b[1] - t / 2, st_.outline, alpha);
+  }
+
+  void colour_bar() {
+    const PixelRect& bar = list_.layout.colour_bar;
+    if (!o_.colour_bar || bar.height() <= 2) return;
+    const double k = list_.layout.font_scale, line = font_.line_height();
+    // The part of the map the contacts use (Style::colormap_floor up).
+    const int first = static_cast<int>(std::lround(st_.colormap_floor * (Colormap::kEntries - 1)));
+    const int entries = Colormap::kEntries - first;
+    for (int i = 0; i < entries; ++i) {
+      const double y0 = bar.y0 + bar.height() * i / entries;
+      const double y1 = bar.y0 + bar.height() * (i + 1) / entries;
+      paint_.rect(bar.x0, y0, bar.x1, y1, cmap_.entries()[first + i]);
+    }
+    // Ticks at nice values, and one at the scale itself (the top of the bar).
+    const double step = tick_step(force_scale_);
+    std::vector<std::pair<double, std::string>> ticks;
+    for (int i = 0; i * step <= force_scale_ * (1 + 1e-9); ++i) ticks.emplace_back(i * step, tick_label(i * step, step));
+    const double px_per_force = bar.height() / force_scale_;
+    if (!ticks.empty() && (force_scale_ - ticks.back().first) * px_per_force < 1.1 * line) ticks.pop_back();
+    ticks.emplace_back(force_scale_, fmt::format("{:.3g}", force_scale_));
+    for (const auto& [value, label] : ticks) {
+      const double y = std::round(bar.y0 + value * px_per_force);
+      // A notch across the bar, and the label clear of it (a dash beside a number reads as a minus).
+      if (y - bar.y0 > 2 * k && bar.y1 - y > 2 * k)  // the ends need none
+        paint_.rect(bar.x0, y - std::floor(k / 2), bar.x1, y - std::floor(k / 2) + k, st_.background, 200);
+      paint_.text(label, bar.x1 + 5 * k, y + std::round(0.5 * line), st_.text);
+    }
+    std::string title = "|F|";
+    if (o_.force_scale.mode == ForceScale::Mode::Percentile) title += fmt::format(" (p{:g})", o_.force_scale.value);
+    paint_.text(title, bar.x0, bar.y1 + 2.0 * line, st_.text);
+  }
+
+  // The status and note lines, then the legend of the grain colouring.
+  void text() {
+    const Layout& L = list_.layout;
+    if (!o_.text || L.text_band.height() <= 0) return;
+    const double line = font_.line_height();
+    double top = L.text_band.y1;
+    for (const std::string& text_line : L.text_lines) {
+      paint_.text(text_line, L.text_band.x0, top, st_.text);
+      top -= std::round(line * 1.3);
+    }
+    if (o_.color_by != ColorBy::None) legend(top);
+  }
+
+ private:
+  void legend(double top) {
+    const double k = list_.layout.font_scale, line = font_.line_height();
+    const double sw = std::round(0.8 * line);  // swatch
+    auto swatch = [&](double x, Rgb8 c) {
+      paint_.rect(x, top - line + std::round(0.1 * line), x + sw, top - line + std::round(0.1 * line) + sw, c);
+      return x + sw + 3 * k;
+    };
+    double x = list_.layout.text_band.x0;
+    if (o_.color_by == ColorBy::Contacts) {
+      x = paint_.text("grains by contact count:  ", x, top, st_.text);
+      for (std::size_t i = 0; i < st_.by_contacts.size(); ++i) {
+        x = swatch(x, st_.by_contacts[i]);
+        x = paint_.text(fmt::format("{}{}", i, i + 1 < st_.by_contacts.size() ? "  " : "+"), x, top, st_.text);
+      }
+    } else if (o_.color_by == ColorBy::Rattlers) {
+      if (s_.rattler.empty()) {
+        paint_.text("grains by rattler status: not in this snapshot", x, top, st_.text);
+      } else {
+        x = paint_.text("grains:  ", x, top, st_.text);
+        x = swatch(x, st_.rattler);
+        x = paint_.text("rattler (< 3 contacts, removed repeatedly)    ", x, top, st_.text);
+        x = swatch(x, st_.non_rattler);
+        paint_.text("backbone", x, top, st_.text);
+      }
+    } else {
+      paint_.text(fmt::format("grains by |net contact force|, colour map 0 to {:.3g} (dimmed)",
+                              static_cast<double>(max_force_sum_)),
+                  x, top, st_.text);
+    }
+  }
+
+  Rgb8 grain_colour(int i) const {
+    if (i >= s_.n_free) return st_.wall_grain;
+    switch (o_.color_by) {
+      case ColorBy::None: break;
+      case ColorBy::Contacts:
+        if (i < static_cast<int>(s_.contact_count.size()))
+          return st_.by_contacts[std::min<std::size_t>(s_.contact_count[i], st_.by_contacts.size() - 1)];
+        break;
+      case ColorBy::Rattlers:
+        if (i < static_cast<int>(s_.rattler.size())) return s_.rattler[i] ? st_.rattler : st_.non_rattler;
+        break;
+      case ColorBy::Force:
+        if (i < static_cast<int>(s_.force_sum.size()) && max_force_sum_ > 0) {
+          const Rgb8 c = cmap_.at(s_.force_sum[i] / max_force_sum_);  // dimmed, so contacts stand out
+          return {static_cast<std::uint8_t>(c.r * 3 / 4), static_cast<std::uint8_t>(c.g * 3 / 4),
+                  static_cast<std::uint8_t>(c.b * 3 / 4)};
+        }
+        break;
+    }
+    return st_.free_grain;
+  }
+
+  double max_half_width() const { return st_.max_half_width * mean_radius_; }
+
+  // Each periodic image of a primitive with bounding box b that meets the view.
+  template <class Emit>
+  void for_images(double bx0, double by0, double bx1, double by1, Emit&& emit) {
+    const Periodicity cell{s_.width, s_.periodic_y, s_.height};
+    for_each_image(cell, bx0, by0, bx1, by1, [&](double sx, double sy) {
+      if (bx1 + sx < vis_x0_ || bx0 + sx > vis_x1_ || by1 + sy < vis_y0_ || by0 + sy > vis_y1_) {
+        ++list_.stats.culled;
+        return;
+      }
+      emit(sx, sy);
+    });
+  }
+
+  DrawList& list_;
+  const Snapshot& s_;
+  const RenderOptions& o_;
+  const Style& st_;
+  const Colormap& cmap_;
+  Painter paint_;
+  const FontAtlas& font_;
+  double unit_per_px_ = 1, vis_x0_ = 0, vis_x1_ = 0, vis_y0_ = 0, vis_y1_ = 0;
+  double force_scale_ = 1, mean_radius_ = 0.5;
+  float max_force_sum_ = 0;
+};
+
+}  // namespace
+
 DrawList build_draw_list(const Snapshot& s, const RenderOptions& o, const Style& st, int width, int height,
                          const std::optional<View>& view_override, const FontAtlas& font) {
   DrawList list;
   list.width = width;
   list.height = height;
   list.colormap = o.colormap;
-  FrameStats& stats = list.stats;
-  const Colormap& cmap = colormap(o.colormap);  // throws std::invalid_argument for a bad name
   list.layout = fit(s, o, width, height);
-  const Layout& L = list.layout;
-  list.font_scale = L.font_scale;
-  const View v = view_override ? *view_override : L.view;
-  list.view = v;
-  const double scale = v.scale, unit_per_px = 1.0 / v.scale;
-  const double force_scale = o.force_scale.resolve(s);
-  stats.force_scale = force_scale;
-  Painter paint{list, font};
-
-  // world -> NDC, and the pixel -> NDC transform for the overlay.
-  list.world_to_ndc = {static_cast<float>(2.0 * scale / width), static_cast<float>(2.0 * scale / height),
-                       static_cast<float>(-2.0 * v.origin_x * scale / width - 1.0),
-                       static_cast<float>(-2.0 * v.origin_y * scale / height - 1.0)};
-  list.pixel_to_ndc = {2.0f / width, 2.0f / height, -1.0f, -1.0f};
-  // What is on screen, in world units: everything else is culled.
-  const double vis_x0 = v.origin_x, vis_x1 = v.origin_x + width * unit_per_px;
-  const double vis_y0 = v.origin_y, vis_y1 = v.origin_y + height * unit_per_px;
-  const Periodicity cell{s.width, s.periodic_y, s.height};
-  // Each image of a primitive with bounding box b that meets the cell and the view.
-  auto for_images = [&](double bx0, double by0, double bx1, double by1, auto&& emit) {
-    for_each_image(cell, bx0, by0, bx1, by1, [&](double sx, double sy) {
-      if (bx1 + sx < vis_x0 || bx0 + sx > vis_x1 || by1 + sy < vis_y0 || by0 + sy > vis_y1) {
-        ++stats.culled;
-        return;
-      }
-      emit(sx, sy);
-    });
-  };
-
-  // --- the cell's background
-  {
-    const auto a = v.to_pixel(L.cell_x0, L.cell_y0), b = v.to_pixel(L.cell_x1, L.cell_y1);
-    paint.rect(list.background, a[0], a[1], b[0], b[1], st.cell);
-  }
-
-  // --- grains
-  const int n = static_cast<int>(s.x.size());
-  float max_force_sum = 0;
-  if (o.color_by == ColorBy::Force)
-    for (int i = 0; i < std::min<int>(s.n_free, static_cast<int>(s.force_sum.size())); ++i)
-      max_force_sum = std::max(max_force_sum, s.force_sum[i]);
-  auto grain_colour = [&](int i) -> Rgb8 {
-    if (i >= s.n_free) return st.wall_grain;
-    switch (o.color_by) {
-      case ColorBy::None: break;
-      case ColorBy::Contacts:
-        if (i < static_cast<int>(s.contact_count.size()))
-          return st.by_contacts[std::min<std::size_t>(s.contact_count[i], st.by_contacts.size() - 1)];
-        break;
-      case ColorBy::Rattlers:
-        if (i < static_cast<int>(s.rattler.size())) return s.rattler[i] ? st.rattler : st.non_rattler;
-        break;
-      case ColorBy::Force:
-        if (i < static_cast<int>(s.force_sum.size()) && max_force_sum > 0) {
-          const Rgb8 c = cmap.at(s.force_sum[i] / max_force_sum);
-          return {static_cast<std::uint8_t>(c.r * 3 / 4), static_cast<std::uint8_t>(c.g * 3 / 4),
-                  static_cast<std::uint8_t>(c.b * 3 / 4)};
-        }
-        break;
-    }
-    return st.free_grain;
-  };
-  list.disks.reserve(static_cast<std::size_t>(n) + n / 8);
-  double mean_radius = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = s.x[i], y = s.y[i], r = s.radius[i];
-    if (i < s.n_free) mean_radius += r;
-    const Rgb8 c = grain_colour(i);
-    const bool faint = o.dim_rattlers && i < static_cast<int>(s.rattler.size()) && s.rattler[i];
-    for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
-      DiskInstance d{static_cast<float>(x + sx), static_cast<float>(y + sy), static_cast<float>(r), {}};
-      put_rgba(d.rgba, c, faint ? 70 : 255);
-      list.disks.push_back(d);
-    });
-  }
-  mean_radius = s.n_free > 0 ? mean_radius / s.n_free : 0.5;
-  stats.disks = list.disks.size();
-
-  // Scissor to the cell's periodic sides (pixels), within the framebuffer.
-  {
-    const auto a = v.to_pixel(0.0, s.periodic_y ? 0.0 : vis_y0);
-    const auto b = v.to_pixel(s.width, s.periodic_y ? s.height : vis_y1);
-    const int x0 = std::clamp(static_cast<int>(std::floor(a[0])), 0, width);
-    const int x1 = std::clamp(static_cast<int>(std::ceil(b[0])), 0, width);
-    const int y0 = std::clamp(static_cast<int>(std::floor(a[1])), 0, height);
-    const int y1 = std::clamp(static_cast<int>(std::ceil(b[1])), 0, height);
-    list.scissor = {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
-  }
-
-  // --- contacts, weakest first so that chains lie on top
-  const std::size_t nc = s.contacts.size();
-  std::vector<std::uint32_t> order(nc);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const float fa = std::abs(s.contacts[a].force), fb = std::abs(s.contacts[b].force);
-    return fa < fb || (fa == fb && a < b);
-  });
-  list.segments.reserve(nc + nc / 8);
-  const double hw0 = st.min_half_width * mean_radius, hw1 = st.max_half_width * mean_radius;
-  const double floor = st.colormap_floor;
-  for (std::uint32_t k : order) {
-    const SnapshotContact& c = s.contacts[k];
-    const double t = std::min(1.0, std::abs(c.force) / force_scale);
-    const double hw = std::max(hw0 + (hw1 - hw0) * t, 0.5 * unit_per_px);
-    const double bx0 = std::min(c.xi, c.xj) - hw, bx1 = std::max(c.xi, c.xj) + hw;
-    const double by0 = std::min(c.yi, c.yj) - hw, by1 = std::max(c.yi, c.yj) + hw;
-    for_images(bx0, by0, bx1, by1, [&](double sx, double sy) {
-      list.segments.push_back({static_cast<float>(c.xi + sx), static_cast<float>(c.yi + sy),
-                               static_cast<float>(c.xj + sx), static_cast<float>(c.yj + sy),
-                               static_cast<float>(floor + (1.0 - floor) * t), static_cast<float>(hw)});
-    });
-  }
-  stats.contacts = list.segments.size();
-
-  // --- marks: the picked grain, and the picked contact as a row of dots
-  auto mark = [&](double x, double y, double r, std::uint8_t alpha) {
-    for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
-      DiskInstance d{static_cast<float>(x + sx), static_cast<float>(y + sy), static_cast<float>(r), {}};
-      put_rgba(d.rgba, st.highlight, alpha);
-      list.marks.push_back(d);
-    });
-  };
-  if (o.highlight_grain >= 0 && o.highlight_grain < n)
-    mark(s.x[o.highlight_grain], s.y[o.highlight_grain], s.radius[o.highlight_grain], 90);
-  if (o.highlight_contact)
-    for (const SnapshotContact& c : s.contacts)
-      if (c.i == o.highlight_contact->first && c.j == o.highlight_contact->second)
-        for (int q = 0; q <= 8; ++q)
-          mark(c.xi + (c.xj - c.xi) * q / 8.0, c.yi + (c.yj - c.yi) * q / 8.0, 1.2 * hw1, 160);
-
-  // --- overlay, in pixels: the cell's outline, the colour bar, the text
-  const double k = L.font_scale;
-  {
-    // Around the cell and its walls (L.cell_*): the lines cross no grain centre.
-    const auto a = v.to_pixel(L.cell_x0, L.cell_y0);
-    const auto b = v.to_pixel(L.cell_x1, L.cell_y1);
-    const double t = k;  // line thickness
-    const std::uint8_t alpha = 150;
-    paint.rect(a[0] - t / 2, a[1] - t / 2, b[0] + t / 2, a[1] + t / 2, st.outline, alpha);
-    paint.rect(a[0] - t / 2, b[1] - t / 2, b[0] + t / 2, b[1] + t / 2, st.outline, alpha);
-    paint.rect(a[0] - t / 2, a[1] + t / 2, a[0] + t / 2, b[1] - t / 2, st.outline, alpha);
-    paint.rect(b[0] - t / 2, a[1] + t / 2, b[0] + t / 2, b[1] - t / 2, st.outline, alpha);
-  }
-  if (o.colour_bar && L.colour_bar.height() > 2) {
-    const PixelRect& bar = L.colour_bar;
-    const double line = font.line_height();
-    // The part of the map the contacts use (Style::colormap_floor up).
-    const int first = static_cast<int>(std::lround(floor * (Colormap::kEntries - 1)));
-    const int entries = Colormap::kEntries - first;
-    for (int i = 0; i < entries; ++i) {
-      const double y0 = bar.y0 + bar.height() * i / entries;
-      const double y1 = bar.y0 + bar.height() * (i + 1) / entries;
-      paint.rect(bar.x0, y0, bar.x1, y1, cmap.entries()[first + i]);
-    }
-    // Ticks at nice values, and one at the scale itself (the top of the bar).
-    const double step = tick_step(force_scale);
-    std::vector<std::pair<double, std::string>> ticks;
-    for (int i = 0; i * step <= force_scale * (1 + 1e-9); ++i) ticks.emplace_back(i * step, tick_label(i * step, step));
-    const double px_per_force = bar.height() / force_scale;
-    if (!ticks.empty() && (force_scale - ticks.back().first) * px_per_force < 1.1 * line) ticks.pop_back();
-    char top_label[32];
-    std::snprintf(top_label, sizeof top_label, "%.3g", force_scale);
-    ticks.emplace_back(force_scale, top_label);
-    for (const auto& [value, label] : ticks) {
-      const double y = std::round(bar.y0 + value * px_per_force);
-      // A notch across the bar, and the label clear of it (a dash beside a number reads as a minus).
-      if (y - bar.y0 > 2 * k && bar.y1 - y > 2 * k)  // the ends need none
-        paint.rect(bar.x0, y - std::floor(k / 2), bar.x1, y - std::floor(k / 2) + k, st.background, 200);
-      paint.text(label, bar.x1 + 5 * k, y + std::round(0.5 * line), st.text);
-    }
-    std::string title = "|F|";
-    if (o.force_scale.mode == ForceScale::Mode::Percentile) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, " (p%g)", o.force_scale.value);
-      title += buf;
-    }
-    paint.text(title, bar.x0, bar.y1 + 2.0 * line, st.text);
-  }
-  if (o.text && L.text_band.height() > 0) {
-    const double line = font.line_height();
-    const double top = L.text_band.y1;
-    double top_line = top;
-    for (const std::string& text_line : L.text_lines) {
-      paint.text(text_line, L.text_band.x0, top_line, st.text);
-      top_line -= std::round(line * 1.3);
-    }
-    if (o.color_by != ColorBy::None) {
-      const double top2 = top_line;
-      const double sw = std::round(0.8 * line);  // swatch
-      auto swatch = [&](double x, Rgb8 c) {
-        paint.rect(x, top2 - line + std::round(0.1 * line), x + sw, top2 - line + std::round(0.1 * line) + sw, c);
-        return x + sw + 3 * k;
-      };
-      double x = L.text_band.x0;
-      if (o.color_by == ColorBy::Contacts) {
-        x = paint.text("grains by contact count:  ", x, top2, st.text);
-        for (std::size_t i = 0; i < st.by_contacts.size(); ++i) {
-          x = swatch(x, st.by_contacts[i]);
-          x = paint.text(i + 1 < st.by_contacts.size() ? std::to_string(i) + "  " : std::to_string(i) + "+", x,
-                     top2, st.text);
-        }
-      } else if (o.color_by == ColorBy::Rattlers) {
-        if (s.rattler.empty()) {
-          paint.text("grains by rattler status: not in this snapshot", x, top2, st.text);
-        } else {
-          x = paint.text("grains:  ", x, top2, st.text);
-          x = swatch(x, st.rattler);
-          x = paint.text("rattler (< 3 contacts, removed repeatedly)    ", x, top2, st.text);
-          x = swatch(x, st.non_rattler);
-          paint.text("backbone", x, top2, st.text);
-        }
-      } else {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "grains by |net contact force|, colour map 0 to %.3g (dimmed)",
-                      static_cast<double>(max_force_sum));
-        paint.text(buf, x, top2, st.text);
-      }
-    }
-  }
-  stats.quads = list.background.size() + list.overlay.size();
-  stats.glyphs = list.glyphs.size();
+  list.font_scale = list.layout.font_scale;
+  list.view = view_override ? *view_override : list.layout.view;
+  Builder b(list, s, o, st, font);  // throws std::invalid_argument for a bad colour map name
+  b.transforms();
+  b.cell_background();
+  b.grains();
+  b.scissor();
+  b.contacts();
+  b.marks();
+  b.outline();
+  b.colour_bar();
+  b.text();
+  list.stats.quads = list.background.size() + list.overlay.size();
+  list.stats.glyphs = list.glyphs.size();
   return list;
 }
 

@@ -1,18 +1,11 @@
 #include "granular/error.hpp"
 
-namespace granular {
-namespace {
-std::string join(const std::vector<std::string>& problems) {
-  std::string out;
-  for (const auto& p : problems) {
-    if (!out.empty()) out += '\n';
-    out += p;
-  }
-  return out;
-}
-}  // namespace
+#include <fmt/format.h>
 
+namespace granular {
+
+// One problem a line, in the order found.
 Error::Error(ErrorKind kind, const std::vector<std::string>& problems)
-    : std::runtime_error(join(problems)), kind_(kind) {}
+    : std::runtime_error(fmt::format("{}", fmt::join(problems, "\n"))), kind_(kind) {}
 
 }  // namespace granular

@@ -279,25 +279,24 @@ void World::update_walls() {
 //      sqrt(k_n / m_ij,min) of the stiffest pair, is velocity Verlet's bounded
 //      error with a wide margin: E differs from the conserved shadow energy by
 //      (omega dt)^2 / 4 of the energy in a mode of frequency omega, and the
-//      Conservation tests see |E - E0| / E0 < 0.6 (omega0 dt)^2. The cap, 0.5,
-//      covers the stiffest mode at the largest dt scene validation accepts:
-//      omega_max dt < 2 x 0.4 / 0.79 = 1.0 there (stability_bound), so that
-//      mode's energy error is below a quarter of its energy. With gamma_n > 0, whole
-//      preset sweeps at that dt never see E rise above E_min at all
-//      (bench_stability); undamped runs heat slowly at a large dt (see
-//      scene_builder.cpp's warning), which (a) reports once it is past tol.
+//      Conservation tests hold |E - E0| / E0 below (omega0 dt)^2. The cap, 0.5,
+//      covers the stiffest mode at the largest dt scene validation accepts, where
+//      omega_max dt stays near 1 (stability.hpp), so that mode's energy error is
+//      below a quarter of its energy. Undamped runs heat slowly at a large dt
+//      (build_scene warns; the README's long-run table), which (a) reports once it
+//      is past tol.
 //  (b) E + D > 2 E_ref + floor: the ledger's residual since the move exceeds all
 //      the energy the move left. Just past the damped bound a stiff mode and the
-//      half-step dashpot can settle into a cycle that holds E level within 0.2%
-//      while the dashpot books more than E every few hundred steps, energy the
-//      integrator makes up; (a) alone misses that. The half-step dashpot's error is
-//      a fraction beta dt < 1 of what it dissipates (measured: under 0.1 beta dt
-//      over cycles of compression, bench_stability --long), so a stable run stays
-//      far below.
+//      half-step dashpot can settle into a cycle that holds E level while the
+//      dashpot books more than E every few hundred steps, energy the integrator
+//      makes up; (a) alone misses that. The half-step dashpot's error is a
+//      fraction of beta dt < 1 of what it dissipates (the README's long-run table
+//      gives the residual over cycles of compression), so a stable run stays far
+//      below.
 // The floor, 1e-9 (N + 1), is round-off. The guard's first form allowed twice the
 // total work done since the start; after a sweep that is hundreds of times the
-// energy left in a relaxed packing, and an unstable mode grew that far before it
-// was reported, or never within thousands of steps (bench_stability). A
+// energy left in a relaxed packing, so an unstable mode could grow that far before
+// it was reported (bench_stability reports the guard's lag). A
 // kinetic-energy check per grain could not fire earlier than (a): no grain's E_k
 // exceeds E.
 void World::update_observables() {

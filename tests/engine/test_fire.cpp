@@ -21,19 +21,17 @@
 //  - determinism, slicing, the approach (never FIRE's), and resume from a
 //    checkpoint bit for bit, also mid-minimisation.
 //
-// The error stated for sweeps (measured on the seed preset, radii seeds 1 - 8,
-// threshold 1e-6 both ways, and FIRE at 1e-10): FIRE's nu_c is lower than the
-// dashpot's by 0.016 on average (0.001 - 0.030, FIRE at 1e-10; the spread of
-// either over seeds is about 0.005). A minimiser quenches: it zeroes the
-// velocities at every uphill step, so no kinetic energy is left to compact the
-// packing while it relaxes, and the jamming density depends on the preparation
-// (e.g. Chaudhuri, Berthier & Sastry, PRL 104, 165701, 2010). Part of the gap is
-// the dashpot's own under-relaxation at 1e-6: at 1e-7 its nu_c on seed 1 drops
-// from 0.845 to 0.837 (FIRE: 0.829), and with gamma_n = 1.5 instead of 1 it is
-// 0.827. So a single sweep is held to |d nu_c| <= 0.03 (three grid steps), and,
-// far enough above both nu_c, to |d Z_rattler_free| <= 0.3 and |d P| / P <= 0.35
-// (P grows as a (nu - nu_c), so a shift of nu_c by 0.01 moves P at nu_c + 0.05 by
-// 20%). The same-start test above is the sharp one.
+// The error allowed for sweeps. A minimiser quenches: it zeroes the velocities at
+// every uphill step, so no kinetic energy is left to compact the packing while it
+// relaxes, and the jamming density depends on the preparation (e.g. Chaudhuri,
+// Berthier & Sastry, PRL 104, 165701, 2010): FIRE's nu_c sits below the dashpot's
+// by a few grid steps, by a seed-dependent amount, and the dashpot's own
+// under-relaxation at a kinetic threshold moves its nu_c too. So a single sweep is
+// held to |d nu_c| <= 0.03 (three grid steps), and, far enough above both nu_c,
+// to |d Z_rattler_free| <= 0.3 and |d P| / P <= 0.35 (P grows as a (nu - nu_c),
+// so a shift of nu_c by 0.01 moves P at nu_c + 0.05 by 20%). The same-start test
+// above is the sharp one; the README's run-time-against-error table gives the
+// measured gap over seeds.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -231,7 +231,9 @@ TEST(RestCertificate, RigidityIsNeverLostAfterTheOnset) {
     while (!e.done()) e.advance(1 << 20);
     bool rigid = false;
     for (const Measurement& m : e.rows()) {
-      if (rigid) EXPECT_TRUE(rigid_backbone(m)) << "rigidity lost at nu " << m.nu;
+      if (rigid) {
+        EXPECT_TRUE(rigid_backbone(m)) << "rigidity lost at nu " << m.nu;
+      }
       rigid = rigid || rigid_backbone(m);
     }
     EXPECT_TRUE(rigid) << "the sweep never jammed";

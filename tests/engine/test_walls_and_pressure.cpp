@@ -7,8 +7,8 @@
 //  - Pressure: at rest the force per length on the top wall equals the virial
 //    sigma_yy (the virial area is between the wall rows' centre lines, where the
 //    branch vectors of free-wall contacts end), and equals the bottom wall's. A
-//    finite relaxation threshold leaves a kinetic residue that breaks the balance;
-//    the agreement must improve when the threshold is lowered.
+//    kinetic threshold alone leaves the packing moving, which breaks the balance;
+//    the rest certificate holds it to its tolerance.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,40 +72,6 @@ TEST(Walls, ContainEveryGrainThroughTheSeedSweep) {
   EXPECT_EQ(e.rows().size(), 16u);
   EXPECT_GT(top_moves, 15);
   EXPECT_LT(top_prev, s0.y[s0.size() - 1]);
-}
-
-struct Agreement {
-  double worst_rel_virial = 0.0, worst_rel_walls = 0.0, worst_abs = 0.0;  // over all loaded rows
-  double worst_rel_well_loaded = 0.0;  // rows loaded far above the residue (P > 10 bound)
-  int rows = 0, well_loaded = 0;
-};
-
-// The residue a kinetic energy eps per grain can leave. At rest the wall load
-// balances sigma_yy exactly; a vibration of energy eps per grain has force
-// amplitudes ~ sqrt(2 k_n eps) per grain, and their moments add up at random over
-// N grains across the height H, so the wall pressure and sigma_yy (areas W H) can
-// differ by about sqrt(N) sqrt(2 k_n eps) H / (W H). Allowed: four times that.
-double residue_bound(double eps, int n, double width) { return 4.0 * std::sqrt(2.0 * 1.0 * eps * n) / width; }
-
-Agreement agreement(const std::vector<Measurement>& rows, long long from_grid_index, double eps, int n, double width) {
-  Agreement a;
-  const double bound = residue_bound(eps, n, width);
-  for (const Measurement& m : rows) {
-    if (m.grid_index < from_grid_index || m.pressure_top <= 0.0) continue;
-    ++a.rows;
-    const double d_virial = std::abs(m.pressure_top - m.stress_yy);
-    const double d_walls = std::abs(m.pressure_top - m.pressure_bottom);
-    a.worst_rel_virial = std::max(a.worst_rel_virial, d_virial / m.pressure_top);
-    a.worst_rel_walls = std::max(a.worst_rel_walls, d_walls / m.pressure_top);
-    a.worst_abs = std::max({a.worst_abs, d_virial, d_walls});
-    if (m.pressure_top > 10.0 * bound) {
-      ++a.well_loaded;
-      a.worst_rel_well_loaded = std::max({a.worst_rel_well_loaded, d_virial / m.pressure_top, d_walls / m.pressure_top});
-    }
-    EXPECT_LE(d_virial, bound) << "nu " << m.nu << " threshold " << eps;
-    EXPECT_LE(d_walls, bound) << "nu " << m.nu << " threshold " << eps;
-  }
-  return a;
 }
 
 // The seed preset to nu_end = 0.88, three ways: the seed's literal protocol (the

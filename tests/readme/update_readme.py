@@ -201,6 +201,30 @@ def block_stability(c):
     return "\n".join(lines) + "\n"
 
 
+def block_long_runs(c):
+    path = os.path.join(c.out, "long.csv")
+    factors = ["0.032", "0.05", "0.1", "0.2", "0.4"]
+    cmd = [os.path.join(c.bench, "bench_stability"), "--long", "10000000", "--csv", path]
+    for x in factors:
+        cmd += ["--long-dt", x]
+    sh(cmd)
+    lines = ["| run | Δt / 2√(m_ij,min/k_n) | steps | outcome |", "|---|---|---|---|"]
+    for r in rows(path):
+        steps = int(r["steps"])
+        if r["run"] == "undamped":
+            what = ("stopped as diverged at step %d" % -steps if steps < 0 else
+                    "max \\|E − E0\\|/E0 %s; mean E/E0 − 1 over the first tenth %s, the last %s"
+                    % (r["max_rel_dev"], r["first_tenth_mean_rel"], r["last_tenth_mean_rel"]))
+            name = "γ_n = 0, heated to E_k = 1e-3 a grain"
+        else:
+            what = "ledger residual / gross work %s" % r["final_residual_over_gross_work"]
+            name = "γ_n = %s, cyclic 1%% strain every 2000 steps" % r["gamma_n"]
+        lines.append("| %s | %s | %d | %s |" % (name, r["dt_over_pair_bound"], abs(steps), what))
+    lines += ["", "The seed preset's relaxed state at ν = 0.85; `bench_stability --long 10000000 %s` (%s)."
+              % (" ".join("--long-dt " + x for x in factors), machine())]
+    return "\n".join(lines) + "\n"
+
+
 def block_gui(c):
     path = os.path.join(c.out, "gui.csv")
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_gui.py"), c.build, "2000,10000,100000", path])
@@ -230,7 +254,7 @@ def block_pictures(c):
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
-    "stability": block_stability, "gui": block_gui, "pictures": block_pictures,
+    "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
 }
 
 

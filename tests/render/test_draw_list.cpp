@@ -116,7 +116,9 @@ TEST(DrawList, HighlightsDimmedRattlersAndTheNoteLine) {
   EXPECT_NEAR(l.marks.front().x, 5.0, 1e-5);  // the grain first, then the contact's dots
   EXPECT_GT(l.marks.size(), 5u);
   for (const DiskInstance& d : l.disks)
-    if (std::abs(d.x - 5.0f) < 1e-4f) EXPECT_LT(d.rgba[3], 255) << "the rattler is not dimmed";
+    if (std::abs(d.x - 5.0f) < 1e-4f) {
+      EXPECT_LT(d.rgba[3], 255) << "the rattler is not dimmed";
+    }
   EXPECT_EQ(l.layout.text_lines.size(), plain.layout.text_lines.size() + 1);
   EXPECT_EQ(l.layout.text_lines.back(), o.note);
   EXPECT_GT(l.glyphs.size(), plain.glyphs.size());

@@ -1,6 +1,7 @@
 // FIRE, the fast inertial relaxation engine (Bitzek, Koskinen, Gaehler, Moseler &
 // Gumbsch, Phys. Rev. Lett. 97, 170201, 2006), as the relaxation of the protocol
-// (protocol.relaxation = "fire"; the default "dashpot" is the seed's MD).
+// (protocol.relaxation = "fire", or after the dashpot in the default
+// "dashpot-fire"; "dashpot" alone is the seed's MD).
 //
 // Design note.
 // - What is relaxed. FIRE minimises the springs' energy E_p = 1/2 k_n sum delta^2
@@ -27,13 +28,14 @@
 //   (|u'| <= |u|), so what F2 and F4 take out is a dissipation, booked into the
 //   ledger's E_diss (World::blend_velocities) and the residual stays the
 //   integrator's error.
-// - Parameters: Bitzek et al.'s n_min = 5, f_inc = 1.1, f_dec = 0.5, alpha_start =
-//   0.1, f_alpha = 0.99, and dt_max = 10 dt (FireParameters, protocol.fire.*). With
-//   the default dt = t_col/50 of the smallest pair, dt_max = t_col/5 of that pair:
-//   a third of one pair's Verlet bound 2/omega0 and 0.8 of the scene's stability
-//   bound without a dashpot (scene_builder.hpp, measured in dense packings with a
-//   margin of 1.6). A scene whose dt_max reaches that bound is refused
-//   (Experiment). FIRE restarts (dt, alpha, counters) at every compression.
+// - Parameters: FIRE 2.0's defaults (Guenole et al., Comput. Mater. Sci. 175,
+//   109584, 2020): n_min = 20, f_inc = 1.1, f_dec = 0.5, alpha_start = 0.25,
+//   f_alpha = 0.99, dt_max = 10 dt, dt_min = 0.02 dt (FireParameters,
+//   protocol.fire.*). With the default dt = t_col/50 of the smallest pair, dt_max
+//   = t_col/5 of that pair (0.63 sqrt(m_ij/k_n) undamped), below the scene's stability
+//   bound without a dashpot, 0.8 sqrt(m_ij,min/k_n) (stability.hpp). A dt_max at
+//   or above that bound is capped below it, with a warning (Relaxer).
+//   FIRE restarts (dt, alpha, counters) at every compression.
 // - When it stops is not FIRE's business: the relaxation around it (relaxation.hpp)
 //   decides, with the rest certificate (rest.hpp) or the seed's kinetic criterion.
 // - Checkpoints save FIRE's progress (dt, alpha, counters), so a run resumed in the
