@@ -10,6 +10,8 @@
 // nu_J with Z and the isostatic excess there, and writes the state at nu_J as a
 // configuration CSV (grains.initial_configuration reads it back).
 #include <CLI/CLI.hpp>
+
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,12 +43,6 @@ struct JamArgs {
   std::string out;
   bool quiet = false;
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 int run_jam(const JamArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -80,7 +76,7 @@ int run_jam(const JamArgs& a) {
   Experiment e(start);
   for (const std::string& w : e.warnings()) std::cerr << "granular: warning: " << w << "\n";
   if (!a.quiet)
-    std::cerr << "granular: jam: relaxing '" << settings.name << "' at nu = " << fmt("%.4f", opt.nu_low)
+    std::cerr << "granular: jam: relaxing '" << settings.name << "' at nu = " << fmt::format("{:.4f}", opt.nu_low)
               << " (the packing every trial starts from)\n";
   while (!e.done()) e.advance(4096);
 
@@ -90,9 +86,8 @@ int run_jam(const JamArgs& a) {
     if (a.quiet) continue;
     for (; said < finder.trials().size(); ++said) {
       const JamTrial& t = finder.trials()[said];
-      std::cerr << "granular: jam: nu = " << fmt("%.6f", t.nu) << (t.jammed ? "  jammed  " : "  unjammed")
-                << "  P = " << fmt("%.3g", t.pressure) << "  Z_rf = " << fmt("%.3f", t.z_rattler_free)
-                << "  steps = " << t.steps << "\n";
+      std::cerr << fmt::format("granular: jam: nu = {:.6f}{}  P = {:.3g}  Z_rf = {:.3f}  steps = {}\n", t.nu,
+                               t.jammed ? "  jammed  " : "  unjammed", t.pressure, t.z_rattler_free, t.steps);
     }
   }
   const Measurement& m = finder.at_jamming();
@@ -100,13 +95,10 @@ int run_jam(const JamArgs& a) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool periodic = settings.box.boundary == Boundary::Periodic;
   const double p = periodic ? m.pressure_virial : 0.5 * (m.pressure_top + m.pressure_bottom);
-  char line[768];
-  std::snprintf(line, sizeof line,
-                "nu_J = %.6f (jammed at %.6f, not at %.6f; tolerance %g): Z_rf = %.3f, isostatic_excess = %.0f, P = "
-                "%.3g; %zu relaxations, %lld steps; the state at nu_J is in %s",
-                finder.nu_j(), finder.nu_jammed(), finder.nu_unjammed(), opt.tolerance, m.z_rattler_free,
-                m.isostatic_excess, p, finder.trials().size(), finder.steps(), out.c_str());
-  std::cout << line << "\n";
+  std::cout << fmt::format("nu_J = {:.6f} (jammed at {:.6f}, not at {:.6f}; tolerance {:g}): Z_rf = {:.3f}, "
+                           "isostatic_excess = {:.0f}, P = {:.3g}; {} relaxations, {} steps; the state at nu_J is in {}\n",
+                           finder.nu_j(), finder.nu_jammed(), finder.nu_unjammed(), opt.tolerance, m.z_rattler_free,
+                           m.isostatic_excess, p, finder.trials().size(), finder.steps(), out);
   if (!a.quiet) std::fprintf(stderr, "granular: jam: %.2f s\n", seconds);  // stdout stays the same run to run
   return kExitOk;
 }

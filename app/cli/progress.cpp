@@ -1,5 +1,7 @@
 #include "progress.hpp"
 
+#include <fmt/format.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -31,9 +33,8 @@ void Progress::update(const Experiment& e, long long rows_written, double z, dou
   const double nu = e.nu();
   const long long steps = e.world().steps();
   const bool relaxed = !std::isnan(relaxed_nu);
-  char zbuf[32];
-  if (z >= 0) std::snprintf(zbuf, sizeof zbuf, "%.3f", z);
-  else std::snprintf(zbuf, sizeof zbuf, "-");
+  const std::string zs = z >= 0 ? fmt::format("{:.3f}", z) : "-";
+  const char* zbuf = zs.c_str();
   if (!tty_) {
     if (relaxed && recorded) {
       std::fprintf(stderr, "granular: relaxed  nu = %.4f  Z = %s  rows = %lld  steps = %lld  %.3g steps/s\n",

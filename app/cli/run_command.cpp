@@ -16,6 +16,8 @@
 // Ctrl-C came after K MD steps of this invocation: the checkpoint is written and
 // the exit code is 130. The CLI tests use it to interrupt at a known step.
 #include <signal.h>
+
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -89,11 +91,7 @@ struct RunOptions {
 
 
 
-std::string fixed4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4f", v);
-  return buf;
-}
+std::string fixed4(double v) { return fmt::format("{:.4f}", v); }
 
 // The results CSV: every row flushed as it is written, every write checked.
 class ResultsFile {

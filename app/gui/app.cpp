@@ -1,5 +1,7 @@
 #include "gui/app.hpp"
 
+#include <fmt/format.h>
+
 #define GLFW_INCLUDE_NONE  // GL comes from render/gl_api.hpp (glcorearb)
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -52,8 +54,7 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
     settings_ = load_preset("seed");
   }
   edit_ = settings_;
-  std::snprintf(path_buffer_, sizeof path_buffer_, "%s",
-                std::filesystem::exists(scene_name_) ? scene_name_.c_str() : "my-scene.toml");
+  path_ = std::filesystem::exists(scene_name_) ? scene_name_ : "my-scene.toml";
   lesson_on_ = options.lesson;
   if (lesson_on_) backbone_ = true;
   sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
@@ -176,12 +177,12 @@ void GuiApp::draw_drawing() {
   if (selected_) o.highlight_contact = std::make_pair(selected_->i, selected_->j);
   try {
     const render::View view = current_view();
-    char key[512];
-    std::snprintf(key, sizeof key, "%lld %d %d %.17g %.17g %.17g %s %d %.9g %d %d %d %d %d %d %d %s", frame_->serial, w, h,
-                  view.origin_x, view.origin_y, view.scale, o.colormap.c_str(), static_cast<int>(o.force_scale.mode),
-                  o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
-                  o.highlight_contact ? o.highlight_contact->first : -1, o.highlight_contact ? o.highlight_contact->second : -1,
-                  show_contacts_, show_walls_, o.title.c_str());
+    const std::string key =
+        fmt::format("{} {} {} {:.17g} {:.17g} {:.17g} {} {} {:.9g} {} {} {} {} {} {} {} {}", frame_->serial, w, h,
+                    view.origin_x, view.origin_y, view.scale, o.colormap, static_cast<int>(o.force_scale.mode),
+                    o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
+                    o.highlight_contact ? o.highlight_contact->first : -1,
+                    o.highlight_contact ? o.highlight_contact->second : -1, show_contacts_, show_walls_, o.title);
     if (key != list_key_) {
       Snapshot filtered;
       const Snapshot* s = &frame_->snapshot;
@@ -285,9 +286,8 @@ void GuiApp::draw_annotation() {
     if (g < static_cast<int>(s.x.size())) {
       const ImVec2 a = to_screen(s.x[g], s.y[g]), b = to_screen(st->poke.x, st->poke.y);
       dl->AddLine(a, b, IM_COL32(255, 255, 255, 220), 2.0f);
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "pull %.3g k_n x0", st->poke_force);
-      dl->AddText({b.x + 8, b.y - 8}, IM_COL32(255, 255, 255, 255), buf);
+      dl->AddText({b.x + 8, b.y - 8}, IM_COL32(255, 255, 255, 255),
+                  fmt::format("pull {:.3g} k_n x0", st->poke_force).c_str());
     }
   }
   if (!lesson_on_ || lesson_.annotation().empty()) return;
@@ -382,7 +382,7 @@ void GuiApp::load_named(const std::string& name) {
 // Saving never loses what was there: the old file is kept as .bak, and the new
 // one is written aside and renamed over.
 void GuiApp::save_scene() {
-  const std::string path = path_buffer_;
+  const std::string path = path_;
   const Settings s = status() ? status()->settings : settings_;  // live changes included
   std::error_code ec;
   if (std::filesystem::exists(path, ec))
@@ -512,6 +512,7 @@ void GuiApp::write_state(const std::string& path) const {
   if (const LiveStatus* st = status()) {
     j["running"] = st->running;          // the engine's own word
     j["shown_running"] = shown_running();  // what the Play/Pause button says
+    j["results_columns"] = results_columns_;
     j["done"] = st->done;
     j["message"] = st->message;
     j["steps"] = st->steps;

@@ -69,6 +69,7 @@ class GuiApp {
   void section_scene();
   void section_drawing();
   void section_plots();
+  void section_results();
 
   // actions
   void toggle_play();
@@ -124,7 +125,8 @@ class GuiApp {
   long long pending_serial_ = 0;  // the frame that was newest when it was pressed
   double jam_tolerance_ = 1e-3;
   bool plots_from_nu_j_ = false;
-  char path_buffer_[512] = {};
+  std::string path_;  // the scene file the Scene section loads and saves
+  int results_columns_ = 0;  // columns of the Results table as last drawn (0: closed), for the tests' state
   std::string load_error_, render_error_, notice_;
 
   // Output.

@@ -1,9 +1,10 @@
 #include "gui/controls.hpp"
 
+#include <fmt/format.h>
+
 #include <imgui.h>
 
 #include <algorithm>
-#include <cstdio>
 
 namespace granular::gui {
 
@@ -22,12 +23,11 @@ void LiveControls::draw(const std::vector<LiveValue>& values, const Send& send, 
     auto it = editing_.find(p.key);
     double value = it != editing_.end() ? it->second : v.value;
     const double lo = std::min(v.lo, v.hi), hi = std::max(v.lo, v.hi);
-    char format[48];
-    std::snprintf(format, sizeof format, "%%.4g %s", p.unit);
+    const std::string format = fmt::format("%.4g {}", p.unit);  // ImGui's printf format
     ImGui::SetNextItemWidth(-ImGui::CalcTextSize("relaxation threshold").x - ImGui::GetStyle().ItemInnerSpacing.x);
     ImGuiSliderFlags flags = ImGuiSliderFlags_NoRoundToFormat;
     if (p.kind == LiveKind::Log) flags |= ImGuiSliderFlags_Logarithmic;
-    ImGui::SliderScalar(p.label, ImGuiDataType_Double, &value, &lo, &hi, format, flags);
+    ImGui::SliderScalar(p.label, ImGuiDataType_Double, &value, &lo, &hi, format.c_str(), flags);
     if (note) note(p.key);
     if (ImGui::IsItemActive()) editing_[p.key] = value;
     if (ImGui::IsItemDeactivatedAfterEdit()) {

@@ -1,6 +1,5 @@
 #include "gui/gui_prefs.hpp"
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

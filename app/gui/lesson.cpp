@@ -1,6 +1,7 @@
 #include "gui/lesson.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
+
 
 #include "granular/nu_c.hpp"
 
@@ -19,13 +20,11 @@ void Lesson::update(const LiveStatus& st) {
     return;
   }
   const Measurement& m = st.rows.back();  // the engine holds at this state
-  char buf[384];
-  std::snprintf(buf, sizeof buf,
-                "The packing has just become rigid at nu = %.3f.\n"
-                "Its backbone holds every grain on it with as many contacts as it needs (%lld of %d grains are "
-                "rattlers, drawn faint): Z rattler-free = %.2f, near 4.\nPress Play to compress on.",
-                m.nu, m.rattlers, st.settings.grains.count, m.z_rattler_free);
-  annotation_ = buf;
+  annotation_ = fmt::format(
+      "The packing has just become rigid at nu = {:.3f}.\n"
+      "Its backbone holds every grain on it with as many contacts as it needs ({} of {} grains are rattlers, drawn "
+      "faint): Z rattler-free = {:.2f}, near 4.\nPress Play to compress on.",
+      m.nu, m.rattlers, st.settings.grains.count, m.z_rattler_free);
 }
 
 Chapter Lesson::chapter() const {

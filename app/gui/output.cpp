@@ -1,7 +1,8 @@
 #include "gui/output.hpp"
 
+#include <fmt/chrono.h>
+
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -16,10 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string timestamp() {
-  char buf[32];
-  const std::time_t t = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
+  return fmt::format("{:%Y%m%d-%H%M%S}", fmt::localtime(std::time(nullptr)));
 }
 
 // base + ext, or base-2 + ext, ... : never over an earlier file.
@@ -63,8 +61,7 @@ std::string Recorder::start() {
 }
 
 void Recorder::add(const render::Image& image) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05zu.png", frames_.size());
+  const std::string name = fmt::format("frame_{:05}.png", frames_.size());
   render::write_png((fs::path(folder_) / name).string(), image);
   frames_.push_back(name);
 }

@@ -1,10 +1,13 @@
 // The panel's sections and the status bar (app.hpp).
 #include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "granular/measurement.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/presets.hpp"
 #include "granular/rest.hpp"
@@ -29,12 +32,6 @@ float button_width(const char* label) {
   return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 PlotSpec plot_spec(const char* id, float height, std::string x_title, std::string y_title) {
   PlotSpec p;
   p.id = id;
@@ -46,9 +43,7 @@ PlotSpec plot_spec(const char* id, float height, std::string x_title, std::strin
 
 // The certificate of a recorded state, in one line.
 std::string certificate_line(const Measurement& m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "nu %.4f: ", m.nu);
-  return buf + rest_summary(m);
+  return fmt::format("nu {:.4f}: {}", m.nu, rest_summary(m));
 }
 
 }  // namespace
@@ -67,6 +62,7 @@ void GuiApp::draw_panel() {
   section_scene();
   section_drawing();
   section_plots();
+  section_results();
   ImGui::End();
 }
 
@@ -98,7 +94,7 @@ void GuiApp::section_messages() {
                        st->direction > 0 ? "nu_end reached" : "back at nu_start");
     if (st->direction > 0) {
       const double next = std::min(0.99, nu_end + 0.05);
-      if (ImGui::Button(("Extend to nu = " + fmt("%.2f", next)).c_str())) sim_->post(command::Extend{next});
+      if (ImGui::Button(("Extend to nu = " + fmt::format("{:.2f}", next)).c_str())) sim_->post(command::Extend{next});
       note("extend");
       ImGui::SameLine();
     }
@@ -192,9 +188,9 @@ void GuiApp::section_scene() {
       if (ImGui::Selectable(p.c_str(), p == scene_name_)) load_named(p);
     ImGui::EndCombo();
   }
-  ImGui::InputText("file", path_buffer_, sizeof path_buffer_);
+  ImGui::InputText("file", &path_);
   note("file");
-  if (ImGui::Button("Load")) load_named(path_buffer_);
+  if (ImGui::Button("Load")) load_named(path_);
   note("load");
   ImGui::SameLine();
   if (ImGui::Button("Save")) save_scene();
@@ -261,11 +257,11 @@ void GuiApp::section_plots() {
     const NuCEstimate est = estimate_nu_c(st->rows, NuCOptions{periodic});
     if (est.found) {
       nu_c = est.nu_c;
-      marks.push_back({est.nu_c, "nu_c " + fmt("%.4f", est.nu_c), IM_COL32(240, 200, 60, 230)});
+      marks.push_back({est.nu_c, "nu_c " + fmt::format("{:.4f}", est.nu_c), IM_COL32(240, 200, 60, 230)});
     }
   }
   const double nu_j = st->jam.nu_j;
-  if (!std::isnan(nu_j)) marks.push_back({nu_j, "nu_J " + fmt("%.4f", nu_j), IM_COL32(120, 220, 255, 230)});
+  if (!std::isnan(nu_j)) marks.push_back({nu_j, "nu_J " + fmt::format("{:.4f}", nu_j), IM_COL32(120, 220, 255, 230)});
   if (!std::isnan(nu_j)) ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
   const bool from_j = plots_from_nu_j_ && !std::isnan(nu_j);
 
@@ -336,6 +332,39 @@ void GuiApp::section_plots() {
   line_plot(plot_spec("ledger_plot", 70, "nu (packing fraction)", "ledger residual (k_n x0^2)"), {residual});
 }
 
+// Every recorded state with every column of the results CSV: the one field table
+// (measurement.hpp) that the CSV and the checkpoint read, so nothing is left out.
+void GuiApp::section_results() {
+  results_columns_ = 0;
+  const LiveStatus* st = status();
+  const bool open = ImGui::CollapsingHeader("Results");
+  note("results_header");
+  if (!open || !st) return;
+  const std::vector<MeasurementField>& fields = measurement_fields();
+  ImGui::Text("%zu rows (the results CSV's columns; scroll sideways)", st->rows.size());
+  const ImGuiTableFlags flags = ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg |
+                                ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
+  if (!ImGui::BeginTable("results", static_cast<int>(fields.size()), flags,
+                         {0, 10.0f * ImGui::GetTextLineHeightWithSpacing()}))
+    return;
+  ImGui::TableSetupScrollFreeze(2, 1);  // index and grid_index stay in view
+  for (const MeasurementField& f : fields) ImGui::TableSetupColumn(f.name);
+  ImGui::TableHeadersRow();
+  ImGuiListClipper clipper;
+  clipper.Begin(static_cast<int>(st->rows.size()));
+  while (clipper.Step())
+    for (int r = clipper.DisplayStart; r < clipper.DisplayEnd; ++r) {
+      ImGui::TableNextRow();
+      for (const MeasurementField& f : fields) {
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(field_text(f, st->rows[static_cast<std::size_t>(r)], 6).c_str());
+      }
+    }
+  ImGui::EndTable();
+  note("results");
+  results_columns_ = static_cast<int>(fields.size());
+}
+
 void GuiApp::draw_status_bar() {
   const Rect& r = regions_.status;
   ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
@@ -366,14 +395,14 @@ void GuiApp::draw_status_bar() {
     else ImGui::TextUnformatted(text);
   };
   item(false, st->done ? "finished" : shown_running() ? "running" : "paused");
-  item(false, fmt("nu %.4f", st->nu).c_str());
-  item(watch == Watch::Z, fmt("Z %.3f", s.z).c_str());
-  item(watch == Watch::ZRattlerFree, fmt("Z rattler-free %.3f", s.z_rattler_free).c_str());
-  item(watch == Watch::Pressure, fmt("P %.3g", s.pressure).c_str());
+  item(false, fmt::format("nu {:.4f}", st->nu).c_str());
+  item(watch == Watch::Z, fmt::format("Z {:.3f}", s.z).c_str());
+  item(watch == Watch::ZRattlerFree, fmt::format("Z rattler-free {:.3f}", s.z_rattler_free).c_str());
+  item(watch == Watch::Pressure, fmt::format("P {:.3g}", s.pressure).c_str());
   item(false, (st->phase + (st->direction < 0 ? " (decompressing)" : "")).c_str());
-  item(false, fmt("%.0f fps", fps_).c_str());
-  item(false, fmt("%.3g steps/s", st->steps_per_second).c_str());
-  item(false, fmt("real-time x%.3g", st->real_time_factor).c_str());
+  item(false, fmt::format("{:.0f} fps", fps_).c_str());
+  item(false, fmt::format("{:.3g} steps/s", st->steps_per_second).c_str());
+  item(false, fmt::format("real-time x{:.3g}", st->real_time_factor).c_str());
   if (!st->rows.empty()) {
     const Measurement& m = st->rows.back();
     ImGui::PushStyleColor(ImGuiCol_Text, m.at_rest ? ImVec4(0.75f, 0.75f, 0.8f, 1) : kRed);
@@ -384,9 +413,7 @@ void GuiApp::draw_status_bar() {
     ImGui::TextDisabled("no state at rest recorded yet (%s)", st->phase.c_str());
   }
   if (selected_) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "| contact %d-%d: force %.5g k_n x0", selected_->i, selected_->j, selected_->force);
-    item(false, buf);
+    item(false, fmt::format("| contact {}-{}: force {:.5g} k_n x0", selected_->i, selected_->j, selected_->force).c_str());
   }
   ImGui::End();
 }

@@ -1,8 +1,9 @@
 #include "gui/plots.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace granular::gui {
 namespace {
@@ -12,11 +13,9 @@ constexpr ImU32 kText = IM_COL32(175, 175, 185, 255);
 constexpr ImU32 kGrid = IM_COL32(60, 60, 70, 255);
 
 std::string tick_text(double v, bool log) {
-  char buf[32];
-  if (log) std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(v)));
-  else if (v == 0) std::snprintf(buf, sizeof buf, "0");
-  else std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
+  if (log) return fmt::format("1e{}", std::lround(v));
+  if (v == 0) return "0";
+  return fmt::format("{:.4g}", v);
 }
 
 struct Frame {

@@ -1,6 +1,7 @@
 #include "render/gl_api.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
+
 
 #include "render/render_error.hpp"
 
@@ -36,9 +37,7 @@ GlApi load_gl(GetProcAddress get_proc) {
 void check_gl(const GlApi& gl, const char* where) {
   const GLenum e = gl.GetError();
   if (e == GL_NO_ERROR) return;
-  char msg[256];
-  std::snprintf(msg, sizeof msg, "OpenGL error 0x%04x during %s", static_cast<unsigned>(e), where);
-  throw GraphicsError(msg);
+  throw GraphicsError(fmt::format("OpenGL error 0x{:04x} during {}", static_cast<unsigned>(e), where));
 }
 
 }  // namespace granular::render

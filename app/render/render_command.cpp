@@ -7,6 +7,8 @@
 // observer), so they show exactly the state the CSV row describes.
 #include <CLI/CLI.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -94,41 +96,34 @@ std::vector<double> grid_of(const ProtocolSettings& p) {
 void check_targets(const Settings& s, const std::vector<double>& targets) {
   const ProtocolSettings& p = s.protocol;
   for (double t : targets) {
-    char msg[512];
-    if (p.step_unit == StepUnit::PackingFraction) {
-      const std::vector<double> grid = grid_of(p);
-      double best = 1e300;
-      for (double g : grid) best = std::min(best, std::abs(g - t));
-      if (best <= 0.5 * p.step * (1 + 1e-9)) continue;
-      std::snprintf(msg, sizeof msg,
-                    "--at-nu %.4g is a moment that never comes: this sweep records relaxed states at nu = "
-                    "%.4g, %.4g, ... %.4g (protocol.nu_start = %g, nu_end = %g, step = %g). Choose nu in that "
-                    "range, or widen the sweep, e.g. --set protocol.nu_end=%.4g",
-                    t, grid.front(), grid.size() > 1 ? grid[1] : grid.front(), grid.back(), p.nu_start, p.nu_end,
-                    p.step, t > grid.back() ? t : p.nu_end);
-      if (t < grid.front())
-        std::snprintf(msg, sizeof msg,
-                      "--at-nu %.4g is a moment that never comes: this sweep records relaxed states from nu = "
-                      "%.4g to %.4g (protocol.nu_start = %g, nu_end = %g, step = %g). Choose nu in that range, "
-                      "or start the sweep lower, e.g. --set protocol.nu_start=%.4g",
-                      t, grid.front(), grid.back(), p.nu_start, p.nu_end, p.step, t);
-    } else {
+    if (p.step_unit != StepUnit::PackingFraction) {
       if (t >= p.nu_start - 1e-9 && t <= p.nu_end + 1e-9) continue;
-      std::snprintf(msg, sizeof msg,
-                    "--at-nu %.4g is a moment that never comes: this sweep (wall steps of %g) records relaxed "
-                    "states from nu = %g to nu = %g (protocol.nu_start, protocol.nu_end). Choose nu in that "
-                    "range or change the sweep with --set protocol.nu_start=... / protocol.nu_end=...",
-                    t, p.step, p.nu_start, p.nu_end);
+      throw UsageError(fmt::format(
+          "--at-nu {:.4g} is a moment that never comes: this sweep (wall steps of {:g}) records relaxed states "
+          "from nu = {:g} to nu = {:g} (protocol.nu_start, protocol.nu_end). Choose nu in that range or change the "
+          "sweep with --set protocol.nu_start=... / protocol.nu_end=...",
+          t, p.step, p.nu_start, p.nu_end));
     }
-    throw UsageError(msg);
+    const std::vector<double> grid = grid_of(p);
+    double best = 1e300;
+    for (double g : grid) best = std::min(best, std::abs(g - t));
+    if (best <= 0.5 * p.step * (1 + 1e-9)) continue;
+    if (t < grid.front())
+      throw UsageError(fmt::format(
+          "--at-nu {:.4g} is a moment that never comes: this sweep records relaxed states from nu = {:.4g} to "
+          "{:.4g} (protocol.nu_start = {:g}, nu_end = {:g}, step = {:g}). Choose nu in that range, or start the "
+          "sweep lower, e.g. --set protocol.nu_start={:.4g}",
+          t, grid.front(), grid.back(), p.nu_start, p.nu_end, p.step, t));
+    throw UsageError(fmt::format(
+        "--at-nu {:.4g} is a moment that never comes: this sweep records relaxed states at nu = {:.4g}, {:.4g}, ... "
+        "{:.4g} (protocol.nu_start = {:g}, nu_end = {:g}, step = {:g}). Choose nu in that range, or widen the "
+        "sweep, e.g. --set protocol.nu_end={:.4g}",
+        t, grid.front(), grid.size() > 1 ? grid[1] : grid.front(), grid.back(), p.nu_start, p.nu_end, p.step,
+        t > grid.back() ? t : p.nu_end));
   }
 }
 
-std::string nu_name(double nu) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "nu_%.3f.png", nu);
-  return buf;
-}
+std::string nu_name(double nu) { return fmt::format("nu_{:.3f}.png", nu); }
 
 class Job {
  public:
@@ -247,9 +242,7 @@ int Job::run() {
       const long long steps = exp.world().steps();
       exp.advance(args_.every - steps % args_.every);
       if (exp.world().steps() % args_.every == 0) {
-        char name[64];
-        std::snprintf(name, sizeof name, "step_%09lld.png", exp.world().steps());
-        frame(make_snapshot(exp.world(), snap_options), name, "moving: a step of the sweep, not a state at rest");
+        frame(make_snapshot(exp.world(), snap_options), fmt::format("step_{:09}.png", exp.world().steps()), "moving: a step of the sweep, not a state at rest");
       }
       continue;
     }
@@ -264,9 +257,7 @@ int Job::run() {
         }
         flush_pending(snap.nu, false);
       } else {
-        char name[64];
-        std::snprintf(name, sizeof name, "relaxed_%04lld_nu_%.3f.png", row.index, row.nu);
-        frame(snap, name, rest_summary(row));
+        frame(snap, fmt::format("relaxed_{:04}_nu_{:.3f}.png", row.index, row.nu), rest_summary(row));
       }
     });
   }
@@ -274,9 +265,7 @@ int Job::run() {
   std::string missed;
   for (const Pending& p : pending)
     if (!p.written) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%s%.4g", missed.empty() ? "" : ", ", p.nu);
-      missed += buf;
+      missed += fmt::format("{}{:.4g}", missed.empty() ? "" : ", ", p.nu);
     }
   if (!missed.empty())
     throw UsageError("the sweep ended without a relaxed state within half a step of nu = " + missed +

@@ -2,20 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "granular/error.hpp"
 #include "render/process.hpp"
 
 namespace granular::render {
 
 std::vector<std::string> video_command(const VideoJob& job) {
   if (!job.pattern.empty()) {
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%.6g", 1.0 / job.seconds_per_frame);
-    return {job.ffmpeg, "-y", "-loglevel", "error", "-framerate", rate, "-i",
+    return {job.ffmpeg, "-y", "-loglevel", "error", "-framerate", value_text(1.0 / job.seconds_per_frame), "-i",
             (std::filesystem::path(job.folder) / job.pattern).string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
             "-c:v", "libx264", "-pix_fmt", "yuv420p", job.output};
   }

@@ -1,9 +1,10 @@
 #include "granular/checkpoint.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -403,10 +404,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   const char* payload = bytes.data() + kHeaderBytes;
   const std::uint64_t stored = le64(payload + length), actual = fnv1a64(payload, static_cast<std::size_t>(length));
   if (stored != actual) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the checksum does not match (stored %016llx, computed %016llx)",
-                  static_cast<unsigned long long>(stored), static_cast<unsigned long long>(actual));
-    corrupt(source, buf);
+    corrupt(source, fmt::format("the checksum does not match (stored {:016x}, computed {:016x})", stored, actual));
   }
 
   Checkpoint c;
@@ -474,9 +472,7 @@ std::unique_ptr<Experiment> resume(const Checkpoint& c) {
   auto e = std::make_unique<Experiment>(c.settings, c.state, c.box, c.counters, c.protocol, c.rows);
   const WorldSettings& now = e->world().settings();
   auto differs = [](const char* what, double stored, double derived) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%s = %.17g when the checkpoint was written, %.17g now", what, stored, derived);
-    return std::string(buf);
+    return fmt::format("{} = {:.17g} when the checkpoint was written, {:.17g} now", what, stored, derived);
   };
   std::string problem;
   if (!same_bits(now.dt, c.world.dt)) problem = differs("dt", c.world.dt, now.dt);

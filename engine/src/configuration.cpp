@@ -2,13 +2,14 @@
 // fix), written with %.17g so that a read gives the same bits back.
 #include "granular/configuration.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -294,15 +295,13 @@ ConfigurationFile read_configuration(const std::string& path) {
 
 void write_configuration(std::ostream& out, const State& s) {
   out << "x,y,radius,vx,vy,mass,kind\n";
-  char buf[256];
   const int n = s.size();
   auto at = [](const Eigen::ArrayXd& a, int i) { return i < a.size() ? a[i] : 0.0; };
   for (int i = 0; i < n; ++i) {
     const GrainKind k = static_cast<std::size_t>(i) < s.kind.size() ? s.kind[static_cast<std::size_t>(i)] : GrainKind::Free;
     const char* kind = k == GrainKind::Bottom ? "bottom" : k == GrainKind::Top ? "top" : "free";
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n", at(s.x, i), at(s.y, i),
-                  at(s.radius, i), at(s.vx, i), at(s.vy, i), at(s.mass, i), kind);
-    out << buf;
+    out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", at(s.x, i), at(s.y, i),
+                       at(s.radius, i), at(s.vx, i), at(s.vy, i), at(s.mass, i), kind);
   }
 }
 

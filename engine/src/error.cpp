@@ -8,4 +8,6 @@ namespace granular {
 Error::Error(ErrorKind kind, const std::vector<std::string>& problems)
     : std::runtime_error(fmt::format("{}", fmt::join(problems, "\n"))), kind_(kind) {}
 
+std::string value_text(double v) { return fmt::format("{:.6g}", v); }
+
 }  // namespace granular

@@ -1,7 +1,8 @@
 #include "granular/experiment.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 
 #include "granular/error.hpp"
 #include "granular/live_parameters.hpp"
@@ -44,12 +45,10 @@ void Experiment::init_limits() {
   if (!relaxer_->warning().empty()) warnings_.push_back(relaxer_->warning());
   const long long min_steps = relaxer_->min_steps();
   if (settings_.protocol.max_relax_steps < min_steps) {
-    char msg[384];
-    std::snprintf(msg, sizeof msg,
-                  "protocol.max_relax_steps = %lld can never relax: a state is not called relaxed before "
-                  "the slowest contact's collision time, %lld steps here; use max_relax_steps >= %lld.",
-                  settings_.protocol.max_relax_steps, min_steps, 100 * min_steps);
-    throw Error(ErrorKind::Scene, msg);
+    throw Error(ErrorKind::Scene,
+                fmt::format("protocol.max_relax_steps = {} can never relax: a state is not called relaxed before "
+                            "the slowest contact's collision time, {} steps here; use max_relax_steps >= {}.",
+                            settings_.protocol.max_relax_steps, min_steps, 100 * min_steps));
   }
 }
 
@@ -72,10 +71,11 @@ ProtocolState Experiment::protocol_state() const {
 void Experiment::set_parameter(std::string_view key, double value) {
   const LiveParameter* p = find_live_parameter(key);
   if (!p) {
-    std::string known;
-    for (const LiveParameter& q : live_parameters()) known += (known.empty() ? "" : ", ") + std::string(q.key);
-    throw Error(ErrorKind::Scene, "'" + std::string(key) + "' is not a live parameter; the live ones are " + known +
-                                      " (others need a new scene: Apply and reset)");
+    std::vector<std::string_view> known;
+    for (const LiveParameter& q : live_parameters()) known.push_back(q.key);
+    throw Error(ErrorKind::Scene, fmt::format("'{}' is not a live parameter; the live ones are {} (others need a new "
+                                              "scene: Apply and reset)",
+                                              key, fmt::join(known, ", ")));
   }
   Settings next = settings_;
   if (p->world && next.time.dt == 0.0) next.time.dt = world_->settings().dt;
@@ -116,20 +116,17 @@ std::vector<Measurement> Experiment::advance(long long max_steps, const RelaxedO
     if (relaxer_->step(*world_, p, protocol_.relax_steps)) {
       on_relaxed(out, observer);
     } else if (protocol_.relax_steps >= p.max_relax_steps) {
-      char msg[1024];
       if (p.rest == RestCriterion::Kinetic)
-        std::snprintf(msg, sizeof msg,
-                      "protocol.max_relax_steps = %lld reached at nu = %.6g without relaxing: the mean "
-                      "kinetic energy per grain is %.3g, above protocol.relaxation_threshold = %.3g. "
-                      "Raise max_relax_steps or the threshold, or use contact.gamma_n > 0.",
-                      p.max_relax_steps, nu(), world_->mean_kinetic_energy(), p.relaxation_threshold);
-      else
-        std::snprintf(msg, sizeof msg,
-                      "protocol.max_relax_steps = %lld reached at nu = %.6g without reaching rest: %s. The state "
-                      "is not recorded. Raise max_relax_steps, loosen protocol.force_tolerance, or relax with "
-                      "protocol.relaxation = \"fire\" or \"dashpot-fire\".",
-                      p.max_relax_steps, nu(), relaxer_->residual(*world_, p).c_str());
-      throw Error(ErrorKind::Relaxation, msg);
+        throw Error(ErrorKind::Relaxation,
+                    fmt::format("protocol.max_relax_steps = {} reached at nu = {:.6g} without relaxing: the mean "
+                                "kinetic energy per grain is {:.3g}, above protocol.relaxation_threshold = {:.3g}. "
+                                "Raise max_relax_steps or the threshold, or use contact.gamma_n > 0.",
+                                p.max_relax_steps, nu(), world_->mean_kinetic_energy(), p.relaxation_threshold));
+      throw Error(ErrorKind::Relaxation,
+                  fmt::format("protocol.max_relax_steps = {} reached at nu = {:.6g} without reaching rest: {}. The "
+                              "state is not recorded. Raise max_relax_steps, loosen protocol.force_tolerance, or "
+                              "relax with protocol.relaxation = \"fire\" or \"dashpot-fire\".",
+                              p.max_relax_steps, nu(), relaxer_->residual(*world_, p)));
     }
   }
   return out;

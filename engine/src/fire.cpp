@@ -1,8 +1,9 @@
 #include "granular/fire.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "granular/error.hpp"
 
@@ -11,9 +12,7 @@ namespace granular {
 FireRelaxation::FireRelaxation(const FireParameters& p, double dt) : p_(p) {
   std::vector<std::string> problems = p_.validate();
   if (!(std::isfinite(dt) && dt > 0.0)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "FIRE needs a positive finite time step, got dt = %.6g (check time.dt)", dt);
-    problems.emplace_back(buf);
+    problems.push_back(fmt::format("FIRE needs a positive finite time step, got dt = {:.6g} (check time.dt)", dt));
   }
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
   restart(dt);

@@ -1,41 +1,35 @@
 #include "granular/jamming.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "granular/error.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/observables.hpp"
 
 namespace granular {
-namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<std::string> JamOptions::validate() const {
   std::vector<std::string> p;
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 0.1))
-    p.push_back("--tolerance " + num(tolerance) +
-                ": must be a packing-fraction width in (0, 0.1), the bracket the bisection stops at (e.g. 1e-4)");
+    p.push_back(fmt::format("--tolerance {:.6g}: must be a packing-fraction width in (0, 0.1), the bracket the "
+                            "bisection stops at (e.g. 1e-4)",
+                            tolerance));
   const bool low_ok = std::isfinite(nu_low) && nu_low > 0.0 && nu_low < 1.0;
   const bool high_ok = std::isfinite(nu_high) && nu_high > 0.0 && nu_high < 1.0;
-  if (!low_ok) p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the low end must be a packing fraction in (0, 1)");
-  if (!high_ok) p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the high end must be a packing fraction in (0, 1)");
+  const std::string window = fmt::format("--window {:.6g},{:.6g}", nu_low, nu_high);
+  if (!low_ok) p.push_back(window + ": the low end must be a packing fraction in (0, 1)");
+  if (!high_ok) p.push_back(window + ": the high end must be a packing fraction in (0, 1)");
   if (low_ok && high_ok && !(nu_low < nu_high))
-    p.push_back("--window " + num(nu_low) + "," + num(nu_high) + ": the window is " +
-                (nu_low == nu_high ? "empty" : "inverted") + "; give LOW,HIGH with LOW < HIGH (e.g. --window 0.78,0.90)");
+    p.push_back(fmt::format("{}: the window is {}; give LOW,HIGH with LOW < HIGH (e.g. --window 0.78,0.90)", window,
+                            nu_low == nu_high ? "empty" : "inverted"));
   if (!(std::isfinite(step) && step > 0.0 && step < 0.2))
-    p.push_back("probe step " + num(step) + ": must be in (0, 0.2) (protocol.step)");
+    p.push_back(fmt::format("probe step {:.6g}: must be in (0, 0.2) (protocol.step)", step));
   if (!std::isnan(start_nu) && low_ok && high_ok && !(start_nu >= nu_low && start_nu <= nu_high))
-    p.push_back("--from " + num(start_nu) + ": must lie in the window [" + num(nu_low) + ", " + num(nu_high) +
-                "]; move it or widen --window");
+    p.push_back(fmt::format("--from {:.6g}: must lie in the window [{:.6g}, {:.6g}]; move it or widen --window",
+                            start_nu, nu_low, nu_high));
   return p;
 }
 
@@ -54,9 +48,9 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
   relaxer_ = std::make_unique<Relaxer>(settings_.protocol, stability_, reference_->settings());
   const double start = std::isnan(options_.start_nu) ? reference_nu_ : options_.start_nu;
   if (!(start >= options_.nu_low - 1e-12 && start <= options_.nu_high + 1e-12))
-    throw Error(ErrorKind::Scene, "the packing is at nu = " + num(start) + ", outside the window [" +
-                                      num(options_.nu_low) + ", " + num(options_.nu_high) +
-                                      "]: widen --window or start inside it with --from NU");
+    throw Error(ErrorKind::Scene, fmt::format("the packing is at nu = {:.6g}, outside the window [{:.6g}, {:.6g}]: "
+                                              "widen --window or start inside it with --from NU",
+                                              start, options_.nu_low, options_.nu_high));
   base_ = std::make_unique<World>(*reference_);
   probe_ = std::llround((start - reference_nu_) / options_.step);
   // The lowest grid point inside the window (a scan down ends there).
@@ -93,12 +87,10 @@ bool JammingFinder::advance(long long max_steps) {
     if (relaxer_->step(*trial_, p, trial_steps_)) {
       finish_trial();
     } else if (trial_steps_ >= p.max_relax_steps) {
-      char msg[1024];
-      std::snprintf(msg, sizeof msg,
-                    "jamming finder: protocol.max_relax_steps = %lld reached at nu = %.6g without reaching rest: %s. "
-                    "Raise max_relax_steps or loosen protocol.force_tolerance.",
-                    p.max_relax_steps, trial_nu_, relaxer_->residual(*trial_, p).c_str());
-      throw Error(ErrorKind::Relaxation, msg);
+      throw Error(ErrorKind::Relaxation,
+                  fmt::format("jamming finder: protocol.max_relax_steps = {} reached at nu = {:.6g} without reaching "
+                              "rest: {}. Raise max_relax_steps or loosen protocol.force_tolerance.",
+                              p.max_relax_steps, trial_nu_, relaxer_->residual(*trial_, p)));
     }
   }
   return done_;
@@ -116,9 +108,11 @@ void JammingFinder::finish_trial() {
   const bool at_high = nu >= options_.nu_high - 1e-12;
   const bool at_low = probe_ <= low_index_;
   auto unjammed_at_high = [&] {
-    return Error(ErrorKind::Scene, "jamming finder: the packing is not jammed at nu = " + num(nu) +
-                                       ", the window's high end (no rigid backbone holds a load), so its jamming "
-                                       "point lies above the window: raise --window's high end (or protocol.nu_end)");
+    return Error(ErrorKind::Scene,
+                 fmt::format("jamming finder: the packing is not jammed at nu = {:.6g}, the window's high end (no "
+                             "rigid backbone holds a load), so its jamming point lies above the window: raise "
+                             "--window's high end (or protocol.nu_end)",
+                             nu));
   };
   auto bracketed = [&](std::unique_ptr<World> unjammed_state, long long unjammed_index) {
     // Bracketed on R's grid. From here on trials start from the unjammed state at
@@ -159,11 +153,10 @@ void JammingFinder::finish_trial() {
     }
     if (!unjammed_)
       throw Error(ErrorKind::Scene,
-                  "jamming finder: the packing is still jammed at nu = " + num(grid_point(lowest_jammed_index_)) +
-                      ", the window's low end (P = " + num(pressure) + ", isostatic_excess = " +
-                      num(m.isostatic_excess) +
-                      "), so it cannot be decompressed below its jamming point inside the window: lower --window's "
-                      "low end (or protocol.nu_start)");
+                  fmt::format("jamming finder: the packing is still jammed at nu = {:.6g}, the window's low end "
+                              "(P = {:.6g}, isostatic_excess = {:.6g}), so it cannot be decompressed below its jamming "
+                              "point inside the window: lower --window's low end (or protocol.nu_start)",
+                              grid_point(lowest_jammed_index_), pressure, m.isostatic_excess));
     return bracketed(std::move(unjammed_), lowest_jammed_index_ - 1);
   }
 

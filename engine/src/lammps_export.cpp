@@ -21,10 +21,11 @@
 //  - a data-file density becomes mass through 4/3 pi r^3 (see lammps_exact_density).
 #include "granular/lammps_export.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -39,12 +40,12 @@ namespace {
 
 // The shortest %g text that reads back to the same double (LAMMPS parses with strtod).
 std::string g17(double v) {
-  char buf[40];
+  std::string text;
   for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
+    text = fmt::format("{:.{}g}", v, digits);
+    if (std::strtod(text.c_str(), nullptr) == v) break;
   }
-  return buf;
+  return text;
 }
 
 // LAMMPS's MY_PI, as math_const.h spells it.

@@ -1,5 +1,7 @@
 #include "granular/measurement.hpp"
 
+#include <fmt/format.h>
+
 namespace granular {
 namespace {
 
@@ -43,6 +45,14 @@ const std::vector<MeasurementField>& measurement_fields() {
       integer("direction", &M::direction),
   };
   return fields;
+}
+
+std::string field_text(const MeasurementField& f, const Measurement& m, int digits) {
+  if (f.kind == K::Integer) return fmt::format("{}", m.*f.integer);
+  const double v = f.get(m);
+  if ((f.kind == K::Optional || f.kind == K::Count) && std::isnan(v)) return "";  // does not apply
+  if (f.kind == K::Count) return fmt::format("{:.0f}", v);
+  return fmt::format("{:.{}g}", v, digits);
 }
 
 }  // namespace granular

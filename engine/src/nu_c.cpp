@@ -1,9 +1,9 @@
 #include "granular/nu_c.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 
 namespace granular {
 namespace {
@@ -14,15 +14,6 @@ int decimals_for(double scale) {
   return std::clamp(static_cast<int>(std::ceil(-std::log10(scale) - 1e-9)), 3, 8);
 }
 
-std::string format(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* f, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(buf, sizeof buf, f, ap);
-  va_end(ap);
-  return buf;
-}
 
 }  // namespace
 
@@ -47,8 +38,8 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   r.rows_at_rest = static_cast<int>(rows.size());
   const std::string left_out =
       r.rows_not_at_rest > 0
-          ? format(" (%d of %d states were not at rest and are left out)", r.rows_not_at_rest,
-                   r.rows_not_at_rest + r.rows_at_rest)
+          ? fmt::format(" ({} of {} states were not at rest and are left out)", r.rows_not_at_rest,
+                        r.rows_not_at_rest + r.rows_at_rest)
           : std::string();
   if (rows.empty()) {
     r.summary = input.empty() ? "nu_c not found: no relaxed state was recorded."
@@ -87,9 +78,9 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   for (std::size_t i = (onset < n ? onset : 0); i < n && static_cast<int>(fit.size()) < opt.fit_states; ++i)
     if (row_pressure(rows[i], opt.periodic) > opt.pressure_floor) fit.push_back(&rows[i]);
   if (fit.size() < 2) {
-    r.p_reason = format("%zu state%s at rest %s have P > %g, and a line needs 2", fit.size(),
-                        fit.size() == 1 ? "" : "s", onset < n ? "from the onset on" : "in the sweep",
-                        opt.pressure_floor);
+    r.p_reason = fmt::format("{} state{} at rest {} have P > {:g}, and a line needs 2", fit.size(),
+                             fit.size() == 1 ? "" : "s", onset < n ? "from the onset on" : "in the sweep",
+                             opt.pressure_floor);
   } else {
     double mx = 0, my = 0;
     for (const Measurement* m : fit) mx += m->nu, my += row_pressure(*m, opt.periodic);
@@ -101,12 +92,12 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
       sxy += dx * (row_pressure(*m, opt.periodic) - my);
     }
     if (!(sxx > 0)) {
-      r.p_reason = format("the %zu states above P = %g all have nu = %.4f", fit.size(),
-                          opt.pressure_floor, fit.front()->nu);
+      r.p_reason = fmt::format("the {} states above P = {:g} all have nu = {:.4f}", fit.size(), opt.pressure_floor,
+                               fit.front()->nu);
     } else if (!(sxy > 0)) {
-      r.p_reason = format("over the %zu states from nu = %.4f to %.4f the pressure does not rise "
-                          "with nu (fitted slope %.3g), so they are not the jammed branch P = a (nu - nu_c)",
-                          fit.size(), fit.front()->nu, fit.back()->nu, sxy / sxx);
+      r.p_reason = fmt::format("over the {} states from nu = {:.4f} to {:.4f} the pressure does not rise "
+                               "with nu (fitted slope {:.3g}), so they are not the jammed branch P = a (nu - nu_c)",
+                               fit.size(), fit.front()->nu, fit.back()->nu, sxy / sxx);
     } else {
       r.p_found = true;
       r.p_states = static_cast<int>(fit.size());
@@ -119,14 +110,15 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
   const double last_nu = rows.back().nu;
   if (r.z_found && r.z_bracketed) {
     const int d = decimals_for(r.z_half_width);
-    r.summary = format("nu_c = %.*f +- %.*f (isostatic backbone from nu = %.*f on, Z_rf = %.2f; not at %.*f)", d,
-                       r.z_nu_c, d, r.z_half_width, d, r.z_above, r.z_c, d, r.z_below);
+    r.summary = fmt::format("nu_c = {0:.{4}f} +- {1:.{4}f} (isostatic backbone from nu = {2:.{4}f} on, Z_rf = {3:.2f}; "
+                            "not at {5:.{4}f})",
+                            r.z_nu_c, r.z_half_width, r.z_above, r.z_c, d, r.z_below);
     r.found = true;
     if (r.p_found) {
       r.nu_c = 0.5 * (r.z_nu_c + r.p_nu_c);
       r.uncertainty = std::max(r.z_half_width, 0.5 * std::fabs(r.z_nu_c - r.p_nu_c));
-      r.summary += format("; pressure fit over %d states: nu_c = %.*f; combined: nu_c = %.*f +- %.*f", r.p_states,
-                          d + 1, r.p_nu_c, d + 1, r.nu_c, d + 1, r.uncertainty);
+      r.summary += fmt::format("; pressure fit over {} states: nu_c = {:.{}f}; combined: nu_c = {:.{}f} +- {:.{}f}",
+                               r.p_states, r.p_nu_c, d + 1, r.nu_c, d + 1, r.uncertainty, d + 1);
     } else {
       r.nu_c = r.z_nu_c;
       r.uncertainty = r.z_half_width;
@@ -134,27 +126,27 @@ NuCEstimate estimate_nu_c(const std::vector<Measurement>& input, const NuCOption
     }
   } else if (r.z_found) {
     const int d = decimals_for(rows.size() > 1 ? rows[1].nu - rows[0].nu : 0.0);
-    r.summary = format("nu_c <= %.*f: the first state at rest (nu = %.*f) already has an isostatic backbone, so "
-                       "the onset is not bracketed; start the sweep lower (protocol.nu_start)",
-                       d, r.z_above, d, r.z_above);
+    r.summary = fmt::format("nu_c <= {0:.{1}f}: the first state at rest (nu = {0:.{1}f}) already has an isostatic "
+                            "backbone, so the onset is not bracketed; start the sweep lower (protocol.nu_start)",
+                            r.z_above, d);
     r.found = true;
     r.nu_c = r.z_above;
     r.uncertainty = -1.0;
     if (r.p_found) {
       r.nu_c = std::min(r.p_nu_c, r.z_above);
-      r.summary += format("; pressure fit over %d states: nu_c = %.*f", r.p_states, d + 1, r.p_nu_c);
+      r.summary += fmt::format("; pressure fit over {} states: nu_c = {:.{}f}", r.p_states, r.p_nu_c, d + 1);
     }
   } else if (r.p_found) {
     r.found = true;
     r.nu_c = r.p_nu_c;
     r.uncertainty = -1.0;
-    r.summary = format("nu_c = %.4f from a pressure fit over %d states, but the last state at rest (nu = %.4f) has "
-                       "no isostatic backbone; raise protocol.nu_end to see the onset",
-                       r.p_nu_c, r.p_states, last_nu);
+    r.summary = fmt::format("nu_c = {:.4f} from a pressure fit over {} states, but the last state at rest (nu = {:.4f}) "
+                            "has no isostatic backbone; raise protocol.nu_end to see the onset",
+                            r.p_nu_c, r.p_states, last_nu);
   } else {
-    r.summary = format("nu_c not found: the last state at rest (nu = %.4f) has no isostatic backbone and %s, so the "
-                       "sweep ended below the transition; raise protocol.nu_end",
-                       last_nu, r.p_reason.c_str());
+    r.summary = fmt::format("nu_c not found: the last state at rest (nu = {:.4f}) has no isostatic backbone and {}, so "
+                            "the sweep ended below the transition; raise protocol.nu_end",
+                            last_nu, r.p_reason);
   }
   r.summary += left_out + ".";
   return r;

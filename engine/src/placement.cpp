@@ -1,8 +1,9 @@
 #include "granular/placement.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 #include <random>
 #include <string>
@@ -75,13 +76,11 @@ void place_grains(State& s, const Box& box, std::uint64_t seed) {
       }
     }
     if (!ok) {
-      char msg[512];
-      std::snprintf(msg, sizeof msg,
-                    "grains.count: could not place grain %d of %d (radius %.4g) without overlap after "
-                    "%d tries (%d placed). Lower grains.placement_packing, lower grains.count or "
-                    "widen box.width.",
-                    placed + 1, n, r, kTries, placed);
-      throw Error(ErrorKind::Scene, msg);
+      throw Error(ErrorKind::Scene,
+                  fmt::format("grains.count: could not place grain {} of {} (radius {:.4g}) without overlap after {} "
+                              "tries ({} placed). Lower grains.placement_packing, lower grains.count or widen "
+                              "box.width.",
+                              placed + 1, n, r, kTries, placed));
     }
     ++placed;
   }

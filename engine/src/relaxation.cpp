@@ -1,8 +1,9 @@
 #include "granular/relaxation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "granular/error.hpp"
 #include "granular/rattlers.hpp"
@@ -30,14 +31,11 @@ Relaxer::Relaxer(const ProtocolSettings& protocol, const StabilityInfo& stabilit
   const double bound = stability_bound(world.law.k_n, 0.0, stability_.m_ij_min);
   fire_dt_cap_ = 0.999 * bound;
   if (!(fire_->dt_max() < bound)) {
-    char msg[512];
-    std::snprintf(msg, sizeof msg,
-                  "protocol.fire.dt_max_factor = %.6g: FIRE's largest step, %.6g x dt = %.6g, would pass the "
-                  "stability bound without the dashpot, %.6g, of the smallest pair; FIRE caps it at %.6g (%.3g dt). "
-                  "Set dt_max_factor below %.6g, or a smaller time.dt, to silence this.",
-                  protocol.fire.dt_max_factor, protocol.fire.dt_max_factor, fire_->dt_max(), bound, fire_dt_cap_,
-                  fire_dt_cap_ / dt, bound / dt);
-    warning_ = msg;
+    warning_ = fmt::format(
+        "protocol.fire.dt_max_factor = {0:.6g}: FIRE's largest step, {0:.6g} x dt = {1:.6g}, would pass the "
+        "stability bound without the dashpot, {2:.6g}, of the smallest pair; FIRE caps it at {3:.6g} ({4:.3g} dt). "
+        "Set dt_max_factor below {5:.6g}, or a smaller time.dt, to silence this.",
+        protocol.fire.dt_max_factor, fire_->dt_max(), bound, fire_dt_cap_, fire_dt_cap_ / dt, bound / dt);
   }
 }
 

@@ -1,10 +1,11 @@
 #include "granular/rest.hpp"
 
+#include <fmt/format.h>
+
 #include "granular/measurement.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 namespace granular {
@@ -77,33 +78,22 @@ RestCertificate certify_rest(const State& s, const Box& box, const std::vector<C
 }
 
 std::string rest_summary(const Measurement& m) {
-  char buf[256];
-  int len = std::snprintf(buf, sizeof buf, "%s: |F|/<f> %.1e (rms %.1e)", m.at_rest ? "at rest" : "NOT at rest",
-                          m.force_balance_max, m.force_balance_rms);
-  if (std::isfinite(m.wall_pressure_mismatch))
-    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", walls %.1e",
-                         m.wall_pressure_mismatch);
-  if (std::isfinite(m.isostatic_excess))
-    std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", isostatic excess %+.0f",
-                  m.isostatic_excess);
-  else
-    std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", no backbone");
-  return buf;
+  std::string out = fmt::format("{}: |F|/<f> {:.1e} (rms {:.1e})", m.at_rest ? "at rest" : "NOT at rest",
+                                m.force_balance_max, m.force_balance_rms);
+  if (std::isfinite(m.wall_pressure_mismatch)) out += fmt::format(", walls {:.1e}", m.wall_pressure_mismatch);
+  if (std::isfinite(m.isostatic_excess)) return out + fmt::format(", isostatic excess {:+.0f}", m.isostatic_excess);
+  return out + ", no backbone";
 }
 
 std::string describe_residual(const RestCertificate& c, const RestTolerance& tolerance) {
-  char buf[512];
-  int len = std::snprintf(buf, sizeof buf,
-                          "max |net force| / <f> = %.3g and rms %.3g on the %s (protocol.force_tolerance = %.3g)",
-                          c.force_balance_max, c.force_balance_rms,
-                          c.backbone > 0 ? "backbone" : "free grains (no backbone)", tolerance.force);
+  std::string out = fmt::format("max |net force| / <f> = {:.3g} and rms {:.3g} on the {} (protocol.force_tolerance = "
+                                "{:.3g})",
+                                c.force_balance_max, c.force_balance_rms,
+                                c.backbone > 0 ? "backbone" : "free grains (no backbone)", tolerance.force);
   if (std::isfinite(c.wall_pressure_mismatch) || std::isinf(c.wall_pressure_mismatch))
-    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len),
-                         ", wall pressures differ by %.3g of their mean", c.wall_pressure_mismatch);
-  std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len),
-                ", mean kinetic energy per grain %.3g (protocol.relaxation_threshold = %.3g)",
-                c.mean_kinetic_energy, tolerance.kinetic);
-  return buf;
+    out += fmt::format(", wall pressures differ by {:.3g} of their mean", c.wall_pressure_mismatch);
+  return out + fmt::format(", mean kinetic energy per grain {:.3g} (protocol.relaxation_threshold = {:.3g})",
+                           c.mean_kinetic_energy, tolerance.kinetic);
 }
 
 }  // namespace granular

@@ -5,12 +5,13 @@
 // line here.
 #include "granular/scene_file.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,12 +27,6 @@ namespace granular {
 namespace {
 
 // ---------------------------------------------------------------- formatting
-
-std::string num6(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // The shortest text that reads back to the same double, always a TOML float.
 std::string toml_float(double v) {
@@ -58,9 +53,7 @@ std::string toml_string(std::string_view s) {
       case '\r': out += "\\r"; break;
       default:
         if (c < 0x20 || c == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(c));
-          out += buf;
+          out += fmt::format("\\u{:04X}", static_cast<unsigned>(c));
         } else {
           out += ch;
         }
@@ -93,7 +86,7 @@ std::string describe(const toml::node& n) {
     return toml_string(v);
   }
   if (auto i = n.as_integer()) return std::to_string(i->get());
-  if (auto f = n.as_floating_point()) return num6(f->get());
+  if (auto f = n.as_floating_point()) return fmt::format("{:.6g}", f->get());
   if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
   if (n.is_array()) return "an array";
   if (n.is_table()) return "a table";
@@ -379,7 +372,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
           return;
         }
         if (d < -9.2e18 || d > 9.2e18) {
-          problems.push_back(where + key + " = " + num6(d) + ": out of range (must be " + k.range + ")");
+          problems.push_back(fmt::format("{}{} = {:.6g}: out of range (must be {})", where, key, d, k.range));
           return;
         }
         v = static_cast<long long>(d);
@@ -406,7 +399,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
       } else if (auto f = n.as_floating_point()) {
         const double d = f->get();
         if (!std::isfinite(d) || d != std::floor(d) || d < 0 || d >= 18446744073709551616.0) {
-          problems.push_back(where + key + " = " + num6(d) + ": " + range);
+          problems.push_back(fmt::format("{}{} = {:.6g}: {}", where, key, d, range));
           return;
         }
         k.u(s) = static_cast<std::uint64_t>(d);

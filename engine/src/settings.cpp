@@ -6,8 +6,9 @@
 #include "granular/settings.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
+
+#include "granular/error.hpp"
 
 namespace granular {
 
@@ -71,14 +72,6 @@ const char* to_string(RestCriterion r) {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string num(long long v) { return std::to_string(v); }
-
 class Checker {
  public:
   explicit Checker(std::vector<std::string>& out) : out_(out) {}
@@ -86,7 +79,7 @@ class Checker {
   // "<key> = <value>: must be <rule> (<fix>)"
   template <class T>
   void fail(const char* key, T value, const std::string& rule, const std::string& fix) {
-    out_.push_back(std::string(key) + " = " + num(value) + ": must be " + rule + " (" + fix + ")");
+    out_.push_back(std::string(key) + " = " + value_text(value) + ": must be " + rule + " (" + fix + ")");
   }
 
   // Finite and > 0. Returns whether the value passed.
@@ -104,13 +97,13 @@ class Checker {
   // Finite, lo < v <= hi.
   bool in_open_closed(const char* key, double v, double lo, double hi, const std::string& fix) {
     if (std::isfinite(v) && v > lo && v <= hi) return true;
-    fail(key, v, "a finite number in (" + num(lo) + ", " + num(hi) + "]", fix);
+    fail(key, v, "a finite number in (" + value_text(lo) + ", " + value_text(hi) + "]", fix);
     return false;
   }
   // Finite, lo < v < hi.
   bool in_open(const char* key, double v, double lo, double hi, const std::string& fix) {
     if (std::isfinite(v) && v > lo && v < hi) return true;
-    fail(key, v, "a finite number in (" + num(lo) + ", " + num(hi) + ")", fix);
+    fail(key, v, "a finite number in (" + value_text(lo) + ", " + value_text(hi) + ")", fix);
     return false;
   }
 
@@ -131,22 +124,22 @@ std::vector<std::string> FireParameters::validate() const {
   const std::string bitzek = "FIRE 2.0 (Guenole et al. 2020) uses ";
   if (n_min < 0)
     c.fail("protocol.fire.n_min", static_cast<long long>(n_min), "an integer >= 0",
-           bitzek + num(static_cast<long long>(d.n_min)));
+           bitzek + value_text(static_cast<long long>(d.n_min)));
   if (!(std::isfinite(f_inc) && f_inc > 1.0 && f_inc <= 2.0))
     c.fail("protocol.fire.f_inc", f_inc, "a finite number in (1, 2]: the factor dt grows by",
-           bitzek + num(d.f_inc));
+           bitzek + value_text(d.f_inc));
   c.in_open("protocol.fire.f_dec", f_dec, 0.0, 1.0, "the factor dt is cut by after an uphill step; " + bitzek +
-                                                          num(d.f_dec));
+                                                          value_text(d.f_dec));
   c.in_open("protocol.fire.alpha_start", alpha_start, 0.0, 1.0,
-            "the velocity mixing after a reset; " + bitzek + num(d.alpha_start));
+            "the velocity mixing after a reset; " + bitzek + value_text(d.alpha_start));
   c.in_open_closed("protocol.fire.f_alpha", f_alpha, 0.0, 1.0,
-                   "the factor the mixing decays by; " + bitzek + num(d.f_alpha));
+                   "the factor the mixing decays by; " + bitzek + value_text(d.f_alpha));
   if (!(std::isfinite(dt_max_factor) && dt_max_factor >= 1.0))
     c.fail("protocol.fire.dt_max_factor", dt_max_factor, "a finite number >= 1 (dt_max in units of the scene's dt)",
            bitzek + "10; it must also keep dt_max below the stability bound");
   if (!(std::isfinite(dt_min_factor) && dt_min_factor > 0.0 && dt_min_factor <= 1.0))
     c.fail("protocol.fire.dt_min_factor", dt_min_factor,
-           "a finite number in (0, 1] (the smallest FIRE step, in units of the scene's dt)", bitzek + num(d.dt_min_factor));
+           "a finite number in (0, 1] (the smallest FIRE step, in units of the scene's dt)", bitzek + value_text(d.dt_min_factor));
   return problems;
 }
 
@@ -157,52 +150,52 @@ std::vector<std::string> Settings::validate() const {
   const bool walls = box.boundary == Boundary::RoughWalls;
 
   // [box]
-  const bool width_ok = c.positive("box.width", box.width, "the seed uses " + num(d.box.width));
+  const bool width_ok = c.positive("box.width", box.width, "the seed uses " + value_text(d.box.width));
   const bool spacing_ok = c.positive("box.wall_spacing", box.wall_spacing,
-                                     "the default is one diameter, " + num(d.box.wall_spacing));
+                                     "the default is one diameter, " + value_text(d.box.wall_spacing));
   const bool wall_radius_ok = c.positive("box.wall_radius", box.wall_radius,
-                                         "the seed uses the mean radius, " + num(d.box.wall_radius));
-  c.positive("box.wall_mass", box.wall_mass, "the seed uses the mean mass, " + num(d.box.wall_mass));
+                                         "the seed uses the mean radius, " + value_text(d.box.wall_radius));
+  c.positive("box.wall_mass", box.wall_mass, "the seed uses the mean mass, " + value_text(d.box.wall_mass));
   c.non_negative("box.bulk_margin", box.bulk_margin,
-                 "use 0 to measure nu_bulk up to the walls; the default is " + num(d.box.bulk_margin));
-  c.positive("box.aspect", box.aspect, "height / width of a periodic box; the default is " + num(d.box.aspect));
+                 "use 0 to measure nu_bulk up to the walls; the default is " + value_text(d.box.bulk_margin));
+  c.positive("box.aspect", box.aspect, "height / width of a periodic box; the default is " + value_text(d.box.aspect));
   if (box.boundary != Boundary::RoughWalls && box.boundary != Boundary::Periodic)
     c.add("box.boundary has an unknown value: must be \"walls\" or \"periodic\"");
 
   // [grains]
   if (grains.initial_configuration.empty() && (grains.count < 1 || grains.count > kMaxGrains))
     c.fail("grains.count", static_cast<long long>(grains.count),
-           "an integer in [1, " + num(static_cast<long long>(kMaxGrains)) + "]",
+           "an integer in [1, " + value_text(static_cast<long long>(kMaxGrains)) + "]",
            "or set grains.initial_configuration to a CSV file; the default is " +
-               num(static_cast<long long>(d.grains.count)));
+               value_text(static_cast<long long>(d.grains.count)));
   const auto& r = grains.radii;
-  const bool mean_ok = c.positive("grains.radii.mean", r.mean, "the seed uses " + num(d.grains.radii.mean));
-  c.non_negative("grains.radii.sd", r.sd, "use 0 for equal radii; the seed uses " + num(d.grains.radii.sd));
-  const bool min_ok = c.positive("grains.radii.min", r.min, "the seed uses " + num(d.grains.radii.min));
-  const bool max_ok = c.positive("grains.radii.max", r.max, "the seed uses " + num(d.grains.radii.max));
+  const bool mean_ok = c.positive("grains.radii.mean", r.mean, "the seed uses " + value_text(d.grains.radii.mean));
+  c.non_negative("grains.radii.sd", r.sd, "use 0 for equal radii; the seed uses " + value_text(d.grains.radii.sd));
+  const bool min_ok = c.positive("grains.radii.min", r.min, "the seed uses " + value_text(d.grains.radii.min));
+  const bool max_ok = c.positive("grains.radii.max", r.max, "the seed uses " + value_text(d.grains.radii.max));
   if (mean_ok && min_ok && max_ok) {
     if (r.min > r.mean)
-      c.fail("grains.radii.min", r.min, "<= grains.radii.mean = " + num(r.mean),
+      c.fail("grains.radii.min", r.min, "<= grains.radii.mean = " + value_text(r.mean),
              "lower grains.radii.min or raise grains.radii.mean");
     if (r.max < r.mean)
-      c.fail("grains.radii.max", r.max, ">= grains.radii.mean = " + num(r.mean),
+      c.fail("grains.radii.max", r.max, ">= grains.radii.mean = " + value_text(r.mean),
              "raise grains.radii.max or lower grains.radii.mean");
   }
   c.in_open_closed("grains.placement_packing", grains.placement_packing, 0.0, 0.6,
                    "random placement without overlap gets slow above 0.6; the default is " +
-                       num(d.grains.placement_packing));
+                       value_text(d.grains.placement_packing));
   if (grains.mass_rule != MassRule::Area && grains.mass_rule != MassRule::SeedLinear)
     c.add("grains.mass_rule has an unknown value: must be \"area\" or \"seed-linear\"");
 
   // [contact]
-  c.positive("contact.k_n", contact.k_n, "the seed uses " + num(d.contact.k_n));
+  c.positive("contact.k_n", contact.k_n, "the seed uses " + value_text(d.contact.k_n));
   c.non_negative("contact.gamma_n", contact.gamma_n, "the seed uses 1 and 1.5; 0 means no dissipation");
 
   // [time]
   c.non_negative("time.dt", time.dt, "0 chooses the step from time.dt_fraction; the default is 0");
   c.in_open_closed("time.dt_fraction", time.dt_fraction, 0.0, 0.5,
                    "a fraction of the smallest pair's collision time; the default is " +
-                       num(d.time.dt_fraction));
+                       value_text(d.time.dt_fraction));
   if (time.damping_velocity != DampingVelocity::HalfStep &&
       time.damping_velocity != DampingVelocity::Predicted &&
       time.damping_velocity != DampingVelocity::Corrected)
@@ -213,22 +206,22 @@ std::vector<std::string> Settings::validate() const {
   if (nu_unit) {
     c.in_open("protocol.step", protocol.step, 0.0, 0.2,
               "with protocol.step_unit = \"nu\" the step is a packing-fraction increment; the seed uses " +
-                  num(d.protocol.step));
+                  value_text(d.protocol.step));
   } else {
     c.positive("protocol.step", protocol.step, "a wall displacement in mean diameters, e.g. 0.01");
   }
   const bool start_ok = c.in_open("protocol.nu_start", protocol.nu_start, 0.0, 1.0,
-                                  "a packing fraction; the default is " + num(d.protocol.nu_start));
+                                  "a packing fraction; the default is " + value_text(d.protocol.nu_start));
   const bool end_ok = c.in_open("protocol.nu_end", protocol.nu_end, 0.0, 1.0,
-                                "a packing fraction; the default is " + num(d.protocol.nu_end));
+                                "a packing fraction; the default is " + value_text(d.protocol.nu_end));
   if (start_ok && end_ok && protocol.nu_start > protocol.nu_end)
-    c.fail("protocol.nu_start", protocol.nu_start, "<= protocol.nu_end = " + num(protocol.nu_end),
+    c.fail("protocol.nu_start", protocol.nu_start, "<= protocol.nu_end = " + value_text(protocol.nu_end),
            "swap them: the protocol compresses from nu_start up to nu_end");
   c.positive("protocol.relaxation_threshold", protocol.relaxation_threshold,
-             "mean kinetic energy per free grain; the seed uses " + num(d.protocol.relaxation_threshold));
+             "mean kinetic energy per free grain; the seed uses " + value_text(d.protocol.relaxation_threshold));
   if (protocol.max_relax_steps < 1)
     c.fail("protocol.max_relax_steps", protocol.max_relax_steps, "an integer >= 1",
-           "the default is " + num(d.protocol.max_relax_steps));
+           "the default is " + value_text(d.protocol.max_relax_steps));
   if (protocol.mode != CompressionMode::Jump && protocol.mode != CompressionMode::Affine)
     c.add("protocol.mode has an unknown value: must be \"jump\" or \"affine\"");
   if (protocol.step_unit != StepUnit::PackingFraction && protocol.step_unit != StepUnit::WallDisplacement)
@@ -240,11 +233,11 @@ std::vector<std::string> Settings::validate() const {
     c.add("protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
   c.in_open_closed("protocol.force_tolerance", protocol.force_tolerance, 0.0, 1.0,
                    "the largest |net force| / mean contact force (and wall-pressure mismatch) a state at rest "
-                   "may keep; the default is " + num(d.protocol.force_tolerance) +
+                   "may keep; the default is " + value_text(d.protocol.force_tolerance) +
                        "; protocol.rest = \"kinetic\" drops the force criterion (the seed's literal protocol)");
   c.in_open_closed("protocol.force_floor", protocol.force_floor, 0.0, 1.0,
                    "the smallest force scale the rest certificate resolves, in k_n x0 (a contact force of an "
-                   "overlap that many diameters); the default is " + num(d.protocol.force_floor));
+                   "overlap that many diameters); the default is " + value_text(d.protocol.force_floor));
   for (auto& p : protocol.fire.validate()) c.add(std::move(p));
   if (box.boundary == Boundary::Periodic && !nu_unit)
     c.add(std::string("protocol.step_unit = \"") + to_string(protocol.step_unit) +
@@ -257,28 +250,28 @@ std::vector<std::string> Settings::validate() const {
   // with each other).
   if (width_ok && max_ok) {
     double range = 2.0 * r.max;
-    std::string range_text = "2 * grains.radii.max = " + num(range);
+    std::string range_text = "2 * grains.radii.max = " + value_text(range);
     if (walls && wall_radius_ok && r.max + box.wall_radius > range) {
       range = r.max + box.wall_radius;
-      range_text = "grains.radii.max + box.wall_radius = " + num(range);
+      range_text = "grains.radii.max + box.wall_radius = " + value_text(range);
     }
     const double needed = 2.0 * range;
     if (!(box.width > needed))
       c.fail("box.width", box.width,
-             "wider than twice the largest interaction range, 2 * (" + range_text + ") = " + num(needed),
-             "set box.width above " + num(needed) + " or lower grains.radii.max");
+             "wider than twice the largest interaction range, 2 * (" + range_text + ") = " + value_text(needed),
+             "set box.width above " + value_text(needed) + " or lower grains.radii.max");
   }
   if (walls && width_ok && spacing_ok && box.width < box.wall_spacing)
-    c.fail("box.width", box.width, ">= box.wall_spacing = " + num(box.wall_spacing) + " for rough walls",
-           "set box.width to at least " + num(box.wall_spacing) + " or lower box.wall_spacing");
+    c.fail("box.width", box.width, ">= box.wall_spacing = " + value_text(box.wall_spacing) + " for rough walls",
+           "set box.width to at least " + value_text(box.wall_spacing) + " or lower box.wall_spacing");
   // A grain narrower than the gap between two wall particles falls through the wall.
   if (walls && spacing_ok && wall_radius_ok && min_ok) {
     const double gap = box.wall_spacing - 2.0 * box.wall_radius;
     if (gap >= 2.0 * r.min)
       c.fail("box.wall_spacing", box.wall_spacing,
-             "below 2 * (box.wall_radius + grains.radii.min) = " + num(2.0 * (box.wall_radius + r.min)) +
+             "below 2 * (box.wall_radius + grains.radii.min) = " + value_text(2.0 * (box.wall_radius + r.min)) +
                  ", or the smallest grains fall through the gaps in the wall",
-             "the default is one diameter, " + num(d.box.wall_spacing));
+             "the default is one diameter, " + value_text(d.box.wall_spacing));
   }
 
   return problems;

@@ -1,9 +1,10 @@
 #include "granular/simulation_thread.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "granular/error.hpp"
 #include "granular/nu_c.hpp"
@@ -221,10 +222,10 @@ void SimulationThread::advance_jamming(long long steps) {
     if (!finished) return;
     j.nu_j = jam_->nu_j();
     j.at_jamming = jam_->at_jamming();
-    char line[256];
-    std::snprintf(line, sizeof line, "nu_J = %.5f (not jammed at %.5f): Z_rf = %.3f, isostatic_excess = %.0f; %d relaxations",
-                  j.nu_j, j.nu_unjammed, j.at_jamming.z_rattler_free, j.at_jamming.isostatic_excess, j.trials);
-    j.result = line;
+    j.result = fmt::format("nu_J = {:.5f} (not jammed at {:.5f}): Z_rf = {:.3f}, isostatic_excess = {:.0f}; {} "
+                           "relaxations",
+                           j.nu_j, j.nu_unjammed, j.at_jamming.z_rattler_free, j.at_jamming.isostatic_excess,
+                           j.trials);
   } catch (const Error& e) {
     j.result = std::string("jamming finder stopped: ") + e.what();
   }

@@ -1,8 +1,9 @@
 #include "granular/stability.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "granular/contact_law.hpp"
 
@@ -45,21 +46,17 @@ StabilityInfo stability_info(double m_ij_min, double m_ij_max, double k_n, doubl
 
 std::string stability_problem(const StabilityInfo& st, double gamma_n, DampingVelocity damping) {
   if (st.dt < st.dt_max) return "";
-  char buf[1024];
-  int len = std::snprintf(
-      buf, sizeof buf,
-      "time.dt = %.6g cannot be stable: with contact.gamma_n = %.6g and time.damping_velocity = \"%s\", "
-      "the stability bound is dt < %.6g. It comes from the smallest pair (reduced mass %.6g; one isolated pair "
-      "needs dt < 2 sqrt(m_ij/k_n) = %.6g) with a margin below where dense packings were measured to break "
-      "(bench_stability; README, Stability): use time.dt <= %.4g (time.dt_fraction <= %.3g%s)",
+  std::string out = fmt::format(
+      "time.dt = {:.6g} cannot be stable: with contact.gamma_n = {:.6g} and time.damping_velocity = \"{}\", "
+      "the stability bound is dt < {:.6g}. It comes from the smallest pair (reduced mass {:.6g}; one isolated pair "
+      "needs dt < 2 sqrt(m_ij/k_n) = {:.6g}) with a margin below where dense packings were measured to break "
+      "(bench_stability; README, Stability): use time.dt <= {:.4g} (time.dt_fraction <= {:.3g}{})",
       st.dt, gamma_n, to_string(damping), st.dt_max, st.m_ij_min, st.pair_bound, 0.999 * st.dt_max,
       0.999 * st.dt_max / st.t_col_smallest,
       0.02 * st.t_col_smallest < st.dt_max ? "; the default 0.02 resolves collisions well" : "");
-  if (st.gamma_max > 0.0 && gamma_n > st.gamma_max && len > 0 && len < static_cast<int>(sizeof buf))
-    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", or contact.gamma_n <= %.4g at this dt",
-                         0.999 * st.gamma_max);
-  if (len > 0 && len < static_cast<int>(sizeof buf)) std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ".");
-  return buf;
+  if (st.gamma_max > 0.0 && gamma_n > st.gamma_max)
+    out += fmt::format(", or contact.gamma_n <= {:.4g} at this dt", 0.999 * st.gamma_max);
+  return out + ".";
 }
 
 }  // namespace granular

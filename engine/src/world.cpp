@@ -1,9 +1,10 @@
 #include "granular/world.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "granular/error.hpp"
@@ -164,12 +165,10 @@ double World::poke_force() const {
 void World::set_poke(const Poke& p) {
   if (p.grain >= s_.n_free || (p.grain >= 0 && !(std::isfinite(p.stiffness) && p.stiffness >= 0.0 &&
                                                   std::isfinite(p.x) && std::isfinite(p.y)))) {
-    char msg[256];
-    std::snprintf(msg, sizeof msg,
-                  "poke: grain %d with stiffness %.3g at (%.3g, %.3g) refused: only free grains (0 to %d) can be "
-                  "pulled, by a finite stiffness >= 0 towards a finite point",
-                  p.grain, p.stiffness, p.x, p.y, s_.n_free - 1);
-    throw Error(ErrorKind::Scene, msg);
+    throw Error(ErrorKind::Scene,
+                fmt::format("poke: grain {} with stiffness {:.3g} at ({:.3g}, {:.3g}) refused: only free grains (0 to "
+                            "{}) can be pulled, by a finite stiffness >= 0 towards a finite point",
+                            p.grain, p.stiffness, p.x, p.y, s_.n_free - 1));
   }
   // Take the old spring's force off, put the new one on, and book the energy change
   // (at fixed positions) as work done on the grains.
@@ -239,15 +238,13 @@ void World::update_walls() {
   auto check = [&](int i) {
     if (!(s_.y[i] < yb) && !(s_.y[i] > yt)) return;
     const bool top = s_.y[i] > yt;
-    char what[512];
-    int len = std::snprintf(what, sizeof what, "went through the %s wall (y = %.6g, past the centre line of its row at %.6g)",
-                            top ? "top" : "bottom", s_.y[i], top ? yt : yb);
-    if (guard_.last_jump_step >= 0 && guard_.last_jump > 0.0 && len > 0 && len < static_cast<int>(sizeof what))
-      std::snprintf(what + len, sizeof what - len,
-                    "; the top wall moved down by %.4g (%.3g of the smallest grain's radius) before step %lld: "
-                    "if that is the cause, use a smaller protocol.step or protocol.mode = \"affine\"",
-                    guard_.last_jump, guard_.last_jump / s_.radius.head(s_.n_free).minCoeff(),
-                    guard_.last_jump_step + 1);
+    std::string what = fmt::format("went through the {} wall (y = {:.6g}, past the centre line of its row at {:.6g})",
+                                   top ? "top" : "bottom", s_.y[i], top ? yt : yb);
+    if (guard_.last_jump_step >= 0 && guard_.last_jump > 0.0)
+      what += fmt::format("; the top wall moved down by {:.4g} ({:.3g} of the smallest grain's radius) before step "
+                          "{}: if that is the cause, use a smaller protocol.step or protocol.mode = \"affine\"",
+                          guard_.last_jump, guard_.last_jump / s_.radius.head(s_.n_free).minCoeff(),
+                          guard_.last_jump_step + 1);
     diverged(what, i);
   };
   const int n = s_.n_free;
@@ -345,20 +342,18 @@ void World::update_observables() {
       const double v2 = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
       if (v2 > vmax) vmax = v2, fastest = i;
     }
-    char what[512];
     if (rising)
-      std::snprintf(what, sizeof what,
-                    "is the fastest (|v| = %.3g) while the energy E_k + E_p = %.6g exceeds the energy ledger's "
-                    "budget %.6g, %.3g times the least energy since the last wall move (%.6g; no work was done "
-                    "since, and the dashpots only take energy): runaway energy",
-                    std::sqrt(vmax), e, (1.0 + tol) * guard_.energy_min + floor, 1.0 + tol, guard_.energy_min);
-    else
-      std::snprintf(what, sizeof what,
-                    "is the fastest (|v| = %.3g) while the energy ledger does not balance: E_k + E_p = %.6g plus "
-                    "%.6g dissipated since the last wall move exceeds twice the %.6g the move left (residual "
-                    "%.6g): runaway energy",
-                    std::sqrt(vmax), e, taken, guard_.energy_ref, e + taken - guard_.energy_ref);
-    diverged(what, fastest);
+      diverged(fmt::format("is the fastest (|v| = {:.3g}) while the energy E_k + E_p = {:.6g} exceeds the energy "
+                           "ledger's budget {:.6g}, {:.3g} times the least energy since the last wall move ({:.6g}; "
+                           "no work was done since, and the dashpots only take energy): runaway energy",
+                           std::sqrt(vmax), e, (1.0 + tol) * guard_.energy_min + floor, 1.0 + tol,
+                           guard_.energy_min),
+               fastest);
+    diverged(fmt::format("is the fastest (|v| = {:.3g}) while the energy ledger does not balance: E_k + E_p = {:.6g} "
+                         "plus {:.6g} dissipated since the last wall move exceeds twice the {:.6g} the move left "
+                         "(residual {:.6g}): runaway energy",
+                         std::sqrt(vmax), e, taken, guard_.energy_ref, e + taken - guard_.energy_ref),
+             fastest);
   }
   guard_.energy_min = std::min(guard_.energy_min, e);
 }
@@ -377,21 +372,20 @@ void World::diverged(const std::string& what, int grain) const {
   const double t_col = collision_time(law.k_n, law.gamma_n, m_ij_min);
   const bool dt_ok = std::isfinite(dt) && dt > 0.0;
   const double suggest = dt_ok ? std::min(0.5 * dt, 0.5 * bound) : 0.5 * bound;
-  char step_dt[64] = "";
-  if (step_dt_ != dt) std::snprintf(step_dt, sizeof step_dt, " (this step: %.6g)", step_dt_);
-  char gamma[160] = "";
-  if (law.gamma_n > gamma_max && gamma_max > 0.0)
-    std::snprintf(gamma, sizeof gamma, ", or contact.gamma_n <= %.4g (gamma_n dt = %.3g is past the dashpot's limit)",
-                  0.999 * gamma_max, law.gamma_n * dt);
-  char msg[2048];
-  std::snprintf(msg, sizeof msg,
-                "step %lld (t = %.6g): grain %d %s. The integration is unstable: time.dt = %.6g%s is %s this scene's "
-                "stability bound %.6g (%.3g of it; smallest pair: reduced mass %.4g, t_col = %.4g); try "
-                "time.dt = %.4g (time.dt_fraction = %.3g)%s, or a smaller protocol.step.",
-                steps_ + 1, time_ + step_dt_, grain, what.c_str(), dt, step_dt,
-                !dt_ok ? "not a step for" : dt >= bound ? "above" : "below",
-                bound, dt / bound, m_ij_min, t_col, suggest, suggest / t_col, gamma);
-  throw Error(ErrorKind::Divergence, msg);
+  const std::string step_dt = step_dt_ != dt ? fmt::format(" (this step: {:.6g})", step_dt_) : "";
+  const std::string gamma =
+      law.gamma_n > gamma_max && gamma_max > 0.0
+          ? fmt::format(", or contact.gamma_n <= {:.4g} (gamma_n dt = {:.3g} is past the dashpot's limit)",
+                        0.999 * gamma_max, law.gamma_n * dt)
+          : "";
+  throw Error(ErrorKind::Divergence,
+              fmt::format("step {} (t = {:.6g}): grain {} {}. The integration is unstable: time.dt = {:.6g}{} is {} "
+                          "this scene's stability bound {:.6g} ({:.3g} of it; smallest pair: reduced mass {:.4g}, "
+                          "t_col = {:.4g}); try time.dt = {:.4g} (time.dt_fraction = {:.3g}){}, or a smaller "
+                          "protocol.step.",
+                          steps_ + 1, time_ + step_dt_, grain, what, dt, step_dt,
+                          !dt_ok ? "not a step for" : dt >= bound ? "above" : "below", bound, dt / bound, m_ij_min,
+                          t_col, suggest, suggest / t_col, gamma));
 }
 
 void World::blend_velocities(double a, double b) {

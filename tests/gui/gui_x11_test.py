@@ -114,8 +114,8 @@ class Session:
         self.xdo("mousemove", "--window", self.window, str(int(round(x))), str(int(round(y))))
         self.frames(2)  # ImGui sees the pointer there
 
-    def click(self, name=None, at=None, ctrl=False):
-        x, y = at if at else self.widget(name)
+    def click(self, name=None, at=None, ctrl=False, state=None):
+        x, y = at if at else self.widget(name, state)
         self.move(x, y)
         if ctrl:
             self.xdo("keydown", "ctrl")
@@ -318,6 +318,46 @@ def case_files(s):
     check(frames > 10 and abs(counted - frames) <= 1, "MP4 has %d frames, %d recorded" % (counted, frames))
 
 
+def case_results_table(s):
+    """The Results section shows every recorded state with every column of the results CSV."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep to finish")
+    panel = st["regions"]["panel"]
+    s.move(panel[0] + panel[2] / 2, panel[1] + panel[3] / 2)
+    # The section is last in the panel: wheel down until its header is in view.
+    for _ in range(40):
+        s.frames(2)  # the scroll has moved the layout before its positions are read
+        st = s.state()
+        x, y, w, h = st["widgets"]["results_header"]
+        if y >= panel[1] and y + h < panel[1] + panel[3] - 5:
+            break
+        s.xdo("click", "5")
+    check(y + h < panel[1] + panel[3] - 5, "the wheel did not bring the Results header into view: %s" % [x, y, w, h])
+    s.click("results_header", state=st)
+    # The table opens below the fold: a person wheels on until it is drawn.
+    for _ in range(40):
+        s.frames(2)
+        st = s.state()
+        if st["results_columns"] > 0 and "results" in st["widgets"]:
+            x, y, w, h = st["widgets"]["results"]
+            if y + h < panel[1] + panel[3]:
+                break
+        s.xdo("click", "5")
+    check(st["results_columns"] > 0, "the Results table never came into view")
+    shot = s.screenshot()
+    csv_path = os.path.join(s.tmp, "rows.csv")
+    subprocess.run([BINARY, "run", "seed", "--out", csv_path, "--quiet"], check=True, capture_output=True)
+    header = open(csv_path).readline().strip().split(",")
+    check(st["results_columns"] == len(header),
+          "the table has %d columns, the CSV %d" % (st["results_columns"], len(header)))
+    check(st["rows"] == sum(1 for _ in open(csv_path)) - 1, "the GUI recorded %d rows, the CLI run %d"
+          % (st["rows"], sum(1 for _ in open(csv_path)) - 1))
+    x, y, w, h = st["widgets"]["results"]
+    check(h > 50, "the table is not drawn: %s" % st["widgets"]["results"])
+    # Drawn, not only laid out: the table's rows are striped, so its area has more than one colour.
+    colours = len(set(shot.crop((int(x), int(y + 25), int(x + w), int(y + h))).getdata()))
+    check(colours > 3, "the table area is blank (%d colours)" % colours)
+
+
 def case_finished_sweep(s):
     """After nu_end, Play says so and offers to extend or decompress; both work."""
     st = s.wait(lambda st: st.get("done"), 60, "the sweep to finish")
@@ -412,6 +452,7 @@ CASES = {
     "scene_switch_fits_view": ("teaching", ()),
     "files": ("seed", ()),
     "finished_sweep": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.88")),
+    "results_table": ("seed", ()),
     "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "lesson": ("seed", ("--lesson",)),

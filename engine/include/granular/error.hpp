@@ -27,4 +27,9 @@ class Error : public std::runtime_error {
   ErrorKind kind_;
 };
 
+// A number as messages quote it, six significant digits ("0.0215", "1e-06"), for
+// messages built by concatenation; fmt::format's "{:.6g}" is the same text.
+std::string value_text(double v);
+inline std::string value_text(long long v) { return std::to_string(v); }
+
 }  // namespace granular

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace granular {
@@ -48,5 +49,10 @@ struct MeasurementField {
 
 // Every field, in the CSV's column order (README, Outputs).
 const std::vector<MeasurementField>& measurement_fields();
+
+// A field's value as the CSV and the GUI's table show it: "" where it does not
+// apply, a count as a whole number, a real with `digits` significant digits (17,
+// the CSV's, reads back to the same double).
+std::string field_text(const MeasurementField& f, const Measurement& m, int digits = 17);
 
 }  // namespace granular
