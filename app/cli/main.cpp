@@ -27,6 +27,9 @@
 //
 //   7     no display for `granular gui`; no OSMesa / OpenGL 3.3 or no ffmpeg
 //         for `granular render`
+//   8     `granular run` interrupted while the scene was being set up (placing
+//         grains, the first neighbour list): no step had run, so there is no
+//         checkpoint; it answers at once instead of after the setup
 //
 // Every error message starts with "granular: error: " and carries the engine's
 // text, which names the value and the fix.

@@ -65,7 +65,22 @@ static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lo
 // the run and then its process group, so a second SIGINT often follows the first
 // at once: with the default action restored it killed the run mid-save, exit 130
 // and no checkpoint. The loop answers within a slice.
+// While the scene is set up (placing 10^7 grains takes tens of seconds) there is
+// no step to checkpoint and nothing to lose: the handler ends the run at once, with
+// only async-signal-safe calls.
+std::atomic<bool> g_setting_up{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the setup flag must be lock-free");
+
+[[noreturn]] void exit_during_setup() {
+  static const char msg[] =
+      "\ngranular: interrupted while setting up the scene: no step had run, so there is no checkpoint "
+      "(run it again to start over).\n";
+  [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+  _exit(kExitInterruptedSetup);
+}
+
 void on_signal(int sig) {
+  if (g_setting_up.load(std::memory_order_relaxed)) exit_during_setup();
   int none = 0;
   g_signal.compare_exchange_strong(none, sig, std::memory_order_relaxed);
 }
@@ -188,6 +203,10 @@ int run_sweep(const RunOptions& o) {
 
   // ---- the experiment ----
   std::unique_ptr<Experiment> e;
+  if (!o.quiet && !from && settings.grains.initial_configuration.empty() && settings.grains.count >= 100'000)
+    std::cerr << "granular: placing " << settings.grains.count << " grains (Ctrl-C stops at once)\n";
+  g_setting_up.store(true);
+  if (g_signal.load() != 0) exit_during_setup();  // a signal came before the flag was up
   try {
     if (from) {
       e = resume(*from);
@@ -195,9 +214,11 @@ int run_sweep(const RunOptions& o) {
       e = std::make_unique<Experiment>(settings);
     }
   } catch (const Error& err) {
+    g_setting_up.store(false);
     print_error(err.what());
     return err.exit_code();
   }
+  g_setting_up.store(false);
   for (const std::string& w : e->warnings()) std::cerr << "granular: warning: " << w << "\n";
   if (from && !o.quiet)
     std::cerr << "granular: resuming '" << e->settings().name << "' from " << o.resume << " at step "

@@ -3,7 +3,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <toml++/toml.h>
+
+#include "granular/toml_guard.hpp"
 
 namespace granular::gui {
 
@@ -23,7 +27,10 @@ Preferences load_preferences() {
   const std::string dir = config_dir();
   if (dir.empty()) return p;
   try {
-    const toml::table t = toml::parse_file(dir + "/gui.toml");
+    std::ifstream in(dir + "/gui.toml", std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in || deep_key_problem(text, "gui.toml")) return p;  // the defaults, as for a missing file
+    const toml::table t = toml::parse(text);
     p.window_width = t["window_width"].value_or(p.window_width);
     p.window_height = t["window_height"].value_or(p.window_height);
     p.last_scene = t["last_scene"].value_or(p.last_scene);

@@ -161,9 +161,14 @@ void Experiment::on_relaxed(std::vector<Measurement>& out, const RelaxedObserver
 bool Experiment::at_end() const {
   const ProtocolSettings& p = settings_.protocol;
   const bool on_grid = p.step_unit == StepUnit::PackingFraction;
+  // On the grid the last state is the last grid point at or below nu_end (and the
+  // first at or above nu_start going down), never one past it: nu_end = 0.896 with
+  // step 0.01 ends at 0.89. The 1e-6 step of slack absorbs the rounding of
+  // nu_start + k step (0.75 + 15 * 0.01 = 0.9000000000000001 is 0.90).
+  const double slack = 1e-6 * p.step;
   if (protocol_.direction < 0)
-    return on_grid ? nu_of_grid(protocol_.grid_index) <= p.nu_start + 0.5 * p.step : nu() <= p.nu_start;
-  return on_grid ? nu_of_grid(protocol_.grid_index) >= p.nu_end - 0.5 * p.step : nu() >= p.nu_end;
+    return on_grid ? nu_of_grid(protocol_.grid_index - 1) < p.nu_start - slack : nu() <= p.nu_start;
+  return on_grid ? nu_of_grid(protocol_.grid_index + 1) > p.nu_end + slack : nu() >= p.nu_end;
 }
 
 void Experiment::reverse() {

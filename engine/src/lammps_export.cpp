@@ -368,7 +368,8 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
      << ":%.17g),$(c_contact_sum/v_n_free:%.17g)," << pressure_values << "\" append relaxed.granular.csv screen no\n"
      << "label           next\n";
   if (grid) {
-    in << "if              \"$(" << nu_k << " >= v_nu_end-0.5*v_nu_step)\" then \"jump SELF done\"\n"
+    // Experiment::at_end: stop when the next grid point would lie beyond nu_end.
+    in << "if              \"$((v_nu_start+(v_k+1)*v_nu_step) > v_nu_end+1e-6*v_nu_step)\" then \"jump SELF done\"\n"
        << "jump            SELF grid_step\n";
   } else {
     in << "if              \"$(" << nu << " >= v_nu_end)\" then \"jump SELF done\"\n"

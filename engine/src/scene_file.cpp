@@ -4,6 +4,7 @@
 // "did you mean" suggestions and the writer, so a key added to Settings needs one
 // line here.
 #include "granular/scene_file.hpp"
+#include "granular/toml_guard.hpp"
 
 #include <fmt/format.h>
 
@@ -523,7 +524,8 @@ void apply_override(Settings& s, const std::string& o, std::vector<std::string>&
   std::optional<toml::table> parsed;
   try {
     const std::string doc = "v = " + value + "\n";
-    parsed = toml::parse(std::string_view(doc), std::string_view("--set"));
+    if (!deep_key_problem(doc, "--set"))  // a value too deep for the parser is taken as text
+      parsed = toml::parse(std::string_view(doc), std::string_view("--set"));
   } catch (const toml::parse_error&) {
     parsed.reset();
   }
@@ -560,13 +562,17 @@ Settings parse_scene(std::string_view toml_text, const std::string& source_name,
   std::vector<std::string> problems;
 
   std::optional<toml::table> table;
-  try {
-    table = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    problems.push_back(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                       ": TOML syntax error: " + std::string(e.description()) +
-                       " (fix the file at that position; the format is described at https://toml.io)");
+  if (auto deep = deep_key_problem(toml_text, source)) {
+    problems.push_back(*deep);  // the parser would overflow the stack on it (toml_guard.hpp)
+  } else {
+    try {
+      table = toml::parse(toml_text, source);
+    } catch (const toml::parse_error& e) {
+      const auto& b = e.source().begin;
+      problems.push_back(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                         ": TOML syntax error: " + std::string(e.description()) +
+                         " (fix the file at that position; the format is described at https://toml.io)");
+    }
   }
 
   if (table) {

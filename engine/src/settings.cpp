@@ -114,6 +114,8 @@ class Checker {
 };
 
 constexpr int kMaxGrains = 10'000'000;
+constexpr double kMinRadiusAcceptance = 1e-3;  // of the radius draws (below)
+constexpr double kMaxStates = 1e6;             // relaxed states in one sweep (below)
 
 }  // namespace
 
@@ -180,6 +182,19 @@ std::vector<std::string> Settings::validate() const {
     if (r.max < r.mean)
       c.fail("grains.radii.max", r.max, ">= grains.radii.mean = " + value_text(r.mean),
              "raise grains.radii.max or lower grains.radii.mean");
+    // Radii are normal draws redrawn outside [min, max] (radii.cpp): each grain takes
+    // 1 / p draws on average, p the normal's mass inside the range. A range of no
+    // width, or an sd that dwarfs it, would redraw for ever.
+    if (r.sd > 0.0 && std::isfinite(r.sd) && r.min <= r.mean && r.mean <= r.max) {
+      const auto phi = [&](double x) { return 0.5 * std::erfc(-(x - r.mean) / (r.sd * std::sqrt(2.0))); };
+      const double kept = phi(r.max) - phi(r.min);
+      if (!(kept >= kMinRadiusAcceptance))
+        c.add("grains.radii.sd = " + value_text(r.sd) + " with [grains.radii.min, grains.radii.max] = [" +
+              value_text(r.min) + ", " + value_text(r.max) + "]: only a fraction " + value_text(kept) +
+              " of the normal draws falls in the range (at least " + value_text(kMinRadiusAcceptance) +
+              " is needed, or drawing the radii would not end): set grains.radii.sd = 0 for equal radii, lower "
+              "grains.radii.sd or widen [grains.radii.min, grains.radii.max]");
+    }
   }
   c.in_open_closed("grains.placement_packing", grains.placement_packing, 0.0, 0.6,
                    "random placement without overlap gets slow above 0.6; the default is " +
@@ -217,6 +232,47 @@ std::vector<std::string> Settings::validate() const {
   if (start_ok && end_ok && protocol.nu_start > protocol.nu_end)
     c.fail("protocol.nu_start", protocol.nu_start, "<= protocol.nu_end = " + value_text(protocol.nu_end),
            "swap them: the protocol compresses from nu_start up to nu_end");
+  // Each state is a whole relaxation: a sweep of millions of them would not end.
+  if (nu_unit && start_ok && end_ok && protocol.step > 0.0 && protocol.nu_start <= protocol.nu_end) {
+    const double states = std::floor((protocol.nu_end - protocol.nu_start) / protocol.step) + 1.0;
+    if (states > kMaxStates)
+      c.fail("protocol.step", protocol.step,
+             "large enough for at most " + value_text(kMaxStates) + " states from protocol.nu_start to nu_end (this "
+             "step makes " + value_text(states) + ", each a full relaxation)",
+             "use protocol.step >= " + value_text((protocol.nu_end - protocol.nu_start) / (kMaxStates - 1.0)) +
+                 " or narrow [protocol.nu_start, protocol.nu_end]");
+  }
+  // nu_bulk is measured between y_bottom + wall_radius + bulk_margin and its mirror
+  // (observables.cpp): a margin that eats the packing at its densest, nu_end, leaves
+  // no band and a nu_bulk of NaN. The height is estimated as below.
+  if (walls && start_ok && end_ok && std::isfinite(box.bulk_margin) && box.bulk_margin > 0.0 &&
+      grains.initial_configuration.empty() && grains.count >= 1 && box.width > 0.0 && r.mean > 0.0 &&
+      std::isfinite(r.sd)) {
+    const double area = grains.count * std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+    const double height = area / (box.width * protocol.nu_end);
+    if (2.0 * box.bulk_margin >= height)
+      c.fail("box.bulk_margin", box.bulk_margin,
+             "below half the packing's height at protocol.nu_end (about " + value_text(height) +
+                 "), or no bulk is left between the margins to measure nu_bulk in",
+             "use box.bulk_margin < " + value_text(0.5 * height) + "; the default is " +
+                 value_text(d.box.bulk_margin));
+  }
+  // In wall displacements the count is estimated from the grains' expected area
+  // (count pi <r^2>) in a box box.width wide: the gap closes by A/W (1/nu_start -
+  // 1/nu_end), step mean diameters at a time.
+  if (!nu_unit && start_ok && end_ok && protocol.step > 0.0 && std::isfinite(protocol.step) &&
+      grains.initial_configuration.empty() && grains.count >= 1 && box.width > 0.0 && r.mean > 0.0 &&
+      std::isfinite(r.sd) && protocol.nu_start <= protocol.nu_end) {
+    const double area = grains.count * std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+    const double closing = area / box.width * (1.0 / protocol.nu_start - 1.0 / protocol.nu_end);
+    const double states = closing / (protocol.step * 2.0 * r.mean);
+    if (states > kMaxStates)
+      c.fail("protocol.step", protocol.step,
+             "large enough for at most " + value_text(kMaxStates) + " states from protocol.nu_start to nu_end (this "
+             "step makes about " + value_text(states) + ", each a full relaxation)",
+             "use protocol.step >= " + value_text(protocol.step * states / kMaxStates) +
+                 " or narrow [protocol.nu_start, protocol.nu_end]");
+  }
   c.positive("protocol.relaxation_threshold", protocol.relaxation_threshold,
              "mean kinetic energy per free grain; the seed uses " + value_text(d.protocol.relaxation_threshold));
   if (protocol.max_relax_steps < 1)

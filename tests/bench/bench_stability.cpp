@@ -45,6 +45,8 @@
 //
 // Trace (--trace): E, E / E_min, E_k and the dissipated energy each step of one
 // trial, to see how a failure starts.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -530,7 +532,8 @@ int long_runs(long long steps, const std::vector<double>& dt_factors, const std:
       max_dev = std::max(max_dev, std::abs(e - e0) / e0);
       if (k <= tenth) first += e;
       else if (k > steps - tenth) last += e;
-      if (k % tenth == 0) tenths += " " + std::to_string(e / e0 - 1.0).substr(0, 8);
+      // The first 8 characters of the deviation's %f text.
+      if (k % tenth == 0) tenths += fmt::format(" {:.8}", std::to_string(e / e0 - 1.0));
     }
     const double secs = seconds_since(t0);
     first = first / tenth / e0 - 1.0, last = last / tenth / e0 - 1.0;

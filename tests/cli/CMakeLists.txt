@@ -22,6 +22,9 @@ set(GRANULAR_CLI_CASES
   unwritable_out
   stop_and_resume_identical
   sigint_writes_checkpoint
+  sigint_during_setup
+  deep_toml_key
+  sweeps_that_could_not_end
   preset_scene
   toml_scene_and_defaults
   seed_option

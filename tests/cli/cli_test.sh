@@ -244,6 +244,47 @@ case "$CASE" in
     expect_rc 130
     ;;
 
+  sigint_during_setup)
+    # Placing 2 million grains takes seconds with nothing to save yet: Ctrl-C ends
+    # the run at once (exit 8, no checkpoint), not after the placement.
+    "$BIN" run teaching --set grains.count=2000000 --set box.width=2000 --out big.csv >out.txt 2>err.txt &
+    pid=$!
+    for _ in $(seq 100); do grep -q "placing 2000000 grains" err.txt && break; sleep 0.05; done
+    sleep 0.3
+    start=$(date +%s%N)
+    kill -INT $pid
+    wait $pid
+    RC=$?
+    ms=$((($(date +%s%N) - start) / 1000000))
+    sed 's/^/  stderr: /' err.txt >&2
+    expect_rc 8
+    expect_err "interrupted while setting up the scene" "no checkpoint"
+    ((ms < 1000)) || fail "the run took $ms ms to answer Ctrl-C during setup"
+    [[ ! -e big.csv.ckpt ]] || fail "a checkpoint was written although no step had run"
+    ;;
+
+  deep_toml_key)
+    # The TOML reader would overflow its stack on 40,000 key parts (exit 139 before).
+    python3 -c "print('# fine\n' + 'a.' * 40000 + 'a = 1')" >deep.toml
+    g run deep.toml --out d.csv
+    expect_rc 2
+    expect_error_prefix
+    expect_err "deep.toml:2: a key of more than 16 parts"
+    ;;
+
+  sweeps_that_could_not_end)
+    # Radii that no draw can fill, and millions of states: refused, not run for ever.
+    g run seed --set grains.radii.min=0.5 --set grains.radii.max=0.5 --out r.csv
+    expect_rc 2
+    expect_err "grains.radii.sd = 0.1" "set grains.radii.sd = 0 for equal radii"
+    g run seed --set protocol.step=1e-9 --out s.csv
+    expect_rc 2
+    expect_err "protocol.step = 1e-09" "use protocol.step >="
+    g run seed --set box.bulk_margin=100 --out b.csv
+    expect_rc 2
+    expect_err "box.bulk_margin = 100" "use box.bulk_margin <"
+    ;;
+
   # ---- scenes and outputs ----
   preset_scene)
     g run seed-gamma2 "${SHORT[@]}" --out g2.csv

@@ -104,3 +104,18 @@ TEST(Determinism, TwoExperimentsSameRows) {
 }
 
 }  // namespace
+
+// The sweep ends at the last grid point at or below nu_end, never past it (it used
+// to record the nearest one: nu_end = 0.896 recorded 0.90), and a nu_end on the
+// grid is still recorded although nu_start + k step rounds above it.
+TEST(Sweep, LastStateIsTheLastGridPointAtOrBelowNuEnd) {
+  for (const auto& [nu_end, last_k] : {std::pair{0.896, 3LL}, std::pair{0.89, 3LL}, std::pair{0.8999, 3LL},
+                                       std::pair{0.9, 4LL}}) {
+    Experiment e(granular::load_preset(
+        "seed", {"protocol.nu_start=0.86", "protocol.nu_end=" + std::to_string(nu_end), "protocol.rest=kinetic"}));
+    while (!e.done()) e.advance(100000);
+    ASSERT_FALSE(e.rows().empty());
+    EXPECT_EQ(e.rows().back().grid_index, last_k) << "nu_end = " << nu_end;
+    EXPECT_LE(0.86 + 0.01 * static_cast<double>(e.rows().back().grid_index), nu_end + 1e-12);
+  }
+}

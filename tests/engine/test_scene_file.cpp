@@ -14,8 +14,10 @@
 
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
+#include "granular/presets.hpp"
 #include "granular/scene_file.hpp"
 #include "granular/settings.hpp"
+#include "granular/toml_guard.hpp"
 
 using namespace granular;
 namespace fs = std::filesystem;
@@ -497,6 +499,72 @@ TEST(SceneErrors, NeverCrashesOnMangledInput) {
   EXPECT_GT(refused, 0);
 }
 
+// The TOML reader recurses once per key part without a limit: 40,000 parts
+// overflowed the stack (SIGSEGV, nothing printed). The guard refuses such keys by
+// line, wherever a key can stand, and nothing that is not a key's dot counts.
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+void expect_deep_key_refused(const std::string& text, const std::string& where) {
+  try {
+    parse_scene(text, "deep.toml");
+    ADD_FAILURE() << "accepted a key of 40,000 parts at " << where;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Scene);
+    EXPECT_NE(std::string(e.what()).find(where + ": a key of more than 16 parts"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneErrors, KeysDeeperThanTheReaderTakesAreRefusedWithTheirLine) {
+  const std::string deep = repeat("a.", 40000) + "a";
+  expect_deep_key_refused("# a scene\n\n" + deep + " = 1\n", "deep.toml:3");
+  expect_deep_key_refused("[" + deep + "]\n", "deep.toml:1");
+  expect_deep_key_refused("[[" + deep + "]]\n", "deep.toml:1");
+  expect_deep_key_refused("[box]\nx = { " + deep + " = 1 }\n", "deep.toml:2");
+  expect_deep_key_refused(repeat("\"a\" . ", 40000) + "a = 1\n", "deep.toml:1");
+  expect_deep_key_refused("s = \"\"\"\nline.with.dots\n\"\"\"\n" + repeat("1.", 40000) + "1 = 2\n", "deep.toml:4");
+  // Sixteen parts reach the reader (and are an unknown key, not a crash).
+  try {
+    parse_scene(repeat("a.", 15) + "a = 1\n", "ok.toml");
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ok.toml:1: unknown"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneErrors, DotsThatAreNotKeyPartsAreNotCounted) {
+  const std::string many = repeat("x.", 100);
+  std::string floats = "[";
+  for (int i = 0; i < 100; ++i) floats += (i ? ", " : "") + std::to_string(i) + ".5";
+  floats += "]";
+  const std::vector<std::string> texts = {
+      "name = \"" + many + "\"\n",
+      "name = '" + many + "'\n",
+      "# " + many + "\n",
+      "name = '''\n" + many + "\n'''\n",
+      "name = \"\"\"" + many + "\\\"" + many + "\"\"\"\n",
+      "[box]\nwidth = 12.5 # " + many + "\n",
+  };
+  for (const std::string& text : texts) {
+    EXPECT_FALSE(deep_key_problem(text, "t.toml")) << text;
+    EXPECT_NO_THROW(parse_scene(text, "t.toml")) << text;
+  }
+  EXPECT_FALSE(deep_key_problem("v = " + floats + "\nt = 1979-05-27T07:32:00.999Z\n", "t.toml"));
+  EXPECT_FALSE(deep_key_problem(scene_to_toml(Settings{}), "written.toml"));
+  for (const std::string& name : preset_names())
+    EXPECT_FALSE(deep_key_problem(std::string(preset_toml(name)), name)) << name;
+}
+
+TEST(SceneOverride, ValuesTooDeepForTheReaderAreText) {
+  // Nested arrays are bounded by the reader itself; a dotted inline-table key is not,
+  // so the guard keeps it from the reader and the value is taken as text.
+  const Settings s = parse_scene("", "t.toml", {"name={" + repeat("a.", 40000) + "a=1}"});
+  EXPECT_EQ(s.name.substr(0, 3), "{a.");
+}
+
 // ------------------------------------------------------------------ load_scene
 
 TEST(SceneLoad, MissingFileIsAnInputErrorNamingThePath) {
@@ -616,6 +684,58 @@ TEST(SettingsValidate, Grains) {
                  "0.61");
   EXPECT_TRUE(with([](Settings& s) { s.grains.placement_packing = 0.6; }).validate().empty());
   EXPECT_TRUE(with([](Settings& s) { s.grains.radii.sd = 0; }).validate().empty());
+}
+
+// Radii are redrawn outside [min, max]: a range that keeps no draw would redraw for
+// ever (min = max with sd > 0, or an sd that dwarfs the range).
+TEST(SettingsValidate, RadiusRangeThatTheDrawsCannotFillIsRefused) {
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  const auto point = with([](Settings& s) { s.grains.radii.min = s.grains.radii.max = s.grains.radii.mean; });
+  const auto problems = point.validate();
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("grains.radii.sd = 0.1"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("fraction 0 of the normal draws"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("set grains.radii.sd = 0"), std::string::npos) << problems[0];
+  const auto wide = with([](Settings& s) { s.grains.radii.sd = 1e300; }).validate();
+  ASSERT_EQ(wide.size(), 1u);
+  EXPECT_NE(wide[0].find("grains.radii.sd = 1e+300"), std::string::npos) << wide[0];
+  // The same point range with sd = 0 is equal radii, and a range that keeps a
+  // few 1e-3 of the draws is slow but finishes.
+  EXPECT_TRUE(with([](Settings& s) {
+                s.grains.radii.min = s.grains.radii.max = s.grains.radii.mean;
+                s.grains.radii.sd = 0;
+              }).validate().empty());
+  EXPECT_TRUE(with([](Settings& s) {
+                s.grains.radii.min = 0.5;
+                s.grains.radii.max = 0.501;
+                s.grains.radii.sd = 0.1;  // keeps 0.004 of the draws
+              }).validate().empty());
+}
+
+// A sweep of millions of relaxations would not end: refused with the step it needs.
+TEST(SettingsValidate, SweepThatCouldNotEndIsRefused) {
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.protocol.step = 1e-9; }), "protocol.step", "1e-09");
+  EXPECT_TRUE(with([](Settings& s) {  // 0.15 / 1.6e-7 + 1 states: within the limit
+                s.protocol.step = 1.6e-7;
+              }).validate().empty());
+  expect_invalid(with([](Settings& s) {
+                   s.protocol.step_unit = StepUnit::WallDisplacement;
+                   s.protocol.step = 1e-9;
+                 }),
+                 "protocol.step", "1e-09");
+}
+
+// nu_bulk is measured between the margins: a margin that eats the packing at
+// nu_end leaves nothing (nu_bulk = NaN in every row).
+TEST(SettingsValidate, BulkMarginThatLeavesNoBulkIsRefused) {
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.box.bulk_margin = 100; }), "box.bulk_margin", "100");
+  EXPECT_TRUE(with([](Settings& s) { s.box.bulk_margin = 3; }).validate().empty());
+  EXPECT_TRUE(with([](Settings& s) {  // a periodic box has no margins
+                s.box.boundary = Boundary::Periodic;
+                s.box.bulk_margin = 100;
+              }).validate().empty());
 }
 
 TEST(SettingsValidate, ContactAndTime) {
