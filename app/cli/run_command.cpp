@@ -15,6 +15,8 @@
 // Testing aid (hidden from --help): --stop-after-steps K behaves exactly as if
 // Ctrl-C came after K MD steps of this invocation: the checkpoint is written and
 // the exit code is 130. The CLI tests use it to interrupt at a known step.
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 
 #include <fmt/format.h>
@@ -71,7 +73,11 @@ static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lo
 std::atomic<bool> g_setting_up{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the setup flag must be lock-free");
 
+// The results CSV this run created and has not begun (unlinked by the handler).
+const char* volatile g_unbegun_csv = nullptr;
+
 [[noreturn]] void exit_during_setup() {
+  if (const char* p = g_unbegun_csv) ::unlink(p);
   static const char msg[] =
       "\ngranular: interrupted while setting up the scene: no step had run, so there is no checkpoint "
       "(run it again to start over).\n";
@@ -108,30 +114,85 @@ struct RunOptions {
 
 std::string fixed4(double v) { return fmt::format("{:.4f}", v); }
 
-// The results CSV: every row flushed as it is written, every write checked.
+// The results CSV: every row flushed as it is written, every write checked, and
+// only whole rows on disk: a write that fails (a full disk) is cut back to the
+// last whole row. The file is locked (a POSIX write lock, gone with the process
+// however it ends) from before the scene is set up, so a second run given the same
+// CSV is refused at once, naming the first, instead of interleaving rows with it;
+// it is emptied only when the sweep begins.
 class ResultsFile {
  public:
-  explicit ResultsFile(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
-    if (!f_)
+  explicit ResultsFile(const std::string& path) : path_(path) {
+    struct stat before {};
+    created_ = ::stat(path.c_str(), &before) != 0 && errno == ENOENT;
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0)
       throw Error(ErrorKind::Output, "cannot write the results CSV '" + path + "': " + std::strerror(errno) +
                                          ". Choose a writable path with --out CSV.");
+    struct stat st {};
+    regular_ = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);  // not /dev/stdout or a pipe
+    struct flock lock {};
+    lock.l_type = F_WRLCK;
+    lock.l_whence = SEEK_SET;
+    if (regular_ && fcntl(fd, F_SETLK, &lock) != 0) {
+      struct flock holder {};
+      holder.l_type = F_WRLCK;
+      holder.l_whence = SEEK_SET;
+      const bool known = fcntl(fd, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK;
+      ::close(fd);
+      throw Error(ErrorKind::Output,
+                  "the results CSV '" + path + "' is being written by another granular run" +
+                      (known ? " (pid " + std::to_string(holder.l_pid) + ")" : std::string()) +
+                      ": wait for it to end, or choose another path with --out CSV.");
+    }
+    fd_ = fd;
   }
+  // A run that ends before its sweep began leaves no empty file it made.
   ~ResultsFile() {
-    if (f_) std::fclose(f_);
+    if (fd_ >= 0) ::close(fd_);
+    if (created_ && !begun_) ::unlink(path_.c_str());
   }
+  bool created() const { return created_; }
+  const std::string& path() const { return path_; }
   ResultsFile(const ResultsFile&) = delete;
   ResultsFile& operator=(const ResultsFile&) = delete;
+  // Empties the file (whatever an earlier run left there) for this run's rows.
+  void begin() {
+    begun_ = true;
+    if (regular_ && ftruncate(fd_, 0) != 0) fail(errno);
+  }
+  // One row, straight to the file (no stdio buffer that could still hold part of
+  // it when the disk fills).
   void line(const std::string& s) {
-    if (std::fputs(s.c_str(), f_) < 0 || std::fputc('\n', f_) == EOF || std::fflush(f_) != 0)
-      throw Error(ErrorKind::Output, "writing the results CSV '" + path_ + "' failed: " + std::strerror(errno) +
-                                         ". Free some disk space or choose another path with --out CSV.");
+    const std::string text = s + "\n";
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int err = n < 0 ? errno : ENOSPC;
+        if (regular_ && ftruncate(fd_, whole_) == 0) ::lseek(fd_, whole_, SEEK_SET);
+        fail(err);
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    whole_ += static_cast<off_t>(text.size());
     ++lines_;
   }
   long long rows() const { return lines_ > 0 ? lines_ - 1 : 0; }
 
  private:
+  [[noreturn]] void fail(int err) const {
+    throw Error(ErrorKind::Output, "writing the results CSV '" + path_ + "' failed: " + std::strerror(err) +
+                                       "; it keeps the " + std::to_string(rows()) +
+                                       " whole rows written before. Free some disk space or choose another path "
+                                       "with --out CSV.");
+  }
   std::string path_;
-  std::FILE* f_;
+  int fd_ = -1;
+  bool regular_ = false;
+  bool created_ = false, begun_ = false;
+  off_t whole_ = 0;  // bytes of whole lines on disk
   long long lines_ = 0;
 };
 
@@ -201,6 +262,16 @@ int run_sweep(const RunOptions& o) {
     }
   }
 
+  // ---- the results CSV, locked before the setup ----
+  std::optional<ResultsFile> csv;
+  try {
+    csv.emplace(output.csv);
+  } catch (const Error& err) {
+    print_error(err.what());
+    return err.exit_code();
+  }
+  if (csv->created()) g_unbegun_csv = csv->path().c_str();
+
   // ---- the experiment ----
   std::unique_ptr<Experiment> e;
   if (!o.quiet && !from && settings.grains.initial_configuration.empty() && settings.grains.count >= 100'000)
@@ -215,10 +286,12 @@ int run_sweep(const RunOptions& o) {
     }
   } catch (const Error& err) {
     g_setting_up.store(false);
+    g_unbegun_csv = nullptr;
     print_error(err.what());
     return err.exit_code();
   }
   g_setting_up.store(false);
+  g_unbegun_csv = nullptr;
   for (const std::string& w : e->warnings()) std::cerr << "granular: warning: " << w << "\n";
   if (from && !o.quiet)
     std::cerr << "granular: resuming '" << e->settings().name << "' from " << o.resume << " at step "
@@ -226,9 +299,9 @@ int run_sweep(const RunOptions& o) {
 
   // ---- the loop ----
   try {
-    ResultsFile csv(output.csv);
-    csv.line(results_header());
-    for (const Measurement& m : e->rows()) csv.line(results_row(m));  // a resumed run rewrites its rows
+    csv->begin();
+    csv->line(results_header());
+    for (const Measurement& m : e->rows()) csv->line(results_row(m));  // a resumed run rewrites its rows
     Progress progress(!o.quiet, *e);
     double last_z = e->rows().empty() ? -1.0 : e->rows().back().z;
     const long long first_step = e->world().steps();
@@ -245,7 +318,7 @@ int run_sweep(const RunOptions& o) {
                           : sig != 0      ? "interrupted (Ctrl-C)"
                                           : "stopped by --stop-after-steps (as if Ctrl-C)";
         std::cerr << "granular: " << why << " at step " << e->world().steps() << ", nu = " << fixed4(e->nu()) << ".\n"
-                  << "granular: checkpoint written to " << checkpoint_path << "; the " << csv.rows()
+                  << "granular: checkpoint written to " << checkpoint_path << "; the " << csv->rows()
                   << " rows so far are in " << output.csv << ".\n"
                   << "granular: to continue: granular run --resume " << shell_quote(checkpoint_path) << "\n";
         return kExitInterrupted;
@@ -255,7 +328,7 @@ int run_sweep(const RunOptions& o) {
       // Each row goes to the file as it is recorded, so a divergence later in the
       // slice loses none of them.
       const std::vector<Measurement> rows = e->advance(slice, [&](const Measurement& m, const World&) {
-        csv.line(results_row(m));
+        csv->line(results_row(m));
         last_z = m.z;
       });
       // The nu of the last relaxed state: the row's, or during the unrecorded
@@ -264,13 +337,13 @@ int run_sweep(const RunOptions& o) {
       if (!rows.empty()) relaxed_nu = rows.back().nu;
       else if (e->settings().protocol.step_unit == StepUnit::PackingFraction && e->protocol_state().grid_index < 0)
         relaxed_nu = e->nu();
-      progress.update(*e, csv.rows(), last_z, relaxed_nu, !rows.empty());
+      progress.update(*e, csv->rows(), last_z, relaxed_nu, !rows.empty());
     }
     progress.finish();
 
     if (!output.dump.empty()) write_configuration(output.dump, e->world().state());
     if (!o.quiet) {
-      std::cerr << "granular: " << csv.rows() << " rows written to " << output.csv;
+      std::cerr << "granular: " << csv->rows() << " rows written to " << output.csv;
       if (!output.dump.empty()) std::cerr << "; final configuration in " << output.dump;
       std::cerr << "\n";
     }

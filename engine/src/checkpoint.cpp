@@ -145,6 +145,35 @@ Measurement read_row(Reader& r) {
   return m;
 }
 
+// The string with every byte that does not start or continue a valid UTF-8
+// sequence replaced by '?': what TOML can hold of a name that is not UTF-8.
+std::string utf8_or_marked(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (b[i + k] & 0xC0) == 0x80;
+    if (ok && len > 1) {  // no overlong forms, surrogates or code points above U+10FFFF
+      std::uint32_t cp = c & (0x7F >> len);
+      for (std::size_t k = 1; k < len; ++k) cp = (cp << 6) | (b[i + k] & 0x3F);
+      const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+      ok = cp >= least[len] && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    }
+    if (ok) {
+      out.append(s, i, len);
+      i += len;
+    } else {
+      out.push_back('?');
+      ++i;
+    }
+  }
+  return out;
+}
+
 std::string section_body(const Checkpoint& c, int which) {
   Writer w;
   switch (which) {
@@ -154,6 +183,8 @@ std::string section_body(const Checkpoint& c, int which) {
     case 1:
       w.str(c.output.csv);
       w.str(c.output.dump);
+      w.str(c.settings.name);
+      w.str(c.settings.grains.initial_configuration);
       break;
     case 2:
       w.f64(c.world.dt);
@@ -229,6 +260,11 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
     case 1:
       c.output.csv = r.str();
       c.output.dump = r.str();
+      if (r.left() > 0) {  // absent from the first version 2 files
+        c.settings.name = r.str();
+        c.settings.grains.initial_configuration = r.str();
+        c.raw_strings = true;
+      }
       break;
     case 2: {
       c.world.dt = r.f64();
@@ -351,7 +387,12 @@ Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
     const auto abs = std::filesystem::absolute(ic, ec);
     if (!ec) ic = abs.lexically_normal().string();
   }
-  c.scene_toml = scene_to_toml(c.settings);
+  Settings as_toml = c.settings;  // TOML holds UTF-8 only; OUTP keeps the bytes
+  as_toml.name = utf8_or_marked(as_toml.name);
+  as_toml.grains.initial_configuration = utf8_or_marked(as_toml.grains.initial_configuration);
+  as_toml.output.csv = utf8_or_marked(as_toml.output.csv);
+  as_toml.output.dump = utf8_or_marked(as_toml.output.dump);
+  c.scene_toml = scene_to_toml(as_toml);
   c.output = output;
   c.world = w.settings();
   c.state = w.state();
@@ -425,8 +466,37 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   }
   if (pos != length) corrupt(source, std::to_string(length - pos) + " unexpected bytes after the last section");
   if (c.state.size() == 0) corrupt(source, "it holds no particles");
+  // The checksum guards against damage, not against a file made to pass it: a
+  // state no run can have reached (a NaN position, a negative radius) is refused
+  // before it resumes into wrong numbers.
+  {
+    const State& st = c.state;
+    // Every value finite; radii and masses > 0; inverse masses >= 0 (a wall
+    // particle's is 0: it is driven, not pushed).
+    enum class Sign { Any, Positive, NonNegative };
+    const auto bad = [&](const Eigen::ArrayXd& a, const char* what, Sign sign) {
+      for (Eigen::Index i = 0; i < a.size(); ++i)
+        if (!std::isfinite(a[i]) || (sign == Sign::Positive && !(a[i] > 0.0)) ||
+            (sign == Sign::NonNegative && a[i] < 0.0))
+          corrupt(source, fmt::format("particle {} has {} = {} in section STAT, which no run produces", i, what,
+                                      a[i]));
+    };
+    bad(st.x, "x", Sign::Any), bad(st.y, "y", Sign::Any), bad(st.vx, "vx", Sign::Any), bad(st.vy, "vy", Sign::Any);
+    bad(st.fx, "fx", Sign::Any), bad(st.fy, "fy", Sign::Any);
+    bad(st.radius, "radius", Sign::Positive), bad(st.mass, "mass", Sign::Positive);
+    bad(st.inv_mass, "inv_mass", Sign::NonNegative);
+    for (const double v : {c.box.width, c.box.height, c.box.y_bottom, c.box.y_top, c.box.wall_radius,
+                           c.counters.time})
+      if (!std::isfinite(v)) corrupt(source, fmt::format("the box or the clock holds {} (section BOX_ or CNTR)", v));
+  }
   try {
+    const Settings raw = c.settings;  // what OUTP held
     c.settings = parse_scene(c.scene_toml, "checkpoint '" + source + "' (scene)");
+    c.settings.output = c.output;
+    if (c.raw_strings) {
+      c.settings.name = raw.name;
+      c.settings.grains.initial_configuration = raw.grains.initial_configuration;
+    }
   } catch (const Error& e) {
     throw Error(ErrorKind::Input, "checkpoint '" + source + "': its stored scene does not read back: " +
                                       std::string(e.what()) + " " + kFix);

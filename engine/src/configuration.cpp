@@ -305,18 +305,32 @@ void write_configuration(std::ostream& out, const State& s) {
   }
 }
 
+// Written to PATH.tmp and renamed over PATH, as checkpoints are: a full disk or a
+// crash leaves the previous file whole and no stub of a new one.
 void write_configuration(const std::string& path, const State& s) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    const int err = errno;
-    throw Error(ErrorKind::Output, "cannot write configuration file '" + path + "': " + std::strerror(err) +
-                                       " (check that the folder exists and is writable)");
+  const std::string tmp = path + ".tmp";
+  std::string why;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      const int err = errno;
+      throw Error(ErrorKind::Output, "cannot write configuration file '" + path + "': " + std::strerror(err) +
+                                         " (check that the folder exists and is writable)");
+    }
+    write_configuration(out, s);
+    out.close();  // the last buffer's write fails here on a full disk
+    if (!out) why = "write failed (is the disk full?)";
   }
-  write_configuration(out, s);
-  out.flush();
-  if (!out)
-    throw Error(ErrorKind::Output,
-                "cannot write configuration file '" + path + "': write failed (is the disk full?)");
+  std::error_code ec;
+  if (why.empty()) {
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) why = "cannot rename '" + tmp + "' to it: " + ec.message();
+  }
+  if (!why.empty()) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(ErrorKind::Output, "cannot write configuration file '" + path + "': " + why +
+                                       "; an earlier file there is left as it was");
+  }
 }
 
 }  // namespace granular

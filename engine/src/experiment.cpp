@@ -18,8 +18,28 @@ Experiment::Experiment(const Settings& settings) : settings_(settings) {
   // The placement is at rest but off the grid: start with the walls at the first
   // grid point above it (k < 0 is the unrecorded approach to nu_start).
   if (settings_.protocol.step_unit == StepUnit::PackingFraction) {
-    const double k = std::floor((nu() - settings_.protocol.nu_start) / settings_.protocol.step);
+    const ProtocolSettings& p = settings_.protocol;
+    const double x = (nu() - p.nu_start) / p.step;
+    double k = std::floor(x);
+    // A configuration denser than nu_start that sits on a grid point (a dump at
+    // nu_end, say) starts on it, not one step above.
+    if (k >= 0.0 && std::abs(x - std::round(x)) < 1e-6) k = std::round(x) - 1.0;
     protocol_.grid_index = static_cast<long long>(k);
+    // A starting configuration denser than nu_start: the sweep can only begin
+    // above it, and past nu_end there is nothing to record.
+    if (k >= 0.0) {
+      const double first = nu_of_grid(protocol_.grid_index + 1);
+      if (first > p.nu_end + 1e-6 * p.step)
+        throw Error(ErrorKind::Scene,
+                    fmt::format("the starting configuration is at nu = {:.6g}, so the first state on the grid would be "
+                                "nu = {:.6g}, above protocol.nu_end = {:.6g}: nothing to sweep. Raise protocol.nu_end "
+                                "to at least {:.6g}, or start from a looser configuration",
+                                nu(), first, p.nu_end, first));
+      warnings_.push_back(fmt::format(
+          "the starting configuration is at nu = {:.6g}, denser than protocol.nu_start = {:.6g}: the sweep begins at "
+          "nu = {:.6g}, the first grid point at or above it, and nothing below is recorded",
+          nu(), p.nu_start, first));
+    }
     compress();
   } else {
     protocol_.grid_index = -1;

@@ -23,6 +23,9 @@ set(GRANULAR_CLI_CASES
   stop_and_resume_identical
   sigint_writes_checkpoint
   sigint_during_setup
+  two_runs_one_csv
+  disk_full
+  non_utf8_names_resume
   deep_toml_key
   sweeps_that_could_not_end
   preset_scene

@@ -244,6 +244,50 @@ case "$CASE" in
     expect_rc 130
     ;;
 
+  non_utf8_names_resume)
+    # A legal file name that is not UTF-8 (Latin-1 "r\xe9sultats.csv"): its checkpoint resumes.
+    out=$(printf 'r\xe9sultats.csv')
+    g run seed "${SHORT[@]}" --set "name=$(printf 'sc\xe8ne')" --out "$out" --stop-after-steps 3000 --quiet
+    expect_rc 130
+    g run --resume "$out.ckpt" --quiet
+    expect_rc 0
+    g run seed "${SHORT[@]}" --set "name=$(printf 'sc\xe8ne')" --out ref.csv --quiet
+    cmp -s ref.csv "$out" || fail "the resumed run's CSV differs from an uninterrupted one"
+    ;;
+
+  two_runs_one_csv)
+    # The second run given the same CSV is refused at once, naming the first; the
+    # first's file is untouched.
+    "$BIN" run teaching --out same.csv --quiet >first.txt 2>&1 &
+    pid=$!
+    for _ in $(seq 100); do [[ -e same.csv ]] && break; sleep 0.05; done
+    g run seed "${SHORT[@]}" --out same.csv
+    expect_rc 4
+    expect_err "is being written by another granular run (pid $pid)" "choose another path with --out CSV"
+    kill -INT $pid
+    wait $pid
+    [[ $(head -c 5 same.csv) == "index" ]] || fail "the first run's CSV was overwritten"
+    ;;
+
+  disk_full)
+    # A file-size limit stands in for a full disk (the write fails with EFBIG part
+    # way through a row): the CSV keeps whole rows only, an earlier dump is left
+    # whole and no stub of the new one stays.
+    (trap '' XFSZ; ulimit -f 4; "$BIN" run seed --out r.csv --quiet >out.txt 2>err.txt)
+    RC=$?
+    expect_rc 4
+    expect_err "writing the results CSV 'r.csv' failed" "whole rows written before"
+    [[ $(tail -c 1 r.csv | od -An -c | tr -d ' ') == '\n' ]] || fail "the CSV ends inside a row"
+    [[ $(awk -F, '{print NF}' r.csv | sort -u | wc -l) -eq 1 ]] || fail "rows of different lengths in the CSV"
+    echo "an earlier dump" >d.csv
+    (trap '' XFSZ; ulimit -f 12; "$BIN" run seed --out r2.csv --dump d.csv --quiet >out.txt 2>err.txt)
+    RC=$?
+    expect_rc 4
+    expect_err "cannot write configuration file 'd.csv'" "an earlier file there is left as it was"
+    [[ $(cat d.csv) == "an earlier dump" ]] || fail "the earlier dump was changed"
+    [[ ! -e d.csv.tmp ]] || fail "a stub of the dump was left behind"
+    ;;
+
   sigint_during_setup)
     # Placing 2 million grains takes seconds with nothing to save yet: Ctrl-C ends
     # the run at once (exit 8, no checkpoint), not after the placement.
@@ -261,6 +305,7 @@ case "$CASE" in
     expect_err "interrupted while setting up the scene" "no checkpoint"
     ((ms < 1000)) || fail "the run took $ms ms to answer Ctrl-C during setup"
     [[ ! -e big.csv.ckpt ]] || fail "a checkpoint was written although no step had run"
+    [[ ! -e big.csv ]] || fail "an empty results CSV was left behind"
     ;;
 
   deep_toml_key)
@@ -283,6 +328,9 @@ case "$CASE" in
     g run seed --set box.bulk_margin=100 --out b.csv
     expect_rc 2
     expect_err "box.bulk_margin = 100" "use box.bulk_margin <"
+    g run seed --set time.dt=5 --out dt.csv
+    expect_rc 2
+    [[ ! -e dt.csv ]] || fail "a run refused before its sweep left an empty results CSV"
     ;;
 
   # ---- scenes and outputs ----

@@ -191,6 +191,30 @@ TEST(Checkpoint, NonFiniteValuesKeepTheirBits) {
   expect_checkpoint_bits(c, back);
 }
 
+// A file forged to pass the checksum (x = NaN, the checksum recomputed) is refused,
+// naming the particle and the value, instead of resuming into another nu_c.
+TEST(Checkpoint, StatesNoRunReachesAreRefused) {
+  const auto forged = [](auto change) {
+    Checkpoint c = sample();
+    change(c);
+    return serialize_checkpoint(c);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [bytes, what] : {std::pair{forged([&](Checkpoint& c) { c.state.x[3] = nan; }), "particle 3 has x = nan"},
+                                    std::pair{forged([](Checkpoint& c) { c.state.vy[5] = INFINITY; }), "particle 5 has vy = inf"},
+                                    std::pair{forged([](Checkpoint& c) { c.state.radius[0] = -0.5; }), "particle 0 has radius = -0.5"},
+                                    std::pair{forged([](Checkpoint& c) { c.state.mass[7] = 0.0; }), "particle 7 has mass = 0"},
+                                    std::pair{forged([&](Checkpoint& c) { c.box.y_top = nan; }), "the box or the clock holds nan"}}) {
+    try {
+      parse_checkpoint(bytes, "forged.ckpt");
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Input);
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
 // The central property: stopping and resuming changes no bit of any row.
 TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   Experiment reference(short_seed());
@@ -241,6 +265,28 @@ TEST(Checkpoint, LiveGammaIsStoredInTheScene) {
   const auto resumed = resume(c);
   EXPECT_EQ(resumed->world().settings().law.gamma_n, 1.25);
   EXPECT_EQ(resumed->world().settings().dt, e.world().settings().dt);  // pinned, not re-derived
+}
+
+// A file name is bytes: any name a run accepted must resume, UTF-8 or not (the
+// stored scene is TOML, which is UTF-8 only; OUTP keeps the bytes).
+TEST(Checkpoint, NamesThatAreNotUtf8RoundTrip) {
+  Settings s = short_seed();
+  s.name = "sc\xe8ne \xff\xfe \xc3\xa9t\xc3\xa9";  // Latin-1 bytes, then valid UTF-8 (\u00e9t\u00e9)
+  Experiment e(s);
+  e.advance(100);
+  OutputSettings out;
+  out.csv = "r\xe9sultats.csv";
+  out.dump = "\xed\xa0\x80.csv";  // an encoded surrogate: not UTF-8 either
+  const Checkpoint c = make_checkpoint(e, out);
+  const Checkpoint back = parse_checkpoint(serialize_checkpoint(c), "memory");
+  EXPECT_EQ(back.settings.name, s.name);
+  EXPECT_EQ(back.output.csv, out.csv);
+  EXPECT_EQ(back.output.dump, out.dump);
+  EXPECT_EQ(back.settings.output.csv, out.csv);
+  EXPECT_NE(back.scene_toml.find("name = \"sc?ne ?? \xc3\xa9t\xc3\xa9\""), std::string::npos) << back.scene_toml;
+  EXPECT_EQ(serialize_checkpoint(back), serialize_checkpoint(c));
+  const auto resumed = resume(back);
+  EXPECT_EQ(resumed->world().steps(), e.world().steps());
 }
 
 TEST(Checkpoint, ChangedWorldSettingsAreRefusedOnResume) {

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <vector>
 
+#include "granular/configuration.hpp"
+#include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
 
@@ -118,4 +120,30 @@ TEST(Sweep, LastStateIsTheLastGridPointAtOrBelowNuEnd) {
     EXPECT_EQ(e.rows().back().grid_index, last_k) << "nu_end = " << nu_end;
     EXPECT_LE(0.86 + 0.01 * static_cast<double>(e.rows().back().grid_index), nu_end + 1e-12);
   }
+}
+
+// A starting configuration denser than nu_start: the sweep begins on the first grid
+// point at or above it and says so; one past nu_end is refused, not recorded.
+TEST(Sweep, DenseStartingConfigurationIsNamed) {
+  Experiment full(granular::load_preset("seed", {"protocol.rest=kinetic"}));
+  while (!full.done()) full.advance(100000);
+  const std::string path = ::testing::TempDir() + "granular_dense_start.csv";
+  granular::write_configuration(path, full.world().state());  // at nu = 0.90, grid point 15
+  Experiment e(granular::load_preset("seed", {"grains.initial_configuration=" + path, "protocol.rest=kinetic"}));
+  ASSERT_EQ(e.warnings().size(), 1u);
+  EXPECT_NE(e.warnings()[0].find("denser than protocol.nu_start = 0.75: the sweep begins at nu = 0.9"),
+            std::string::npos)
+      << e.warnings()[0];
+  while (!e.done()) e.advance(100000);
+  ASSERT_EQ(e.rows().size(), 1u);
+  EXPECT_EQ(e.rows()[0].grid_index, 15);
+  try {
+    Experiment past(granular::load_preset("seed", {"grains.initial_configuration=" + path, "protocol.nu_end=0.85"}));
+    ADD_FAILURE() << "a sweep that starts past nu_end was accepted";
+  } catch (const granular::Error& err) {
+    EXPECT_EQ(err.kind(), granular::ErrorKind::Scene);
+    EXPECT_NE(std::string(err.what()).find("above protocol.nu_end = 0.85: nothing to sweep"), std::string::npos)
+        << err.what();
+  }
+  std::remove(path.c_str());
 }

@@ -15,7 +15,11 @@
 //   payload               sections, each: tag (4 ASCII bytes), length (uint64),
 //                         body of that many bytes; in this order:
 //     SCEN  the effective scene as TOML (scene_to_toml), string
-//     OUTP  results CSV path, dump path; strings
+//     OUTP  results CSV path, dump path, then the scene's name and
+//           grains.initial_configuration; strings, the bytes as given. SCEN is TOML,
+//           which holds only UTF-8: a legal file name such as Latin-1 "r\xe9sultats"
+//           is written there with '?' for each byte that is not UTF-8, and these
+//           four are the truth (a version 2 file without the last two reads as before)
 //     WRLD  dt, k_n, gamma_n, non_attractive, damping velocity, skin: the live
 //           world settings, re-derived from SCEN on resume and checked against these
 //     STAT  n, n_free, then x, y, vx, vy, fx, fy, radius, mass, inv_mass (n doubles
@@ -47,7 +51,7 @@ inline constexpr unsigned kCheckpointVersion = 2;
 
 struct Checkpoint {
   Settings settings;       // the effective scene (what SCEN parses to)
-  std::string scene_toml;  // scene_to_toml(settings), as stored
+  std::string scene_toml;  // scene_to_toml(settings), as stored (strings made UTF-8, see OUTP)
   OutputSettings output;   // where the results CSV and the dump go
   WorldSettings world;     // the live world settings when it was taken
   State state;
@@ -55,6 +59,7 @@ struct Checkpoint {
   World::Counters counters;
   ProtocolState protocol;
   std::vector<Measurement> rows;
+  bool raw_strings = false;  // OUTP held the name and initial configuration (read side)
 };
 
 // The experiment as it is now: its settings, live changes included
