@@ -39,6 +39,8 @@
 // scene headless into ./out instead.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string>
+#include <utility>
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -83,7 +85,17 @@ int parse_and_run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --help-all arrive as "errors" with exit code 0: CLI11 prints them.
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
-    std::cerr << "granular: error: " << e.what() << "\n"
+    std::string what = e.what();
+    // CLI11 says "A subcommand is required" for `granular nosuch` too: name the word.
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : std::as_const(app).get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || (argc > 1 && sub->get_name() == argv[1]);
+    }
+    if (argc > 1 && argv[1][0] != '-' && !known)
+      what = "unknown subcommand '" + std::string(argv[1]) + "': the subcommands are " + names;
+    std::cerr << "granular: error: " << what << "\n"
               << "Run 'granular --help' or 'granular run --help' for the usage.\n";
     return granular::app::kExitUsage;
   }

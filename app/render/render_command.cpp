@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -81,13 +82,14 @@ bool parse_size(const std::string& text, int& w, int& h) {
 }
 
 // The packing fractions the sweep records, on its grid (StepUnit::PackingFraction),
-// as Experiment does: nu_start + k step for k = 0, 1, ... up to the first with
-// nu_k >= nu_end - step / 2.
+// as Experiment does: nu_start + k step for k = 0, 1, ... up to the last at or
+// below nu_end.
 std::vector<double> grid_of(const ProtocolSettings& p) {
   std::vector<double> nu;
-  for (long long k = 0;; ++k) {
-    nu.push_back(p.nu_start + static_cast<double>(k) * p.step);
-    if (nu.back() >= p.nu_end - 0.5 * p.step || k > 1000000) break;
+  for (long long k = 0;; ++k) {  // Experiment::at_end: the last grid point at or below nu_end
+    const double v = p.nu_start + static_cast<double>(k) * p.step;
+    if ((k > 0 && v > p.nu_end + 1e-6 * p.step) || k > 1000000) break;
+    nu.push_back(v);
   }
   return nu;
 }
@@ -96,6 +98,8 @@ std::vector<double> grid_of(const ProtocolSettings& p) {
 void check_targets(const Settings& s, const std::vector<double>& targets) {
   const ProtocolSettings& p = s.protocol;
   for (double t : targets) {
+    if (!(t > 0.0 && t < 1.0))
+      throw UsageError(fmt::format("--at-nu {:.4g}: must be a packing fraction in (0, 1), e.g. --at-nu 0.84", t));
     if (p.step_unit != StepUnit::PackingFraction) {
       if (t >= p.nu_start - 1e-9 && t <= p.nu_end + 1e-9) continue;
       throw UsageError(fmt::format(
@@ -330,7 +334,15 @@ void register_render_command(CLI::App& app, Selected& selected) {
                  ->delimiter(',')
                  ->allow_extra_args(false);
   relaxed->excludes(every)->excludes(at);
-  every->excludes(at)->check(CLI::PositiveNumber);
+  every->excludes(at)->check(
+      [](const std::string& v) {
+        long long k = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), k);
+        return ec == std::errc() && end == v.data() + v.size() && k > 0
+                   ? std::string()
+                   : "'" + v + "' must be a whole number of steps >= 1, e.g. --every 1000";
+      },
+      "STEPS");
   sub->add_option("--colormap", args->colormap, "Colour map of the contact forces")
       ->check(CLI::IsMember(render::colormap_names()))
       ->capture_default_str();

@@ -529,6 +529,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': it is a folder (give the path of the .ckpt "
+                                  "file that the interrupted run named)");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': " + std::strerror(errno) +

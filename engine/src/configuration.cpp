@@ -26,6 +26,7 @@ namespace granular {
 namespace {
 
 enum Column { X = 0, Y, Radius, Vx, Vy, Mass, Kind, NumColumns };
+constexpr double kMinRadius = 1e-6;
 constexpr std::array<const char*, NumColumns> kColumnNames = {"x", "y", "radius", "vx", "vy", "mass", "kind"};
 constexpr std::size_t kMaxProblems = 20;
 
@@ -56,8 +57,15 @@ std::vector<std::string_view> split(std::string_view line) {
   }
 }
 
+// A field as messages quote it: at most 40 bytes, and every byte that is not
+// printable ASCII as \xNN, so a binary file's bytes never reach the terminal raw.
 std::string quoted(std::string_view v) {
-  std::string s(v.substr(0, 40));
+  std::string s;
+  for (const char ch : v.substr(0, 40)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) s.push_back(ch);
+    else s += fmt::format("\\x{:02x}", c);
+  }
   if (v.size() > 40) s += "...";
   return "'" + s + "'";
 }
@@ -131,6 +139,13 @@ ConfigurationFile parse_configuration(std::istream& in, const std::string& sourc
   auto next_line = [&]() -> bool {
     while (std::getline(in, line)) {
       ++line_no;
+      // Spreadsheets start a UTF-8 CSV with a byte-order mark: it is no part of the header.
+      if (line_no == 1 && line.rfind("\xef\xbb\xbf", 0) == 0) line.erase(0, 3);
+      if (line.find('\0') != std::string::npos) {
+        problems.add(line_no, "a NUL byte: this is not a text file (a configuration is a CSV with a header such as "
+                              "x,y,radius,vx,vy,mass,kind; check that the path names the CSV, not a binary)");
+        problems.raise();
+      }
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const auto t = trim(line);
       if (t.empty() || t.front() == '#') continue;
@@ -241,6 +256,15 @@ ConfigurationFile parse_configuration(std::istream& in, const std::string& sourc
       if ((k == Radius || k == Mass) && !(v > 0)) {
         problems.add(line_no, col + ": " + quoted(text) + " must be > 0 (every " +
                                   (k == Radius ? "radius" : "mass") + " must be positive)");
+        ok = false;
+        continue;
+      }
+      // Lengths are in units of the mean diameter: a far smaller grain's mass
+      // ((R / R_mean)^2) and collision time underflow, and so does the time step.
+      if (k == Radius && v < kMinRadius) {
+        problems.add(line_no, col + ": radius " + quoted(text) + " is below " + fmt::format("{:g}", kMinRadius) +
+                                  " (lengths are in units of the mean grain diameter; so small a grain's mass and "
+                                  "collision time underflow): remove the grain or give its real radius");
         ok = false;
         continue;
       }

@@ -144,6 +144,26 @@ StabilityInfo choose_time_step(const Settings& settings, const State& s, Problem
   return st;
 }
 
+// Speeds from a configuration file: a grain that moves more than half the
+// neighbour list's skin in one step passes through others unseen (the list is
+// rebuilt after skin/2 of travel), whatever the stability bound says, so the
+// speed, not dt, is named.
+void check_initial_speeds(const Settings& settings, const State& s, double dt, double skin, Problems& problems) {
+  int fastest = -1;
+  double v_max = 0.0;
+  for (int i = 0; i < s.n_free; ++i) {
+    const double v = std::hypot(s.vx[i], s.vy[i]);
+    if (!(v <= v_max)) v_max = v, fastest = i;
+  }
+  if (fastest >= 0 && !(v_max * dt <= 0.5 * skin))
+    problems.push_back(fmt::format(
+        "{}: free grain {} (counting the file's free rows from 0) starts with speed {:.6g}: it would move {:.6g} per time step (dt = {:.6g}), more "
+        "than half the neighbour list's skin, {:.6g}, so no step could see its collisions. Give speeds below {:.4g} "
+        "(or leave vx and vy out: grains then start at rest)",
+        settings.grains.initial_configuration, fastest, v_max, v_max * dt, dt, 0.5 * skin,
+        0.5 * skin / dt));
+}
+
 // Allowed, but worth saying.
 std::vector<std::string> warnings_for(const Settings& settings, const StabilityInfo& st) {
   std::vector<std::string> out;
@@ -185,13 +205,16 @@ InitialScene build_scene(const Settings& settings) {
 
   check_geometry(settings, scene.state, box, problems);
   scene.stability = choose_time_step(settings, scene.state, problems);
+  const double skin = 0.3 * 2.0 * settings.grains.radii.mean;  // 0.3 mean diameters
+  if (!settings.grains.initial_configuration.empty() && problems.empty())
+    check_initial_speeds(settings, scene.state, scene.stability.dt, skin, problems);
   throw_if(problems);
   scene.warnings = warnings_for(settings, scene.stability);
 
   scene.world.law = ContactLaw{settings.contact.k_n, settings.contact.gamma_n, settings.contact.non_attractive};
   scene.world.dt = scene.stability.dt;
   scene.world.damping = settings.time.damping_velocity;
-  scene.world.skin = 0.3 * 2.0 * settings.grains.radii.mean;  // 0.3 mean diameters
+  scene.world.skin = skin;
   return scene;
 }
 

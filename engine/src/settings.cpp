@@ -203,7 +203,14 @@ std::vector<std::string> Settings::validate() const {
     c.add("grains.mass_rule has an unknown value: must be \"area\" or \"seed-linear\"");
 
   // [contact]
-  c.positive("contact.k_n", contact.k_n, "the seed uses " + value_text(d.contact.k_n));
+  // Lengths, masses and energies are in units where k_n = 1 (physics.md): the
+  // thresholds (relaxation_threshold, force_floor) are absolute in them, so a k_n
+  // far from 1 puts rest out of reach (1e300 relaxed for ever at E_k ~ 1e277).
+  if (c.positive("contact.k_n", contact.k_n, "the seed uses " + value_text(d.contact.k_n)) &&
+      (contact.k_n < 1e-6 || contact.k_n > 1e6))
+    c.fail("contact.k_n", contact.k_n, "in [1e-06, 1e+06]",
+           "the model is dimensionless with k_n = 1, the seed's; protocol.relaxation_threshold and "
+           "protocol.force_floor are absolute in its units, so a stiffness far from 1 puts rest out of reach");
   c.non_negative("contact.gamma_n", contact.gamma_n, "the seed uses 1 and 1.5; 0 means no dissipation");
 
   // [time]
@@ -242,15 +249,31 @@ std::vector<std::string> Settings::validate() const {
              "use protocol.step >= " + value_text((protocol.nu_end - protocol.nu_start) / (kMaxStates - 1.0)) +
                  " or narrow [protocol.nu_start, protocol.nu_end]");
   }
-  // nu_bulk is measured between y_bottom + wall_radius + bulk_margin and its mirror
-  // (observables.cpp): a margin that eats the packing at its densest, nu_end, leaves
-  // no band and a nu_bulk of NaN. The height is estimated as below.
-  if (walls && start_ok && end_ok && std::isfinite(box.bulk_margin) && box.bulk_margin > 0.0 &&
-      grains.initial_configuration.empty() && grains.count >= 1 && box.width > 0.0 && r.mean > 0.0 &&
-      std::isfinite(r.sd)) {
-    const double area = grains.count * std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+  // The packing's height at its densest, nu_end, estimated from the grains'
+  // expected area: less than one grain is a box the grains cannot fill (too few
+  // grains, or a box far too wide); a bulk_margin that eats it leaves no band to
+  // measure nu_bulk in (observables.cpp), a nu_bulk of NaN in every row.
+  if (walls && start_ok && end_ok && std::isfinite(box.bulk_margin) && grains.initial_configuration.empty() &&
+      grains.count >= 1 && std::isfinite(box.width) && box.width > 0.0 && r.mean > 0.0 && std::isfinite(r.sd) &&
+      std::isfinite(r.max)) {
+    const double grain_area = std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+    const double area = grains.count * grain_area;
     const double height = area / (box.width * protocol.nu_end);
-    if (2.0 * box.bulk_margin >= height)
+    const double diameter = 2.0 * r.max;
+    if (height < diameter) {  // fewer grains than one layer: the real cause, named once
+      const double count_needed = std::ceil(diameter * box.width * protocol.nu_end / grain_area);
+      const double width_fits = area / (diameter * protocol.nu_end);
+      std::string fix;
+      if (count_needed <= kMaxGrains)
+        fix = "raise grains.count to at least " + value_text(static_cast<long long>(count_needed));
+      if (width_fits > 2.0 * diameter)  // the narrowest box the minimum image allows (below)
+        fix += (fix.empty() ? "narrow" : " or narrow") + std::string(" box.width to at most ") + value_text(width_fits);
+      if (fix.empty()) fix = "use more grains in a narrower box";
+      c.add("grains.count = " + value_text(static_cast<long long>(grains.count)) + " in box.width = " +
+            value_text(box.width) + ": at protocol.nu_end = " + value_text(protocol.nu_end) +
+            " the packing would be about " + value_text(height) + " tall, less than one largest grain (2 * "
+            "grains.radii.max = " + value_text(diameter) + "): " + fix);
+    } else if (2.0 * box.bulk_margin >= height)
       c.fail("box.bulk_margin", box.bulk_margin,
              "below half the packing's height at protocol.nu_end (about " + value_text(height) +
                  "), or no bulk is left between the margins to measure nu_bulk in",

@@ -23,6 +23,7 @@ set(GRANULAR_CLI_CASES
   stop_and_resume_identical
   sigint_writes_checkpoint
   sigint_during_setup
+  messages_name_the_cause
   two_runs_one_csv
   disk_full
   non_utf8_names_resume

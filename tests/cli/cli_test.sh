@@ -288,6 +288,57 @@ case "$CASE" in
     [[ ! -e d.csv.tmp ]] || fail "a stub of the dump was left behind"
     ;;
 
+  messages_name_the_cause)
+    # Each message names the real cause (issue 11, item 8), not a symptom.
+    while IFS='|' read -r setting text; do
+      g run seed --set "$setting" --out m.csv
+      expect_rc 2
+      expect_err "$text"
+    done <<'CASES'
+contact.gamma_n=1e300|contact.gamma_n = 1e+300 leaves no usable time step: with it the stability bound is
+contact.k_n=1e300|contact.k_n = 1e+300: must be in [1e-06, 1e+06]
+grains.count=3|grains.count = 3 in box.width = 10: at protocol.nu_end = 0.9 the packing would be about
+box.width=1e300|less than one largest grain (2 * grains.radii.max = 1.4804): narrow box.width to at most
+CASES
+    g nosuch
+    expect_rc 1
+    expect_err "unknown subcommand 'nosuch': the subcommands are run, render, gui, export-lammps, jam"
+    printf '\xef\xbb\xbfx,y,radius\n1,1,0.5\n' >bom.csv
+    g run seed --set grains.initial_configuration=bom.csv --out m.csv
+    grep -q "unknown column" err.txt && fail "the byte-order mark was read as part of a column name"
+    head -c 64 "$BIN" >binary.csv
+    g run seed --set grains.initial_configuration=binary.csv --out m.csv
+    expect_rc 3
+    expect_err "binary.csv:1: a NUL byte: this is not a text file"
+    LC_ALL=C grep -q $'\x7fELF' err.txt && fail "raw bytes of the binary were echoed"
+    "$BIN" run seed "${SHORT[@]}" --out d.csv --dump packing.csv --quiet >/dev/null 2>&1
+    awk -F, -v OFS=, 'NR == 2 { $4 = "1e200" } { print }' packing.csv >fast.csv
+    g run seed --set grains.initial_configuration=fast.csv --out m.csv
+    expect_err "free grain 0 (counting the file's free rows from 0) starts with speed 1e+200" "Give speeds below"
+    grep -q "time.dt" err.txt && fail "the message blames the time step"
+    printf 'x,y,radius\n5,5,1e-300\n3,5,0.5\n' >tiny.csv
+    g run seed --set grains.initial_configuration=tiny.csv --out m.csv
+    expect_rc 3
+    expect_err "tiny.csv:2: column 3 (radius): radius '1e-300' is below 1e-06"
+    mkdir folder
+    g run --resume folder
+    expect_rc 3
+    expect_err "cannot read checkpoint 'folder': it is a folder"
+    for bad in nan -1; do
+      g render seed --at-nu $bad --out pics
+      expect_rc 2
+      expect_err "--at-nu $bad: must be a packing fraction in (0, 1)"
+    done
+    g render seed --every 0 --out pics
+    expect_rc 1
+    expect_err "--every: '0' must be a whole number of steps >= 1"
+    # One error, one exit code, in every subcommand.
+    for sub in run render jam; do
+      g $sub nosuch --out o
+      expect_rc 3
+    done
+    ;;
+
   sigint_during_setup)
     # Placing 2 million grains takes seconds with nothing to save yet: Ctrl-C ends
     # the run at once (exit 8, no checkpoint), not after the placement.

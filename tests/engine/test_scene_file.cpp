@@ -712,6 +712,30 @@ TEST(SettingsValidate, RadiusRangeThatTheDrawsCannotFillIsRefused) {
               }).validate().empty());
 }
 
+// The model is dimensionless with k_n = 1: a stiffness far from it puts the absolute
+// thresholds out of reach (k_n = 1e300 relaxed for ever).
+TEST(SettingsValidate, StiffnessFarFromTheUnitIsRefused) {
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  expect_invalid(with([](Settings& s) { s.contact.k_n = 1e300; }), "contact.k_n", "1e+300");
+  expect_invalid(with([](Settings& s) { s.contact.k_n = 1e-9; }), "contact.k_n", "1e-09");
+  EXPECT_TRUE(with([](Settings& s) { s.contact.k_n = 1000; }).validate().empty());
+}
+
+// Fewer grains than one layer at nu_end (or a box far too wide) is named as that,
+// with a count or a width that works, not as a bulk margin that is too large.
+TEST(SettingsValidate, FewerGrainsThanOneLayerAreNamed) {
+  auto with = [](auto f) { Settings s; f(s); return s; };
+  const auto few = with([](Settings& s) { s.grains.count = 3; }).validate();
+  ASSERT_EQ(few.size(), 1u);
+  EXPECT_NE(few[0].find("grains.count = 3 in box.width = 10"), std::string::npos) << few[0];
+  EXPECT_NE(few[0].find("raise grains.count to at least 17"), std::string::npos) << few[0];
+  const auto wide = with([](Settings& s) { s.box.width = 1e300; }).validate();
+  ASSERT_EQ(wide.size(), 1u);
+  EXPECT_NE(wide[0].find("narrow box.width to at most 61.3"), std::string::npos) << wide[0];
+  EXPECT_EQ(wide[0].find("raise grains.count"), std::string::npos) << wide[0];  // beyond the engine's limit
+  EXPECT_TRUE(with([](Settings& s) { s.grains.count = 17; s.box.bulk_margin = 0; }).validate().empty());
+}
+
 // A sweep of millions of relaxations would not end: refused with the step it needs.
 TEST(SettingsValidate, SweepThatCouldNotEndIsRefused) {
   auto with = [](auto f) { Settings s; f(s); return s; };
