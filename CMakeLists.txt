@@ -11,6 +11,7 @@ endif()
 
 option(GRANULAR_BUILD_TESTS "Build the test suite" ON)
 option(GRANULAR_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+option(GRANULAR_BUILD_FUZZERS "Build only the engine and its libFuzzer targets (clang; the fuzz preset)" OFF)
 
 # Reproducibility: the same scene and seed must give the same bits on every
 # x86-64 machine, so no fused multiply-add contraction and no -march=native.
@@ -23,6 +24,11 @@ find_package(fmt REQUIRED)  # every message and label that carries a number
 find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
+if(GRANULAR_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(app)
 
 if(GRANULAR_BUILD_TESTS)

@@ -57,7 +57,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A slice is at most 4096 steps and about 4e6 particle-steps (a tenth of a second
+// at the engine's speed), so Ctrl-C is answered within a second at 10^6 grains
+// too; the rows do not depend on the slices (Determinism.SliceSizeDoesNotMatter).
 constexpr long long kSliceSteps = 4096;
+constexpr long long kSliceParticleSteps = 4'000'000;
 
 // ---- interrupts: the handler only sets the flag; the loop acts between slices ----
 std::atomic<int> g_signal{0};
@@ -313,6 +317,8 @@ int run_sweep(const RunOptions& o) {
       const int sig = g_signal.load(std::memory_order_relaxed);
       if (sig != 0 || stop_requested) {
         progress.finish();
+        if (sig != 0 && e->world().state().size() >= 100'000)  // a large state takes a moment to save
+          std::cerr << "granular: stopping: saving the checkpoint of " << e->world().state().size() << " particles\n";
         write_checkpoint(checkpoint_path, make_checkpoint(*e, output));
         const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
                           : sig != 0      ? "interrupted (Ctrl-C)"
@@ -323,7 +329,8 @@ int run_sweep(const RunOptions& o) {
                   << "granular: to continue: granular run --resume " << shell_quote(checkpoint_path) << "\n";
         return kExitInterrupted;
       }
-      long long slice = kSliceSteps;
+      long long slice =
+          std::clamp(kSliceParticleSteps / std::max(1, e->world().state().size()), 1LL, kSliceSteps);
       if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
       // Each row goes to the file as it is recorded, so a divergence later in the
       // slice loses none of them.

@@ -29,7 +29,7 @@ Preferences load_preferences() {
   try {
     std::ifstream in(dir + "/gui.toml", std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in || deep_key_problem(text, "gui.toml")) return p;  // the defaults, as for a missing file
+    if (!in || toml_guard_problem(text, "gui.toml")) return p;  // the defaults, as for a missing file
     const toml::table t = toml::parse(text);
     p.window_width = t["window_width"].value_or(p.window_width);
     p.window_height = t["window_height"].value_or(p.window_height);

@@ -28,15 +28,6 @@ constexpr unsigned kSectionCount = sizeof kSections / sizeof kSections[0];
 // catches a field added to the struct but not to the table.
 static_assert(sizeof(Measurement) == 28 * 8, "Measurement changed: update measurement_fields() and kCheckpointVersion");
 
-std::uint64_t fnv1a64(const char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 // ---- writing: explicit little-endian bytes, whatever the host ----
 class Writer {
  public:
@@ -376,6 +367,15 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 }  // namespace
 
+std::uint64_t checkpoint_checksum(const char* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a-64
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
 Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
   Checkpoint c;
   const World& w = e.world();
@@ -418,7 +418,7 @@ std::string serialize_checkpoint(const Checkpoint& c) {
   file.u32(kSectionCount);
   file.u64(p.size());
   file.raw(p.data(), p.size());
-  file.u64(fnv1a64(p.data(), p.size()));
+  file.u64(checkpoint_checksum(p.data(), p.size()));
   return std::move(file.bytes());
 }
 
@@ -443,7 +443,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
     corrupt(source, "the header announces " + std::to_string(sections) + " sections, version " +
                         std::to_string(kCheckpointVersion) + " has " + std::to_string(kSectionCount));
   const char* payload = bytes.data() + kHeaderBytes;
-  const std::uint64_t stored = le64(payload + length), actual = fnv1a64(payload, static_cast<std::size_t>(length));
+  const std::uint64_t stored = le64(payload + length), actual = checkpoint_checksum(payload, static_cast<std::size_t>(length));
   if (stored != actual) {
     corrupt(source, fmt::format("the checksum does not match (stored {:016x}, computed {:016x})", stored, actual));
   }

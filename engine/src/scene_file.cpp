@@ -310,6 +310,9 @@ const RetiredKey kRetired[] = {
 std::string suggestion(std::string_view key) {
   for (const RetiredKey& r : kRetired)
     if (key == r.key) return std::string(": ") + r.instead;
+  // No key is longer than 30 characters: a far longer word is no typo of one, and
+  // the edit distance would cost its length squared.
+  if (key.size() > 48) return " (the scene's keys are listed in the README, Scene files)";
   std::string best;
   std::size_t best_score = std::numeric_limits<std::size_t>::max();
   auto consider = [&](std::string_view cand, bool table) {
@@ -524,7 +527,7 @@ void apply_override(Settings& s, const std::string& o, std::vector<std::string>&
   std::optional<toml::table> parsed;
   try {
     const std::string doc = "v = " + value + "\n";
-    if (!deep_key_problem(doc, "--set"))  // a value too deep for the parser is taken as text
+    if (!toml_guard_problem(doc, "--set"))  // a value too deep for the parser is taken as text
       parsed = toml::parse(std::string_view(doc), std::string_view("--set"));
   } catch (const toml::parse_error&) {
     parsed.reset();
@@ -562,7 +565,7 @@ Settings parse_scene(std::string_view toml_text, const std::string& source_name,
   std::vector<std::string> problems;
 
   std::optional<toml::table> table;
-  if (auto deep = deep_key_problem(toml_text, source)) {
+  if (auto deep = toml_guard_problem(toml_text, source)) {
     problems.push_back(*deep);  // the parser would overflow the stack on it (toml_guard.hpp)
   } else {
     try {

@@ -19,7 +19,7 @@ int key_dots_in_token(std::string_view t) {
 
 }  // namespace
 
-std::optional<std::string> deep_key_problem(std::string_view s, const std::string& source) {
+std::optional<std::string> toml_guard_problem(std::string_view s, const std::string& source) {
   // A key is what lies between two of = , { } [ ] or a line's ends; its parts are
   // separated by dots outside quotes.
   int line = 1, parts = 1, key_line = 1;
@@ -65,14 +65,22 @@ std::optional<std::string> deep_key_problem(std::string_view s, const std::strin
     } else if (c == '=' || c == ',' || c == '{' || c == '}' || c == '[' || c == ']') {
       end_key();
       ++i;
-    } else if (c == ' ' || c == '\t' || c == '\r') {
+    } else if (std::isspace(static_cast<unsigned char>(c))) {  // \f and \v too: the token loop stops at them
       ++i;
     } else {
       std::size_t j = i;
       while (j < n && !std::isspace(static_cast<unsigned char>(s[j])) && s[j] != '#' && s[j] != '"' &&
              s[j] != '\'' && s[j] != '=' && s[j] != ',' && s[j] != '{' && s[j] != '}' && s[j] != '[' &&
-             s[j] != ']')
+             s[j] != ']') {
+        // TOML 1.0 has non-ASCII text only in strings and comments; toml++ 3.3
+        // reads it in bare keys as its unreleased Unicode keys, and on input such
+        // as `afÑ` its tables reach __builtin_unreachable (UBSan, found by fuzzing).
+        if (static_cast<unsigned char>(s[j]) >= 0x80)
+          return fmt::format("{}:{}: a character that is not ASCII outside a quoted string: TOML keys and values "
+                             "are ASCII unless quoted (write \"...\" around the text, or fix that line)",
+                             source, line);
         ++j;
+      }
       parts += key_dots_in_token(s.substr(i, j - i));
       if (parts > kMaxKeyParts) return problem();
       i = j;

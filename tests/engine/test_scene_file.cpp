@@ -549,13 +549,30 @@ TEST(SceneErrors, DotsThatAreNotKeyPartsAreNotCounted) {
       "[box]\nwidth = 12.5 # " + many + "\n",
   };
   for (const std::string& text : texts) {
-    EXPECT_FALSE(deep_key_problem(text, "t.toml")) << text;
+    EXPECT_FALSE(toml_guard_problem(text, "t.toml")) << text;
     EXPECT_NO_THROW(parse_scene(text, "t.toml")) << text;
   }
-  EXPECT_FALSE(deep_key_problem("v = " + floats + "\nt = 1979-05-27T07:32:00.999Z\n", "t.toml"));
-  EXPECT_FALSE(deep_key_problem(scene_to_toml(Settings{}), "written.toml"));
+  EXPECT_FALSE(toml_guard_problem("v = " + floats + "\nt = 1979-05-27T07:32:00.999Z\n", "t.toml"));
+  // Every kind of white space moves the scan on (a form feed once hung it: found by fuzz_scene).
+  EXPECT_FALSE(toml_guard_problem("a = 1\f\v\f\n[b]\f\n", "t.toml"));
+  EXPECT_FALSE(toml_guard_problem(scene_to_toml(Settings{}), "written.toml"));
   for (const std::string& name : preset_names())
-    EXPECT_FALSE(deep_key_problem(std::string(preset_toml(name)), name)) << name;
+    EXPECT_FALSE(toml_guard_problem(std::string(preset_toml(name)), name)) << name;
+}
+
+// Text that is not ASCII is TOML only inside strings and comments; outside them
+// toml++ 3.3 reaches undefined behaviour on some of it (UBSan, input `afÑ`).
+TEST(SceneErrors, TextThatIsNotAsciiOutsideStringsIsRefusedWithItsLine) {
+  try {
+    parse_scene("[box]\nwidth = 12\naf\xc3\x91 = 1\n", "u.toml");
+    ADD_FAILURE() << "accepted a key that is not ASCII";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("u.toml:3: a character that is not ASCII outside a quoted string"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(parse_scene("name = \"sc\xc3\xa8ne\" # caf\xc3\xa9\n", "u.toml").name, "sc\xc3\xa8ne");
+  EXPECT_EQ(parse_scene("", "u.toml", {"name=\xc3\x91"}).name, "\xc3\x91");  // an override's bare text
 }
 
 TEST(SceneOverride, ValuesTooDeepForTheReaderAreText) {

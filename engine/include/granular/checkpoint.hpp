@@ -38,6 +38,8 @@
 // A string is its byte length (uint64) and its bytes.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +77,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c);
 // truncated or corrupt file throws Error(Input) naming the file, what is wrong and
 // the fix.
 Checkpoint read_checkpoint(const std::string& path);
+
+// The checksum over a payload (FNV-1a-64), for tests and fuzzers that forge files.
+std::uint64_t checkpoint_checksum(const char* data, std::size_t n);
 
 // The bytes of the file (for tests and for writing elsewhere).
 std::string serialize_checkpoint(const Checkpoint& c);
