@@ -249,15 +249,19 @@ std::vector<std::string> Settings::validate() const {
              "use protocol.step >= " + value_text((protocol.nu_end - protocol.nu_start) / (kMaxStates - 1.0)) +
                  " or narrow [protocol.nu_start, protocol.nu_end]");
   }
-  // The packing's height at its densest, nu_end, estimated from the grains'
-  // expected area: less than one grain is a box the grains cannot fill (too few
-  // grains, or a box far too wide); a bulk_margin that eats it leaves no band to
-  // measure nu_bulk in (observables.cpp), a nu_bulk of NaN in every row.
-  if (walls && start_ok && end_ok && std::isfinite(box.bulk_margin) && grains.initial_configuration.empty() &&
-      grains.count >= 1 && std::isfinite(box.width) && box.width > 0.0 && r.mean > 0.0 && std::isfinite(r.sd) &&
-      std::isfinite(r.max)) {
-    const double grain_area = std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
-    const double area = grains.count * grain_area;
+  // The grains' expected area, count pi <r^2>, when they are drawn (NaN with a
+  // configuration file, or when the radii are unusable): the checks below estimate
+  // the packing's height from it, H = A / (W nu).
+  const double grain_area = std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+  const bool area_known = grains.initial_configuration.empty() && grains.count >= 1 && std::isfinite(box.width) &&
+                          box.width > 0.0 && r.mean > 0.0 && std::isfinite(r.sd) && start_ok && end_ok &&
+                          protocol.nu_start <= protocol.nu_end;
+  const double area = area_known ? grains.count * grain_area : NAN;
+  // The height at its densest, nu_end: less than one grain is a box the grains
+  // cannot fill (too few grains, or a box far too wide); a bulk_margin that eats
+  // it leaves no band to measure nu_bulk in (observables.cpp), a nu_bulk of NaN in
+  // every row.
+  if (walls && area_known && std::isfinite(box.bulk_margin) && std::isfinite(r.max)) {
     const double height = area / (box.width * protocol.nu_end);
     const double diameter = 2.0 * r.max;
     if (height < diameter) {  // fewer grains than one layer: the real cause, named once
@@ -280,13 +284,9 @@ std::vector<std::string> Settings::validate() const {
              "use box.bulk_margin < " + value_text(0.5 * height) + "; the default is " +
                  value_text(d.box.bulk_margin));
   }
-  // In wall displacements the count is estimated from the grains' expected area
-  // (count pi <r^2>) in a box box.width wide: the gap closes by A/W (1/nu_start -
-  // 1/nu_end), step mean diameters at a time.
-  if (!nu_unit && start_ok && end_ok && protocol.step > 0.0 && std::isfinite(protocol.step) &&
-      grains.initial_configuration.empty() && grains.count >= 1 && box.width > 0.0 && r.mean > 0.0 &&
-      std::isfinite(r.sd) && protocol.nu_start <= protocol.nu_end) {
-    const double area = grains.count * std::acos(-1.0) * (r.mean * r.mean + r.sd * r.sd);
+  // In wall displacements the count of states is estimated from the same area:
+  // the gap closes by A/W (1/nu_start - 1/nu_end), step mean diameters at a time.
+  if (!nu_unit && area_known && protocol.step > 0.0 && std::isfinite(protocol.step)) {
     const double closing = area / box.width * (1.0 / protocol.nu_start - 1.0 / protocol.nu_end);
     const double states = closing / (protocol.step * 2.0 * r.mean);
     if (states > kMaxStates)
