@@ -88,16 +88,11 @@ void register_export_command(CLI::App& app, Selected& selected) {
   auto* sub = app.add_subcommand(
       "export-lammps",
       "Write a scene as a LAMMPS data file and input script (same model, same compression protocol)");
-  sub->add_option("scene", o->scene,
-                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
-      ->type_name("SCENE")
-      ->required();
+  add_scene_positional(*sub, o->scene);
   sub->add_option("dir", o->dir, "Folder for data.granular, in.granular (and mass.granular); created if missing")
       ->type_name("DIR")
       ->required();
-  sub->add_option("--set", o->sets, "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*sub, o->sets);
   auto* seed = add_seed_option(*sub, o->seed);
   sub->add_option("--run", o->run_steps, "Instead of the protocol: a plain `run K` from the initial state")
       ->type_name("K");

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -40,6 +41,40 @@ Settings resolve_scene(const std::string& scene, std::vector<std::string> overri
     overrides.push_back("grains.radii.seed=" + (fits ? std::to_string(*seed) : "\"" + std::to_string(*seed) + "\""));
   }
   return load_scene_or_preset(scene, overrides);
+}
+
+std::function<std::string(const std::string&)> whole_number_in(long long lo, long long hi, std::string what,
+                                                               std::string example) {
+  return [=](const std::string& text) {
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec == std::errc() && end == text.data() + text.size() && v >= lo && v <= hi) return std::string();
+    return "'" + text + "' must be a whole number of " + what + " in [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "], e.g. " + example;
+  };
+}
+
+CLI::Option* add_scene_positional(CLI::App& sub, std::string& scene) {
+  return sub
+      .add_option("scene", scene,
+                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
+      ->type_name("SCENE")
+      ->required();
+}
+
+CLI::Option* add_set_option(CLI::App& sub, std::vector<std::string>& sets) {
+  return sub
+      .add_option("--set", sets, "Override a scene key, dotted as in the file (--set protocol.nu_end=0.8); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+}
+
+CLI::Option* add_threads_option(CLI::App& sub, int& threads) {
+  return sub
+      .add_option("--threads", threads,
+                  "Threads of the force pass (engine.threads; default 1); more than the cores are capped to them")
+      ->type_name("T")
+      ->check(whole_number_in(1, 256, "threads", "--threads 2"), "T");
 }
 
 namespace {

@@ -27,9 +27,24 @@ std::string join(const std::vector<std::string>& v, const char* sep);
 Settings resolve_scene(const std::string& scene, std::vector<std::string> overrides,
                        std::optional<std::uint64_t> seed);
 
+// The SCENE positional (required) and --set KEY=VALUE (repeatable), as every
+// subcommand that takes a scene spells them.
+CLI::Option* add_scene_positional(CLI::App& sub, std::string& scene);
+CLI::Option* add_set_option(CLI::App& sub, std::vector<std::string>& sets);
+
 // The --seed option, checked as a whole number in [0, 2^64 - 1] (parsed as uint64
 // directly, "-1" would wrap without a word).
 CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed);
+
+// A CLI11 check: the text is a whole number in [lo, hi]; the message names the
+// value, what it counts and an example ("'0' must be a whole number of MD steps
+// in [1, 1000000000], e.g. --steps 1000").
+std::function<std::string(const std::string&)> whole_number_in(long long lo, long long hi, std::string what,
+                                                               std::string example);
+
+// --threads T: the force pass's threads (engine.threads), a whole number >= 1;
+// more than the cores are capped with a warning where the scene is built.
+CLI::Option* add_threads_option(CLI::App& sub, int& threads);
 
 // A path as a shell reads it back: bare when it is plain, single-quoted otherwise.
 std::string shell_quote(const std::string& s);

@@ -108,13 +108,8 @@ int run_jam(const JamArgs& a) {
 void register_jam_command(CLI::App& app, Selected& selected) {
   auto a = std::make_shared<JamArgs>();
   auto* sub = app.add_subcommand("jam", "Find one packing's jamming point nu_J by bisection (after O'Hern et al. 2003)");
-  sub->add_option("scene", a->scene,
-                  "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
-      ->type_name("SCENE")
-      ->required();
-  sub->add_option("--set", a->sets, "Override a scene key, dotted as in the file; repeatable")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_scene_positional(*sub, a->scene);
+  add_set_option(*sub, a->sets);
   auto* seed = add_seed_option(*sub, a->seed);
   sub->add_option("--tolerance", a->tolerance, "Stop when the bracket is this narrow in nu (default 1e-4)")
       ->type_name("DNU");

@@ -1,7 +1,8 @@
 // granular run: a scene's compression sweep without a window.
 //
 //   granular run SCENE [--set key=value]... [--seed N] [--out CSV] [--dump CSV]
-//                      [--checkpoint PATH] [--quiet]
+//                      [--checkpoint PATH] [--trajectory DIR [--every K | --relaxed-only]
+//                      [--format extxyz|vtk]] [--quiet]
 //   granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]
 //
 // Design note. The run is a loop over slices of a few thousand MD steps
@@ -9,7 +10,9 @@
 // the CSV (flushed, so nothing is lost when the run dies), redraws the progress and
 // looks at the interrupt flag, which the SIGINT / SIGTERM handler only sets. When
 // it is set, the checkpoint of this very step is written; the resumed run writes
-// byte for byte the CSV that an uninterrupted run writes. Every output path is checked before the first step, so
+// byte for byte the CSV that an uninterrupted run writes, and continues its
+// trajectory (trajectory.hpp): slices end on the trajectory's frame steps, and the
+// frames queued are on disk before the checkpoint is. Every output path is checked before the first step, so
 // that an hour-long sweep does not die at its end on a typo in --dump.
 //
 // Testing aid (hidden from --help): --stop-after-steps K behaves exactly as if
@@ -24,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -50,6 +54,7 @@
 #include "granular/presets.hpp"
 #include "granular/results_csv.hpp"
 #include "granular/scene_file.hpp"
+#include "granular/trajectory.hpp"
 #include "progress.hpp"
 
 namespace granular::app {
@@ -110,6 +115,10 @@ struct RunOptions {
   std::uint64_t seed = 0;
   bool has_seed = false;
   std::string out, dump, checkpoint, resume;
+  std::string trajectory, format;
+  long long every = -1;  // -1: not given
+  int threads = 0;       // --threads: engine.threads (0: the scene's)
+  bool relaxed_only = false;
   bool quiet = false;
   long long stop_after_steps = -1;  // testing aid: as if Ctrl-C came after K steps
 };
@@ -210,9 +219,9 @@ int run_sweep(const RunOptions& o) {
               << "), or --resume CHECKPOINT to continue an interrupted run.\n";
     return kExitUsage;
   }
-  if (!o.resume.empty() && (!o.scene.empty() || !o.sets.empty() || o.has_seed)) {
-    std::cerr << "granular: error: --resume takes the scene from the checkpoint: drop SCENE, --set and --seed (a "
-                 "changed scene could not continue the same run).\n";
+  if (!o.resume.empty() && (!o.scene.empty() || !o.sets.empty() || o.has_seed || o.threads > 0)) {
+    std::cerr << "granular: error: --resume takes the scene from the checkpoint: drop SCENE, --set, --seed and "
+                 "--threads (a changed scene, or another thread count, could not continue the same run).\n";
     return kExitUsage;
   }
   std::optional<Checkpoint> from;
@@ -224,7 +233,9 @@ int run_sweep(const RunOptions& o) {
       settings = from->settings;
       output = from->output;
     } else {
-      settings = resolve_scene(o.scene, o.sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
+      std::vector<std::string> sets = o.sets;
+      if (o.threads > 0) sets.push_back("engine.threads=" + std::to_string(o.threads));
+      settings = resolve_scene(o.scene, sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
       output = settings.output;
     }
   } catch (const Error& e) {
@@ -233,6 +244,15 @@ int run_sweep(const RunOptions& o) {
   }
   if (!o.out.empty()) output.csv = o.out;
   if (!o.dump.empty()) output.dump = o.dump;
+  if (!o.trajectory.empty()) output.trajectory = o.trajectory;
+  if (!o.format.empty()) output.trajectory_format = o.format == "vtk" ? TrajectoryFormat::Vtk : TrajectoryFormat::ExtXyz;
+  if (o.every > 0) output.trajectory_every = o.every;
+  if (o.relaxed_only) output.trajectory_every = 0;
+  if (output.trajectory.empty() && (!o.format.empty() || o.every > 0 || o.relaxed_only)) {
+    std::cerr << "granular: error: --format, --every and --relaxed-only choose how the trajectory is written: give "
+                 "its folder too, --trajectory DIR.\n";
+    return kExitUsage;
+  }
   settings.output = output;
   const std::string checkpoint_path = !o.checkpoint.empty() ? o.checkpoint : output.csv + ".ckpt";
 
@@ -276,6 +296,19 @@ int run_sweep(const RunOptions& o) {
   }
   if (csv->created()) g_unbegun_csv = csv->path().c_str();
 
+  // ---- the trajectory folder, checked before the setup ----
+  std::unique_ptr<TrajectoryWriter> trajectory;
+  if (!output.trajectory.empty()) {
+    try {
+      trajectory = std::make_unique<TrajectoryWriter>(output.trajectory, output.trajectory_format,
+                                                      from ? from->counters.steps : -1);
+    } catch (const Error& err) {
+      print_error(err.what());
+      return err.exit_code();
+    }
+  }
+  const long long frame_every = trajectory ? output.trajectory_every : 0;
+
   // ---- the experiment ----
   std::unique_ptr<Experiment> e;
   if (!o.quiet && !from && settings.grains.initial_configuration.empty() && settings.grains.count >= 100'000)
@@ -310,6 +343,8 @@ int run_sweep(const RunOptions& o) {
     double last_z = e->rows().empty() ? -1.0 : e->rows().back().z;
     const long long first_step = e->world().steps();
     bool stop_requested = false;
+    // The first frame of a fresh trajectory: the state the sweep starts from.
+    if (frame_every > 0 && !from) trajectory->write_frame(capture_frame(e->world(), false), false);
 
     while (!e->done()) {
       const long long done_here = e->world().steps() - first_step;
@@ -319,6 +354,15 @@ int run_sweep(const RunOptions& o) {
         progress.finish();
         if (sig != 0 && e->world().state().size() >= 100'000)  // a large state takes a moment to save
           std::cerr << "granular: stopping: saving the checkpoint of " << e->world().state().size() << " particles\n";
+        // Every frame up to this step on disk first; a frame that could not be
+        // written does not cost the checkpoint.
+        if (trajectory) {
+          try {
+            trajectory->finish();
+          } catch (const Error& err) {
+            print_error(err.what());
+          }
+        }
         write_checkpoint(checkpoint_path, make_checkpoint(*e, output));
         const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
                           : sig != 0      ? "interrupted (Ctrl-C)"
@@ -332,12 +376,18 @@ int run_sweep(const RunOptions& o) {
       long long slice =
           std::clamp(kSliceParticleSteps / std::max(1, e->world().state().size()), 1LL, kSliceSteps);
       if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
+      if (frame_every > 0) slice = std::min(slice, frame_every - e->world().steps() % frame_every);
       // Each row goes to the file as it is recorded, so a divergence later in the
       // slice loses none of them.
-      const std::vector<Measurement> rows = e->advance(slice, [&](const Measurement& m, const World&) {
+      const std::vector<Measurement> rows = e->advance(slice, [&](const Measurement& m, const World& w) {
         csv->line(results_row(m));
         last_z = m.z;
+        if (!trajectory) return;
+        if (frame_every == 0) trajectory->write_frame(capture_frame(w, true), true);
+        else trajectory->write_network(capture_frame(w, true));
       });
+      if (frame_every > 0 && e->world().steps() % frame_every == 0)
+        trajectory->write_frame(capture_frame(e->world(), false), false);
       // The nu of the last relaxed state: the row's, or during the unrecorded
       // approach the grid point the walls are at (progress says the approach once).
       double relaxed_nu = std::numeric_limits<double>::quiet_NaN();
@@ -349,9 +399,13 @@ int run_sweep(const RunOptions& o) {
     progress.finish();
 
     if (!output.dump.empty()) write_configuration(output.dump, e->world().state());
+    if (trajectory) trajectory->finish();
     if (!o.quiet) {
       std::cerr << "granular: " << csv->rows() << " rows written to " << output.csv;
       if (!output.dump.empty()) std::cerr << "; final configuration in " << output.dump;
+      if (trajectory)
+        std::cerr << "; " << trajectory->frames() << " trajectory frames and " << trajectory->networks()
+                  << " force networks in " << trajectory->dir();
       std::cerr << "\n";
     }
     NuCOptions nopt;
@@ -372,7 +426,8 @@ class RunFormatter : public CLI::Formatter {
  public:
   std::string make_usage(const CLI::App*, std::string) const override {
     return "Usage: granular run SCENE [--set KEY=VALUE]... [--seed N] [--out CSV] [--dump CSV]\n"
-           "                         [--checkpoint PATH] [--quiet]\n"
+           "                         [--checkpoint PATH] [--trajectory DIR [--every K | --relaxed-only]\n"
+           "                         [--format extxyz|vtk]] [--threads T] [--quiet]\n"
            "       granular run --resume CHECKPOINT [--out CSV] [--dump CSV] [--checkpoint PATH] [--quiet]\n";
   }
 };
@@ -398,6 +453,31 @@ void register_run_command(CLI::App& app, Selected& selected) {
   sub->add_option("--checkpoint", o->checkpoint,
                   "Where Ctrl-C writes the checkpoint (default: the results CSV's path + .ckpt)")
       ->type_name("PATH");
+  add_threads_option(*sub, o->threads);
+  sub->add_option("--trajectory", o->trajectory,
+                  "Write trajectory frames into this folder (made if missing; output.trajectory): one file per "
+                  "frame, and the force network of each relaxed state as LAMMPS dump local")
+      ->type_name("DIR");
+  auto* every = sub->add_option("--every", o->every, "A trajectory frame every K MD steps (output.trajectory_every)")
+                    ->type_name("K")
+                    ->check(
+                        [](const std::string& v) {
+                          long long k = 0;
+                          const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), k);
+                          return ec == std::errc() && end == v.data() + v.size() && k > 0
+                                     ? std::string()
+                                     : "'" + v + "' must be a whole number of MD steps >= 1, e.g. --every 100 "
+                                                 "(or --relaxed-only for a frame per relaxed state)";
+                        },
+                        "STEPS");
+  auto* relaxed = sub->add_flag("--relaxed-only", o->relaxed_only,
+                                "A trajectory frame per relaxed state, the default (output.trajectory_every = 0)");
+  relaxed->excludes(every);
+  sub->add_option("--format", o->format,
+                  "Trajectory format: extxyz (OVITO, ASE; the default) or vtk (ParaView: .vtp frames and a .pvd "
+                  "index) (output.trajectory_format)")
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"extxyz", "vtk"}));
   sub->add_flag("-q,--quiet", o->quiet, "No progress on stderr (warnings and errors still go there)");
   sub->add_option("--resume", o->resume,
                                      "Continue an interrupted run from its checkpoint; the scene and the output paths "

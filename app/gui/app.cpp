@@ -99,6 +99,10 @@ void GuiApp::frame() {
   if (const Frame* f = sim_->acquire()) frame_ = f;
   if (frame_ && lesson_on_) lesson_.update(frame_->status);
   if (auto done = recorder_.poll()) notice(*done);
+  if (frame_ && frame_->status.saved_serial != saved_serial_) {
+    saved_serial_ = frame_->status.saved_serial;
+    if (!frame_->status.saved.empty()) notice(frame_->status.saved);
+  }
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
@@ -321,6 +325,7 @@ void GuiApp::press(int key, int mods) {
     case GLFW_KEY_S: single_step(); break;
     case GLFW_KEY_R: reset(settings_); break;
     case GLFW_KEY_P: request_screenshot(); break;
+    case GLFW_KEY_E: export_frame(); break;
     case GLFW_KEY_F: fit_view(); break;
     default: break;
   }
@@ -376,6 +381,14 @@ void GuiApp::load_named(const std::string& name) {
            " (" + std::to_string(s.grains.count) + " grains)");
   } catch (const Error& e) {
     load_error_ = e.what();
+  }
+}
+
+void GuiApp::export_frame() {
+  try {
+    sim_->post(command::SaveFrame{frame_base()});
+  } catch (const std::exception& e) {
+    notice(e.what());
   }
 }
 

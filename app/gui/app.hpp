@@ -78,6 +78,7 @@ class GuiApp {
   void load_named(const std::string& name);
   void save_scene();
   void request_screenshot() { screenshot_wanted_ = true; }
+  void export_frame();  // the state now as .xyz, .vtp, .dump and .csv in the output folder
   void toggle_recording();
   void notice(std::string text) { notice_ = std::move(text); }
   // Where the last ImGui item is, under a name the X-event tests can click on
@@ -133,6 +134,7 @@ class GuiApp {
   bool screenshot_wanted_ = false;
   std::string script_screenshot_;  // a script's screenshot path, else the output folder
   Recorder recorder_;
+  long long saved_serial_ = 0;  // the engine's last SaveFrame answer shown
 
   // Script (tests) and timing.
   std::vector<ScriptAction> script_;

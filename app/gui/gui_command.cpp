@@ -2,6 +2,7 @@
 // gui::kNoDisplay, so the no-argument main job can render headless instead.
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <string>
 
 #include "cli/exit_codes.hpp"
 #include "cli/front_door.hpp"
@@ -18,11 +19,14 @@ void register_gui_command(CLI::App& app, Selected& selected) {
                   "Scene: a TOML file, or a preset's name when no such file exists (" + join(preset_names(), ", ") + ")")
       ->type_name("SCENE");
   sub->add_option("--set", options->overrides, "Override a scene key, e.g. --set contact.gamma_n=1.5");
+  auto threads = std::make_shared<int>(0);
+  add_threads_option(*sub, *threads);
   sub->add_option("--script", options->script, "Scripted input (tests): wait/frames/key/set/screenshot/quit lines");
   sub->add_flag("--paused", options->start_paused, "Start paused");
   sub->add_flag("--lesson", options->lesson,
                 "Lesson mode: three chapters (loose, jamming, rigid) and a pause when the packing turns rigid");
-  sub->callback([&selected, options] {
+  sub->callback([&selected, options, threads] {
+    if (*threads > 0) options->overrides.push_back("engine.threads=" + std::to_string(*threads));
     selected = [options] {
       const int code = gui::run_gui(*options);
       return code == gui::kNoDisplay ? kExitNoGraphics : code;

@@ -48,6 +48,16 @@ std::string save_screenshot(const render::Image& image) {
   return path.string();
 }
 
+std::string frame_base() {
+  const std::string dir = output_folder(), base = "frame-" + timestamp();
+  for (int k = 1;; ++k) {
+    const fs::path p = fs::path(dir) / (k == 1 ? base : base + "-" + std::to_string(k));
+    bool taken = false;
+    for (const char* ext : {".xyz", ".vtp", ".dump", ".csv"}) taken = taken || fs::exists(p.string() + ext);
+    if (!taken) return p.string();
+  }
+}
+
 std::string Recorder::start() {
   const fs::path dir = fresh(output_folder(), "recording-" + timestamp(), "");
   std::error_code ec;

@@ -20,6 +20,9 @@ std::string output_folder();
 
 // Saves a screenshot; returns its absolute path. Throws std::runtime_error.
 std::string save_screenshot(const render::Image& image);
+// A fresh path without extension for an exported frame: FOLDER/frame-TIMESTAMP,
+// none of whose .xyz/.vtp/.dump/.csv exists.
+std::string frame_base();
 
 class Recorder {
  public:

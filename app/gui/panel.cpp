@@ -118,7 +118,10 @@ void GuiApp::section_messages() {
 void GuiApp::section_run() {
   const LiveStatus* st = status();
   const bool running = shown_running();
-  if (ImGui::Button(running ? "Pause (space)" : "Play (space)")) toggle_play();
+  // Buttons whose label changes keep the width of their longest label, so that
+  // the ones after them never wrap to another row when it changes.
+  const float play_w = std::max(button_width("Pause (space)"), button_width("Play (space)"));
+  if (ImGui::Button(running ? "Pause (space)###play" : "Play (space)###play", {play_w, 0})) toggle_play();
   note("play");
   same_line_if_fits(button_width("Step (s)"));
   if (ImGui::Button("Step (s)")) single_step();
@@ -129,7 +132,15 @@ void GuiApp::section_run() {
   same_line_if_fits(button_width("Screenshot (p)"));
   if (ImGui::Button("Screenshot (p)")) request_screenshot();
   note("screenshot");
-  if (ImGui::Button(recorder_.recording() ? "Stop recording" : "Record")) toggle_recording();
+  same_line_if_fits(button_width("Export frame (e)"));
+  if (ImGui::Button("Export frame (e)")) export_frame();
+  note("export_frame");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The state now, in full precision, into the output folder: extended XYZ (OVITO, ASE), VTK .vtp "
+                      "(ParaView), its contacts as LAMMPS dump local, and the configuration CSV.");
+  const float record_w = std::max(button_width("Stop recording"), button_width("Record"));
+  if (ImGui::Button(recorder_.recording() ? "Stop recording###record" : "Record###record", {record_w, 0}))
+    toggle_recording();
   note("record");
   if (recorder_.recording()) ImGui::SameLine(), ImGui::Text("%d frames", recorder_.frames());
   same_line_if_fits(button_width("Cancel nu_J"));

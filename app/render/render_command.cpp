@@ -58,6 +58,7 @@ struct RenderArgs {
   std::string force_scale = "auto";
   std::string color_by = "none";
   std::vector<std::string> sets;
+  int threads = 0;  // --threads: engine.threads
   bool mp4 = false;
 };
 
@@ -355,7 +356,9 @@ void register_render_command(CLI::App& app, Selected& selected) {
   sub->add_option("--set", args->sets, "Override a scene key, e.g. --set protocol.nu_end=0.8 (repeatable)")
       ->allow_extra_args(false);
   sub->add_flag("--mp4", args->mp4, "Also assemble the pictures into DIR/<scene>.mp4 (needs ffmpeg)");
+  add_threads_option(*sub, args->threads);
   sub->callback([&selected, args] {
+    if (args->threads > 0) args->sets.push_back("engine.threads=" + std::to_string(args->threads));
     selected = [args] {
       return guarded([&] {
         try {

@@ -176,6 +176,9 @@ std::string section_body(const Checkpoint& c, int which) {
       w.str(c.output.dump);
       w.str(c.settings.name);
       w.str(c.settings.grains.initial_configuration);
+      w.str(c.output.trajectory);
+      w.i64(static_cast<long long>(c.output.trajectory_format));
+      w.i64(c.output.trajectory_every);
       break;
     case 2:
       w.f64(c.world.dt);
@@ -255,6 +258,16 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
         c.settings.name = r.str();
         c.settings.grains.initial_configuration = r.str();
         c.raw_strings = true;
+      }
+      if (r.left() > 0) {  // absent before trajectories
+        c.output.trajectory = r.str();
+        const long long format = r.i64();
+        if (format < 0 || format > static_cast<long long>(TrajectoryFormat::Vtk))
+          r.fail("section OUTP has an unknown trajectory format " + std::to_string(format));
+        c.output.trajectory_format = static_cast<TrajectoryFormat>(format);
+        c.output.trajectory_every = r.i64();
+        if (c.output.trajectory_every < 0)
+          r.fail("section OUTP has a negative trajectory interval " + std::to_string(c.output.trajectory_every));
       }
       break;
     case 2: {
@@ -392,6 +405,7 @@ Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
   as_toml.grains.initial_configuration = utf8_or_marked(as_toml.grains.initial_configuration);
   as_toml.output.csv = utf8_or_marked(as_toml.output.csv);
   as_toml.output.dump = utf8_or_marked(as_toml.output.dump);
+  as_toml.output.trajectory = utf8_or_marked(as_toml.output.trajectory);
   c.scene_toml = scene_to_toml(as_toml);
   c.output = output;
   c.world = w.settings();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
@@ -215,6 +216,13 @@ InitialScene build_scene(const Settings& settings) {
   scene.world.dt = scene.stability.dt;
   scene.world.damping = settings.time.damping_velocity;
   scene.world.skin = skin;
+  scene.world.threads = settings.engine.threads;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (scene.world.threads > cores) {
+    scene.warnings.push_back(fmt::format("engine.threads = {} is more than this machine's {} cores: using {}",
+                                         scene.world.threads, cores, cores));
+    scene.world.threads = cores;
+  }
   return scene;
 }
 

@@ -273,6 +273,13 @@ const std::vector<KeySpec>& schema() {
 
     k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
     k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
+    k.push_back(string_key("output.trajectory", [](Settings& s) -> std::string& { return s.output.trajectory; }));
+    k.push_back(make_enum("output.trajectory_format",
+                          [](Settings& s) -> TrajectoryFormat& { return s.output.trajectory_format; }));
+    k.push_back(make_int("output.trajectory_every", [](Settings& s) -> long long& { return s.output.trajectory_every; },
+                         "an integer in [0, 9223372036854775807]"));
+    k.push_back(make_int("engine.threads", [](Settings& s) -> int& { return s.engine.threads; },
+                         "an integer in [1, 256]"));
     return k;
   }();
   return keys;
@@ -280,7 +287,7 @@ const std::vector<KeySpec>& schema() {
 
 const std::vector<std::string>& table_names() {
   static const std::vector<std::string> t = {"box", "grains", "grains.radii", "contact",
-                                             "time", "protocol", "protocol.fire", "output"};
+                                             "time", "protocol", "protocol.fire", "output", "engine"};
   return t;
 }
 

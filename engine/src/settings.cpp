@@ -70,6 +70,14 @@ const char* to_string(RestCriterion r) {
   return "unknown";
 }
 
+const char* to_string(TrajectoryFormat f) {
+  switch (f) {
+    case TrajectoryFormat::ExtXyz: return "extxyz";
+    case TrajectoryFormat::Vtk: return "vtk";
+  }
+  return "unknown";
+}
+
 namespace {
 
 class Checker {
@@ -116,6 +124,7 @@ class Checker {
 constexpr int kMaxGrains = 10'000'000;
 constexpr double kMinRadiusAcceptance = 1e-3;  // of the radius draws (below)
 constexpr double kMaxStates = 1e6;             // relaxed states in one sweep (below)
+constexpr int kMaxThreads = 256;                // engine.threads
 
 }  // namespace
 
@@ -310,6 +319,14 @@ std::vector<std::string> Settings::validate() const {
     c.add("protocol.relaxation has an unknown value: must be \"dashpot\", \"fire\" or \"dashpot-fire\"");
   if (protocol.rest != RestCriterion::Certified && protocol.rest != RestCriterion::Kinetic)
     c.add("protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
+  if (engine.threads < 1 || engine.threads > kMaxThreads)
+    c.fail("engine.threads", static_cast<long long>(engine.threads), "an integer in [1, " + std::to_string(kMaxThreads) + "]",
+           "the force pass's threads; more than the machine's cores are capped to them");
+  if (output.trajectory_every < 0)
+    c.fail("output.trajectory_every", output.trajectory_every, "an integer >= 0",
+           "the MD steps between trajectory frames; 0 writes one frame per recorded state");
+  if (output.trajectory_format != TrajectoryFormat::ExtXyz && output.trajectory_format != TrajectoryFormat::Vtk)
+    c.add("output.trajectory_format has an unknown value: must be \"extxyz\" or \"vtk\"");
   c.in_open_closed("protocol.force_tolerance", protocol.force_tolerance, 0.0, 1.0,
                    "the largest |net force| / mean contact force (and wall-pressure mismatch) a state at rest "
                    "may keep; the default is " + value_text(d.protocol.force_tolerance) +

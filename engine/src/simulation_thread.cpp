@@ -9,6 +9,7 @@
 #include "granular/error.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/scene_builder.hpp"
+#include "granular/trajectory.hpp"
 
 namespace granular {
 namespace {
@@ -166,6 +167,20 @@ void SimulationThread::apply(const Command& c) {
             status_.jam.running = false;
           },
           [&](const command::SetSpeed& s) { status_.target_real_time_factor = s.real_time_factor; },
+          [&](const command::SaveFrame& s) {
+            ++status_.saved_serial;
+            if (!experiment_) return void(status_.saved = "no scene to save");
+            const World& w = experiment_->world();
+            // At rest when the world is still in the last recorded state.
+            const bool relaxed = !experiment_->rows().empty() && experiment_->rows().back().step == w.steps();
+            try {
+              const std::vector<std::string> files = save_frame_files(make_trajectory_frame(w, relaxed), s.base);
+              status_.saved = "frame of step " + std::to_string(w.steps()) + " saved: " + files.front();
+              for (std::size_t i = 1; i < files.size(); ++i) status_.saved += ", " + files[i];
+            } catch (const Error& e) {
+              status_.saved = std::string("could not save the frame: ") + e.what();
+            }
+          },
       },
       c);
 }

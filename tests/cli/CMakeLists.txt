@@ -28,6 +28,8 @@ set(GRANULAR_CLI_CASES
   disk_full
   non_utf8_names_resume
   deep_toml_key
+  bench_command
+  threads_option
   sweeps_that_could_not_end
   preset_scene
   toml_scene_and_defaults

@@ -426,6 +426,63 @@ CASES
     grep -qE '^nu_c = 0\.8[0-9]+ \+- 0\.0[0-9]+ \(isostatic backbone from nu = 0\.8[0-9]+ on, Z_rf = [34]\.[0-9]+; not at 0\.8[0-9]+\); pressure fit over [0-9] states: nu_c = 0\.8[0-9]+' out.txt ||
       fail "no nu_c line: $(cat out.txt)"
     ;;
+  bench_command)
+    # granular bench: grain-steps per second and a CSV row per repeat.
+    g bench seed --steps 200 --repeat 3 --csv bench.csv
+    expect_rc 0
+    grep -qE '^[0-9.e+]+ grain-steps/s \([0-9.]+ ns per grain-step; median of 3 x 200 steps, 1 thread\): forces [0-9]+ %' out.txt ||
+      fail "no rate line: $(cat out.txt)"
+    expect_err "bench 'seed': 100 grains and 20 wall particles, 200 steps x 3 repeats, 1 thread"
+    head -n 1 bench.csv | grep -q '^scene,repeat,threads,grains,particles,steps,seconds,grain_steps_per_s,' ||
+      fail "bench.csv header: $(head -n 1 bench.csv)"
+    [[ $(rows_of bench.csv) -eq 3 ]] || fail "bench.csv has $(rows_of bench.csv) rows, expected 3"
+    awk -F, 'NR > 1 && !($3 == 1 && $4 == 100 && $6 == 200 && $7 > 0 && $8 > 0) { bad = 1 } END { exit bad }' bench.csv ||
+      fail "bench.csv rows: $(cat bench.csv)"
+    # From a configuration CSV, walls included.
+    g run seed "${SHORT[@]}" --out a.csv --dump final.csv --quiet
+    g bench seed --set grains.initial_configuration=final.csv --steps 50 --repeat 1 --quiet
+    expect_rc 0
+    expect_out "median of 1 x 50 steps"
+    # Bad input: a clear error each, exit 1 (usage) or 2 (scene).
+    g bench seed --threads 0
+    expect_rc 1
+    expect_err "--threads: '0' must be a whole number of threads in [1, 256]"
+    g bench seed --threads -2
+    expect_rc 1
+    expect_err "'-2' must be a whole number of threads"
+    g bench seed --steps 0
+    expect_rc 1
+    expect_err "--steps: '0' must be a whole number of MD steps in [1, 1000000000], e.g. --steps 1000"
+    g bench large --steps 1000000000
+    expect_rc 1
+    expect_err "particle-steps, hours of stepping; use at most --steps"
+    g bench seed --threads 999
+    expect_rc 1
+    g bench seed --threads 64 --steps 20 --repeat 1 --quiet
+    expect_rc 0
+    expect_err_re "warning: --threads 64 is more than this machine's [0-9]+ cores: using [0-9]+"
+    printf 'x,y,radius,kind\n' >walls_only.csv
+    for x in 0.5 1.5 2.5 3.5; do printf '%s,0.5,0.5,bottom\n%s,5,0.5,top\n' $x $x >>walls_only.csv; done
+    g bench seed --set grains.initial_configuration=walls_only.csv --set box.width=4
+    expect_rc 3
+    expect_err "no free grains: every row is a wall particle"
+    ;;
+  threads_option)
+    # --threads for run (a scene key, engine.threads): the same rows to round-off.
+    g run seed "${SHORT[@]}" --out one.csv --quiet
+    g run seed "${SHORT[@]}" --out two.csv --quiet --threads 2
+    expect_rc 0
+    [[ $(rows_of one.csv) -eq $(rows_of two.csv) ]] || fail "--threads 2 recorded another number of rows"
+    g run seed "${SHORT[@]}" --out three.csv --quiet --set engine.threads=2
+    cmp two.csv three.csv || fail "--threads 2 and engine.threads = 2 differ"
+    g run seed --quiet --set engine.threads=0
+    expect_rc 2
+    expect_err "engine.threads = 0: must be an integer in [1, 256]"
+    g run seed "${SHORT[@]}" --out r.csv --quiet --stop-after-steps 500
+    g run --resume r.csv.ckpt --threads 2 --quiet
+    expect_rc 1
+    expect_err "drop SCENE, --set, --seed and --threads"
+    ;;
 
   *)
     echo "unknown case '$CASE'" >&2

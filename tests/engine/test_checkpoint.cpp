@@ -277,11 +277,17 @@ TEST(Checkpoint, NamesThatAreNotUtf8RoundTrip) {
   OutputSettings out;
   out.csv = "r\xe9sultats.csv";
   out.dump = "\xed\xa0\x80.csv";  // an encoded surrogate: not UTF-8 either
+  out.trajectory = "tr\xe4j";
+  out.trajectory_format = TrajectoryFormat::Vtk;
+  out.trajectory_every = 77;
   const Checkpoint c = make_checkpoint(e, out);
   const Checkpoint back = parse_checkpoint(serialize_checkpoint(c), "memory");
   EXPECT_EQ(back.settings.name, s.name);
   EXPECT_EQ(back.output.csv, out.csv);
   EXPECT_EQ(back.output.dump, out.dump);
+  EXPECT_EQ(back.output.trajectory, out.trajectory);
+  EXPECT_EQ(back.output.trajectory_format, TrajectoryFormat::Vtk);
+  EXPECT_EQ(back.output.trajectory_every, 77);
   EXPECT_EQ(back.settings.output.csv, out.csv);
   EXPECT_NE(back.scene_toml.find("name = \"sc?ne ?? \xc3\xa9t\xc3\xa9\""), std::string::npos) << back.scene_toml;
   EXPECT_EQ(serialize_checkpoint(back), serialize_checkpoint(c));

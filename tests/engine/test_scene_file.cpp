@@ -69,6 +69,10 @@ void expect_settings_eq(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.protocol.force_floor, b.protocol.force_floor);
   EXPECT_EQ(a.output.csv, b.output.csv);
   EXPECT_EQ(a.output.dump, b.output.dump);
+  EXPECT_EQ(a.output.trajectory, b.output.trajectory);
+  EXPECT_EQ(a.output.trajectory_format, b.output.trajectory_format);
+  EXPECT_EQ(a.output.trajectory_every, b.output.trajectory_every);
+  EXPECT_EQ(a.engine.threads, b.engine.threads);
 }
 
 // The Error a call throws; fails the test when it throws nothing or something else.
@@ -234,6 +238,10 @@ Settings unusual_settings() {
   s.protocol.force_floor = 3e-9;
   s.output.csv = "out/run.csv";
   s.output.dump = "out/final.csv";
+  s.output.trajectory = "out/traj";
+  s.output.trajectory_format = TrajectoryFormat::Vtk;
+  s.output.trajectory_every = 250;
+  s.engine.threads = 2;
   return s;
 }
 
@@ -270,9 +278,9 @@ TEST(SceneFile, EveryFieldRoundTripsExactly) {
 TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
   const std::string text = scene_to_toml(Settings{});
   for (const char* table :
-       {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[protocol.fire]", "[output]"})
+       {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[protocol.fire]", "[output]", "[engine]"})
     EXPECT_NE(text.find(table), std::string::npos) << table;
-  EXPECT_EQ(scene_keys().size(), 43u);
+  EXPECT_EQ(scene_keys().size(), 47u);
   for (const auto& key : scene_keys()) {
     const auto dot = key.rfind('.');
     const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);

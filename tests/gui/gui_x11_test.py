@@ -264,6 +264,17 @@ def case_messages_do_not_move_controls(s):
     st = s.wait(lambda st: "time.dt = 5" in st["message"], 5, "the refusal")
     for name in ("play", "step", "time.dt", "contact.gamma_n", "scene_header"):
         check(st["widgets"][name] == before[name], name + " moved: %s -> %s" % (before[name], st["widgets"][name]))
+    # Nor when a button's label changes: Play becomes Pause (a wider word), the
+    # buttons after it stay on their row.
+    s.click("dismiss") if "dismiss" in st["widgets"] else None
+    paused = s.state()["widgets"]
+    s.tap("space", 30)
+    st = s.wait(lambda st: st["shown_running"], 5, "Pause shown")
+    s.frames(2)
+    st = s.state()
+    for name in ("step", "reset", "screenshot", "export_frame", "record", "find_nu_j", "scene_header"):
+        check(st["widgets"][name] == paused[name], name + " moved when Play became Pause: %s -> %s" %
+              (paused[name], st["widgets"][name]))
 
 
 def case_scene_switch_fits_view(s):
@@ -316,6 +327,50 @@ def case_files(s):
                             "stream=nb_read_frames", "-of", "csv=p=0", mp4], capture_output=True, text=True, check=True)
     counted = int(probe.stdout.strip())
     check(frames > 10 and abs(counted - frames) <= 1, "MP4 has %d frames, %d recorded" % (counted, frames))
+
+
+def case_export_frame(s):
+    """The state now as files other tools read: a brisk 'e', then the button. ASE
+    reads the .xyz, VTK the .vtp; both hold exactly the configuration CSV saved with
+    them, and the .dump lists the contacts the .xyz counts."""
+    s.wait(lambda st: st.get("done"), 120, "the end of the sweep (the layout settles)")
+    s.frames(3)
+    saved = []
+    for how in ("key", "button"):
+        old = s.state().get("notice", "")
+        if how == "key":
+            s.tap("e", 12)
+        else:
+            s.click("export_frame")
+        st = s.wait(lambda st: "saved: " in st.get("notice", "") and st["notice"] != old, 20, "the export (%s)" % how)
+        paths = st["notice"].split("saved: ")[1].split(", ")
+        check([os.path.splitext(p)[1] for p in paths] == [".xyz", ".vtp", ".dump", ".csv"], "files: %s" % paths)
+        check(all(p.startswith(s.out) and os.path.isfile(p) for p in paths), "not all in %s: %s" % (s.out, paths))
+        saved.append(paths)
+    check(saved[0][0] != saved[1][0], "a second export overwrote the first: %s" % saved)
+    xyz, vtp, dump, conf = saved[-1]
+    import csv as csvmod
+    with open(conf) as f:
+        rows = list(csvmod.DictReader(f))
+    code = """
+import json, sys, ase.io, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+a = ase.io.read(sys.argv[1], format='extxyz')
+r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[2]); r.Update()
+n = len(a)
+print(json.dumps({"x_ase": [float(v) for v in a.get_positions()[:, 0]],
+                  "x_vtk": [float(v) for v in vtk_to_numpy(r.GetOutput().GetPoints().GetData())[:n, 0]],
+                  "contacts": int(a.info['contacts_total']), "lines": r.GetOutput().GetNumberOfLines()}))
+"""
+    out = subprocess.run(["/usr/bin/python3", "-c", code, xyz, vtp], capture_output=True, text=True)
+    check(out.returncode == 0, "ASE/VTK could not read the export: " + out.stderr[-500:])
+    got = json.loads(out.stdout)
+    xs_ase, xs_vtk, contacts, lines = got["x_ase"], got["x_vtk"], got["contacts"], got["lines"]
+    xs_csv = [float(r["x"]) for r in rows]
+    check(xs_ase == xs_csv and xs_vtk == xs_csv, "x differs between .xyz, .vtp and .csv")
+    with open(dump) as f:
+        entries = int(f.read().splitlines()[3])
+    check(entries == contacts == lines and contacts > 0, "contacts: dump %d, xyz %d, vtp %d" % (entries, contacts, lines))
 
 
 def case_results_table(s):
@@ -453,6 +508,7 @@ CASES = {
     "files": ("seed", ()),
     "finished_sweep": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.88")),
     "results_table": ("seed", ()),
+    "export_frame": ("seed", ()),
     "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "lesson": ("seed", ("--lesson",)),

@@ -7,7 +7,8 @@ The README's numbers live between markers, <!-- begin:NAME --> ... <!-- end:NAME
 each NAME below runs its commands and writes its block (the prose around the
 blocks carries no numbers of its own). Fast blocks take seconds; `front`,
 `accuracy`, `stability`, `throughput` and `gui` run benchmarks for minutes each
-(a quiet machine: nothing else running). The CSVs are kept in build/readme/.
+(a quiet machine: nothing else running); `soak` (the GUI for 30 minutes) runs only
+when named in --only. The CSVs are kept in build/readme/.
 """
 import argparse
 import csv
@@ -238,6 +239,44 @@ def block_gui(c):
     return "\n".join(lines) + "\n"
 
 
+def block_trajectory(c):
+    path = os.path.join(c.out, "trajectory.csv")
+    sh([os.path.join(c.bench, "bench_trajectory"), "--csv", path])
+    lines = ["| format | bytes per grain per frame | copy out of the world (engine) | find contacts (writer) | format "
+             "(writer) | write (writer) | run, frame every 100 steps |", "|---|---|---|---|---|---|---|"]
+    r0 = rows(path)
+    for r in r0:
+        slow = ("%.1f %% slower (%s s → %s s)" % (100 * (float(r["slowdown"]) - 1), r["seconds_plain"],
+                                                 r["seconds_writing"]) if r["slowdown"] else "(written with each state at rest)")
+        lines.append("| %s | %s | %s ms | %s ms | %s ms | %s ms | %s |" % (
+            r["format"], r["bytes_per_grain"], r["capture_ms"], r["contacts_ms"], r["format_ms"], r["write_ms"], slow))
+    lines += ["", "A dense packing of %s particles (%s contacts), plain MD, medians of %s; the run's time includes "
+              "waiting for the last frame to be on disk; `bench_trajectory` (%s)." % (r0[0]["grains"], r0[0]["contacts"],
+                                                                                     r0[0]["repeats"], machine())]
+    return "\n".join(lines) + "\n"
+
+
+def block_soak(c):
+    path = os.path.join(c.out, "soak.csv")
+    out = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "soak_gui.py"), c.build, "30", path])
+    r = rows(path)
+    rss = [float(x["rss_mib"]) for x in r]
+    secs = [float(x["seconds"]) for x in r]
+    frames = [int(x["frames"]) for x in r]
+    tenth = len(r) // 10
+    messages = [line.split("message seen ", 1)[1] for line in out.splitlines() if "message seen " in line]
+    lines = ["| minutes | samples | resident memory after 10 %% / at the end / max | frames per second over the run | "
+             "messages seen |", "|---|---|---|---|---|",
+             "| %.0f | %d | %.0f / %.0f / %.0f MiB | %.1f | %s |" % (
+                 (secs[-1] - secs[0]) / 60, len(r), rss[tenth], rss[-1], max(rss),
+                 (frames[-1] - frames[0]) / max(1.0, secs[-1] - secs[0]),
+                 "; ".join(m.replace("|", "\\|") for m in messages) or "none")]
+    lines += ["", "Random real X events for 30 minutes (Play/Pause, Step, Reset, a scene typed and loaded, a slider "
+              "value typed, zoom, resize; every 0.3 to 2 s) under Xvfb; `tests/bench/soak_gui.py build/release 30` (%s)."
+              % machine()]
+    return "\n".join(lines) + "\n"
+
+
 def block_pictures(c):
     sh([c.bin, "render", "teaching", "--out", os.path.join(ROOT, "assets", "readme"), "--at-nu", "0.80,0.85,0.88",
         "--size", "960x720"])
@@ -255,7 +294,10 @@ BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
+    "trajectory": block_trajectory, "soak": block_soak,
 }
+# Run only when named in --only (30 minutes of the GUI under random events).
+ON_REQUEST = {"soak"}
 
 
 def main():
@@ -270,7 +312,7 @@ def main():
     c = Ctx(a.build)
     readme = os.path.join(ROOT, "README.md")
     text = open(readme).read()
-    names = [n for n in a.only.split(",") if n] or list(BLOCKS)
+    names = [n for n in a.only.split(",") if n] or [n for n in BLOCKS if n not in ON_REQUEST]
     for name in names:
         pattern = re.compile(r"(<!-- begin:%s -->\n)(.*?)(<!-- end:%s -->)" % (name, name), re.S)
         if not pattern.search(text):

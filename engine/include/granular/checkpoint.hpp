@@ -19,7 +19,9 @@
 //           grains.initial_configuration; strings, the bytes as given. SCEN is TOML,
 //           which holds only UTF-8: a legal file name such as Latin-1 "r\xe9sultats"
 //           is written there with '?' for each byte that is not UTF-8, and these
-//           four are the truth (a version 2 file without the last two reads as before)
+//           four are the truth (a version 2 file without the last two reads as before);
+//           then the trajectory folder (string), format (0 extxyz, 1 vtk) and
+//           interval in steps (0: recorded states), absent from older files
 //     WRLD  dt, k_n, gamma_n, non_attractive, damping velocity, skin: the live
 //           world settings, re-derived from SCEN on resume and checked against these
 //     STAT  n, n_free, then x, y, vx, vy, fx, fy, radius, mass, inv_mass (n doubles

@@ -111,9 +111,26 @@ struct ProtocolSettings {
   FireParameters fire;  // used when relaxation is Fire or DashpotFire
 };
 
+// The file format of trajectory frames (trajectory_formats.hpp).
+enum class TrajectoryFormat { ExtXyz, Vtk };
+
 struct OutputSettings {
   std::string csv = "granular.csv";  // one row per relaxed state
   std::string dump;                  // final configuration (CSV), optional
+  // Trajectory frames and force networks (trajectory.hpp), written by `granular run`
+  // into this folder; empty: none.
+  std::string trajectory;
+  TrajectoryFormat trajectory_format = TrajectoryFormat::ExtXyz;
+  long long trajectory_every = 0;  // MD steps between frames; 0: a frame per recorded state
+};
+
+// How the engine runs, not what it simulates.
+struct EngineSettings {
+  // Threads of the force pass (WorldSettings::threads): results are bit-identical
+  // run to run for a given count, and equal to one thread's to round-off. One by
+  // default: the second core then draws (GUI) or writes frames (trajectories).
+  // More than the machine's cores are capped to them, with a warning.
+  int threads = 1;
 };
 
 struct Settings {
@@ -124,6 +141,7 @@ struct Settings {
   TimeStepSettings time;
   ProtocolSettings protocol;
   OutputSettings output;
+  EngineSettings engine;
 
   // Every problem, each naming the key, the value and the fix. Empty = valid.
   std::vector<std::string> validate() const;
@@ -136,5 +154,6 @@ const char* to_string(StepUnit);
 const char* to_string(MassRule);
 const char* to_string(Relaxation);
 const char* to_string(RestCriterion);
+const char* to_string(TrajectoryFormat);
 
 }  // namespace granular

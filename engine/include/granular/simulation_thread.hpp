@@ -49,12 +49,15 @@ struct Extend { double nu_end; };      // continue a sweep up to this nu: Experi
 struct Poke { granular::Poke poke; };
 // Pause by itself at the first state at rest whose backbone is rigid (the lesson).
 struct PauseAtRigidity { bool on; };
+// The state now as files other tools read (save_frame_files): BASE.xyz, .vtp,
+// .dump and the configuration BASE.csv; LiveStatus::saved says where, or why not.
+struct SaveFrame { std::string base; };
 }  // namespace command
 
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
                              command::SetParameter, command::SetSpeed, command::FindJamming,
                              command::CancelJamming, command::Reverse, command::Extend, command::Poke,
-                             command::PauseAtRigidity>;
+                             command::PauseAtRigidity, command::SaveFrame>;
 
 // The jamming finder running on a copy of the packing, while the sweep waits.
 struct JamStatus {
@@ -89,6 +92,8 @@ struct LiveStatus {
   std::vector<std::string> warnings;
   JamStatus jam;
   bool paused_at_rigidity = false;  // the pause of PauseAtRigidity is on now
+  std::string saved;                // what the last SaveFrame wrote, or why it could not
+  long long saved_serial = 0;       // counts SaveFrame commands answered
 
   // The value of a live parameter by key (NaN when there is none).
   double parameter(std::string_view key) const;
