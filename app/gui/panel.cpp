@@ -244,7 +244,7 @@ void GuiApp::section_drawing() {
                         "%.3g k_n x0", ImGuiSliderFlags_Logarithmic);
   }
   int by = static_cast<int>(render_options_.color_by);
-  if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0"))
+  if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0photoelastic\0"))
     render_options_.color_by = static_cast<render::ColorBy>(by);
   ImGui::Checkbox("contacts", &show_contacts_);
   ImGui::SameLine();

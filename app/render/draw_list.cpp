@@ -21,6 +21,7 @@ const char* to_string(ColorBy c) {
     case ColorBy::Contacts: return "contacts";
     case ColorBy::Rattlers: return "rattlers";
     case ColorBy::Force: return "force";
+    case ColorBy::Photoelastic: return "photoelastic";
   }
   return "?";
 }
@@ -270,10 +271,21 @@ class Builder {
       for (int i = 0; i < std::min<int>(s_.n_free, static_cast<int>(s_.force_sum.size())); ++i)
         max_force_sum_ = std::max(max_force_sum_, s_.force_sum[i]);
     list_.disks.reserve(static_cast<std::size_t>(n) + n / 8);
+    const bool photo = o_.color_by == ColorBy::Photoelastic;
+    if (photo) photo_loads();
     double sum_r = 0;
     for (int i = 0; i < n; ++i) {
       const double x = s_.x[i], y = s_.y[i], r = s_.radius[i];
       if (i < s_.n_free) sum_r += r;
+      if (photo && i < s_.n_free) {
+        for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
+          PhotoInstance p = loads_[static_cast<std::size_t>(i)];
+          p.x = static_cast<float>(x + sx), p.y = static_cast<float>(y + sy), p.r = static_cast<float>(r);
+          p.fringes = st_.photo_fringes;
+          list_.photo.push_back(p);
+        });
+        continue;
+      }
       const Rgb8 c = grain_colour(i);
       const bool faint = o_.dim_rattlers && i < static_cast<int>(s_.rattler.size()) && s_.rattler[i];
       for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
@@ -283,7 +295,7 @@ class Builder {
       });
     }
     mean_radius_ = s_.n_free > 0 ? sum_r / s_.n_free : 0.5;
-    list_.stats.disks = list_.disks.size();
+    list_.stats.disks = list_.disks.size() + list_.photo.size();
   }
 
   // The cell's periodic sides (pixels), within the framebuffer: each side of a
@@ -301,6 +313,7 @@ class Builder {
 
   // Weakest first, so that the chains lie on top.
   void contacts() {
+    if (o_.color_by == ColorBy::Photoelastic) return;  // the fringes show the loads
     const std::size_t nc = s_.contacts.size();
     std::vector<std::uint32_t> order(nc);
     std::iota(order.begin(), order.end(), 0u);
@@ -359,7 +372,8 @@ class Builder {
 
   void colour_bar() {
     const PixelRect& bar = list_.layout.colour_bar;
-    if (!o_.colour_bar || bar.height() <= 2) return;
+    // Photoelastic grains are their own force scale: no contacts, no colour bar.
+    if (!o_.colour_bar || bar.height() <= 2 || o_.color_by == ColorBy::Photoelastic) return;
     const double k = list_.layout.font_scale, line = font_.line_height();
     // The part of the map the contacts use (Style::colormap_floor up).
     const int first = static_cast<int>(std::lround(st_.colormap_floor * (Colormap::kEntries - 1)));
@@ -426,6 +440,11 @@ class Builder {
         x = swatch(x, st_.non_rattler);
         paint_.text("backbone", x, top, st_.text);
       }
+    } else if (o_.color_by == ColorBy::Photoelastic) {
+      paint_.text(fmt::format("photoelastic grains, crossed circular polarisers: fringe order {:.3g} (sigma1 - sigma2) "
+                              "D / {:.3g}",
+                              static_cast<double>(st_.photo_fringes), force_scale_),
+                  x, top, st_.text);
     } else {
       paint_.text(fmt::format("grains by |net contact force|, colour map 0 to {:.3g} (dimmed)",
                               static_cast<double>(max_force_sum_)),
@@ -437,6 +456,7 @@ class Builder {
     if (i >= s_.n_free) return st_.wall_grain;
     switch (o_.color_by) {
       case ColorBy::None: break;
+      case ColorBy::Photoelastic: break;  // drawn as PhotoInstance, not from a colour
       case ColorBy::Contacts:
         if (i < static_cast<int>(s_.contact_count.size()))
           return st_.by_contacts[std::min<std::size_t>(s_.contact_count[i], st_.by_contacts.size() - 1)];
@@ -456,6 +476,27 @@ class Builder {
   }
 
   double max_half_width() const { return st_.max_half_width * mean_radius_; }
+
+  // Each free grain's strongest normal loads: a contact pushes on i at the point
+  // towards j and on j at the point towards i (j's centre as seen from i).
+  void photo_loads() {
+    loads_.assign(static_cast<std::size_t>(s_.n_free), PhotoInstance{});
+    auto add = [&](int g, double angle, double f) {
+      if (g < 0 || g >= s_.n_free || !(f > 0.0)) return;
+      PhotoInstance& p = loads_[static_cast<std::size_t>(g)];
+      int k = kPhotoLoads - 1;  // the weakest slot, replaced when this load is stronger
+      for (int m = 0; m < kPhotoLoads; ++m)
+        if (p.load[m][1] < p.load[k][1]) k = m;
+      if (f <= p.load[k][1]) return;
+      p.load[k][0] = static_cast<float>(angle);
+      p.load[k][1] = static_cast<float>(f);
+    };
+    for (const SnapshotContact& c : s_.contacts) {
+      const double a = std::atan2(c.yj - c.yi, c.xj - c.xi), f = c.force / force_scale_;
+      add(c.i, a, f);
+      add(c.j, a + std::acos(-1.0), f);
+    }
+  }
 
   // Each periodic image of a primitive with bounding box b that meets the view.
   template <class Emit>
@@ -480,6 +521,7 @@ class Builder {
   double unit_per_px_ = 1, vis_x0_ = 0, vis_x1_ = 0, vis_y0_ = 0, vis_y1_ = 0;
   double force_scale_ = 1, mean_radius_ = 0.5;
   float max_force_sum_ = 0;
+  std::vector<PhotoInstance> loads_;  // per free grain (photo_loads)
 };
 
 }  // namespace

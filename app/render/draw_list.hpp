@@ -24,7 +24,9 @@
 
 namespace granular::render {
 
-enum class ColorBy { None, Contacts, Rattlers, Force };
+// Photoelastic: free grains as photoelastic disks between crossed polarisers,
+// fringes from the stress of their contact loads (shaders/photo.frag).
+enum class ColorBy { None, Contacts, Rattlers, Force, Photoelastic };
 const char* to_string(ColorBy);
 
 // How contact forces map to colour and width: |F| / scale, clamped to [0, 1].
@@ -72,6 +74,11 @@ struct Style {
   // Contacts use the colour map from this fraction up, so the weakest stay visible
   // on the dark background in every map (magma starts at black).
   float colormap_floor = 0.15f;
+  // Photoelastic fringe constant C: a grain squeezed across its diameter by the
+  // force scale shows 8 C / pi fringe orders at its centre (0.3: about 3/4 of an
+  // order, bright; grains under a third of it stay dim, as weak grains do in the
+  // experiments).
+  float photo_fringes = 0.3f;
   // Contact half-width at |F| = 0 and at the scale, in mean grain radii.
   float min_half_width = 0.03f;
   float max_half_width = 0.45f;
@@ -123,7 +130,17 @@ struct QuadInstance {
   float x0, y0, x1, y1, u0, v0, u1, v1;
   std::uint8_t rgba[4];
 };
-static_assert(sizeof(DiskInstance) == 16 && sizeof(SegmentInstance) == 24 && sizeof(QuadInstance) == 36);
+// A photoelastic grain: its disk, the fringe constant C (fringe orders per unit of
+// (sigma_1 - sigma_2) D, forces in units of the force scale), and its strongest
+// kPhotoLoads normal contact loads, each the angle of the contact point from the
+// centre and the force over the force scale (0: no load).
+inline constexpr int kPhotoLoads = 8;
+struct PhotoInstance {
+  float x, y, r, fringes;
+  float load[kPhotoLoads][2];
+};
+static_assert(sizeof(DiskInstance) == 16 && sizeof(SegmentInstance) == 24 && sizeof(QuadInstance) == 36 &&
+              sizeof(PhotoInstance) == 80);
 
 struct ScissorRect {
   int x = 0, y = 0, width = 0, height = 0;
@@ -138,6 +155,7 @@ struct DrawList {
   std::array<float, 4> world_to_ndc{}, pixel_to_ndc{};  // x scale, y scale, x offset, y offset
   std::vector<QuadInstance> background;
   std::vector<DiskInstance> disks;
+  std::vector<PhotoInstance> photo;  // ColorBy::Photoelastic: the free grains, drawn after `disks`
   std::vector<SegmentInstance> segments;
   std::vector<DiskInstance> marks;  // highlights, over the contacts
   ScissorRect scissor;

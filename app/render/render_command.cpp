@@ -174,7 +174,9 @@ int Job::run() {
   }
   options_.colormap = args_.colormap;
   const std::map<std::string, ColorBy> color_by = {
-      {"none", ColorBy::None}, {"contacts", ColorBy::Contacts}, {"rattlers", ColorBy::Rattlers}, {"force", ColorBy::Force}};
+      {"none", ColorBy::None},         {"contacts", ColorBy::Contacts},
+      {"rattlers", ColorBy::Rattlers}, {"force", ColorBy::Force},
+      {"photoelastic", ColorBy::Photoelastic}};
   options_.color_by = color_by.at(args_.color_by);
 
   settings_ = resolve_scene(args_.scene, args_.sets, std::nullopt);
@@ -350,8 +352,8 @@ void register_render_command(CLI::App& app, Selected& selected) {
   sub->add_option("--force-scale", args->force_scale,
                   "Force at the top of the colour map: auto (the largest force), pNN (a percentile), or a value")
       ->capture_default_str();
-  sub->add_option("--color-by", args->color_by, "Grain colours")
-      ->check(CLI::IsMember({"none", "contacts", "rattlers", "force"}))
+  sub->add_option("--color-by", args->color_by, "Grain colours (photoelastic: fringes from each grain's contact loads)")
+      ->check(CLI::IsMember({"none", "contacts", "rattlers", "force", "photoelastic"}))
       ->capture_default_str();
   sub->add_option("--set", args->sets, "Override a scene key, e.g. --set protocol.nu_end=0.8 (repeatable)")
       ->allow_extra_args(false);

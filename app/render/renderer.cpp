@@ -24,8 +24,8 @@ struct Batch {
 
 struct Renderer::Impl {
   const GlApi& gl;
-  Program disk, segment, solid, glyph;
-  Batch disks, segments, quads;
+  Program disk, photo, segment, solid, glyph;
+  Batch disks, photos, segments, quads;
   std::map<std::string, GLuint, std::less<>> colormap_textures;
   std::unique_ptr<FontAtlas> font;
   GLuint font_texture = 0;
@@ -112,10 +112,16 @@ struct Renderer::Impl {
 Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {
   Impl& m = *impl_;
   m.disk = m.program("disk", "disk", nullptr);
+  m.photo = m.program("photo", "photo", nullptr);
   m.segment = m.program("segment", "segment", "u_colormap");
   m.solid = m.program("quad", "solid", nullptr);
   m.glyph = m.program("quad", "glyph", "u_atlas");
   m.disks = m.batch(sizeof(DiskInstance), {{0, 3, GL_FLOAT, false, 0}, {1, 4, GL_UNSIGNED_BYTE, true, 12}});
+  m.photos = m.batch(sizeof(PhotoInstance), {{0, 4, GL_FLOAT, false, 0},
+                                             {1, 4, GL_FLOAT, false, 16},
+                                             {2, 4, GL_FLOAT, false, 32},
+                                             {3, 4, GL_FLOAT, false, 48},
+                                             {4, 4, GL_FLOAT, false, 64}});
   m.segments = m.batch(sizeof(SegmentInstance), {{0, 4, GL_FLOAT, false, 0}, {1, 2, GL_FLOAT, false, 16}});
   m.quads = m.batch(sizeof(QuadInstance), {{0, 4, GL_FLOAT, false, 0},
                                            {1, 4, GL_FLOAT, false, 16},
@@ -126,11 +132,11 @@ Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {
 Renderer::~Renderer() {
   Impl& m = *impl_;
   const GlApi& gl = m.gl;
-  for (Batch* b : {&m.disks, &m.segments, &m.quads}) {
+  for (Batch* b : {&m.disks, &m.photos, &m.segments, &m.quads}) {
     gl.DeleteBuffers(1, &b->vbo);
     gl.DeleteVertexArrays(1, &b->vao);
   }
-  for (Program* p : {&m.disk, &m.segment, &m.solid, &m.glyph}) gl.DeleteProgram(p->id);
+  for (Program* p : {&m.disk, &m.photo, &m.segment, &m.solid, &m.glyph}) gl.DeleteProgram(p->id);
   for (auto& [name, tex] : m.colormap_textures) gl.DeleteTextures(1, &tex);
   if (m.font_texture) gl.DeleteTextures(1, &m.font_texture);
 }
@@ -176,6 +182,12 @@ void Renderer::submit(const DrawList& list, int x, int y) {
   gl.Uniform4f(m.disk.to_ndc, w[0], w[1], w[2], w[3]);
   gl.Uniform1f(m.disk.unit_per_px, unit_per_px);
   m.draw_batch(m.disks, list.disks);
+  if (!list.photo.empty()) {
+    gl.UseProgram(m.photo.id);
+    gl.Uniform4f(m.photo.to_ndc, w[0], w[1], w[2], w[3]);
+    gl.Uniform1f(m.photo.unit_per_px, unit_per_px);
+    m.draw_batch(m.photos, list.photo);
+  }
   gl.UseProgram(m.segment.id);
   gl.Uniform4f(m.segment.to_ndc, w[0], w[1], w[2], w[3]);
   gl.Uniform1f(m.segment.unit_per_px, unit_per_px);

@@ -239,6 +239,17 @@ def block_gui(c):
     return "\n".join(lines) + "\n"
 
 
+def block_bench(c):
+    lines = []
+    for scene, steps in (("teaching", "2000"), ("large", "200")):
+        for threads in ("1", "2"):
+            cmd = ["bench", scene, "--steps", steps, "--threads", threads, "--quiet"]
+            out = sh([c.bin] + cmd).strip()
+            lines += ["    $ granular " + " ".join(cmd), "    " + out]
+    lines += ["", "(%s)" % machine()]
+    return "\n".join(lines) + "\n"
+
+
 def block_trajectory(c):
     path = os.path.join(c.out, "trajectory.csv")
     sh([os.path.join(c.bench, "bench_trajectory"), "--csv", path])
@@ -283,18 +294,22 @@ def block_pictures(c):
     for nu in ("0.800", "0.850", "0.880"):
         src = os.path.join(ROOT, "assets", "readme", "nu_%s.png" % nu)
         os.replace(src, os.path.join(ROOT, "assets", "readme", "teaching_nu_%s.png" % nu))
+    sh([c.bin, "render", "teaching", "--out", os.path.join(ROOT, "assets", "readme"), "--at-nu", "0.88",
+        "--size", "960x720", "--color-by", "photoelastic"])
+    os.replace(os.path.join(ROOT, "assets", "readme", "nu_0.880.png"),
+               os.path.join(ROOT, "assets", "readme", "teaching_photoelastic_nu_0.880.png"))
     env = dict(os.environ, XDG_CONFIG_HOME=tempfile.mkdtemp())
     sh(["xvfb-run", "-a", "-s", "-screen 0 1600x900x24", c.bin, "gui", "teaching", "--lesson", "--script",
         os.path.join(ROOT, "assets", "readme", "gui_screenshot.script")], cwd=ROOT, env=env)
-    return "Pictures made at this commit: `granular render teaching --at-nu 0.80,0.85,0.88` and the GUI under Xvfb " \
-           "(`assets/readme/gui_screenshot.script`).\n"
+    return "Pictures made at this commit: `granular render teaching --at-nu 0.80,0.85,0.88` (and with " \
+           "`--color-by photoelastic` at 0.88) and the GUI under Xvfb (`assets/readme/gui_screenshot.script`).\n"
 
 
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
-    "trajectory": block_trajectory, "soak": block_soak,
+    "trajectory": block_trajectory, "bench": block_bench, "soak": block_soak,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}

@@ -124,6 +124,46 @@ TEST(DrawList, HighlightsDimmedRattlersAndTheNoteLine) {
   EXPECT_GT(l.glyphs.size(), plain.glyphs.size());
 }
 
+// Photoelastic grains carry their normal loads: a contact pushes on i at the
+// point towards j and on j at the point towards i; no contact segments are drawn.
+TEST(DrawList, PhotoelasticGrainsCarryTheirContactLoads) {
+  const FontAtlas font(1);
+  Snapshot s = two_grains(false);  // contact 2 -> 1, j across the x seam, |F| = 0.3
+  RenderOptions o;
+  o.color_by = ColorBy::Photoelastic;
+  o.force_scale.mode = ForceScale::Mode::Fixed;
+  o.force_scale.value = 0.6;
+  const DrawList l = build_draw_list(s, o, Style{}, 800, 800, std::nullopt, font);
+  EXPECT_TRUE(l.segments.empty());
+  EXPECT_TRUE(l.disks.empty());  // no wall particles in this snapshot
+  auto loads_of = [&](float x, float y) {
+    for (const PhotoInstance& p : l.photo)
+      if (std::abs(p.x - x) < 1e-4 && std::abs(p.y - y) < 1e-4) return p;
+    ADD_FAILURE() << "no photoelastic grain at " << x << ", " << y;
+    return PhotoInstance{};
+  };
+  auto count = [](const PhotoInstance& p) {
+    int k = 0;
+    for (const auto& load : p.load) k += load[1] > 0;
+    return k;
+  };
+  const PhotoInstance g2 = loads_of(9.7f, 5.0f), g1 = loads_of(0.2f, 9.9f), g0 = loads_of(5.0f, 5.0f);
+  ASSERT_EQ(count(g2), 1);
+  ASSERT_EQ(count(g1), 1);
+  EXPECT_EQ(count(g0), 0);  // no contact: a dark grain
+  auto loaded = [](const PhotoInstance& p) {
+    for (const auto& load : p.load)
+      if (load[1] > 0) return std::array<float, 2>{load[0], load[1]};
+    return std::array<float, 2>{0, 0};
+  };
+  // Grain 2 is pushed from +x (its partner across the seam), grain 1 from -x.
+  EXPECT_NEAR(loaded(g2)[0], 0.0, 1e-6);
+  EXPECT_NEAR(loaded(g2)[1], 0.5, 1e-6);  // 0.3 / 0.6
+  EXPECT_NEAR(std::cos(loaded(g1)[0]), -1.0, 1e-6);
+  EXPECT_NEAR(loaded(g1)[1], 0.5, 1e-6);
+  EXPECT_EQ(l.stats.disks, l.photo.size());
+}
+
 TEST(Periodicity, NearestImageSeparations) {
   const Periodicity p{10.0, true, 8.0};
   EXPECT_NEAR(p.dx(9.8, 0.1), -0.3, 1e-12);

@@ -217,6 +217,61 @@ TEST(RenderPixels, ColourByRattlersContactsAndForce) {
   EXPECT_TRUE(close(p.at_world(2.8, 4.4), {top[0] * 3 / 4, top[1] * 3 / 4, top[2] * 3 / 4}, 1));
 }
 
+// Photoelastic grains against the closed form: a disk of diameter D squeezed
+// across a diameter by F shows, on that diameter at distance t from the centre,
+// sigma_1 - sigma_2 = (2 F / pi) (2 / (D - 2t) + 2 / (D + 2t)) (Frocht's
+// diametral compression), so the light there is sin^2(pi C (sigma_1 - sigma_2) D).
+// An unloaded grain is dark, wall particles keep their colour.
+TEST(RenderPixels, PhotoelasticDiskUnderDiametralLoadMatchesTheClosedForm) {
+  Snapshot s;
+  s.width = 10;
+  s.height = 8;
+  s.y_bottom = 0;
+  s.y_top = 8;
+  s.wall_radius = 0.5f;
+  // 0 the disk, radius 2 at (5, 4); 1 and 2 press on it from below and above;
+  // 3 alone (no load).
+  const float xs[] = {5.0f, 5.0f, 5.0f, 8.5f}, ys[] = {4.0f, 1.25f, 6.75f, 4.0f}, rs[] = {2.0f, 0.75f, 0.75f, 0.8f};
+  for (int i = 0; i < 4; ++i) {
+    s.x.push_back(xs[i]);
+    s.y.push_back(ys[i]);
+    s.radius.push_back(rs[i]);
+    s.kind.push_back(GrainKind::Free);
+  }
+  s.n_free = 4;
+  for (int c = 0; c < 10; ++c) {
+    s.x.push_back(c + 0.5f);
+    s.y.push_back(0.0f);
+    s.radius.push_back(0.5f);
+    s.kind.push_back(GrainKind::Bottom);
+  }
+  s.contact_count.assign(s.x.size(), 0);
+  s.force_sum.assign(s.x.size(), 0.0f);
+  const float F = 0.25f;
+  s.contacts = {SnapshotContact{0, 1, F, 5.0f, 4.0f, 5.0f, 1.25f}, SnapshotContact{0, 2, F, 5.0f, 4.0f, 5.0f, 6.75f}};
+  s.max_force = F;
+  RenderOptions o = fixed_scale(F);
+  o.color_by = ColorBy::Photoelastic;
+  o.text = false;
+  Headless h(800, 640);
+  const Picture p = draw(h, s, o);
+  const Style st;
+  const double C = st.photo_fringes, D = 4.0, pi = std::acos(-1.0);
+  const float light_r = 1.0f;  // the light's red channel (photo.frag)
+  for (double t : {-1.2, -0.8, -0.4, 0.0, 0.4, 0.8, 1.2}) {
+    const double dsig = (2.0 / pi) * (2.0 / (D - 2 * t) + 2.0 / (D + 2 * t));  // in F per unit length, F = 1
+    const double expected = std::pow(std::sin(pi * C * dsig * D), 2.0) * light_r * 255.0;
+    const auto px = p.at_world(5.0, 4.0 + t);
+    EXPECT_NEAR(px[0], expected, 6.0) << "on the loaded diameter at t = " << t << " (fringe order " << C * dsig * D
+                                      << ")";
+  }
+  // Off the loaded diameter the light differs from the diameter's at the same
+  // distance (the pattern is not radial).
+  EXPECT_GT(std::abs(p.at_world(5.0, 4.0 + 1.2)[0] - p.at_world(5.0 + 1.2, 4.0)[0]), 20);
+  EXPECT_TRUE(close(p.at_world(8.5, 4.0), {0, 0, 0}, 2)) << "an unloaded grain is dark";
+  EXPECT_TRUE(close(p.at_world(7.5, 0.0), rgb(st.wall_grain), 1)) << "wall particles keep their colour";
+}
+
 TEST(RenderPixels, TextLineAndColourBarAreDrawn) {
   Headless h(kW, kH);
   const Style st;
