@@ -83,6 +83,14 @@ int GuiApp::run() {
     const double dt = std::chrono::duration<double>(now - last_frame_).count();
     if (frames_ > 1) frame_seconds_.push_back(dt), fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1.0 / dt : 0.0);
     last_frame_ = now;
+    if (canvas_redrawn_) {
+      canvas_redrawn_ = false;
+      ++canvas_frames_;
+      last_canvas_ = now;
+      // Slow from a 15th of a second on, fast again below a 25th (no flapping).
+      const bool slow = dt > (canvas_interval_ > 0 ? 1.0 / 25.0 : 1.0 / 15.0);
+      canvas_interval_ = frames_ > 1 && slow ? dt : 0.0;
+    }
     if (state_path) write_state(state_path);
   }
   // Closed by Ctrl+Q, the window manager, the script or the window's loss: the
@@ -95,7 +103,9 @@ int GuiApp::run() {
 }
 
 void GuiApp::frame() {
-  sim_->request_frame();
+  if (canvas_interval_ <= 0 ||
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_canvas_).count() >= canvas_interval_)
+    sim_->request_frame();
   if (const Frame* f = sim_->acquire()) frame_ = f;
   if (frame_ && lesson_on_) lesson_.update(frame_->status);
   if (auto done = recorder_.poll()) notice(*done);
@@ -187,6 +197,13 @@ void GuiApp::draw_drawing() {
                     o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
                     o.highlight_contact ? o.highlight_contact->first : -1,
                     o.highlight_contact ? o.highlight_contact->second : -1, show_contacts_, show_walls_, o.title);
+    // A slow canvas is drawn into the cache (and copied every frame); a fast one
+    // straight into the window every frame, which costs less than the copy.
+    const bool cached = canvas_interval_ > 0;
+    if (cached != static_cast<bool>(canvas_)) {
+      canvas_.reset();
+      list_key_.clear();  // draw it again, the other way
+    }
     if (key != list_key_) {
       Snapshot filtered;
       const Snapshot* s = &frame_->snapshot;
@@ -198,9 +215,18 @@ void GuiApp::draw_drawing() {
         s = &filtered;
       }
       list_ = renderer_.build(*s, o, w, h, view);
+      if (cached) {
+        if (!canvas_ || canvas_->width() != w || canvas_->height() != h)
+          canvas_ = std::make_unique<render::OffscreenTarget>(gl_, w, h);
+        canvas_->bind();
+        renderer_.submit(list_, 0, 0);
+      }
       list_key_ = key;
+      canvas_redrawn_ = true;
     }
-    renderer_.submit(list_, static_cast<int>(regions_.drawing.x * k), y0);
+    if (cached && canvas_) canvas_->blit_to_default(static_cast<int>(regions_.drawing.x * k), y0);
+    else renderer_.submit(list_, static_cast<int>(regions_.drawing.x * k), y0);
+    gl_.Viewport(0, 0, fb_w, fb_h);
   } catch (const std::exception& e) {
     render_error_ = e.what();
   }
@@ -469,9 +495,14 @@ void GuiApp::run_script() {
       if (!t.empty()) {
         std::sort(t.begin(), t.end());
         const double median = t[t.size() / 2];
+        double seconds = 0;
+        for (double d : t) seconds += d;
         if (std::FILE* f = std::fopen(a.name.c_str(), "w")) {
-          std::fprintf(f, "grains,frames,median_frame_ms,fps,engine_steps_per_second\n%zu,%zu,%.3f,%.2f,%.4g\n",
+          std::fprintf(f,
+                       "grains,frames,median_frame_ms,fps,canvas_per_second,engine_steps_per_second\n%zu,%zu,%.3f,%.2f,"
+                       "%.2f,%.4g\n",
                        frame_ ? frame_->snapshot.x.size() : 0, t.size(), 1e3 * median, 1.0 / median,
+                       seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
                        frame_ ? frame_->status.steps_per_second : 0.0);
           std::fclose(f);
         }
@@ -504,6 +535,7 @@ void GuiApp::write_state(const std::string& path) const {
   j["regions"] = {{"drawing", rect(regions_.drawing)}, {"panel", rect(regions_.panel)}, {"status", rect(regions_.status)}};
   j["frames"] = frames_;
   j["fps"] = fps_;
+  j["canvas_frames"] = canvas_frames_;
   j["scene"] = scene_name_;
   j["zoom"] = zoom_;
   j["pan"] = {pan_x_, pan_y_};

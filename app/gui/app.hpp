@@ -32,6 +32,7 @@
 #include "gui/layout.hpp"
 #include "gui/lesson.hpp"
 #include "gui/output.hpp"
+#include "render/offscreen.hpp"
 #include "render/renderer.hpp"
 
 struct GLFWwindow;
@@ -107,6 +108,19 @@ class GuiApp {
   render::RenderOptions render_options_;
   render::DrawList list_;
   std::string list_key_;
+  // A slow drawing is rasterised into this target when its list changes, and
+  // copied to the window every frame: a frame that only redraws the panel (a
+  // button, a hover read-out) does not rasterise 10^5 grains again. When that
+  // takes longer than a 15th of a second (10^5 grains on a software rasteriser),
+  // new engine frames are asked for only after as long again, so the panel answers
+  // between canvas updates (a button shows its new state in a cheap frame, not
+  // sooner) and the canvas gets at most half the time. Below a 15th of a second
+  // every engine frame is drawn.
+  std::unique_ptr<render::OffscreenTarget> canvas_;
+  bool canvas_redrawn_ = false;            // in this frame
+  long long canvas_frames_ = 0;            // canvas updates so far
+  double canvas_interval_ = 0;             // seconds between engine-frame requests (0: every frame)
+  std::chrono::steady_clock::time_point last_canvas_;
   bool show_contacts_ = true, show_walls_ = true, backbone_ = false;
   double zoom_ = 1.0, pan_x_ = 0.0, pan_y_ = 0.0;
   int hover_ = -1;

@@ -76,7 +76,8 @@ namespace granular::render {
   X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                        \
   X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                  \
   X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                        \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                  \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
 
 struct GlApi {
 #define GRANULAR_GL_MEMBER(type, name) type name = nullptr;

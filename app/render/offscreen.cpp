@@ -53,6 +53,13 @@ void OffscreenTarget::bind() const {
   gl_.Viewport(0, 0, width_, height_);
 }
 
+void OffscreenTarget::blit_to_default(int x, int y) const {
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  gl_.BlitFramebuffer(0, 0, width_, height_, x, y, x + width_, y + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
 Image OffscreenTarget::read() const {
   Image img;
   img.width = width_;

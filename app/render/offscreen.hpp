@@ -34,6 +34,9 @@ class OffscreenTarget {
   OffscreenTarget& operator=(const OffscreenTarget&) = delete;
 
   void bind() const;  // draw into it (and set the viewport to all of it)
+  // Copies it, pixel for pixel, into the default framebuffer with its bottom left
+  // corner at (x, y), and leaves the default framebuffer bound.
+  void blit_to_default(int x, int y) const;
   Image read() const;
   int width() const { return width_; }
   int height() const { return height_; }

@@ -373,6 +373,30 @@ print(json.dumps({"x_ase": [float(v) for v in a.get_positions()[:, 0]],
     check(entries == contacts == lines and contacts > 0, "contacts: dump %d, xyz %d, vtp %d" % (entries, contacts, lines))
 
 
+def case_large_scene_stays_responsive(s):
+    """10^5 grains on a software rasteriser: the drawing is cached and copied, so the
+    panel runs faster than the drawing updates, the copy shows the grains, and a
+    tapped Pause shows at once."""
+    s.wait(lambda st: st.get("canvas_frames", 0) >= 4 and st["frames"] >= 20, 120, "a few drawings of 10^5 grains")
+    a = s.state()
+    time.sleep(3)
+    b = s.state()
+    frames, canvas = b["frames"] - a["frames"], b["canvas_frames"] - a["canvas_frames"]
+    check(canvas >= 1 and frames > canvas, "the panel (%d frames) does not run ahead of the drawing (%d updates)" %
+          (frames, canvas))
+    img = s.screenshot()
+    d = b["regions"]["drawing"]
+    px = img.load()
+    grey = sum(1 for x in range(int(d[0]) + 10, int(d[0] + d[2]) - 10, 4) for y in range(40, int(d[3]) - 10, 4)
+               if abs(px[x, y][0] - px[x, y][1]) < 12 and 55 <= px[x, y][1] <= 150)
+    check(grey > 2000, "the copied drawing is blank (%d grain pixels)" % grey)
+    check(b["running"], "the engine is not running")
+    t0 = time.time()
+    s.tap("space", 12)
+    s.wait(lambda st: not st["shown_running"], 5, "Pause shown")
+    check(time.time() - t0 < 1.0, "Pause took %.2f s to show at 10^5 grains" % (time.time() - t0))
+
+
 def case_results_table(s):
     """The Results section shows every recorded state with every column of the results CSV."""
     st = s.wait(lambda st: st.get("done"), 60, "the sweep to finish")
@@ -509,6 +533,7 @@ CASES = {
     "finished_sweep": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.88")),
     "results_table": ("seed", ()),
     "export_frame": ("seed", ()),
+    "large_scene_stays_responsive": ("large", ()),
     "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "lesson": ("seed", ("--lesson",)),

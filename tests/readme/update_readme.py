@@ -229,12 +229,15 @@ def block_long_runs(c):
 def block_gui(c):
     path = os.path.join(c.out, "gui.csv")
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_gui.py"), c.build, "2000,10000,100000", path])
-    lines = ["| grains | median frame | frames per second | engine steps per second | Pause to screen | engine stopped |", "|---|---|---|---|---|---|"]
+    lines = ["| grains | median frame | frames per second | drawing updates per second | engine steps per second | "
+             "Pause to screen | engine stopped |", "|---|---|---|---|---|---|---|"]
     for r in rows(path):
-        lines.append("| %s | %s ms | %s | %s | %s ms | %s ms |" % (r["grains"], r["median_frame_ms"], r["fps"],
-                                                                  r["engine_steps_per_second"], r["pause_latency_ms"],
-                                                                  r["engine_pause_ms"]))
-    lines += ["", "Under Xvfb (software GL, llvmpipe), the engine running flat out on its own thread; "
+        lines.append("| %s | %s ms | %s | %s | %s | %s ms | %s ms |" % (
+            r["grains"], r["median_frame_ms"], r["fps"], r["canvas_per_second"], r["engine_steps_per_second"],
+            r["pause_latency_ms"], r["engine_pause_ms"]))
+    lines += ["", "Under Xvfb (software GL, llvmpipe), the engine running flat out on its own thread; a frame redraws "
+              "the panel and copies the drawing, which is rasterised again only when it changed (drawing updates "
+              "per second: new engine frames drawn, over the whole run); "
               "`tests/bench/bench_gui.py build/release 2000,10000,100000 gui.csv` (%s)." % machine()]
     return "\n".join(lines) + "\n"
 
