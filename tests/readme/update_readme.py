@@ -255,18 +255,19 @@ def block_bench(c):
 
 def block_trajectory(c):
     path = os.path.join(c.out, "trajectory.csv")
-    sh([os.path.join(c.bench, "bench_trajectory"), "--csv", path])
+    sh([os.path.join(c.bench, "bench_trajectory"), "--csv", path, "--repeats", "5"])
     lines = ["| format | bytes per grain per frame | copy out of the world (engine) | find contacts (writer) | format "
              "(writer) | write (writer) | run, frame every 100 steps |", "|---|---|---|---|---|---|---|"]
     r0 = rows(path)
     for r in r0:
-        slow = ("%.1f %% slower (%s s → %s s)" % (100 * (float(r["slowdown"]) - 1), r["seconds_plain"],
-                                                 r["seconds_writing"]) if r["slowdown"] else "(written with each state at rest)")
+        slow = ("x%.3f (%s s without, %s s with)" % (float(r["slowdown"]), r["seconds_plain"], r["seconds_writing"])
+                if r["slowdown"] else "(written with each state at rest)")
         lines.append("| %s | %s | %s ms | %s ms | %s ms | %s ms | %s |" % (
             r["format"], r["bytes_per_grain"], r["capture_ms"], r["contacts_ms"], r["format_ms"], r["write_ms"], slow))
-    lines += ["", "A dense packing of %s particles (%s contacts), plain MD, medians of %s; the run's time includes "
-              "waiting for the last frame to be on disk; `bench_trajectory` (%s)." % (r0[0]["grains"], r0[0]["contacts"],
-                                                                                     r0[0]["repeats"], machine())]
+    lines += ["", "A dense packing of %s particles (%s contacts), %s plain MD steps, medians of %s, the runs with and "
+              "without frames interleaved (run to run they vary by several per cent, so a ratio below 1 is noise); "
+              "the time with frames includes waiting for the last one to be on disk; `bench_trajectory --repeats 5` "
+              "(%s)." % (r0[0]["grains"], r0[0]["contacts"], r0[0]["steps"], r0[0]["repeats"], machine())]
     return "\n".join(lines) + "\n"
 
 
@@ -279,7 +280,7 @@ def block_soak(c):
     frames = [int(x["frames"]) for x in r]
     tenth = len(r) // 10
     messages = [line.split("message seen ", 1)[1] for line in out.splitlines() if "message seen " in line]
-    lines = ["| minutes | samples | resident memory after 10 %% / at the end / max | frames per second over the run | "
+    lines = ["| minutes | samples | resident memory after 10 % / at the end / max | frames per second over the run | "
              "messages seen |", "|---|---|---|---|---|",
              "| %.0f | %d | %.0f / %.0f / %.0f MiB | %.1f | %s |" % (
                  (secs[-1] - secs[0]) / 60, len(r), rss[tenth], rss[-1], max(rss),
