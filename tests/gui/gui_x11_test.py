@@ -175,6 +175,14 @@ class Session:
 
 # ---------------------------------------------------------------- cases
 
+def grain_pixels(img, d):
+    """Pixels of the drawing region d (x, y, w, h) in the plain grey of a free
+    grain, every 4th in each direction: a blank canvas has none."""
+    px = img.load()
+    return sum(1 for x in range(int(d[0]) + 10, int(d[0] + d[2]) - 10, 4) for y in range(40, int(d[3]) - 10, 4)
+               if abs(px[x, y][0] - px[x, y][1]) < 12 and 55 <= px[x, y][1] <= 150)
+
+
 def case_brisk_keys(s):
     """Space, s and r tapped for 12 ms each take effect, every time."""
     running = s.state()["running"]
@@ -296,9 +304,7 @@ def case_scene_switch_fits_view(s):
     check("loaded preset seed-gamma2" in st["notice"], "no confirmation: " + st["notice"])
     img = s.screenshot()
     d = st["regions"]["drawing"]
-    px = img.load()
-    grey = sum(1 for x in range(int(d[0]) + 10, int(d[0] + d[2]) - 10, 4) for y in range(40, int(d[3]) - 10, 4)
-               if abs(px[x, y][0] - px[x, y][1]) < 12 and 55 <= px[x, y][1] <= 150)
+    grey = grain_pixels(img, d)
     check(grey > 500, "the canvas is blank after switching (%d grain pixels)" % grey)
     # A missing file says so.
     s.click("file")
@@ -386,9 +392,7 @@ def case_large_scene_stays_responsive(s):
           (frames, canvas))
     img = s.screenshot()
     d = b["regions"]["drawing"]
-    px = img.load()
-    grey = sum(1 for x in range(int(d[0]) + 10, int(d[0] + d[2]) - 10, 4) for y in range(40, int(d[3]) - 10, 4)
-               if abs(px[x, y][0] - px[x, y][1]) < 12 and 55 <= px[x, y][1] <= 150)
+    grey = grain_pixels(img, d)
     check(grey > 2000, "the copied drawing is blank (%d grain pixels)" % grey)
     check(b["running"], "the engine is not running")
     t0 = time.time()
