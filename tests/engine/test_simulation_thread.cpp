@@ -56,9 +56,12 @@ TEST(SimulationThread, LiveSettingsTakeEffect) {
   SimulationThread sim(load_preset("seed"));
   sim.post(command::SetParameter{"contact.gamma_n", 1.25});
   sim.post(command::SetParameter{"protocol.step", 0.005});
-  const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return fr.status.parameter("contact.gamma_n") == 1.25; });
+  // The two posts may reach the engine in different slices (the engine drains
+  // whatever is queued when it looks), so wait for the frame that shows both.
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) {
+    return fr.status.parameter("contact.gamma_n") == 1.25 && fr.status.parameter("protocol.step") == 0.005;
+  });
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->status.parameter("protocol.step"), 0.005);
   // One truth: the running settings say the same.
   EXPECT_EQ(f->status.settings.contact.gamma_n, 1.25);
   EXPECT_EQ(f->status.settings.protocol.step, 0.005);
