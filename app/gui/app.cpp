@@ -8,6 +8,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <malloc.h>  // mallinfo2 (glibc): the soak's heap figures
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,7 +83,7 @@ int GuiApp::run() {
     ++frames_;
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last_frame_).count();
-    if (frames_ > 1) frame_seconds_.push_back(dt), fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1.0 / dt : 0.0);
+    if (frames_ > 1) frame_times_.add(dt), fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1.0 / dt : 0.0);
     last_frame_ = now;
     if (canvas_redrawn_) {
       canvas_redrawn_ = false;
@@ -491,18 +493,15 @@ void GuiApp::run_script() {
     } else if (a.verb == "until_nu") {
       if (!frame_ || (frame_->status.nu < a.number && !frame_->status.done)) return;
     } else if (a.verb == "fps") {
-      std::vector<double> t = frame_seconds_;
-      if (!t.empty()) {
-        std::sort(t.begin(), t.end());
-        const double median = t[t.size() / 2];
-        double seconds = 0;
-        for (double d : t) seconds += d;
+      if (frame_times_.count() > 0) {
+        const double median = frame_times_.median();
+        const double seconds = frame_times_.total_seconds();
         if (std::FILE* f = std::fopen(a.name.c_str(), "w")) {
           std::fprintf(f,
-                       "grains,frames,median_frame_ms,fps,canvas_per_second,engine_steps_per_second\n%zu,%zu,%.3f,%.2f,"
+                       "grains,frames,median_frame_ms,fps,canvas_per_second,engine_steps_per_second\n%zu,%llu,%.3f,%.2f,"
                        "%.2f,%.4g\n",
-                       frame_ ? frame_->snapshot.x.size() : 0, t.size(), 1e3 * median, 1.0 / median,
-                       seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
+                       frame_ ? frame_->snapshot.x.size() : 0, static_cast<unsigned long long>(frame_times_.count()),
+                       1e3 * median, 1.0 / median, seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
                        frame_ ? frame_->status.steps_per_second : 0.0);
           std::fclose(f);
         }
@@ -536,6 +535,11 @@ void GuiApp::write_state(const std::string& path) const {
   j["frames"] = frames_;
   j["fps"] = fps_;
   j["canvas_frames"] = canvas_frames_;
+  // The heap in use (every malloc arena), beside the resident size the soak
+  // reads from /proc: a leak grows this; fragmentation grows only the other.
+  const struct mallinfo2 heap = mallinfo2();
+  j["heap_mib"] = static_cast<double>(heap.uordblks) / (1024.0 * 1024.0);
+  j["heap_held_mib"] = static_cast<double>(heap.arena + heap.hblkhd) / (1024.0 * 1024.0);  // taken from the system
   j["scene"] = scene_name_;
   j["zoom"] = zoom_;
   j["pan"] = {pan_x_, pan_y_};

@@ -26,6 +26,7 @@
 #include "granular/settings.hpp"
 #include "granular/simulation_thread.hpp"
 #include "gui/controls.hpp"
+#include "gui/frame_times.hpp"
 #include "gui/gui_app.hpp"
 #include "gui/gui_prefs.hpp"
 #include "gui/gui_script.hpp"
@@ -156,7 +157,7 @@ class GuiApp {
   bool waiting_ = false;
   std::chrono::steady_clock::time_point wait_until_;
   long long wait_frames_ = 0, frames_ = 0;
-  std::vector<double> frame_seconds_;
+  FrameTimes frame_times_;
   std::chrono::steady_clock::time_point last_frame_;
   double fps_ = 0;
   bool quit_ = false;

@@ -8,11 +8,14 @@ Not part of CI. Real X events (xdotool, the same Session as the GUI tests): ever
 loaded (seed, periodic, teaching, seed-gamma2), a slider value typed (gamma_n,
 the compression step, the relaxation threshold, the force tolerance), a wheel
 zoom, a window resize. Every 10 s it samples the GUI's resident memory
-(/proc/PID/status VmRSS), its frame counter and frame rate, and any message the
-GUI shows (a pause names its reason there). CSV columns: seconds, rss_mib, frames,
-fps, scene, message. At the end it prints the memory at 10 % and at the end of
-the run (after the warm-up a flat line is the claim), the frames drawn per second
-over the run, and every distinct message seen, with how often.
+(/proc/PID/status VmRSS), the heap it has in use and the heap malloc holds from
+the system (the GUI's own mallinfo2 count over every arena: a leak grows the
+heap in use, fragmentation only what is held and resident), its frame counter
+and frame rate, and any message the GUI shows (a pause names its reason there).
+CSV columns: seconds, rss_mib, heap_mib, heap_held_mib, frames, fps, scene,
+message. At the end it prints the memory at 10 % and at the end of the run (after
+the warm-up a flat line is the claim), the frames drawn per second over the run,
+and every distinct message seen, with how often.
 """
 import csv
 import os
@@ -95,7 +98,9 @@ def main():
                 msg = st.get("message", "") or ""
                 if msg:
                     messages[msg] = messages.get(msg, 0) + 1
-                rows.append({"seconds": round(now, 1), "rss_mib": round(rss_mib(pid), 1), "frames": st["frames"],
+                rows.append({"seconds": round(now, 1), "rss_mib": round(rss_mib(pid), 1),
+                             "heap_mib": round(st.get("heap_mib", float("nan")), 1),
+                             "heap_held_mib": round(st.get("heap_held_mib", float("nan")), 1), "frames": st["frames"],
                              "fps": round(st.get("fps", 0.0), 1), "scene": st.get("scene", scene), "message": msg})
                 next_sample += 10.0
             try:
@@ -109,13 +114,16 @@ def main():
     finally:
         session.close()
     with open(out_csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["seconds", "rss_mib", "frames", "fps", "scene", "message"])
+        w = csv.DictWriter(f, fieldnames=["seconds", "rss_mib", "heap_mib", "heap_held_mib", "frames", "fps", "scene",
+                                          "message"])
         w.writeheader()
         w.writerows(rows)
     tenth = rows[min(len(rows) - 1, len(rows) // 10)]
     print("soak: %.1f minutes, %d samples in %s" % (minutes, len(rows), out_csv))
     print("soak: resident memory %.1f MiB at %.0f s, %.1f MiB at the end (max %.1f)" %
           (tenth["rss_mib"], tenth["seconds"], rows[-1]["rss_mib"], max(r["rss_mib"] for r in rows)))
+    print("soak: heap in use %.1f MiB at %.0f s, %.1f MiB at the end (max %.1f)" %
+          (tenth["heap_mib"], tenth["seconds"], rows[-1]["heap_mib"], max(r["heap_mib"] for r in rows)))
     print("soak: %.1f frames per second over the run (median sampled fps %.1f)" %
           ((rows[-1]["frames"] - rows[0]["frames"]) / max(1.0, rows[-1]["seconds"] - rows[0]["seconds"]),
            statistics.median(r["fps"] for r in rows)))

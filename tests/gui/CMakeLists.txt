@@ -1,7 +1,9 @@
-# The GUI smoke test under Xvfb (Debian's xvfb, installed by .ci/deps).
+# The GUI smoke test under Xvfb (Debian's xvfb, installed by .ci/deps), and the
+# GUI's own pieces that need no window (frame_times).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(granular_gui_tests test_gui_smoke.cpp)
+add_executable(granular_gui_tests test_gui_smoke.cpp test_frame_times.cpp)
+target_include_directories(granular_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(granular_gui_tests PRIVATE granular_render GTest::gtest_main)
 add_dependencies(granular_gui_tests granular)
 target_compile_definitions(granular_gui_tests PRIVATE

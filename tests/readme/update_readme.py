@@ -276,19 +276,25 @@ def block_soak(c):
     out = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "soak_gui.py"), c.build, "30", path])
     r = rows(path)
     rss = [float(x["rss_mib"]) for x in r]
+    heap = [float(x["heap_mib"]) for x in r]
     secs = [float(x["seconds"]) for x in r]
     frames = [int(x["frames"]) for x in r]
     tenth = len(r) // 10
+    half = len(r) // 2
     messages = [line.split("message seen ", 1)[1] for line in out.splitlines() if "message seen " in line]
-    lines = ["| minutes | samples | resident memory after 10 % / at the end / max | frames per second over the run | "
-             "messages seen |", "|---|---|---|---|---|",
-             "| %.0f | %d | %.0f / %.0f / %.0f MiB | %.1f | %s |" % (
-                 (secs[-1] - secs[0]) / 60, len(r), rss[tenth], rss[-1], max(rss),
+    lines = ["| minutes | samples | heap in use: after 10 % / at the end / max, and the median of each half | "
+             "resident: after 10 % / at the end / max | frames per second over the run | messages seen |",
+             "|---|---|---|---|---|---|",
+             "| %.0f | %d | %.0f / %.0f / %.0f MiB; %.1f, %.1f MiB | %.0f / %.0f / %.0f MiB | %.1f | %s |" % (
+                 (secs[-1] - secs[0]) / 60, len(r), heap[tenth], heap[-1], max(heap),
+                 statistics.median(heap[tenth:half]), statistics.median(heap[half:]), rss[tenth], rss[-1], max(rss),
                  (frames[-1] - frames[0]) / max(1.0, secs[-1] - secs[0]),
                  "; ".join(m.replace("|", "\\|") for m in messages) or "none")]
     lines += ["", "Random real X events for 30 minutes (Play/Pause, Step, Reset, a scene typed and loaded, a slider "
-              "value typed, zoom, resize; every 0.3 to 2 s) under Xvfb; `tests/bench/soak_gui.py build/release 30` (%s)."
-              % machine()]
+              "value typed, zoom, resize; every 0.3 to 2 s) under Xvfb; `tests/bench/soak_gui.py build/release 30` (%s). "
+              "The heap in use is the GUI's own count (glibc's mallinfo2, every arena); it rises and falls with the "
+              "scene shown (the 2000-grain teaching scene holds the most) and the window's size, so a leak shows as "
+              "a second half above the first." % machine()]
     return "\n".join(lines) + "\n"
 
 
