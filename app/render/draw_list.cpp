@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "render/dense_layer.hpp"
 #include "render/periodic.hpp"
 
 namespace granular::render {
@@ -311,32 +312,45 @@ class Builder {
     list_.scissor = {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
   }
 
-  // Weakest first, so that the chains lie on top.
+  // Weakest first, so that the chains lie on top. When grains are drawn a few
+  // pixels across (a 10^5 packing in a window), most contacts sit at the one-pixel
+  // floor; those are lines for the dense layer, drawn before the capsules, which
+  // keeps the order since width grows with force.
   void contacts() {
     if (o_.color_by == ColorBy::Photoelastic) return;  // the fringes show the loads
     const std::size_t nc = s_.contacts.size();
-    std::vector<std::uint32_t> order(nc);
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      const float fa = std::abs(s_.contacts[a].force), fb = std::abs(s_.contacts[b].force);
-      return fa < fb || (fa == fb && a < b);
-    });
-    list_.segments.reserve(nc + nc / 8);
+    // Sort (force, index) pairs, not indices through the contacts: a tenth of the
+    // frame at 10^5 grains went to the indirect compare.
+    std::vector<std::pair<float, std::uint32_t>> order(nc);
+    for (std::uint32_t k = 0; k < nc; ++k) order[k] = {std::abs(s_.contacts[k].force), k};
+    std::sort(order.begin(), order.end());
     const double hw0 = st_.min_half_width * mean_radius_, hw1 = max_half_width();
     const double floor = st_.colormap_floor;
-    for (std::uint32_t k : order) {
+    const double one_px = 0.5 * unit_per_px_;  // the half-width of a one-pixel line
+    const bool lines = dense();
+    list_.segments.reserve(nc + nc / 8);
+    if (lines) list_.lines.reserve(nc + nc / 8);
+    for (const auto& [force, k] : order) {
       const SnapshotContact& c = s_.contacts[k];
-      const double t = std::min(1.0, std::abs(c.force) / force_scale_);
-      const double hw = std::max(hw0 + (hw1 - hw0) * t, 0.5 * unit_per_px_);  // never thinner than a pixel
+      const double t = std::min(1.0, force / force_scale_);
+      const double hw_force = hw0 + (hw1 - hw0) * t;
+      const double hw = std::max(hw_force, one_px);  // never thinner than a pixel
+      std::vector<SegmentInstance>& out = lines && hw_force <= one_px ? list_.lines : list_.segments;
       const double bx0 = std::min(c.xi, c.xj) - hw, bx1 = std::max(c.xi, c.xj) + hw;
       const double by0 = std::min(c.yi, c.yj) - hw, by1 = std::max(c.yi, c.yj) + hw;
       for_images(bx0, by0, bx1, by1, [&](double sx, double sy) {
-        list_.segments.push_back({static_cast<float>(c.xi + sx), static_cast<float>(c.yi + sy),
-                                  static_cast<float>(c.xj + sx), static_cast<float>(c.yj + sy),
-                                  static_cast<float>(floor + (1.0 - floor) * t), static_cast<float>(hw)});
+        out.push_back({static_cast<float>(c.xi + sx), static_cast<float>(c.yi + sy), static_cast<float>(c.xj + sx),
+                       static_cast<float>(c.yj + sy), static_cast<float>(floor + (1.0 - floor) * t),
+                       static_cast<float>(hw)});
       });
     }
-    list_.stats.contacts = list_.segments.size();
+    list_.stats.dense_lines = list_.lines.size();
+    list_.stats.contacts = list_.segments.size() + list_.lines.size();
+  }
+
+  // Small grains: the disks and the lines contacts() set aside, into one image.
+  void dense_layer() {
+    if (dense()) rasterise_dense_layer(list_);
   }
 
   // The picked grain, and the picked contact as a row of dots.
@@ -476,6 +490,11 @@ class Builder {
   }
 
   double max_half_width() const { return st_.max_half_width * mean_radius_; }
+  // Grains small enough for the dense layer (dense_layer.hpp).
+  bool dense() const {
+    return o_.dense_layer && o_.color_by != ColorBy::Photoelastic &&
+           2.0 * mean_radius_ <= kDenseGrainPixels * unit_per_px_;
+  }
 
   // Each free grain's strongest normal loads: a contact pushes on i at the point
   // towards j and on j at the point towards i (j's centre as seen from i).
@@ -541,6 +560,7 @@ DrawList build_draw_list(const Snapshot& s, const RenderOptions& o, const Style&
   b.grains();
   b.scissor();
   b.contacts();
+  b.dense_layer();
   b.marks();
   b.outline();
   b.colour_bar();

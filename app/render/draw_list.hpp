@@ -8,7 +8,10 @@
 // The periodic images are made here (periodic.hpp: a grain or contact that
 // crosses the seam is emitted again shifted by the period, and the cell is
 // scissored, so each side shows its half), and instances off the view are culled.
-// Contacts are sorted by force, so strong chains lie on top of weak ones.
+// Contacts are sorted by force, so strong chains lie on top of weak ones. The
+// one exception to quads: when grains are drawn kDenseGrainPixels across or less,
+// the grains and the contacts at the one-pixel floor are drawn into an image on
+// the CPU, the dense layer (dense_layer.hpp says why).
 #pragma once
 
 #include <array>
@@ -51,6 +54,9 @@ struct RenderOptions {
   // Picked things, drawn marked (the GUI's hover and click): particle indices.
   int highlight_grain = -1;
   std::optional<std::pair<int, int>> highlight_contact;
+  // Small grains into the dense layer (kDenseGrainPixels); off: every grain and
+  // contact an instance, as the tests' reference draws them.
+  bool dense_layer = true;
 };
 
 // Colours of everything that is not the colour map (sRGB, 0-255).
@@ -112,8 +118,12 @@ struct Layout {
 };
 Layout make_layout(const Snapshot& s, const RenderOptions& options, int width, int height);
 
+// Grains drawn this many pixels across (mean diameter) or less go to the dense layer.
+inline constexpr double kDenseGrainPixels = 4.0;
+
 struct FrameStats {
   std::size_t disks = 0, contacts = 0, quads = 0, glyphs = 0;  // instances drawn
+  std::size_t dense_disks = 0, dense_lines = 0;                   // of those, in the dense layer
   std::size_t culled = 0;                                        // instances off the view
   double force_scale = 0;
 };
@@ -146,6 +156,13 @@ struct ScissorRect {
   int x = 0, y = 0, width = 0, height = 0;
 };
 
+// An image over the scissor rectangle at (x, y), premultiplied RGBA8, rows bottom
+// up (GL's order); empty when the list draws its grains as instances.
+struct DenseLayer {
+  int x = 0, y = 0, width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+
 // In drawing order: the cell's background (pixels), grains and contacts (world
 // units, scissored to the cell), then the overlay and the text (pixels).
 struct DrawList {
@@ -157,6 +174,8 @@ struct DrawList {
   std::vector<DiskInstance> disks;
   std::vector<PhotoInstance> photo;  // ColorBy::Photoelastic: the free grains, drawn after `disks`
   std::vector<SegmentInstance> segments;
+  std::vector<SegmentInstance> lines;  // contacts at the one-pixel floor of small grains (to the dense layer)
+  DenseLayer dense;                    // disks and lines rasterised on the CPU, drawn before `segments`
   std::vector<DiskInstance> marks;  // highlights, over the contacts
   ScissorRect scissor;
   std::vector<QuadInstance> overlay, glyphs;

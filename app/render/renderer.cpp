@@ -24,11 +24,12 @@ struct Batch {
 
 struct Renderer::Impl {
   const GlApi& gl;
-  Program disk, photo, segment, solid, glyph;
+  Program disk, photo, segment, solid, glyph, image;
   Batch disks, photos, segments, quads;
   std::map<std::string, GLuint, std::less<>> colormap_textures;
   std::unique_ptr<FontAtlas> font;
   GLuint font_texture = 0;
+  GLuint dense_texture = 0;
 
   explicit Impl(const GlApi& g) : gl(g) {}
 
@@ -91,6 +92,28 @@ struct Renderer::Impl {
     return tex;
   }
 
+  // The dense layer (dense_layer.hpp): premultiplied, so "over" is (1, 1 - alpha).
+  void draw_dense(const DenseLayer& d, const std::array<float, 4>& pixel_to_ndc) {
+    if (!dense_texture) gl.GenTextures(1, &dense_texture);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, dense_texture);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, d.width, d.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, d.rgba.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.UseProgram(image.id);
+    gl.Uniform4f(image.to_ndc, pixel_to_ndc[0], pixel_to_ndc[1], pixel_to_ndc[2], pixel_to_ndc[3]);
+    gl.Uniform1i(image.sampler, 0);
+    const std::vector<QuadInstance> quad{{static_cast<float>(d.x), static_cast<float>(d.y),
+                                          static_cast<float>(d.x + d.width), static_cast<float>(d.y + d.height), 0.0f,
+                                          0.0f, 1.0f, 1.0f, {255, 255, 255, 255}}};
+    gl.BlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    draw_batch(quads, quad);
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
+
   const FontAtlas& font_at(int scale) {
     if (font && font->scale() == scale) return *font;
     font = std::make_unique<FontAtlas>(scale);
@@ -116,6 +139,7 @@ Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {
   m.segment = m.program("segment", "segment", "u_colormap");
   m.solid = m.program("quad", "solid", nullptr);
   m.glyph = m.program("quad", "glyph", "u_atlas");
+  m.image = m.program("quad", "image", "u_image");
   m.disks = m.batch(sizeof(DiskInstance), {{0, 3, GL_FLOAT, false, 0}, {1, 4, GL_UNSIGNED_BYTE, true, 12}});
   m.photos = m.batch(sizeof(PhotoInstance), {{0, 4, GL_FLOAT, false, 0},
                                              {1, 4, GL_FLOAT, false, 16},
@@ -136,9 +160,10 @@ Renderer::~Renderer() {
     gl.DeleteBuffers(1, &b->vbo);
     gl.DeleteVertexArrays(1, &b->vao);
   }
-  for (Program* p : {&m.disk, &m.photo, &m.segment, &m.solid, &m.glyph}) gl.DeleteProgram(p->id);
+  for (Program* p : {&m.disk, &m.photo, &m.segment, &m.solid, &m.glyph, &m.image}) gl.DeleteProgram(p->id);
   for (auto& [name, tex] : m.colormap_textures) gl.DeleteTextures(1, &tex);
   if (m.font_texture) gl.DeleteTextures(1, &m.font_texture);
+  if (m.dense_texture) gl.DeleteTextures(1, &m.dense_texture);
 }
 
 void Renderer::draw(const Snapshot& s, const RenderOptions& o, int width, int height,
@@ -188,6 +213,7 @@ void Renderer::submit(const DrawList& list, int x, int y) {
     gl.Uniform1f(m.photo.unit_per_px, unit_per_px);
     m.draw_batch(m.photos, list.photo);
   }
+  if (!list.dense.rgba.empty()) m.draw_dense(list.dense, p);
   gl.UseProgram(m.segment.id);
   gl.Uniform4f(m.segment.to_ndc, w[0], w[1], w[2], w[3]);
   gl.Uniform1f(m.segment.unit_per_px, unit_per_px);

@@ -1,7 +1,9 @@
 // bench_render: milliseconds per 1920x1080 frame on this machine's OSMesa
 // (llvmpipe) for 10^3, 10^4 and 10^5 grains of dense random packings (not
 // relaxed; tests/render/synthetic_packing.hpp). Median of repeated frames: the
-// draw alone (glFinish) and the draw with the read-back a PNG needs.
+// draw alone (glFinish) and the draw with the read-back a PNG needs; and the draw
+// with every grain and contact an instance (RenderOptions::dense_layer off), the
+// baseline the dense layer is measured against where it applies.
 //   bench_render [--csv PATH] [--frames N] [--size WxH] [--grains N[,N...]]
 // Not a test: ctest does not run it.
 #include <algorithm>
@@ -77,8 +79,8 @@ int main(int argc, char** argv) {
     std::printf("OpenGL: %s, %s%s%s\n", h.gl().version.c_str(), h.gl().renderer.c_str(),
                 lp ? ", LP_NUM_THREADS=" : "", lp ? lp : "");
     std::printf("frame: %dx%d, viridis, auto force scale, text line and colour bar\n\n", width, height);
-    std::printf("%9s %9s %9s %7s %12s %14s %10s\n", "grains", "contacts", "instances", "frames", "median_ms",
-                "with_read_ms", "min_ms");
+    std::printf("%9s %9s %9s %7s %12s %14s %10s %8s %14s\n", "grains", "contacts", "instances", "frames", "median_ms",
+                "with_read_ms", "min_ms", "dense", "instanced_ms");
     std::FILE* out = nullptr;
     if (!csv.empty()) {
       out = std::fopen(csv.c_str(), "w");
@@ -88,9 +90,12 @@ int main(int argc, char** argv) {
       }
       std::fprintf(out, "# %ld CPUs, %s, %s, %s, %dx%d\n", sysconf(_SC_NPROCESSORS_ONLN), cpu_model().c_str(),
                    h.gl().version.c_str(), h.gl().renderer.c_str(), width, height);
-      std::fprintf(out, "grains,contacts,disk_instances,segment_instances,frames,median_ms,median_ms_with_readback,min_ms\n");
+      std::fprintf(out, "grains,contacts,disk_instances,segment_instances,frames,median_ms,median_ms_with_readback,min_ms,"
+                        "dense_disks,median_ms_all_instanced\n");
     }
-    granular::render::RenderOptions options;
+    using granular::render::FrameStats;
+    using granular::render::RenderOptions;
+    RenderOptions options;
     options.title = "bench";
     for (int n : grains) {
       const granular::Snapshot s = granular::render::testing::synthetic_packing(n, false, 42);
@@ -110,15 +115,25 @@ int main(int argc, char** argv) {
         auto t1 = std::chrono::steady_clock::now();
         read_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       }
-      const auto& st = h.renderer().last_frame();
-      const double med = median(draw_ms), med_read = median(read_ms);
+      const FrameStats st = h.renderer().last_frame();
+      RenderOptions instanced = options;
+      instanced.dense_layer = false;
+      h.draw(s, instanced);
+      std::vector<double> instanced_ms;
+      for (int r = 0; r < reps; ++r) {
+        auto t0 = std::chrono::steady_clock::now();
+        h.draw(s, instanced);
+        auto t1 = std::chrono::steady_clock::now();
+        instanced_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      }
+      const double med = median(draw_ms), med_read = median(read_ms), med_instanced = median(instanced_ms);
       const double mn = *std::min_element(draw_ms.begin(), draw_ms.end());
-      std::printf("%9d %9zu %9zu %7d %12.1f %14.1f %10.1f\n", s.n_free, s.contacts.size(), st.disks + st.contacts,
-                  reps, med, med_read, mn);
+      std::printf("%9d %9zu %9zu %7d %12.1f %14.1f %10.1f %8s %14.1f\n", s.n_free, s.contacts.size(),
+                  st.disks + st.contacts, reps, med, med_read, mn, st.dense_disks > 0 ? "yes" : "no", med_instanced);
       std::fflush(stdout);
       if (out)
-        std::fprintf(out, "%d,%zu,%zu,%zu,%d,%.3f,%.3f,%.3f\n", s.n_free, s.contacts.size(), st.disks, st.contacts,
-                     reps, med, med_read, mn);
+        std::fprintf(out, "%d,%zu,%zu,%zu,%d,%.3f,%.3f,%.3f,%zu,%.3f\n", s.n_free, s.contacts.size(), st.disks,
+                     st.contacts, reps, med, med_read, mn, st.dense_disks, med_instanced);
     }
     if (out) std::fclose(out);
   } catch (const std::exception& e) {

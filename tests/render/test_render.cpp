@@ -310,6 +310,75 @@ TEST(RenderPixels, InstancesOffTheViewAreCulled) {
   EXPECT_GT(part.culled, all.disks / 2);
 }
 
+// The dense layer (dense_layer.hpp) against the instanced drawing it replaces,
+// the brute-force reference: grains 2-3 pixels across, drawn both ways.
+namespace dense {
+
+// Per channel: the mean and the largest difference, and how many pixels differ by
+// more than `tolerance` levels in any channel.
+struct Difference {
+  double mean = 0;
+  int max = 0;
+  std::size_t over = 0;
+};
+Difference compare(const Image& a, const Image& b, int tolerance) {
+  Difference d;
+  for (std::size_t k = 0; k < a.rgb.size(); ++k) {
+    const int e = std::abs(static_cast<int>(a.rgb[k]) - static_cast<int>(b.rgb[k]));
+    d.mean += e, d.max = std::max(d.max, e);
+  }
+  for (std::size_t p = 0; p < a.rgb.size(); p += 3)
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(static_cast<int>(a.rgb[p + c]) - static_cast<int>(b.rgb[p + c])) > tolerance) {
+        ++d.over;
+        break;
+      }
+  d.mean /= static_cast<double>(a.rgb.size());
+  return d;
+}
+
+}  // namespace dense
+
+TEST(RenderPixels, DenseLayerDrawsSmallGrainsAsTheInstancesDo) {
+  Headless h(640, 400);
+  Snapshot s = synthetic_packing(20000, false, 11);
+  s.contacts.clear();  // grains alone: the same arithmetic, so (nearly) the same pixels
+  RenderOptions on, off;
+  on.text = off.text = false;
+  off.dense_layer = false;
+  const Image fast = h.render(s, on);
+  ASSERT_GT(h.renderer().last_frame().dense_disks, s.x.size() / 2) << "grains this small go to the dense layer";
+  const Image reference = h.render(s, off);
+  EXPECT_EQ(h.renderer().last_frame().dense_disks, 0u);
+  const dense::Difference d = dense::compare(fast, reference, 2);
+  EXPECT_LT(d.mean, 0.3) << d.over << " pixels more than 2 levels apart; largest " << d.max;
+  EXPECT_LT(d.over, fast.rgb.size() / 3 / 1000) << "pixels more than 2 levels apart; largest " << d.max;
+}
+
+TEST(RenderPixels, DenseLayerContactsAreOnePixelLinesInTheColourMapsColour) {
+  Headless h(640, 400);
+  const Snapshot s = synthetic_packing(20000, false, 11);
+  RenderOptions on, off;
+  on.text = off.text = false;
+  off.dense_layer = false;
+  const Image fast = h.render(s, on);
+  const FrameStats st = h.renderer().last_frame();
+  ASSERT_GT(st.dense_lines, s.contacts.size() / 2);
+  EXPECT_LT(st.dense_lines, st.contacts) << "the strongest contacts stay capsules, over the lines";
+  const Image reference = h.render(s, off);
+  // A line and a one-pixel anti-aliased capsule cover the same path with
+  // different edges: the pictures agree on average, not pixel for pixel.
+  const dense::Difference d = dense::compare(fast, reference, 40);
+  EXPECT_LT(d.mean, 5.5) << d.over << " pixels more than 40 levels apart";
+  EXPECT_LT(d.over, fast.rgb.size() / 3 / 20) << "mean difference " << d.mean;
+  // Zoomed in, grains are large again and nothing goes to the dense layer.
+  View zoom;
+  zoom.scale = 40.0;
+  h.renderer().draw(s, on, 640, 400, zoom);
+  EXPECT_EQ(h.renderer().last_frame().dense_disks, 0u);
+  EXPECT_EQ(h.renderer().last_frame().dense_lines, 0u);
+}
+
 TEST(RenderRepeat, TheSameSnapshotGivesTheSamePicture) {
   const Snapshot s = synthetic_packing(600, false, 3);
   RenderOptions o;
