@@ -138,11 +138,13 @@ void GuiApp::section_run() {
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("The state now, in full precision, into the output folder: extended XYZ (OVITO, ASE), VTK .vtp "
                       "(ParaView), its contacts as LAMMPS dump local, and the configuration CSV.");
-  const float record_w = std::max(button_width("Stop recording"), button_width("Record"));
-  if (ImGui::Button(recorder_.recording() ? "Stop recording###record" : "Record###record", {record_w, 0}))
-    toggle_recording();
+  // The frame count goes inside the button, as wide as a six-digit count, so
+  // that nothing after it moves while it counts.
+  const float record_w = std::max(button_width("Stop (999999 frames)"), button_width("Record"));
+  const std::string record_label =
+      recorder_.recording() ? fmt::format("Stop ({} frames)###record", recorder_.frames()) : "Record###record";
+  if (ImGui::Button(record_label.c_str(), {record_w, 0})) toggle_recording();
   note("record");
-  if (recorder_.recording()) ImGui::SameLine(), ImGui::Text("%d frames", recorder_.frames());
   same_line_if_fits(button_width("Cancel nu_J"));
   if (st && st->jam.running) {
     if (ImGui::Button("Cancel nu_J")) sim_->post(command::CancelJamming{});

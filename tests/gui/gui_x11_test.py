@@ -283,6 +283,16 @@ def case_messages_do_not_move_controls(s):
     for name in ("step", "reset", "screenshot", "export_frame", "record", "find_nu_j", "scene_header"):
         check(st["widgets"][name] == paused[name], name + " moved when Play became Pause: %s -> %s" %
               (paused[name], st["widgets"][name]))
+    # Nor while a recording counts its frames.
+    s.click("record")
+    s.wait(lambda st: st["recording"], 5, "recording")
+    s.frames(30)
+    st = s.state()
+    for name in ("record", "find_nu_j", "lesson", "scene_header"):
+        check(st["widgets"][name] == paused[name], name + " moved while recording: %s -> %s" %
+              (paused[name], st["widgets"][name]))
+    s.click("record")
+    s.wait(lambda st: not st["recording"], 10, "the recording stopped")
 
 
 def case_scene_switch_fits_view(s):
