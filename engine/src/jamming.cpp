@@ -63,17 +63,21 @@ double JammingFinder::grid_point(long long k) const { return reference_nu_ + sta
 
 double JammingFinder::nu_of(const World& w) const { return free_area_ / w.box().area(); }
 
+void compress_affinely_to(World& w, double nu, double free_area) {
+  const Box& box = w.box();
+  if (box.periodic_y) {
+    const double scale = std::sqrt(free_area / box.area() / nu);  // isotropic: both periods
+    w.scale_affine(scale, scale);
+  } else {
+    const double height = free_area / (box.width * nu);  // nu = A / (W H), exactly on target
+    const double y_top = box.y_bottom + height + 2.0 * box.wall_radius;
+    w.scale_affine(1.0, (y_top - box.y_bottom) / (box.y_top - box.y_bottom));
+  }
+}
+
 void JammingFinder::begin_trial(double nu) {
   trial_ = std::make_unique<World>(*base_);
-  const Box& box = trial_->box();
-  if (box.periodic_y) {
-    const double scale = std::sqrt(nu_of(*base_) / nu);  // isotropic: both periods
-    trial_->scale_affine(scale, scale);
-  } else {
-    const double height = free_area_ / (box.width * nu);  // nu = A / (W H), exactly on target
-    const double y_top = box.y_bottom + height + 2.0 * box.wall_radius;
-    trial_->scale_affine(1.0, (y_top - box.y_bottom) / (box.y_top - box.y_bottom));
-  }
+  compress_affinely_to(*trial_, nu, free_area_);
   relaxer_->restart(*trial_, settings_.protocol);
   trial_nu_ = nu;
   trial_steps_ = 0;

@@ -38,6 +38,11 @@
 
 namespace granular {
 
+// Scales w affinely to packing fraction nu = free_area / area (walls: y about
+// the bottom row with the top row, the height between the rows' surfaces; periodic:
+// both periods): the finder's trial, and an ensemble's compressions above nu_J.
+void compress_affinely_to(World& w, double nu, double free_area);
+
 struct JamOptions {
   double tolerance = 1e-4;  // stop when nu_jammed - nu_unjammed <= tolerance
   double nu_low = 0.5;      // the search never goes below or above these

@@ -1,0 +1,194 @@
+#include "granular/ensemble.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "granular/error.hpp"
+#include "granular/experiment.hpp"
+#include "granular/observables.hpp"
+#include "granular/relaxation.hpp"
+
+namespace granular {
+namespace {
+
+constexpr long long kSlice = 4096;  // steps between looks at `stop`
+
+void check_stop(const std::atomic<bool>* stop) {
+  if (stop && stop->load(std::memory_order_relaxed)) throw MemberInterrupted{};
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double m = 0;
+  for (double x : v) m += x;
+  return m / static_cast<double>(v.size());
+}
+
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  const double m = mean(v);
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+std::vector<std::string> EnsembleOptions::validate() const {
+  std::vector<std::string> p;
+  if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 0.1))
+    p.push_back(fmt::format("--tolerance {:.6g}: must be a packing-fraction width in (0, 0.1) (e.g. 1e-4)", tolerance));
+  if (dnu.empty()) p.push_back("the compression series above nu_J is empty: give at least two distances");
+  else if (std::isfinite(tolerance) && dnu.front() < tolerance)
+    p.push_back(fmt::format("the smallest distance above nu_J, {:.6g}, is below the finder's tolerance {:.6g}, "
+                            "which is how well nu_J is known: start the series at the tolerance or above",
+                            dnu.front(), tolerance));
+  for (std::size_t k = 0; k < dnu.size(); ++k) {
+    if (!(std::isfinite(dnu[k]) && dnu[k] > 0.0 && dnu[k] < 0.2))
+      p.push_back(fmt::format("a distance above nu_J of {:.6g}: must be in (0, 0.2)", dnu[k]));
+    else if (k > 0 && !(dnu[k] > dnu[k - 1]))
+      p.push_back(fmt::format("the distances above nu_J must increase: {:.6g} follows {:.6g}", dnu[k], dnu[k - 1]));
+  }
+  return p;
+}
+
+Settings member_settings(const Settings& scene, const EnsembleMember& m) {
+  if (!scene.grains.initial_configuration.empty())
+    throw Error(ErrorKind::Scene, "an ensemble draws each member's grains from its seed, but this scene reads them "
+                                  "from grains.initial_configuration = '" + scene.grains.initial_configuration +
+                                  "': use a scene that places its grains (e.g. a preset)");
+  if (m.grains != 0 && m.grains < kMinMemberGrains)
+    throw Error(ErrorKind::Scene, fmt::format("a size of {} grains: an ensemble member needs at least {} (a jamming "
+                                              "point of fewer is no packing's); give sizes of {} or more",
+                                              m.grains, kMinMemberGrains, kMinMemberGrains));
+  Settings s = scene;
+  s.grains.radii.seed = m.seed;
+  if (m.grains > 0 && m.grains != scene.grains.count) {
+    s.box.width = scene.box.width * std::sqrt(static_cast<double>(m.grains) / scene.grains.count);
+    s.grains.count = m.grains;
+  }
+  if (const auto problems = s.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
+  return s;
+}
+
+MemberResult run_member(const Settings& scene, const EnsembleMember& member, const EnsembleOptions& o,
+                        const std::atomic<bool>* stop) {
+  if (const auto problems = o.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Settings settings = member_settings(scene, member);
+  const bool periodic = settings.box.boundary == Boundary::Periodic;
+  MemberResult r;
+  r.member = member;
+  r.grains = settings.grains.count;
+
+  // 1. The sweep, the scene's own protocol.
+  {
+    Experiment e(settings);
+    while (!e.done()) {
+      check_stop(stop);
+      e.advance(kSlice);
+    }
+    r.rows = e.rows();
+    r.steps += e.world().steps();
+    NuCOptions nopt;
+    nopt.periodic = periodic;
+    r.sweep = estimate_nu_c(r.rows, nopt);
+  }
+
+  // 2. The jamming point, from the scene at rest at nu_start (granular jam).
+  JamOptions jo;
+  jo.tolerance = o.tolerance;
+  jo.nu_low = settings.protocol.nu_start;
+  jo.nu_high = std::min(0.95, settings.protocol.nu_end + 0.05);
+  jo.step = settings.protocol.step_unit == StepUnit::PackingFraction ? settings.protocol.step : 0.01;
+  Settings start = settings;
+  start.protocol.nu_start = start.protocol.nu_end = jo.nu_low;
+  start.protocol.step_unit = StepUnit::PackingFraction;
+  Experiment at_start(start);
+  while (!at_start.done()) {
+    check_stop(stop);
+    at_start.advance(kSlice);
+  }
+  r.steps += at_start.world().steps();
+  JammingFinder finder(settings, at_start.stability(), at_start.world(), jo);
+  while (!finder.advance(kSlice)) check_stop(stop);
+  r.steps += finder.steps();
+  r.nu_j = finder.nu_j();
+  r.nu_unjammed = finder.nu_unjammed();
+  const Measurement& mj = finder.at_jamming();
+  r.z_c = mj.z_rattler_free;
+  r.excess_at_j = mj.isostatic_excess;
+  r.pressure_at_j = row_pressure(mj, periodic);
+
+  // 3. Above nu_J: each state from the one before, relaxed by FIRE to certified rest.
+  ProtocolSettings p = settings.protocol;
+  p.relaxation = Relaxation::Fire;
+  p.rest = RestCriterion::Certified;
+  World w = finder.jammed_state();
+  const State& s0 = w.state();
+  const double free_area = std::acos(-1.0) * s0.radius.head(s0.n_free).square().sum();
+  Relaxer relaxer(p, at_start.stability(), w.settings());
+  for (double dnu : o.dnu) {
+    const double nu = r.nu_j + dnu;
+    compress_affinely_to(w, nu, free_area);
+    relaxer.restart(w, p);
+    long long k = 0;
+    for (;;) {
+      if (k % kSlice == 0) check_stop(stop);
+      ++k;
+      if (relaxer.step(w, p, k)) break;
+      if (k >= p.max_relax_steps)
+        throw Error(ErrorKind::Relaxation,
+                    fmt::format("ensemble: seed {}, N {}: protocol.max_relax_steps = {} reached at nu_J + {:.3g} = "
+                                "{:.6g} without reaching rest: {}. Raise max_relax_steps or loosen "
+                                "protocol.force_tolerance.",
+                                member.seed, r.grains, p.max_relax_steps, dnu, nu, relaxer.residual(w, p)));
+    }
+    r.steps += k;
+    const Measurement m = measure(w, settings.box.bulk_margin, rest_tolerance(p));
+    r.above.push_back({dnu, nu, m.z_rattler_free, row_pressure(m, periodic), m.isostatic_excess, k});
+  }
+  r.beta = fit_power_law(beta_series(r).x, beta_series(r).y);
+  r.psi = fit_power_law(psi_series(r).x, psi_series(r).y);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+PowerSeries beta_series(const MemberResult& r) {
+  PowerSeries s;
+  for (const AbovePoint& a : r.above) s.x.push_back(a.dnu), s.y.push_back(a.z_rattler_free - r.z_c);
+  return s;
+}
+
+PowerSeries psi_series(const MemberResult& r) {
+  PowerSeries s;
+  for (const AbovePoint& a : r.above) s.x.push_back(a.dnu), s.y.push_back(a.pressure - r.pressure_at_j);
+  return s;
+}
+
+EnsembleSummary summarise(const std::vector<MemberResult>& same_size, int resamples) {
+  EnsembleSummary e;
+  e.members = static_cast<int>(same_size.size());
+  if (same_size.empty()) return e;
+  e.grains = same_size.front().grains;
+  std::vector<double> nu_j, nu_c, z_c;
+  std::vector<PowerSeries> b, p;
+  for (const MemberResult& r : same_size) {
+    nu_j.push_back(r.nu_j);
+    z_c.push_back(r.z_c);
+    if (r.sweep.found) nu_c.push_back(r.sweep.nu_c);
+    b.push_back(beta_series(r));
+    p.push_back(psi_series(r));
+  }
+  e.nu_j_mean = mean(nu_j), e.nu_j_sd = sd(nu_j);
+  e.nu_c_mean = mean(nu_c), e.nu_c_sd = sd(nu_c);
+  e.nu_c_members = static_cast<int>(nu_c.size());
+  e.z_c_mean = mean(z_c), e.z_c_sd = sd(z_c);
+  e.beta = fit_pooled(b, resamples, 1);
+  e.psi = fit_pooled(p, resamples, 2);
+  return e;
+}
+
+}  // namespace granular
