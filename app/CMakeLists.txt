@@ -45,14 +45,14 @@ target_link_libraries(granular_render
 file(GLOB GRANULAR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(granular ${GRANULAR_APP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/render/render_command.cpp)
 target_include_directories(granular PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(granular PRIVATE granular_engine granular_render CLI11::CLI11)
+find_package(nlohmann_json REQUIRED)  # ensemble.json and the members' results; the GUI's state for tests
+target_link_libraries(granular PRIVATE granular_engine granular_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The GUI: GLFW + Dear ImGui (Debian's libimgui-dev ships its GLFW and OpenGL3
 # backends as sources) over the same renderer. GLFW loads libGL at run time and
 # ImGui's backend loads its GL entry points itself, so nothing here links libGL.
 pkg_check_modules(GRANULAR_GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(GRANULAR_X11 REQUIRED IMPORTED_TARGET x11)  # a window destroyed from outside (gui/input.cpp)
-find_package(nlohmann_json REQUIRED)  # the GUI's state for tests (GRANULAR_GUI_STATE)
 set(GRANULAR_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 file(GLOB GRANULAR_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 add_library(granular_gui STATIC ${GRANULAR_GUI_SOURCES}

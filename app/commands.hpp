@@ -19,5 +19,6 @@ void register_gui_command(CLI::App& app, Selected& selected);     // app/gui/
 void register_export_command(CLI::App& app, Selected& selected);  // app/cli/export_command.cpp
 void register_jam_command(CLI::App& app, Selected& selected);     // app/cli/jam_command.cpp
 void register_bench_command(CLI::App& app, Selected& selected);   // app/cli/bench_command.cpp
+void register_ensemble_command(CLI::App& app, Selected& selected);  // app/cli/ensemble_command.cpp
 
 }  // namespace granular::app

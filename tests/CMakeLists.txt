@@ -34,9 +34,9 @@ if(GRANULAR_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeL
   add_subdirectory(bench)
 endif()
 
-# What the README quotes from `granular run` and `granular jam` is what the binary
+# What the README quotes from `granular run`, `jam` and `ensemble` is what the binary
 # prints now (tests/readme/update_readme.py writes those blocks).
 add_test(NAME readme.quoted_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py $<TARGET_FILE:granular>
                  ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 300 LABELS cli)
+set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 600 LABELS cli)

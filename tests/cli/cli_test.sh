@@ -426,6 +426,65 @@ CASES
     grep -qE '^nu_c = 0\.8[0-9]+ \+- 0\.0[0-9]+ \(isostatic backbone from nu = 0\.8[0-9]+ on, Z_rf = [34]\.[0-9]+; not at 0\.8[0-9]+\); pressure fit over [0-9] states: nu_c = 0\.8[0-9]+' out.txt ||
       fail "no nu_c line: $(cat out.txt)"
     ;;
+  ensemble)
+    # granular ensemble: members in parallel, tables, resumable without redoing a member.
+    g ensemble seed --seeds 1-4 --jobs 2 --out full
+    expect_rc 0
+    expect_err "4 members (4 seeds x 1 sizes), 0 done, 4 to run on 2 jobs"
+    expect_out "N = 100: 4 seeds: nu_J = "
+    head -n 1 full/summary.csv | grep -q '^N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,' ||
+      fail "summary.csv header: $(head -n 1 full/summary.csv)"
+    grep -q ',psi,psi_err,' full/summary.csv || fail "summary.csv lacks psi, psi_err"
+    [[ $(rows_of full/seeds.csv) -eq 4 ]] || fail "seeds.csv has $(rows_of full/seeds.csv) rows, expected 4"
+    for s in 1 2 3 4; do
+      [[ -s full/members/seed_${s}_N_100.csv && -s full/members/seed_${s}_N_100_above.csv ]] || fail "member $s files"
+    done
+    # Interrupted after one member (as Ctrl-C would), then continued: nothing redone,
+    # the same tables as the uninterrupted run.
+    g ensemble seed --seeds 1-4 --jobs 2 --out part --stop-after-members 1
+    expect_rc 130
+    expect_err "run the same command again to continue"
+    done_now=$(ls part/members/*.json | wc -l)
+    [[ $done_now -ge 1 && $done_now -lt 4 ]] || fail "$done_now members done after the interrupt"
+    [[ ! -e part/seeds.csv ]] || fail "seeds.csv written for an unfinished ensemble"
+    first=$(ls part/members/*.json | head -n 1)
+    stamp=$(stat -c %Y.%s "$first"); sum=$(md5sum <"$first")
+    sleep 1
+    g ensemble seed --seeds 1-4 --jobs 2 --out part
+    expect_rc 0
+    expect_err "4 members (4 seeds x 1 sizes), $done_now done, $((4 - done_now)) to run"
+    [[ $(stat -c %Y.%s "$first") == "$stamp" && $(md5sum <"$first") == "$sum" ]] || fail "a finished member was redone"
+    cmp -s full/summary.csv part/summary.csv || fail "summary after resume differs: $(diff full/summary.csv part/summary.csv)"
+    cmp -s full/seeds.csv <(cut -d, -f1-15 part/seeds.csv | paste -d, - <(cut -d, -f16 full/seeds.csv)) ||
+      fail "seeds.csv after resume differs (beyond the seconds column)"
+    # Bad input: a clear error each, nothing overwritten.
+    cp full/ensemble.json before.json
+    g ensemble seed --seeds 1-4 --out full --set contact.gamma_n=0.5
+    expect_rc 4
+    expect_err "the folder holds another ensemble (its ensemble.json differs in: scene); nothing was changed"
+    cmp -s before.json full/ensemble.json || fail "ensemble.json was changed"
+    g ensemble seed --seeds 4-1 --out x
+    expect_rc 2
+    expect_err "--seeds 4-1: the range is reversed"
+    g ensemble seed --seeds 1-x --out x
+    expect_rc 2
+    expect_err "--seeds 1-x: seeds are whole numbers"
+    g ensemble seed --seeds 1-2 --sizes 5 --out x
+    expect_rc 2
+    expect_err "a size of 5 grains: an ensemble member needs at least 10"
+    g ensemble seed --seeds 1-2 --sizes 20000000 --out x
+    expect_rc 2
+    expect_err "grains.count"
+    [[ ! -e x ]] || fail "a refused ensemble made its folder"
+    mkdir -p notmine && echo keep >notmine/file.txt
+    g ensemble seed --seeds 1-2 --out notmine
+    expect_rc 4
+    expect_err "is not an ensemble's (no ensemble.json)"
+    [[ $(cat notmine/file.txt) == keep ]] || fail "a file in a foreign folder changed"
+    g ensemble seed --seeds 1-2 --out /proc/nope
+    expect_rc 4
+    ;;
+
   bench_command)
     # granular bench: grain-steps per second and a CSV row per repeat.
     g bench seed --steps 200 --repeat 3 --csv bench.csv

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <random>
+#include <thread>
+#include <utility>
 
 #include "granular/ensemble.hpp"
 #include "granular/error.hpp"
@@ -132,6 +134,34 @@ TEST(Ensemble, SizesScaleTheBoxAndBadInputIsNamed) {
   o.tolerance = 1e-3;
   ASSERT_FALSE(o.validate().empty());
   EXPECT_NE(o.validate().front().find("below the finder's tolerance"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// Members share nothing: two at once on two threads give what each gives alone,
+// bit for bit (the tsan preset runs this under ThreadSanitizer).
+TEST(EnsembleThreads, TwoMembersAtOnceEqualEachAlone) {
+  const granular::Settings scene = granular::load_preset("seed");
+  granular::EnsembleOptions o;
+  o.tolerance = 1e-3;
+  o.dnu = {1e-3, 1e-2};
+  const granular::MemberResult a = granular::run_member(scene, {1, 0}, o);
+  const granular::MemberResult b = granular::run_member(scene, {2, 0}, o);
+  granular::MemberResult pa, pb;
+  std::thread ta([&] { pa = granular::run_member(scene, {1, 0}, o); });
+  std::thread tb([&] { pb = granular::run_member(scene, {2, 0}, o); });
+  ta.join();
+  tb.join();
+  for (const auto& [alone, together] : {std::pair{&a, &pa}, std::pair{&b, &pb}}) {
+    EXPECT_EQ(alone->nu_j, together->nu_j);
+    EXPECT_EQ(alone->z_c, together->z_c);
+    EXPECT_EQ(alone->steps, together->steps);
+    ASSERT_EQ(alone->above.size(), together->above.size());
+    for (std::size_t k = 0; k < alone->above.size(); ++k) EXPECT_EQ(alone->above[k].pressure, together->above[k].pressure);
+  }
+  EXPECT_NE(a.nu_j, b.nu_j) << "two seeds, two packings";
 }
 
 }  // namespace

@@ -76,6 +76,15 @@ def block_jam(c):
     return "\n".join(out) + "\n"
 
 
+def block_ensemble(c):
+    out = []
+    for scene, seeds in (("seed", "1-16"), ("periodic", "1-8")):
+        cmd = "ensemble %s --seeds %s --out %s_ensemble --quiet" % (scene, seeds, scene)
+        text = sh([c.bin] + cmd.split(), cwd=tempfile.mkdtemp()).strip()  # exactly as quoted
+        out.append("    $ granular %s\n%s" % (cmd, "\n".join("    " + line for line in text.splitlines())))
+    return "\n".join(out) + "\n\n(%s; the two members of a pair run at once on the two cores.)\n" % machine()
+
+
 def block_certified(c):
     path = os.path.join(c.out, "certified.csv")
     sh([os.path.join(c.bench, "bench_certified"), "--csv", path, "--repeats", "3"])
@@ -317,6 +326,7 @@ def block_pictures(c):
 
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
+    "ensemble": block_ensemble,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "soak": block_soak,

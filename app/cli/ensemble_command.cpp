@@ -1,0 +1,409 @@
+// granular ensemble: one scene over many seeds (and sizes), each member measured
+// from its own jamming point (ensemble.hpp), and the ensemble's summary.
+//
+//   granular ensemble SCENE --seeds A-B [--sizes N1,N2,...] [--jobs J] --out DIR
+//                           [--tolerance DNU] [--set KEY=VALUE]... [--quiet]
+//
+// DIR holds ensemble.json (what the ensemble is: the scene as TOML, the sizes'
+// rule, the finder's tolerance and the distances above nu_J), one folder
+// members/ with, per member, its sweep's results CSV, its compressions above nu_J
+// (_above.csv) and its result (.json, written last and atomically: a member is
+// done when its .json is there), and the tables seeds.csv and summary.csv,
+// rewritten from the members' .json files whenever the ensemble is complete.
+//
+// Design note. Members run in parallel, one per job (each on one engine thread:
+// a 10^3-grain member does not gain from a second thread, a second member does).
+// A run on a DIR skips every member that is done, so an interrupted or failed
+// ensemble continues where it stopped; Ctrl-C (or SIGTERM) stops the members
+// running within a slice, loses none that finished, and exits 130. A DIR that
+// holds another ensemble (any difference in ensemble.json) is refused, and
+// nothing in it is touched.
+// Testing aid (hidden from --help): --stop-after-members K behaves exactly as if
+// Ctrl-C came once K members had finished in this run.
+#include <CLI/CLI.hpp>
+
+#include <fmt/format.h>
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "front_door.hpp"
+#include "granular/ensemble.hpp"
+#include "granular/error.hpp"
+#include "granular/results_csv.hpp"
+#include "granular/scene_file.hpp"
+#include "granular/trajectory.hpp"
+
+namespace granular::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct EnsembleArgs {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::string seeds;
+  std::vector<int> sizes;
+  int jobs = 0;
+  std::string out;
+  double tolerance = 1e-4;
+  bool quiet = false;
+  int stop_after_members = -1;  // testing aid: as if Ctrl-C came once K members finished here
+};
+
+// Set by SIGINT / SIGTERM; the members poll it between slices.
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag must be lock-free");
+void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
+
+// "A-B" or "A": the seeds A..B.
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  auto number = [&](const std::string& t) -> std::uint64_t {
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19)
+      throw Error(ErrorKind::Scene, "--seeds " + text + ": seeds are whole numbers, a range A-B with A <= B (e.g. "
+                                    "--seeds 1-16)");
+    return std::stoull(t);
+  };
+  const std::size_t dash = text.find('-');
+  const std::uint64_t a = number(text.substr(0, dash));
+  const std::uint64_t b = dash == std::string::npos ? a : number(text.substr(dash + 1));
+  if (b < a)
+    throw Error(ErrorKind::Scene, fmt::format("--seeds {}: the range is reversed ({} > {}); give A-B with A <= B "
+                                              "(e.g. --seeds {}-{})",
+                                              text, a, b, b, a));
+  if (b - a >= 10000)
+    throw Error(ErrorKind::Scene, fmt::format("--seeds {}: {} members is more than an ensemble here takes (10000); "
+                                              "split the range",
+                                              text, b - a + 1));
+  std::vector<std::uint64_t> s;
+  for (std::uint64_t k = a; k <= b; ++k) s.push_back(k);
+  return s;
+}
+
+std::string member_name(const MemberResult& r) { return fmt::format("seed_{}_N_{}", r.member.seed, r.grains); }
+std::string member_name(std::uint64_t seed, int grains) { return fmt::format("seed_{}_N_{}", seed, grains); }
+
+double or_nan(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
+json num(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+json fit_json(const PowerFit& f) {
+  return {{"ok", f.ok},          {"exponent", num(f.exponent)}, {"prefactor", num(f.prefactor)},
+          {"stderr", num(f.exponent_stderr)}, {"points", f.points}, {"reason", f.reason}};
+}
+PowerFit fit_from(const json& j) {
+  PowerFit f;
+  f.ok = j.at("ok").get<bool>();
+  f.exponent = or_nan(j.at("exponent"));
+  f.prefactor = or_nan(j.at("prefactor"));
+  f.exponent_stderr = or_nan(j.at("stderr"));
+  f.points = j.at("points").get<int>();
+  f.reason = j.at("reason").get<std::string>();
+  return f;
+}
+
+// A member's result without its sweep rows (those are in its results CSV).
+json member_json(const MemberResult& r) {
+  json above = json::array();
+  for (const AbovePoint& a : r.above)
+    above.push_back({{"dnu", a.dnu}, {"nu", a.nu}, {"z_rattler_free", a.z_rattler_free}, {"pressure", a.pressure},
+                     {"isostatic_excess", num(a.isostatic_excess)}, {"relax_steps", a.relax_steps}});
+  return {{"seed", r.member.seed},
+          {"grains", r.grains},
+          {"nu_J", r.nu_j},
+          {"nu_unjammed", r.nu_unjammed},
+          {"Z_c", r.z_c},
+          {"isostatic_excess_at_J", num(r.excess_at_j)},
+          {"P_J", r.pressure_at_j},
+          {"nu_c_onset", r.sweep.z_found ? json(r.sweep.z_nu_c) : json()},
+          {"nu_c_fit", r.sweep.p_found ? json(r.sweep.p_nu_c) : json()},
+          {"nu_c", r.sweep.found ? json(r.sweep.nu_c) : json()},
+          {"sweep", r.sweep.summary},
+          {"above", above},
+          {"beta", fit_json(r.beta)},
+          {"psi", fit_json(r.psi)},
+          {"steps", r.steps},
+          {"seconds", r.seconds}};
+}
+
+MemberResult member_from(const json& j) {
+  MemberResult r;
+  r.member.seed = j.at("seed").get<std::uint64_t>();
+  r.grains = r.member.grains = j.at("grains").get<int>();
+  r.nu_j = j.at("nu_J").get<double>();
+  r.nu_unjammed = j.at("nu_unjammed").get<double>();
+  r.z_c = j.at("Z_c").get<double>();
+  r.excess_at_j = or_nan(j.at("isostatic_excess_at_J"));
+  r.pressure_at_j = j.at("P_J").get<double>();
+  r.sweep.z_found = !j.at("nu_c_onset").is_null();
+  r.sweep.z_nu_c = or_nan(j.at("nu_c_onset"));
+  r.sweep.p_found = !j.at("nu_c_fit").is_null();
+  r.sweep.p_nu_c = or_nan(j.at("nu_c_fit"));
+  r.sweep.found = !j.at("nu_c").is_null();
+  r.sweep.nu_c = or_nan(j.at("nu_c"));
+  r.sweep.summary = j.at("sweep").get<std::string>();
+  for (const json& a : j.at("above"))
+    r.above.push_back({a.at("dnu").get<double>(), a.at("nu").get<double>(), a.at("z_rattler_free").get<double>(),
+                       a.at("pressure").get<double>(), or_nan(a.at("isostatic_excess")),
+                       a.at("relax_steps").get<long long>()});
+  r.beta = fit_from(j.at("beta"));
+  r.psi = fit_from(j.at("psi"));
+  r.steps = j.at("steps").get<long long>();
+  r.seconds = j.at("seconds").get<double>();
+  return r;
+}
+
+std::string g17(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
+
+std::string seeds_csv(const std::vector<MemberResult>& members) {
+  std::string s =
+      "seed,N,nu_J,nu_unjammed,Z_c,isostatic_excess_at_J,P_J,nu_c_onset,nu_c_fit,nu_c,beta,beta_stderr,psi,"
+      "psi_stderr,steps,seconds\n";
+  for (const MemberResult& r : members)
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f}\n", r.member.seed, r.grains, g17(r.nu_j),
+                     g17(r.nu_unjammed), g17(r.z_c), g17(r.excess_at_j), g17(r.pressure_at_j),
+                     r.sweep.z_found ? g17(r.sweep.z_nu_c) : "", r.sweep.p_found ? g17(r.sweep.p_nu_c) : "",
+                     r.sweep.found ? g17(r.sweep.nu_c) : "", g17(r.beta.exponent), g17(r.beta.exponent_stderr),
+                     g17(r.psi.exponent), g17(r.psi.exponent_stderr), r.steps, r.seconds);
+  return s;
+}
+
+std::string summary_csv(const std::vector<EnsembleSummary>& sizes) {
+  std::string s =
+      "N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,beta_points,psi,"
+      "psi_err,psi_points\n";
+  for (const EnsembleSummary& e : sizes)
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.grains, e.members, g17(e.nu_j_mean),
+                     g17(e.nu_j_sd), g17(e.nu_c_mean), g17(e.nu_c_sd), e.nu_c_members, g17(e.z_c_mean), g17(e.z_c_sd),
+                     g17(e.beta.fit.exponent), g17(e.beta.exponent_err), e.beta.fit.points, g17(e.psi.fit.exponent),
+                     g17(e.psi.exponent_err), e.psi.fit.points);
+  return s;
+}
+
+std::string above_csv(const MemberResult& r) {
+  std::string s = "dnu,nu,z_rattler_free,pressure,isostatic_excess,relax_steps\n";
+  for (const AbovePoint& a : r.above)
+    s += fmt::format("{},{},{},{},{},{}\n", g17(a.dnu), g17(a.nu), g17(a.z_rattler_free), g17(a.pressure),
+                     g17(a.isostatic_excess), a.relax_steps);
+  return s;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int run_ensemble(const EnsembleArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Settings scene = resolve_scene(a.scene, a.sets, std::nullopt);
+  const std::vector<std::uint64_t> seeds = parse_seeds(a.seeds);
+  EnsembleOptions opt;
+  opt.tolerance = a.tolerance;
+  if (opt.dnu.front() < opt.tolerance) {  // a coarse finder: the series starts at its tolerance
+    std::vector<double> d;
+    for (double v : opt.dnu)
+      if (v >= opt.tolerance) d.push_back(v);
+    if (d.size() < 2) d = {opt.tolerance, 10 * opt.tolerance};
+    opt.dnu = d;
+  }
+  if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
+  std::vector<int> sizes = a.sizes.empty() ? std::vector<int>{scene.grains.count} : a.sizes;
+  std::vector<EnsembleMember> members;
+  for (int n : sizes)
+    for (std::uint64_t s : seeds) {
+      members.push_back({s, n});
+      (void)member_settings(scene, members.back());  // every size checked before anything runs
+    }
+
+  // What this ensemble is; a DIR holding another one is refused.
+  json what = {{"scene", scene_to_toml(scene)}, {"tolerance", opt.tolerance}, {"dnu", opt.dnu},
+               {"sizes_scale", "box.width * sqrt(N / grains.count)"}, {"format", 1}};
+  const fs::path dir(a.out), index = dir / "ensemble.json", mdir = dir / "members";
+  std::error_code ec;
+  if (fs::exists(index)) {
+    json old;
+    try {
+      old = json::parse(read_text(index));
+    } catch (const std::exception&) {
+      throw Error(ErrorKind::Input, index.string() + " is not an ensemble's index (it does not parse as JSON): "
+                                                     "choose another --out, or remove the folder");
+    }
+    if (old != what) {
+      std::string differs;
+      for (const char* k : {"scene", "tolerance", "dnu", "sizes_scale", "format"})
+        if (!old.contains(k) || old[k] != what[k]) differs += (differs.empty() ? "" : ", ") + std::string(k);
+      throw Error(ErrorKind::Output,
+                  fmt::format("--out {}: the folder holds another ensemble (its ensemble.json differs in: {}); nothing "
+                              "was changed. Choose another --out, or the same scene, --set values and --tolerance",
+                              a.out, differs));
+    }
+  } else if (fs::exists(dir) && !fs::is_empty(dir, ec)) {
+    throw Error(ErrorKind::Output, "--out " + a.out + ": the folder exists and is not an ensemble's (no "
+                                   "ensemble.json); nothing was changed. Choose an empty or new folder");
+  }
+  fs::create_directories(mdir, ec);
+  if (ec) throw Error(ErrorKind::Output, "--out " + a.out + ": cannot make the folder: " + ec.message());
+  write_file_atomically(index.string(), what.dump(2) + "\n", "choose another --out");
+
+  // Done members are read back; the rest run.
+  std::vector<MemberResult> done;
+  std::vector<EnsembleMember> todo;
+  for (const EnsembleMember& m : members) {
+    const fs::path p = mdir / (member_name(m.seed, m.grains) + ".json");
+    if (fs::exists(p)) {
+      try {
+        done.push_back(member_from(json::parse(read_text(p))));
+        continue;
+      } catch (const std::exception& e) {
+        throw Error(ErrorKind::Input, p.string() + " cannot be read (" + e.what() + "): remove it and run again, "
+                                                   "and that member runs again");
+      }
+    }
+    todo.push_back(m);
+  }
+  const int jobs = std::max(1, std::min<int>(a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                                             static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  if (!a.quiet)
+    std::cerr << fmt::format("granular: ensemble: {} members ({} seeds x {} sizes), {} done, {} to run on {} jobs\n",
+                             members.size(), seeds.size(), sizes.size(), done.size(), todo.size(), jobs);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const std::size_t done_before = done.size();
+  std::mutex mutex;  // guards next, done, failure and stderr
+  std::size_t next = 0;
+  std::string failure;
+  int failure_code = 0;
+  auto worker = [&] {
+    for (;;) {
+      EnsembleMember m;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next >= todo.size() || !failure.empty() || g_stop.load()) return;
+        m = todo[next++];
+      }
+      try {
+        MemberResult r = run_member(scene, m, opt, &g_stop);
+        const std::string base = (mdir / member_name(r)).string();
+        std::ostringstream rows;
+        write_results(rows, r.rows);
+        write_file_atomically(base + ".csv", rows.str(), "choose another --out");
+        write_file_atomically(base + "_above.csv", above_csv(r), "choose another --out");
+        write_file_atomically(base + ".json", member_json(r).dump(1) + "\n", "choose another --out");  // done
+        std::lock_guard<std::mutex> lock(mutex);
+        done.push_back(r);
+        if (a.stop_after_members >= 0 && static_cast<int>(done.size() - done_before) >= a.stop_after_members)
+          g_stop.store(true);
+        if (!a.quiet)
+          std::cerr << fmt::format("granular: ensemble: {}/{} done: seed {}, N {}: nu_J = {:.5f}, Z_c = {:.3f}, "
+                                   "beta = {:.3g}, psi = {:.3g} ({:.1f} s)\n",
+                                   done.size(), members.size(), r.member.seed, r.grains, r.nu_j, r.z_c,
+                                   r.beta.exponent, r.psi.exponent, r.seconds);
+      } catch (const MemberInterrupted&) {
+        return;
+      } catch (const Error& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure.empty()) {
+          failure = fmt::format("seed {}, N {}: {}", m.seed, m.grains, e.what());
+          failure_code = e.exit_code();
+        }
+        g_stop.store(true);  // the other members stop; what finished stays
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int k = 0; k < jobs; ++k) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+
+  if (!failure.empty()) {
+    print_error(failure + fmt::format("\n{} of {} members are done in {}; the same command continues from them.",
+                                      done.size(), members.size(), a.out));
+    return failure_code;
+  }
+  if (done.size() < members.size()) {
+    std::cerr << fmt::format("\ngranular: ensemble interrupted: {} of {} members are done in {}; run the same command "
+                             "again to continue.\n",
+                             done.size(), members.size(), a.out);
+    return kExitInterrupted;
+  }
+
+  // The tables, in member order (seed within size), whatever order they finished in.
+  std::vector<MemberResult> ordered;
+  for (const EnsembleMember& m : members)
+    for (const MemberResult& r : done)
+      if (r.member.seed == m.seed && r.grains == member_settings(scene, m).grains.count) ordered.push_back(r);
+  std::vector<EnsembleSummary> summaries;
+  for (int n : sizes) {
+    std::vector<MemberResult> same;
+    for (const MemberResult& r : ordered)
+      if (r.grains == member_settings(scene, EnsembleMember{1, n}).grains.count) same.push_back(r);
+    summaries.push_back(summarise(same));
+  }
+  write_file_atomically((dir / "seeds.csv").string(), seeds_csv(ordered), "choose another --out");
+  write_file_atomically((dir / "summary.csv").string(), summary_csv(summaries), "choose another --out");
+  for (const EnsembleSummary& e : summaries)
+    std::cout << fmt::format("N = {}: {} seeds: nu_J = {:.4f} +- {:.4f}, Z_c = {:.3f} +- {:.3f}; Z_rf - Z_c ~ dnu^{:.3f} "
+                             "+- {:.3f}, P - P_J ~ dnu^{:.3f} +- {:.3f}\n",
+                             e.grains, e.members, e.nu_j_mean, e.nu_j_sd, e.z_c_mean, e.z_c_sd, e.beta.fit.exponent,
+                             e.beta.exponent_err, e.psi.fit.exponent, e.psi.exponent_err);
+  std::cout << "the tables are in " << (dir / "seeds.csv").string() << " and " << (dir / "summary.csv").string()
+            << "\n";
+  if (!a.quiet)
+    std::fprintf(stderr, "granular: ensemble: %.1f s\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_ensemble_command(CLI::App& app, Selected& selected) {
+  auto a = std::make_shared<EnsembleArgs>();
+  auto* sub = app.add_subcommand(
+      "ensemble", "Many seeds (and sizes) of a scene, each measured from its own nu_J; resumable (ensemble.hpp)");
+  add_scene_positional(*sub, a->scene);
+  add_set_option(*sub, a->sets);
+  sub->add_option("--seeds", a->seeds, "Seeds A-B (grains.radii.seed), e.g. 1-16")->type_name("A-B")->required();
+  sub->add_option("--sizes", a->sizes,
+                  "Grain counts (default the scene's); the box width scales as sqrt(N), so the aspect stays")
+      ->type_name("N1,N2,...")
+      ->delimiter(',');
+  sub->add_option("--jobs", a->jobs, "Members run at once (default: the cores)")
+      ->type_name("J")
+      ->check(whole_number_in(1, 256, "jobs", "--jobs 2"));
+  sub->add_option("--out", a->out, "Folder of the ensemble (made if missing; an existing one is continued)")
+      ->type_name("DIR")
+      ->required();
+  sub->add_option("--tolerance", a->tolerance, "The jamming finder's bracket in nu (default 1e-4)")->type_name("DNU");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  // Testing aid, hidden (empty group): behave as if Ctrl-C came once K members finished.
+  sub->add_option("--stop-after-members", a->stop_after_members, "")->group("")->type_name("K");
+  std::string help(kExitCodeHelp);  // 130 keeps members here, not a checkpoint
+  if (const std::size_t k = help.find("a checkpoint was written"); k != std::string::npos)
+    help.replace(k, std::string("a checkpoint was written").size(), "every finished member is kept");
+  sub->footer(help);
+  sub->callback([&selected, a] { selected = [a] { return guarded([a] { return run_ensemble(*a); }); }; });
+}
+
+}  // namespace granular::app
