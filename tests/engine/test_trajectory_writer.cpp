@@ -3,6 +3,7 @@
 // The file contents are checked by independent readers in tests/trajectory; here
 // the writer's own contract, also under ThreadSanitizer (the tsan preset).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("granular_trajectory_writer_" + name);
+  // The process id in the name: two builds' test runs (release, tsan) never share a folder.
+  const fs::path p =
+      fs::temp_directory_path() / ("granular_trajectory_writer_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p.string();
 }
