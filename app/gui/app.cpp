@@ -278,9 +278,12 @@ void GuiApp::handle_mouse() {
     pan_y_ += io.MouseDelta.y * k / v.scale;
   }
   const Snapshot& s = frame_->snapshot;
-  hover_ = pick_grain(s, wx, wy);
+  // Only over the cell: outside it nothing is drawn (the periodic images are
+  // inside it), though a periodic distance would still find a grain there.
+  const bool in_cell = wx >= 0.0 && wx < s.width && (!s.periodic_y || (wy >= 0.0 && wy < s.height));
+  hover_ = in_cell ? pick_grain(s, wx, wy) : -1;
   if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    selected_ = pick_contact(s, wx, wy, 8.0 * k / v.scale);  // within 8 pixels
+    selected_ = in_cell ? pick_contact(s, wx, wy, 8.0 * k / v.scale) : std::nullopt;  // within 8 pixels
     if (hover_ >= 0 && hover_ < s.n_free) {
       poke_grain_ = hover_;
       poke_dragging_ = false;

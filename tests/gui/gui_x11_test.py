@@ -483,6 +483,13 @@ def case_picking_across_the_seam(s):
         s.move(x, y)
         found += s.state()["hover"] >= 0
     check(found >= 10, "only %d of 20 points just under the top seam found a grain" % found)
+    # Beside the cell (over the colour bar) nothing is drawn, so nothing is found,
+    # though a periodic distance from there would reach grains at the far side.
+    for wx in (cell[0] + 0.5, cell[0] + 1.5, -0.5):
+        x, y = screen(wx, cell[1] * 0.5)
+        if d[0] < x < d[0] + d[2]:
+            s.move(x, y)
+            check(s.state()["hover"] < 0, "a grain found at x = %.1f, beside the cell" % wx)
     clicks = 0
     for i in range(10):
         x, y = screen(cell[0] * (i + 0.5) / 10, cell[1] * 0.5)
