@@ -224,6 +224,15 @@ int run_ensemble(const EnsembleArgs& a) {
   }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   std::vector<int> sizes = a.sizes.empty() ? std::vector<int>{scene.grains.count} : a.sizes;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] < kMinMemberGrains)  // 0 too: it is not "the scene's own" here
+      throw Error(ErrorKind::Scene, fmt::format("--sizes: a size of {} grains: an ensemble member needs at least {}; "
+                                                "give sizes of {} or more",
+                                                sizes[i], kMinMemberGrains, kMinMemberGrains));
+    for (std::size_t j = 0; j < i; ++j)
+      if (sizes[i] == sizes[j])
+        throw Error(ErrorKind::Scene, fmt::format("--sizes: {} is given twice; give each size once", sizes[i]));
+  }
   std::vector<EnsembleMember> members;
   for (int n : sizes)
     for (std::uint64_t s : seeds) {

@@ -472,6 +472,12 @@ CASES
     g ensemble seed --seeds 1-2 --sizes 5 --out x
     expect_rc 2
     expect_err "a size of 5 grains: an ensemble member needs at least 10"
+    g ensemble seed --seeds 1-2 --sizes 0 --out x
+    expect_rc 2
+    expect_err "a size of 0 grains"
+    g ensemble seed --seeds 1-2 --sizes 100,200,100 --out x
+    expect_rc 2
+    expect_err "--sizes: 100 is given twice"
     g ensemble seed --seeds 1-2 --sizes 20000000 --out x
     expect_rc 2
     expect_err "grains.count"
