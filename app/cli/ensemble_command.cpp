@@ -358,16 +358,18 @@ int run_ensemble(const EnsembleArgs& a) {
     return kExitInterrupted;
   }
 
-  // The tables, in member order (seed within size), whatever order they finished in.
+  // The tables, in member order (seed within size), whatever order they finished
+  // in. Every member names its count (sizes default to the scene's), so r.grains
+  // is m.grains.
   std::vector<MemberResult> ordered;
   for (const EnsembleMember& m : members)
     for (const MemberResult& r : done)
-      if (r.member.seed == m.seed && r.grains == member_settings(scene, m).grains.count) ordered.push_back(r);
+      if (r.member.seed == m.seed && r.grains == m.grains) ordered.push_back(r);
   std::vector<EnsembleSummary> summaries;
   for (int n : sizes) {
     std::vector<MemberResult> same;
     for (const MemberResult& r : ordered)
-      if (r.grains == member_settings(scene, EnsembleMember{1, n}).grains.count) same.push_back(r);
+      if (r.grains == n) same.push_back(r);
     summaries.push_back(summarise(same));
   }
   write_file_atomically((dir / "seeds.csv").string(), seeds_csv(ordered), "choose another --out");

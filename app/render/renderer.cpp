@@ -33,6 +33,14 @@ struct Renderer::Impl {
 
   explicit Impl(const GlApi& g) : gl(g) {}
 
+  // The bound 2D texture is read texel for texel: no filtering, no wrapping.
+  void nearest_clamped() {
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
   Program program(const char* vert, const char* frag, const char* sampler) {
     Program p;
     p.id = build_program(gl, vert, frag);
@@ -84,10 +92,7 @@ struct Renderer::Impl {
     gl.BindTexture(GL_TEXTURE_2D, tex);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, Colormap::kEntries, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    nearest_clamped();
     colormap_textures.emplace(map.name(), tex);
     return tex;
   }
@@ -99,10 +104,7 @@ struct Renderer::Impl {
     gl.BindTexture(GL_TEXTURE_2D, dense_texture);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
     gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, d.width, d.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, d.rgba.data());
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    nearest_clamped();
     gl.UseProgram(image.id);
     gl.Uniform4f(image.to_ndc, pixel_to_ndc[0], pixel_to_ndc[1], pixel_to_ndc[2], pixel_to_ndc[3]);
     gl.Uniform1i(image.sampler, 0);
@@ -123,10 +125,7 @@ struct Renderer::Impl {
     gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, font->width(), font->height(), 0, GL_RED, GL_UNSIGNED_BYTE,
                   font->alpha().data());
     // Glyphs are placed on whole pixels at the size they were rasterised at.
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    nearest_clamped();
     return *font;
   }
 

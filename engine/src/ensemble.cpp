@@ -150,8 +150,9 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
     const Measurement m = measure(w, settings.box.bulk_margin, rest_tolerance(p));
     r.above.push_back({dnu, nu, m.z_rattler_free, row_pressure(m, periodic), m.isostatic_excess, k});
   }
-  r.beta = fit_power_law(beta_series(r).x, beta_series(r).y);
-  r.psi = fit_power_law(psi_series(r).x, psi_series(r).y);
+  const PowerSeries b = beta_series(r), p_series = psi_series(r);
+  r.beta = fit_power_law(b.x, b.y);
+  r.psi = fit_power_law(p_series.x, p_series.y);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
