@@ -14,7 +14,18 @@ add_custom_command(
   COMMENT "Embedding scene presets"
   VERBATIM)
 
-add_library(granular_engine STATIC ${GRANULAR_ENGINE_SOURCES} ${GRANULAR_PRESETS_CPP})
+# The commit the program is built from (granular/build_info.hpp), looked up at
+# every build and rewritten only when it changes.
+set(GRANULAR_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp)
+add_custom_target(granular_build_commit
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANULAR_COMMIT_CPP} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${GRANULAR_COMMIT_CPP}
+  COMMENT "Looking up the commit"
+  VERBATIM)
+
+add_library(granular_engine STATIC ${GRANULAR_ENGINE_SOURCES} ${GRANULAR_PRESETS_CPP} ${GRANULAR_COMMIT_CPP})
+add_dependencies(granular_engine granular_build_commit)
 target_include_directories(granular_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(granular_engine PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_definitions(granular_engine PRIVATE TOML_EXCEPTIONS=1)

@@ -8,7 +8,8 @@
 // rule, the finder's tolerance and the distances above nu_J), one folder
 // members/ with, per member, its sweep's results CSV, its compressions above nu_J
 // (_above.csv) and its result (.json, written last and atomically: a member is
-// done when its .json is there), and the tables seeds.csv and summary.csv,
+// done when its .json is there), and the tables seeds.csv and summary.csv, the
+// plots (*.png, ensemble_plots.hpp) and report.md (ensemble_report.hpp),
 // rewritten from the members' .json files whenever the ensemble is complete.
 //
 // Design note. Members run in parallel, one per job (each on one engine thread:
@@ -40,6 +41,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ensemble_report.hpp"
 #include "exit_codes.hpp"
 #include "front_door.hpp"
 #include "granular/ensemble.hpp"
@@ -47,6 +49,8 @@
 #include "granular/results_csv.hpp"
 #include "granular/scene_file.hpp"
 #include "granular/trajectory.hpp"
+#include "render/ensemble_plots.hpp"
+#include "render/render_error.hpp"
 
 namespace granular::app {
 namespace {
@@ -374,13 +378,41 @@ int run_ensemble(const EnsembleArgs& a) {
   }
   write_file_atomically((dir / "seeds.csv").string(), seeds_csv(ordered), "choose another --out");
   write_file_atomically((dir / "summary.csv").string(), summary_csv(summaries), "choose another --out");
+
+  // The plots (headless) and report.md. No OpenGL here loses the pictures, not the ensemble.
+  ReportInputs report;
+  report.command = "granular ensemble " + shell_quote(a.scene) + " --seeds " + shell_quote(a.seeds);
+  if (!a.sizes.empty()) {
+    std::string list;
+    for (int n : a.sizes) list += (list.empty() ? "" : ",") + std::to_string(n);
+    report.command += " --sizes " + list;
+  }
+  if (a.tolerance != EnsembleArgs{}.tolerance) report.command += fmt::format(" --tolerance {:g}", a.tolerance);
+  for (const std::string& kv : a.sets) report.command += " --set " + shell_quote(kv);
+  report.command += " --out " + shell_quote(a.out);
+  report.scene_name = scene.name;
+  report.scene_toml = scene_to_toml(scene);
+  report.members = ordered;
+  report.sizes = summaries;
+  report.tolerance = opt.tolerance;
+  report.dnu = opt.dnu;
+  report.plots = render::ensemble_plots(ordered, summaries);
+  try {
+    render::write_ensemble_plots(dir.string(), report.plots);
+  } catch (const render::GraphicsError& e) {
+    report.plots_missing = e.what();
+    report.plots.clear();
+    std::cerr << "granular: ensemble: the plots were not drawn (" << e.what() << "); the tables and report.md are\n";
+  }
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_file_atomically((dir / "report.md").string(), ensemble_report(report), "choose another --out");
   for (const EnsembleSummary& e : summaries)
     std::cout << fmt::format("N = {}: {} seeds: nu_J = {:.4f} +- {:.4f}, Z_c = {:.3f} +- {:.3f}; Z_rf - Z_c ~ dnu^{:.3f} "
                              "+- {:.3f}, P - P_J ~ dnu^{:.3f} +- {:.3f}\n",
                              e.grains, e.members, e.nu_j_mean, e.nu_j_sd, e.z_c_mean, e.z_c_sd, e.beta.fit.exponent,
                              e.beta.exponent_err, e.psi.fit.exponent, e.psi.exponent_err);
   std::cout << "the tables are in " << (dir / "seeds.csv").string() << " and " << (dir / "summary.csv").string()
-            << "\n";
+            << ", the report in " << (dir / "report.md").string() << "\n";
   if (!a.quiet)
     std::fprintf(stderr, "granular: ensemble: %.1f s\n",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

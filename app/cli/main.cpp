@@ -44,6 +44,7 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "granular/build_info.hpp"
 #include "gui/gui_app.hpp"
 
 namespace {
@@ -73,6 +74,8 @@ namespace {
 int parse_and_run(int argc, char** argv) {
   CLI::App app{"granular: a live 2D granular rigidity-transition visualiser.\n"
                "With no arguments: the GUI on the last scene (first time: the seed's); headless pictures without a display."};
+  // The commit it was built from (granular/build_info.hpp), as report.md states it.
+  app.set_version_flag("--version", std::string("granular ") + granular::build_commit());
   app.require_subcommand(1);
   granular::app::Selected selected;
   granular::app::register_run_command(app, selected);

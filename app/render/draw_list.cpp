@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "render/dense_layer.hpp"
+#include "render/painter.hpp"
 #include "render/periodic.hpp"
+#include "render/ticks.hpp"
 
 namespace granular::render {
 
@@ -171,70 +173,11 @@ Layout fit(const Snapshot& s, const RenderOptions& o, int width, int height) {
   return L;
 }
 
-// Nice tick step for [0, top]: 1, 2 or 5 times a power of ten, about 5 ticks.
-double tick_step(double top) {
-  const double raw = top / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
-}
-
-std::string tick_label(double v, double step) {
-  const int decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  if (v == 0) return "0";
-  if (step >= 1e-4 && v < 1e6) return fmt::format("{:.{}f}", v, std::max(0, decimals));
-  return fmt::format("{:.2g}", v);
-}
-
 }  // namespace
 
 Layout make_layout(const Snapshot& s, const RenderOptions& options, int width, int height) {
   return fit(s, options, width, height);
 }
-
-namespace {
-
-void put_rgba(std::uint8_t* out, Rgb8 c, std::uint8_t a = 255) {
-  out[0] = c.r;
-  out[1] = c.g;
-  out[2] = c.b;
-  out[3] = a;
-}
-
-// Pixel-space pieces: rectangles and text into the list's overlay and glyphs.
-struct Painter {
-  DrawList& list;
-  const FontAtlas& font;
-  void rect(std::vector<QuadInstance>& into, double x0, double y0, double x1, double y1, Rgb8 c,
-            std::uint8_t a = 255) {
-    QuadInstance q{static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1),
-                   0, 0, 0, 0, {}};
-    put_rgba(q.rgba, c, a);
-    into.push_back(q);
-  }
-  void rect(double x0, double y0, double x1, double y1, Rgb8 c, std::uint8_t a = 255) {
-    rect(list.overlay, x0, y0, x1, y1, c, a);
-  }
-  // Text with its line's top at `top` (pixels, y up); returns the pen's end.
-  double text(std::string_view utf8, double x, double top, Rgb8 c) {
-    double pen = std::round(x);
-    top = std::round(top);
-    for (char32_t ch : decode_utf8(utf8)) {
-      const Glyph g = font.glyph(ch);
-      if (g.visible) {
-        QuadInstance q{static_cast<float>(pen + g.x0), static_cast<float>(top - g.y1),
-                       static_cast<float>(pen + g.x1), static_cast<float>(top - g.y0),
-                       g.u0, g.v1, g.u1, g.v0, {}};
-        put_rgba(q.rgba, c);
-        list.glyphs.push_back(q);
-      }
-      pen += g.advance;
-    }
-    return pen;
-  }
-};
-
-}  // namespace
 
 namespace {
 

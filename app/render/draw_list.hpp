@@ -179,6 +179,9 @@ struct DrawList {
   std::vector<DiskInstance> marks;  // highlights, over the contacts
   ScissorRect scissor;
   std::vector<QuadInstance> overlay, glyphs;
+  // Lines in pixels, over the overlay (the plots, plot.hpp): a capsule from
+  // (x0, y0) to (x1, y1), half-width u0 pixels, of colour rgba.
+  std::vector<QuadInstance> strokes;
   std::string colormap;
   int font_scale = 1;
   FrameStats stats;

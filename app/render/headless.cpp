@@ -18,4 +18,10 @@ Image Headless::render(const Snapshot& s, const RenderOptions& options) {
   return target_->read();
 }
 
+Image Headless::render(const DrawList& list) {
+  target_->bind();
+  renderer_->submit(list);
+  return target_->read();
+}
+
 }  // namespace granular::render

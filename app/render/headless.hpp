@@ -17,6 +17,8 @@ class Headless {
   Headless(int width, int height);
 
   Image render(const Snapshot& s, const RenderOptions& options);
+  // A list built elsewhere (a plot), of this target's size.
+  Image render(const DrawList& list);
   // Draws without reading back (the benchmark's frame), finished with glFinish.
   void draw(const Snapshot& s, const RenderOptions& options);
 

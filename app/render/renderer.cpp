@@ -24,7 +24,7 @@ struct Batch {
 
 struct Renderer::Impl {
   const GlApi& gl;
-  Program disk, photo, segment, solid, glyph, image;
+  Program disk, photo, segment, stroke, solid, glyph, image;
   Batch disks, photos, segments, quads;
   std::map<std::string, GLuint, std::less<>> colormap_textures;
   std::unique_ptr<FontAtlas> font;
@@ -136,6 +136,7 @@ Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {
   m.disk = m.program("disk", "disk", nullptr);
   m.photo = m.program("photo", "photo", nullptr);
   m.segment = m.program("segment", "segment", "u_colormap");
+  m.stroke = m.program("stroke", "segment", nullptr);
   m.solid = m.program("quad", "solid", nullptr);
   m.glyph = m.program("quad", "glyph", "u_atlas");
   m.image = m.program("quad", "image", "u_image");
@@ -159,7 +160,7 @@ Renderer::~Renderer() {
     gl.DeleteBuffers(1, &b->vbo);
     gl.DeleteVertexArrays(1, &b->vao);
   }
-  for (Program* p : {&m.disk, &m.photo, &m.segment, &m.solid, &m.glyph, &m.image}) gl.DeleteProgram(p->id);
+  for (Program* p : {&m.disk, &m.photo, &m.segment, &m.stroke, &m.solid, &m.glyph, &m.image}) gl.DeleteProgram(p->id);
   for (auto& [name, tex] : m.colormap_textures) gl.DeleteTextures(1, &tex);
   if (m.font_texture) gl.DeleteTextures(1, &m.font_texture);
   if (m.dense_texture) gl.DeleteTextures(1, &m.dense_texture);
@@ -174,6 +175,8 @@ DrawList Renderer::build(const Snapshot& s, const RenderOptions& o, int width, i
                          const std::optional<View>& view) {
   return build_draw_list(s, o, style_, width, height, view, impl_->font_at(font_scale_for(width, height)));
 }
+
+const FontAtlas& Renderer::font(int scale) { return impl_->font_at(scale); }
 
 void Renderer::submit(const DrawList& list, int x, int y) {
   Impl& m = *impl_;
@@ -227,6 +230,12 @@ void Renderer::submit(const DrawList& list, int x, int y) {
   gl.UseProgram(m.solid.id);
   gl.Uniform4f(m.solid.to_ndc, p[0], p[1], p[2], p[3]);
   m.draw_batch(m.quads, list.overlay);
+  if (!list.strokes.empty()) {
+    gl.UseProgram(m.stroke.id);
+    gl.Uniform4f(m.stroke.to_ndc, p[0], p[1], p[2], p[3]);
+    gl.Uniform1f(m.stroke.unit_per_px, 1.0f);
+    m.draw_batch(m.quads, list.strokes);
+  }
   if (!list.glyphs.empty()) {
     gl.UseProgram(m.glyph.id);
     gl.Uniform4f(m.glyph.to_ndc, p[0], p[1], p[2], p[3]);

@@ -33,6 +33,10 @@ class Renderer {
                  const std::optional<View>& view = std::nullopt);
   // ...and its upload and drawing into the region at (x, y).
   void submit(const DrawList& list, int x = 0, int y = 0);
+  // The font the glyphs of a list are drawn with, at 13 * scale pixels, for a
+  // list built elsewhere (the plots, plot.hpp); a list's glyphs must come from
+  // the atlas of the scale most recently asked for.
+  const FontAtlas& font(int scale);
   const FrameStats& last_frame() const { return stats_; }
   const Style& style() const { return style_; }
   void set_style(const Style& style) { style_ = style; }

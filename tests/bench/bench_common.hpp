@@ -7,15 +7,11 @@
 #include <thread>
 #include <vector>
 
+#include "granular/build_info.hpp"
+
 namespace granular::bench {
 
-inline std::string cpu_model() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
+using granular::cpu_model;
 
 inline std::string machine() {
   return cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";

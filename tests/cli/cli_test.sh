@@ -439,6 +439,23 @@ CASES
     for s in 1 2 3 4; do
       [[ -s full/members/seed_${s}_N_100.csv && -s full/members/seed_${s}_N_100_above.csv ]] || fail "member $s files"
     done
+    # The plots (their pixels: tests/render/test_plot.cpp) and report.md, which
+    # states the command, the commit and the machine and embeds every plot.
+    expect_out "the report in full/report.md"
+    for p in z_excess pressure nu_j_histogram; do
+      [[ $(head -c 8 full/$p.png | od -An -tx1 | tr -d ' ') == 89504e470d0a1a0a ]] || fail "full/$p.png is not a PNG"
+      grep -qF "]($p.png)" full/report.md || fail "report.md does not embed $p.png"
+    done
+    [[ ! -e full/nu_j_vs_n.png ]] || fail "a plot against N with one size"
+    commit=$("$BIN" --version | sed 's/^granular //')
+    if head=$(git -C "$SRC" rev-parse --short=12 HEAD 2>/dev/null); then
+      [[ $commit == "$head" || $commit == "$head-dirty" ]] || fail "granular --version says $commit, the tree is at $head"
+    fi
+    grep -qF "granular ensemble seed --seeds 1-4 --out full" full/report.md || fail "report.md lacks the command"
+    grep -qF "at commit \`$commit\`" full/report.md || fail "report.md lacks the commit $commit"
+    grep -qF "$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')" full/report.md || fail "report.md lacks the machine"
+    grep -qE '^\| 100 \| 4 \| 0\.8[0-9]{3} ± 0\.0[0-9]{3} \|' full/report.md || fail "report.md's summary row: $(grep '^| 100' full/report.md)"
+    [[ $(grep -c '^| [1-4] | 100 |' full/report.md) -eq 4 ]] || fail "report.md's seed rows"
     # Interrupted after one member (as Ctrl-C would), then continued: nothing redone,
     # the same tables as the uninterrupted run.
     g ensemble seed --seeds 1-4 --jobs 2 --out part --stop-after-members 1

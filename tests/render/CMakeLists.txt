@@ -4,7 +4,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(granular_render_tests test_render.cpp test_render_cli.cpp test_draw_list.cpp)
+add_executable(granular_render_tests test_render.cpp test_render_cli.cpp test_draw_list.cpp test_plot.cpp)
 target_link_libraries(granular_render_tests PRIVATE granular_render GTest::gtest_main)
 add_dependencies(granular_render_tests granular)
 target_compile_definitions(granular_render_tests PRIVATE

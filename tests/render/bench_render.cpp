@@ -18,18 +18,13 @@
 
 #include <unistd.h>
 
+#include "granular/build_info.hpp"
 #include "render/headless.hpp"
 #include "synthetic_packing.hpp"
 
 namespace {
 
-std::string cpu_model() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
+using granular::cpu_model;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

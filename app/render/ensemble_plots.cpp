@@ -1,0 +1,224 @@
+#include "render/ensemble_plots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
+#include "render/colormap.hpp"
+#include "render/headless.hpp"
+#include "render/png_io.hpp"
+
+namespace granular::render {
+namespace {
+
+constexpr Rgb8 kGuideHalf{175, 175, 185};
+constexpr Rgb8 kGuideOne{214, 86, 72};
+
+// Size i of n in the colour map's bright part (the background is dark).
+Rgb8 size_colour(std::size_t i, std::size_t n) {
+  const double t = n < 2 ? 0.62 : 0.4 + 0.55 * static_cast<double>(i) / static_cast<double>(n - 1);
+  return colormap("viridis").at(t);
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+
+std::vector<const MemberResult*> of_size(const std::vector<MemberResult>& members, int n) {
+  std::vector<const MemberResult*> out;
+  for (const MemberResult& r : members)
+    if (r.grains == n) out.push_back(&r);
+  return out;
+}
+
+// What compression above nu_J adds, y(member) against dnu, for every size.
+EnsemblePlot excess_plot(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes,
+                         const std::function<PowerSeries(const MemberResult&)>& series,
+                         const std::function<const PooledFit&(const EnsembleSummary&)>& fit, const char* file,
+                         const char* quantity, const char* exponent, const char* caption) {
+  EnsemblePlot p;
+  p.file = file;
+  p.caption = caption;
+  p.spec.title = fmt::format("{} against ν - ν_J, each seed from its own ν_J", quantity);
+  p.spec.x = {"ν - ν_J", true};
+  p.spec.y = {quantity, true};
+  int left_out = 0;
+  double anchor_x = NAN, anchor_y = NAN, x_min = NAN, x_max = NAN;
+  for (std::size_t si = 0; si < sizes.size(); ++si) {
+    const EnsembleSummary& e = sizes[si];
+    const auto same = of_size(members, e.grains);
+    if (same.empty()) continue;
+    const PowerSeries first = series(*same.front());
+    PlotSeries m;
+    m.kind = PlotSeries::Kind::Markers;
+    m.colour = size_colour(si, sizes.size());
+    m.label = fmt::format("N = {}: mean of {} seeds, 16-84 %", e.grains, same.size());
+    for (std::size_t i = 0; i < first.x.size(); ++i) {
+      std::vector<double> ys;
+      for (const MemberResult* r : same) {
+        const PowerSeries s = series(*r);
+        if (i < s.y.size() && std::isfinite(s.y[i])) ys.push_back(s.y[i]);
+      }
+      const double mu = mean(ys);
+      if (!(mu > 0)) {
+        ++left_out;
+        continue;
+      }
+      m.x.push_back(first.x[i]);
+      m.y.push_back(mu);
+      m.low.push_back(percentile(ys, 16));
+      m.high.push_back(percentile(ys, 84));
+    }
+    if (!m.x.empty()) {
+      x_min = std::isnan(x_min) ? m.x.front() : std::min(x_min, m.x.front());
+      x_max = std::isnan(x_max) ? m.x.back() : std::max(x_max, m.x.back());
+      if (std::isnan(anchor_x)) anchor_x = m.x[m.x.size() / 2], anchor_y = m.y[m.y.size() / 2];
+    }
+    const PooledFit& f = fit(e);
+    p.spec.series.push_back(std::move(m));
+    if (f.fit.ok && !p.spec.series.back().x.empty()) {
+      PlotSeries l;
+      l.kind = PlotSeries::Kind::Line;
+      l.colour = size_colour(si, sizes.size());
+      l.label = fmt::format("fit: {} = {:.3f} +- {:.3f}", exponent, f.fit.exponent, f.exponent_err);
+      for (double x : {p.spec.series.back().x.front(), p.spec.series.back().x.back()})
+        l.x.push_back(x), l.y.push_back(f.fit.prefactor * std::pow(x, f.fit.exponent));
+      p.spec.series.push_back(std::move(l));
+    }
+  }
+  if (std::isfinite(anchor_x)) {
+    for (const auto& [slope, colour, name] : {std::tuple{0.5, kGuideHalf, "slope 1/2"}, std::tuple{1.0, kGuideOne, "slope 1"}}) {
+      PlotSeries g;
+      g.kind = PlotSeries::Kind::Dashed;
+      g.colour = colour;
+      g.label = name;
+      for (double x : {x_min, x_max}) g.x.push_back(x), g.y.push_back(anchor_y * std::pow(x / anchor_x, slope));
+      p.spec.series.push_back(std::move(g));
+    }
+  }
+  if (left_out > 0)
+    p.spec.notes.push_back(fmt::format("{} mean(s) at or below 0 (nothing added yet) have no logarithm and are not drawn",
+                                       left_out));
+  return p;
+}
+
+EnsemblePlot histogram(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes) {
+  EnsemblePlot p;
+  p.file = "nu_j_histogram.png";
+  p.caption = "The jamming points of the seeds";
+  p.spec.title = "ν_J over the seeds";
+  p.spec.x = {"ν_J", false};
+  p.spec.y = {"seeds", false};
+  p.spec.y.whole = true;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const MemberResult& r : members)
+    if (std::isfinite(r.nu_j)) lo = std::min(lo, r.nu_j), hi = std::max(hi, r.nu_j);
+  if (!(lo <= hi)) return p;
+  std::size_t most = 1;
+  for (const EnsembleSummary& e : sizes) most = std::max(most, of_size(members, e.grains).size());
+  const int bins = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(most)))) + 2, 5, 30);
+  const double width = hi > lo ? (hi - lo) / bins : 1e-3;
+  if (hi == lo) lo -= 0.5 * width * bins;
+  const double gap = sizes.size() > 1 ? 0.1 : 0.0;
+  for (std::size_t si = 0; si < sizes.size(); ++si) {
+    const auto same = of_size(members, sizes[si].grains);
+    PlotSeries b;
+    b.kind = PlotSeries::Kind::Bars;
+    b.colour = size_colour(si, sizes.size());
+    b.label = fmt::format("N = {}: {} seeds, ν_J = {:.4f} +- {:.4f}", sizes[si].grains, same.size(),
+                          sizes[si].nu_j_mean, sizes[si].nu_j_sd);
+    const double share = (1.0 - gap) / static_cast<double>(sizes.size());
+    b.bar_width = width * share;
+    std::vector<double> counts(static_cast<std::size_t>(bins), 0.0);
+    for (const MemberResult* r : same) {
+      const int k = std::clamp(static_cast<int>(std::floor((r->nu_j - lo) / width)), 0, bins - 1);
+      counts[static_cast<std::size_t>(k)] += 1;
+    }
+    for (int k = 0; k < bins; ++k) {
+      b.x.push_back(lo + width * (k + 0.5 * gap + share * (static_cast<double>(si) + 0.5)));
+      b.y.push_back(counts[static_cast<std::size_t>(k)]);
+    }
+    p.spec.series.push_back(std::move(b));
+  }
+  p.spec.x.lo = lo - 0.5 * width, p.spec.x.hi = lo + (bins + 0.5) * width;
+  p.spec.notes.push_back(fmt::format("bins {:.2g} wide", width));
+  return p;
+}
+
+std::vector<EnsemblePlot> size_plots(const std::vector<EnsembleSummary>& sizes) {
+  EnsemblePlot mean_plot, width_plot;
+  mean_plot.file = "nu_j_vs_n.png";
+  mean_plot.caption = "The jamming point's mean (whiskers: +- one standard deviation over the seeds) against N";
+  mean_plot.spec.title = "ν_J against the number of grains";
+  mean_plot.spec.x = {"N", true};
+  mean_plot.spec.y = {"ν_J", false};
+  width_plot.file = "nu_j_width_vs_n.png";
+  width_plot.caption = "The width of the jamming-point distribution against N";
+  width_plot.spec.title = "the width of ν_J (sd over the seeds) against N";
+  width_plot.spec.x = {"N", true};
+  width_plot.spec.y = {"sd of ν_J", true};
+  PlotSeries m, w;
+  m.kind = w.kind = PlotSeries::Kind::Markers;
+  m.colour = w.colour = size_colour(0, 1);
+  m.label = "mean +- sd";
+  w.label = "sd over the seeds";
+  for (const EnsembleSummary& e : sizes) {
+    m.x.push_back(e.grains), m.y.push_back(e.nu_j_mean);
+    m.low.push_back(e.nu_j_mean - e.nu_j_sd), m.high.push_back(e.nu_j_mean + e.nu_j_sd);
+    if (e.nu_j_sd > 0) w.x.push_back(e.grains), w.y.push_back(e.nu_j_sd);
+  }
+  mean_plot.spec.series.push_back(m);
+  if (!w.x.empty()) {
+    PlotSeries g;
+    g.kind = PlotSeries::Kind::Dashed;
+    g.colour = kGuideHalf;
+    g.label = "slope -1/2";
+    for (double x : {w.x.front(), w.x.back()}) g.x.push_back(x), g.y.push_back(w.y.front() * std::sqrt(w.x.front() / x));
+    width_plot.spec.series.push_back(w);
+    width_plot.spec.series.push_back(g);
+  }
+  return {mean_plot, width_plot};
+}
+
+}  // namespace
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  if (i + 1 >= v.size()) return v.back();
+  return v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]);
+}
+
+std::vector<EnsemblePlot> ensemble_plots(const std::vector<MemberResult>& members,
+                                         const std::vector<EnsembleSummary>& sizes) {
+  std::vector<EnsemblePlot> plots;
+  plots.push_back(excess_plot(
+      members, sizes, beta_series, [](const EnsembleSummary& e) -> const PooledFit& { return e.beta; },
+      "z_excess.png", "Z_rf - Z_c", "beta",
+      "Contacts gained by compression above the jamming point, Z_rf - Z_c against ν - ν_J"));
+  plots.push_back(excess_plot(
+      members, sizes, psi_series, [](const EnsembleSummary& e) -> const PooledFit& { return e.psi; },
+      "pressure.png", "P - P_J", "psi", "Pressure gained by compression above the jamming point, P - P_J against ν - ν_J"));
+  plots.push_back(histogram(members, sizes));
+  if (sizes.size() > 1)
+    for (EnsemblePlot& p : size_plots(sizes)) plots.push_back(std::move(p));
+  return plots;
+}
+
+void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots, int width, int height) {
+  Headless h(width, height);
+  const FontAtlas& font = h.renderer().font(font_scale_for(width, height));
+  for (const EnsemblePlot& p : plots) {
+    const DrawList list = build_plot(p.spec, h.renderer().style(), width, height, font);
+    write_png((std::filesystem::path(dir) / p.file).string(), h.render(list));
+  }
+}
+
+}  // namespace granular::render

@@ -1,0 +1,265 @@
+// Plots (plot.hpp) and the ensemble's plots (ensemble_plots.hpp): the ticks,
+// where a value lands, what the renderer draws there, and that the ensemble's
+// markers, whiskers and fit lines are its members' own numbers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "render/ensemble_plots.hpp"
+#include "render/plot.hpp"
+#include "render/ticks.hpp"
+#include "render_test_util.hpp"
+
+namespace {
+
+using namespace granular;
+using namespace granular::render;
+using granular::render::testing::at;
+using granular::render::testing::close;
+using granular::render::testing::rgb;
+
+TEST(Ticks, LogAxesTickPowersOfTenAndTwoAndFiveOnShortRanges) {
+  EXPECT_EQ(log_ticks(0.5, 2000), (std::vector<double>{1, 10, 100, 1000}));  // > 3 decades
+  const std::vector<double> t = log_ticks(1e-4, 3e-2);
+  ASSERT_EQ(t.size(), 8u);
+  EXPECT_DOUBLE_EQ(t[0], 1e-4);
+  EXPECT_DOUBLE_EQ(t[1], 2e-4);
+  EXPECT_DOUBLE_EQ(t[2], 5e-4);
+  EXPECT_DOUBLE_EQ(t[7], 2e-2);
+  EXPECT_TRUE(log_ticks(-1, 10).empty());
+  EXPECT_EQ(log_tick_label(1e-4), "1e-4");
+  EXPECT_EQ(log_tick_label(5e-3), "5e-3");
+  EXPECT_EQ(log_tick_label(0.2), "0.2");
+  EXPECT_EQ(log_tick_label(1), "1");
+  EXPECT_EQ(log_tick_label(1000), "1000");
+  EXPECT_EQ(log_tick_label(1e5), "1e5");
+}
+
+TEST(Ticks, LinearTicksAreWholeMultiplesOfANiceStep) {
+  const std::vector<double> t = linear_ticks(0.8021, 0.8437);
+  ASSERT_GE(t.size(), 4u);
+  const double step = tick_step(0.8437 - 0.8021);
+  EXPECT_DOUBLE_EQ(step, 0.01);
+  for (double v : t) {
+    EXPECT_GE(v, 0.8021);
+    EXPECT_LE(v, 0.8437);
+    EXPECT_NEAR(std::remainder(v, step), 0.0, 1e-12);
+  }
+  EXPECT_EQ(tick_label(0.81, step), "0.81");
+  EXPECT_EQ(tick_label(0.0, step), "0");
+}
+
+PlotSpec log_log_spec() {
+  PlotSpec s;
+  s.title = "test";
+  s.x = {"x", true, 1e-4, 1e-1};
+  s.y = {"y", true, 1e-3, 1.0};
+  return s;
+}
+
+TEST(Plot, FrameMapsTheRangeOntoTheAreaLogarithmically) {
+  const PlotFrame f = plot_frame(log_log_spec(), 800, 600);
+  const auto lo = f.to_pixel(1e-4, 1e-3), hi = f.to_pixel(1e-1, 1.0), mid = f.to_pixel(std::sqrt(1e-5), std::sqrt(1e-3));
+  EXPECT_NEAR(lo[0], f.area.x0, 1e-9);
+  EXPECT_NEAR(lo[1], f.area.y0, 1e-9);
+  EXPECT_NEAR(hi[0], f.area.x1, 1e-9);
+  EXPECT_NEAR(hi[1], f.area.y1, 1e-9);
+  EXPECT_NEAR(mid[0], 0.5 * (f.area.x0 + f.area.x1), 1e-9);
+  EXPECT_NEAR(mid[1], 0.5 * (f.area.y0 + f.area.y1), 1e-9);
+  EXPECT_TRUE(std::isnan(f.to_pixel(-1.0, 0.1)[0]));  // no logarithm
+  EXPECT_GT(f.area.width(), 600);  // the labels take a margin, not the picture
+  EXPECT_GT(f.area.height(), 400);
+}
+
+TEST(Plot, RangesFromTheDataHoldEveryPointAndBarsStartAtZero) {
+  PlotSpec s;
+  PlotSeries m;
+  m.x = {1, 2, 3};
+  m.y = {5, -2, 7};
+  m.low = {4, -3, 6};
+  m.high = {6, -1, 9};
+  s.series.push_back(m);
+  PlotFrame f = plot_frame(s, 640, 480);
+  EXPECT_LT(f.x_lo, 1);
+  EXPECT_GT(f.x_hi, 3);
+  EXPECT_LT(f.y_lo, -3);
+  EXPECT_GT(f.y_hi, 9);
+  s.y.log = true;  // only the values > 0 count
+  f = plot_frame(s, 640, 480);
+  EXPECT_GT(f.y_lo, 0);
+  EXPECT_LT(f.y_lo, 4);
+  EXPECT_GT(f.y_hi, 9);
+  PlotSpec b;
+  PlotSeries bars;
+  bars.kind = PlotSeries::Kind::Bars;
+  bars.x = {0.81, 0.82};
+  bars.y = {2, 3};
+  bars.bar_width = 0.01;
+  b.series.push_back(bars);
+  f = plot_frame(b, 640, 480);
+  EXPECT_EQ(f.y_lo, 0.0);
+  EXPECT_LE(f.x_lo, 0.805);
+  EXPECT_GE(f.x_hi, 0.825);
+}
+
+// What the renderer draws where the frame says: a marker, a line between two
+// points, a bar, and the plot area's own colour elsewhere.
+TEST(RenderPixels, PlotMarkersLinesAndBarsLandWhereTheFrameSays) {
+  const int W = 800, H = 600;
+  Headless h(W, H);
+  PlotSpec s = log_log_spec();
+  const Rgb8 red{230, 40, 40}, green{40, 220, 60}, blue{50, 80, 240};
+  PlotSeries marker, line;
+  marker.colour = red;
+  marker.x = {1e-3};
+  marker.y = {0.1};
+  marker.label = "a marker";
+  line.kind = PlotSeries::Kind::Line;
+  line.colour = green;
+  line.x = {1e-4, 1e-1};
+  line.y = {1e-3, 1e-3 * std::pow(1e3, 0.5)};  // slope 1/2 on these axes: through (10^-2.5, 10^-2.25)
+  line.label = "a line";
+  s.series = {line, marker};
+  const PlotFrame f = plot_frame(s, W, H);
+  const Image img = h.render(build_plot(s, h.renderer().style(), W, H, h.renderer().font(f.font_scale)));
+
+  const auto pm = f.to_pixel(1e-3, 0.1);
+  EXPECT_TRUE(close(at(img, pm[0], pm[1]), rgb(red), 8)) << "the marker's centre";
+  const auto pl = f.to_pixel(std::pow(10.0, -2.5), std::pow(10.0, -2.25));
+  EXPECT_TRUE(close(at(img, pl[0], pl[1]), rgb(green), 40)) << "a point of the line between its ends";
+  const auto off = f.to_pixel(1e-2, 0.5);  // nothing drawn there
+  const Style st;
+  EXPECT_TRUE(close(at(img, off[0], off[1]), rgb(st.cell), 2)) << "the plot area elsewhere";
+  EXPECT_TRUE(close(at(img, 2, 2), rgb(st.background), 2)) << "outside the area";
+
+  PlotSpec b;
+  PlotSeries bars;
+  bars.kind = PlotSeries::Kind::Bars;
+  bars.colour = blue;
+  bars.x = {1.0, 2.0};
+  bars.y = {3.0, 1.0};
+  bars.bar_width = 0.8;
+  b.series = {bars};
+  b.y.whole = true;
+  const PlotFrame fb = plot_frame(b, W, H);
+  const Image bi = h.render(build_plot(b, h.renderer().style(), W, H, h.renderer().font(fb.font_scale)));
+  const auto inside = fb.to_pixel(1.0, 2.5), above = fb.to_pixel(2.0, 2.0);
+  EXPECT_TRUE(close(at(bi, inside[0], inside[1]), rgb(blue), 2)) << "inside the tall bar";
+  EXPECT_FALSE(close(at(bi, above[0], above[1]), rgb(blue), 30)) << "above the short bar";
+}
+
+// A member with the ensemble's dnu series and Z_rf - Z_c = a dnu^b, P - P_J = c dnu.
+MemberResult synthetic_member(std::uint64_t seed, int n, double nu_j, double a, double b, double c) {
+  MemberResult r;
+  r.member = {seed, n};
+  r.grains = n;
+  r.nu_j = nu_j;
+  r.z_c = 3.9, r.pressure_at_j = 1e-5;
+  for (double d : {1e-4, 1e-3, 1e-2}) {
+    AbovePoint p;
+    p.dnu = d, p.nu = nu_j + d;
+    p.z_rattler_free = r.z_c + a * std::pow(d, b);
+    p.pressure = r.pressure_at_j + c * d;
+    r.above.push_back(p);
+  }
+  return r;
+}
+
+TEST(EnsemblePlots, MarkersAreTheSeedMeansAndWhiskersTheirSpread) {
+  std::vector<MemberResult> m = {synthetic_member(1, 100, 0.83, 2.0, 0.5, 0.3),
+                                 synthetic_member(2, 100, 0.84, 4.0, 0.5, 0.5),
+                                 synthetic_member(3, 100, 0.82, 3.0, 0.5, 0.4)};
+  const std::vector<EnsembleSummary> sizes = {summarise(m, 50)};
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
+  ASSERT_EQ(plots.size(), 3u);  // one size: no plots against N
+  EXPECT_EQ(plots[0].file, "z_excess.png");
+  const PlotSeries& z = plots[0].spec.series[0];
+  ASSERT_EQ(z.x.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double d = z.x[i], s = std::sqrt(d);
+    EXPECT_NEAR(z.y[i], 3.0 * s, 1e-9 * s);                   // mean of 2, 4, 3 times sqrt(dnu)
+    EXPECT_NEAR(z.low[i], (2.0 + 0.32 * 1.0) * s, 1e-9 * s);  // 16th percentile of {2, 3, 4}
+    EXPECT_NEAR(z.high[i], (3.0 + 0.68 * 1.0) * s, 1e-9 * s);
+  }
+  // The fit line is the summary's pooled fit: exponent 1/2 here.
+  const PlotSeries& fit = plots[0].spec.series[1];
+  EXPECT_EQ(fit.kind, PlotSeries::Kind::Line);
+  EXPECT_NEAR(std::log(fit.y[1] / fit.y[0]) / std::log(fit.x[1] / fit.x[0]), 0.5, 1e-9);
+  EXPECT_NE(fit.label.find("0.500"), std::string::npos) << fit.label;
+  // The guides have slopes 1/2 and 1 and meet the middle mean.
+  for (const auto& [idx, slope] : {std::pair{2, 0.5}, std::pair{3, 1.0}}) {
+    const PlotSeries& g = plots[0].spec.series[static_cast<std::size_t>(idx)];
+    EXPECT_EQ(g.kind, PlotSeries::Kind::Dashed);
+    EXPECT_NEAR(std::log(g.y[1] / g.y[0]) / std::log(g.x[1] / g.x[0]), slope, 1e-9);
+    EXPECT_NEAR(g.y[0] * std::pow(1e-3 / g.x[0], slope), z.y[1], 1e-9 * z.y[1]);
+  }
+  // P - P_J: linear in dnu with the mean prefactor 0.4; psi = 1.
+  const PlotSeries& p = plots[1].spec.series[0];
+  EXPECT_NEAR(p.y[2], 0.4 * 1e-2, 1e-12);
+  EXPECT_NEAR(sizes[0].psi.fit.exponent, 1.0, 1e-9);
+  // The histogram counts every seed once.
+  double seeds = 0;
+  for (double c : plots[2].spec.series[0].y) seeds += c;
+  EXPECT_EQ(seeds, 3.0);
+}
+
+TEST(EnsemblePlots, MeansAtOrBelowZeroAreLeftOutAndCounted) {
+  std::vector<MemberResult> m = {synthetic_member(1, 50, 0.83, 1.0, 0.5, 0.3),
+                                 synthetic_member(2, 50, 0.84, 1.0, 0.5, 0.3)};
+  for (MemberResult& r : m) r.above[0].z_rattler_free = r.z_c;  // nothing gained at the first dnu
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, {summarise(m, 20)});
+  EXPECT_EQ(plots[0].spec.series[0].x.size(), 2u);
+  ASSERT_EQ(plots[0].spec.notes.size(), 1u);
+  EXPECT_NE(plots[0].spec.notes[0].find("1 mean(s) at or below 0"), std::string::npos);
+}
+
+TEST(EnsemblePlots, SeveralSizesAddTheJammingPointAgainstN) {
+  std::vector<MemberResult> m = {synthetic_member(1, 100, 0.830, 1, 0.5, 0.3), synthetic_member(2, 100, 0.836, 1, 0.5, 0.3),
+                                 synthetic_member(1, 400, 0.840, 1, 0.5, 0.3), synthetic_member(2, 400, 0.842, 1, 0.5, 0.3)};
+  std::vector<MemberResult> small(m.begin(), m.begin() + 2), large(m.begin() + 2, m.end());
+  const std::vector<EnsembleSummary> sizes = {summarise(small, 20), summarise(large, 20)};
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
+  ASSERT_EQ(plots.size(), 5u);
+  EXPECT_EQ(plots[3].file, "nu_j_vs_n.png");
+  const PlotSeries& mean = plots[3].spec.series[0];
+  EXPECT_EQ(mean.x, (std::vector<double>{100, 400}));
+  EXPECT_NEAR(mean.y[0], 0.833, 1e-12);
+  EXPECT_NEAR(mean.high[1] - mean.y[1], sizes[1].nu_j_sd, 1e-15);
+  const PlotSeries& width = plots[4].spec.series[0];
+  EXPECT_NEAR(width.y[1], sizes[1].nu_j_sd, 1e-15);
+  EXPECT_NEAR(percentile({1, 2, 3, 4}, 50), 2.5, 1e-15);
+  EXPECT_TRUE(std::isnan(percentile({}, 50)));
+}
+
+// The PNGs as written: not blank, the markers' colour where the frame puts them.
+TEST(RenderPixels, EnsemblePlotPngsShowTheirMarkers) {
+  std::vector<MemberResult> m = {synthetic_member(1, 100, 0.83, 2.0, 0.5, 0.3),
+                                 synthetic_member(2, 100, 0.84, 4.0, 0.5, 0.5)};
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, {summarise(m, 20)});
+  const std::filesystem::path dir = granular::render::testing::output_dir() / "ensemble_plots";
+  std::filesystem::create_directories(dir);
+  write_ensemble_plots(dir.string(), plots, 640, 480);
+  for (const EnsemblePlot& p : plots) {
+    const Image img = read_png((dir / p.file).string());
+    ASSERT_EQ(img.width, 640);
+    std::size_t lit = 0;
+    const Style st;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const auto c = at(img, x, y);
+        lit += !close(c, rgb(st.background), 3) && !close(c, rgb(st.cell), 3);
+      }
+    EXPECT_GT(lit, 2000u) << p.file << " is nearly blank";
+    const PlotSeries& s = p.spec.series[0];
+    if (s.kind != PlotSeries::Kind::Markers) continue;
+    const PlotFrame f = plot_frame(p.spec, 640, 480);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const auto q = f.to_pixel(s.x[i], s.y[i]);
+      EXPECT_TRUE(close(at(img, q[0], q[1]), rgb(s.colour), 60)) << p.file << " marker " << i;
+    }
+  }
+}
+
+}  // namespace
