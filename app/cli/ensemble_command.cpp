@@ -141,7 +141,8 @@ json member_json(const MemberResult& r) {
           {"beta", fit_json(r.beta)},
           {"psi", fit_json(r.psi)},
           {"steps", r.steps},
-          {"seconds", r.seconds}};
+          {"seconds", r.seconds},
+          {"commit", r.commit}};
 }
 
 MemberResult member_from(const json& j) {
@@ -168,6 +169,7 @@ MemberResult member_from(const json& j) {
   r.psi = fit_from(j.at("psi"));
   r.steps = j.at("steps").get<long long>();
   r.seconds = j.at("seconds").get<double>();
+  r.commit = j.value("commit", std::string("unrecorded"));  // members from before the field
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -24,9 +25,18 @@ std::string ensemble_report(const ReportInputs& in) {
   for (const MemberResult& r : in.members) steps += r.steps, member_seconds += r.seconds;
   std::string s = fmt::format("# Ensemble of `{}`: {} members\n\n", in.scene_name, in.members.size());
   s += "Made by\n\n```\n" + in.command + "\n```\n\n";
-  s += fmt::format("with granular at commit `{}` on {}. The members took {} MD steps and {:.1f} s of one core each "
-                   "summed; the run that completed the ensemble took {:.1f} s.\n\n",
-                   build_commit(), machine_description(), steps, member_seconds, in.wall_seconds);
+  // Which builds computed the members (a resumed ensemble may hold several).
+  std::vector<std::pair<std::string, int>> commits;
+  for (const MemberResult& r : in.members) {
+    auto it = std::find_if(commits.begin(), commits.end(), [&](const auto& c) { return c.first == r.commit; });
+    if (it == commits.end()) commits.emplace_back(r.commit, 1);
+    else ++it->second;
+  }
+  std::string by;
+  for (const auto& [c, n] : commits) by += fmt::format("{}`{}` ({} members)", by.empty() ? "" : ", ", c, n);
+  s += fmt::format("with granular at commit `{}` on {}; the members were computed at {}. They took {} MD steps and "
+                   "{:.1f} s of one core each summed; the run that completed the ensemble took {:.1f} s.\n\n",
+                   build_commit(), machine_description(), by, steps, member_seconds, in.wall_seconds);
   s += "Each member (a seed at a size) runs the scene's certified sweep, finds its own jamming point ν_J by "
        "bisection from its state at rest at `protocol.nu_start` (bracket " +
        fmt::format("{:g}", in.tolerance) +

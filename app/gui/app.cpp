@@ -46,7 +46,7 @@ render::Image read_window(const render::GlApi& gl, int width, int height) {
 }  // namespace
 
 GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& options, Preferences prefs)
-    : window_(window), gl_(gl), renderer_(gl), options_(options), prefs_(std::move(prefs)) {
+    : window_(window), gl_(gl), renderer_(gl), options_(options), prefs_(std::move(prefs)), ensemble_(gl) {
   scene_name_ = options.scene.empty() ? prefs_.last_scene : options.scene;
   try {
     settings_ = load_scene_or_preset(scene_name_, options.overrides);
@@ -62,6 +62,7 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
   sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
   if (lesson_on_) sim_->post(command::PauseAtRigidity{true});
   if (!options.script.empty()) script_ = read_script(options.script);
+  if (!options.ensemble.empty()) open_ensemble(options.ensemble);
   last_frame_ = std::chrono::steady_clock::now();
 }
 
@@ -132,6 +133,11 @@ void GuiApp::frame() {
   draw_annotation();
   draw_panel();
   draw_status_bar();
+  if (ensemble_.is_open()) {
+    const Rect& d = regions_.drawing;
+    const auto r = ensemble_.draw(d.x + 0.03f * d.w, d.y + 0.03f * d.h, 0.94f * d.w, 0.94f * d.h);
+    widgets_["ensemble_window"] = Rect{r[0], r[1], r[2], r[3]};
+  }
   ImGui::Render();
   int fb_w = 0, fb_h = 0;
   glfwGetFramebufferSize(window_, &fb_w, &fb_h);
@@ -163,6 +169,19 @@ render::View GuiApp::current_view() const {
     v.origin_y = cy - 0.5 * h / v.scale + pan_y_;
   }
   return v;
+}
+
+void GuiApp::open_ensemble(const std::string& dir) {
+  ensemble_dir_ = dir;
+  const std::string problem = ensemble_.open(dir);
+  if (!ensemble_.is_open() || ensemble_.dir() != dir) {
+    ensemble_error_ = problem;
+    return;
+  }
+  ensemble_error_.clear();
+  notice(problem.empty() ? fmt::format("opened the ensemble {}: {} size(s), {} plot(s)", dir, ensemble_.rows(),
+                                       ensemble_.plots())
+                         : problem);
 }
 
 void GuiApp::note(const std::string& name) {
@@ -550,6 +569,8 @@ void GuiApp::write_state(const std::string& path) const {
   j["selected"] = selected_ ? nlohmann::json::array({selected_->i, selected_->j}) : nlohmann::json();
   j["notice"] = notice_;
   j["load_error"] = load_error_;
+  j["ensemble"] = {{"open", ensemble_.is_open()}, {"dir", ensemble_.dir()}, {"plots", ensemble_.plots()},
+                   {"rows", ensemble_.rows()}, {"error", ensemble_error_}};
   j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;
   j["annotation"] = lesson_.annotation();
   j["recording"] = recorder_.recording();

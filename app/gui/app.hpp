@@ -26,6 +26,7 @@
 #include "granular/settings.hpp"
 #include "granular/simulation_thread.hpp"
 #include "gui/controls.hpp"
+#include "gui/ensemble_view.hpp"
 #include "gui/frame_times.hpp"
 #include "gui/gui_app.hpp"
 #include "gui/gui_prefs.hpp"
@@ -72,12 +73,14 @@ class GuiApp {
   void section_drawing();
   void section_plots();
   void section_results();
+  void section_ensemble();
 
   // actions
   void toggle_play();
   void single_step();
   void reset(const Settings& s);
   void load_named(const std::string& name);
+  void open_ensemble(const std::string& dir);
   void save_scene();
   void request_screenshot() { screenshot_wanted_ = true; }
   void export_frame();  // the state now as .xyz, .vtp, .dump and .csv in the output folder
@@ -144,6 +147,9 @@ class GuiApp {
   std::string path_;  // the scene file the Scene section loads and saves
   int results_columns_ = 0;  // columns of the Results table as last drawn (0: closed), for the tests' state
   std::string load_error_, render_error_, notice_;
+  // An ensemble's folder shown over the drawing (ensemble_view.hpp).
+  EnsembleView ensemble_;
+  std::string ensemble_dir_, ensemble_error_;
 
   // Output.
   bool screenshot_wanted_ = false;

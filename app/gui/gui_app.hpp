@@ -13,6 +13,7 @@ struct GuiOptions {
   std::string script;                  // scripted input (gui_script.hpp), for tests
   bool start_paused = false;
   bool lesson = false;                 // lesson mode from the start (--lesson)
+  std::string ensemble;                // an ensemble's folder to show (--ensemble DIR)
 };
 
 // Returned when no window can be opened (no display): the caller falls back to

@@ -23,6 +23,9 @@ void register_gui_command(CLI::App& app, Selected& selected) {
   add_threads_option(*sub, *threads);
   sub->add_option("--script", options->script, "Scripted input (tests): wait/frames/key/set/screenshot/quit lines");
   sub->add_flag("--paused", options->start_paused, "Start paused");
+  sub->add_option("--ensemble", options->ensemble,
+                  "Show an ensemble's folder (the --out of granular ensemble): its summary and plots")
+      ->type_name("DIR");
   sub->add_flag("--lesson", options->lesson,
                 "Lesson mode: three chapters (loose, jamming, rigid) and a pause when the packing turns rigid");
   sub->callback([&selected, options, threads] {

@@ -60,6 +60,7 @@ void GuiApp::draw_panel() {
   if (lesson_on_) section_lesson();
   section_live();
   section_scene();
+  section_ensemble();
   section_drawing();
   section_plots();
   section_results();
@@ -88,6 +89,12 @@ void GuiApp::section_messages() {
     ImGui::TextWrapped("Drawing failed: %s", render_error_.c_str());
     ImGui::PopStyleColor();
   }
+  if (!ensemble_error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("Could not open the ensemble: %s", ensemble_error_.c_str());
+    ImGui::PopStyleColor();
+    if (ImGui::SmallButton("Dismiss##ensemble")) ensemble_error_.clear();
+  }
   if (st && st->done) {
     const double nu_end = st->settings.protocol.nu_end;
     ImGui::TextColored(kGreen, "Sweep finished at nu = %.4f (%s).", st->nu,
@@ -108,6 +115,7 @@ void GuiApp::section_messages() {
     ImGui::TextWrapped("%s", st->jam.result.c_str());
   if (!notice_.empty()) ImGui::TextWrapped("%s", notice_.c_str());
   if (load_error_.empty() && (!st || st->message.empty()) && render_error_.empty() && notice_.empty() &&
+      ensemble_error_.empty() &&
       !(st && (st->done || st->jam.running || !st->jam.result.empty())))
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled)),
         ImGui::TextWrapped("Messages appear here: why the engine paused, what was saved where."),
@@ -429,6 +437,28 @@ void GuiApp::draw_status_bar() {
     item(false, fmt::format("| contact {}-{}: force {:.5g} k_n x0", selected_->i, selected_->j, selected_->force).c_str());
   }
   ImGui::End();
+}
+
+}  // namespace granular::gui
+
+namespace granular::gui {
+
+// An ensemble's folder (granular ensemble --out DIR): its summary and plots in a
+// window over the drawing (ensemble_view.hpp).
+void GuiApp::section_ensemble() {
+  const bool open = ImGui::CollapsingHeader("Ensemble");
+  note("ensemble_header");
+  if (!open) return;
+  ImGui::InputText("folder##ensemble", &ensemble_dir_);
+  note("ensemble_folder");
+  if (ImGui::Button("Open ensemble")) open_ensemble(ensemble_dir_);
+  note("ensemble_open");
+  if (ensemble_.is_open()) {
+    ImGui::SameLine();
+    if (ImGui::Button("Close ensemble")) ensemble_.close();
+    note("ensemble_close");
+  }
+  ImGui::TextDisabled("the --out folder of granular ensemble");
 }
 
 }  // namespace granular::gui

@@ -187,6 +187,10 @@ std::vector<EnsemblePlot> size_plots(const std::vector<EnsembleSummary>& sizes) 
 
 }  // namespace
 
+std::vector<std::string> ensemble_plot_files() {
+  return {"z_excess.png", "pressure.png", "nu_j_histogram.png", "nu_j_vs_n.png", "nu_j_width_vs_n.png"};
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());

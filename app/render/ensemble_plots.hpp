@@ -33,6 +33,9 @@ struct EnsemblePlot {
 std::vector<EnsemblePlot> ensemble_plots(const std::vector<MemberResult>& members,
                                          const std::vector<EnsembleSummary>& sizes);
 
+// Every file ensemble_plots() can make, in its order (the GUI shows those there are).
+std::vector<std::string> ensemble_plot_files();
+
 // The p-th percentile (0-100) of v by linear interpolation between order statistics.
 double percentile(std::vector<double> v, double p);
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "granular/build_info.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/observables.hpp"
@@ -154,6 +155,7 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   r.beta = fit_power_law(b.x, b.y);
   r.psi = fit_power_law(p_series.x, p_series.y);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.commit = build_commit();
   return r;
 }
 

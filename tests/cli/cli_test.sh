@@ -453,6 +453,7 @@ CASES
     fi
     grep -qF "granular ensemble seed --seeds 1-4 --out full" full/report.md || fail "report.md lacks the command"
     grep -qF "at commit \`$commit\`" full/report.md || fail "report.md lacks the commit $commit"
+    grep -qF "the members were computed at \`$commit\` (4 members)" full/report.md || fail "report.md lacks the members' commit"
     grep -qF "$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')" full/report.md || fail "report.md lacks the machine"
     grep -qE '^\| 100 \| 4 \| 0\.8[0-9]{3} ± 0\.0[0-9]{3} \|' full/report.md || fail "report.md's summary row: $(grep '^| 100' full/report.md)"
     [[ $(grep -c '^| [1-4] | 100 |' full/report.md) -eq 4 ]] || fail "report.md's seed rows"

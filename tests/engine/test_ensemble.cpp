@@ -88,7 +88,9 @@ TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {
   for (std::size_t k = 0; k < r.above.size(); ++k) {
     EXPECT_NEAR(r.above[k].nu, r.nu_j + o.dnu[k], 1e-12);
     EXPECT_GT(r.above[k].pressure, 0.0);
-    if (k > 0) EXPECT_GT(r.above[k].pressure, r.above[k - 1].pressure) << "compressed further, pressed harder";
+    if (k > 0) {
+      EXPECT_GT(r.above[k].pressure, r.above[k - 1].pressure) << "compressed further, pressed harder";
+    }
   }
   // Harmonic springs: the pressure grows linearly with the distance from nu_J
   // (van Hecke 2010), and the excess contacts as its square root; 100 grains

@@ -541,6 +541,49 @@ def case_plots_follow_the_boundary(s):
     check(not any("walls" in t for t in st["plots"]), "a wall-less scene says walls: %s" % st["plots"])
 
 
+def case_ensemble_folder(s):
+    """An ensemble's folder typed into the panel: a wrong one and an unfinished one are
+    refused with the reason, a finished one shows its summary and plots over the drawing."""
+    good, part = os.path.join(s.tmp, "ens"), os.path.join(s.tmp, "ens_part")
+    subprocess.run([BINARY, "ensemble", "seed", "--seeds", "1-3", "--sizes", "60,100", "--out", good, "--quiet"],
+                   check=True, capture_output=True)
+    p = subprocess.run([BINARY, "ensemble", "seed", "--seeds", "1-3", "--out", part, "--quiet", "--jobs", "1",
+                        "--stop-after-members", "1"], capture_output=True)
+    check(p.returncode == 130, "the interrupted ensemble exited %d" % p.returncode)
+    s.click("ensemble_header")
+
+    def open_folder(path):
+        s.click("ensemble_folder")
+        s.xdo("key", "ctrl+a")
+        s.xdo("type", "--delay", "15", "--", path)
+        s.frames(2)
+        s.click("ensemble_open")
+        return s.frames(3) or s.state()
+
+    st = open_folder(os.path.join(s.tmp, "nope"))
+    check("is not a folder" in st["ensemble"]["error"] and not st["ensemble"]["open"], "a missing folder: %s" % st["ensemble"])
+    st = open_folder(part)
+    check("not finished" in st["ensemble"]["error"] and "run the same granular ensemble command again" in
+          st["ensemble"]["error"] and not st["ensemble"]["open"], "an unfinished ensemble: %s" % st["ensemble"])
+    st = open_folder(good)
+    e = st["ensemble"]
+    check(e["open"] and e["dir"] == good and e["plots"] == 5 and e["rows"] == 2 and e["error"] == "",
+          "the finished ensemble: %s" % e)
+    check("opened the ensemble" in st["notice"], "notice: " + st["notice"])
+    # The plots are on screen: the plot area's colour (Style::cell, 34 35 41) fills much of the window.
+    x, y, w, h = [int(v) for v in st["widgets"]["ensemble_window"]]
+    check(w > 400 and h > 300, "the ensemble window is %dx%d" % (w, h))
+    img = s.screenshot()
+    px = img.load()
+    cell = sum(1 for yy in range(y, min(y + h, img.size[1]), 3) for xx in range(x, min(x + w, img.size[0]), 3)
+               if all(abs(a - b) <= 3 for a, b in zip(px[xx, yy], (34, 35, 41))))
+    total = len(range(y, min(y + h, img.size[1]), 3)) * len(range(x, min(x + w, img.size[0]), 3))
+    check(cell > 0.2 * total, "plot area pixels: %d of %d in the ensemble window" % (cell, total))
+    s.click("ensemble_close")
+    st = s.state()
+    check(not st["ensemble"]["open"] and "ensemble_window" not in st["widgets"], "closed: %s" % st["ensemble"])
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -559,6 +602,7 @@ CASES = {
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "lesson": ("seed", ("--lesson",)),
     "plots_follow_the_boundary": ("periodic", ()),
+    "ensemble_folder": ("seed", ("--paused",)),
 }
 
 

@@ -12,9 +12,11 @@ when named in --only. The CSVs are kept in build/readme/.
 """
 import argparse
 import csv
+import json
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -324,9 +326,41 @@ def block_pictures(c):
            "`--color-by photoelastic` at 0.88) and the GUI under Xvfb (`assets/readme/gui_screenshot.script`).\n"
 
 
+# The ensembles behind the literature comparison: their folders are kept in
+# build/readme/ and continued when there (a finished member is never rerun), so a
+# second regeneration takes seconds; remove them to compute every member again.
+ENSEMBLE_SIZES = "250,500,1000,2000,4000,8000"
+
+
+def block_ensemble_sizes(c):
+    runs = (("teaching", "teaching_16", []), ("periodic", "periodic_sizes", ["--sizes", ENSEMBLE_SIZES]))
+    lines = ["| scene | N | seeds | ν_J | Z_c | β (Z_rf − Z_c ∝ Δν^β) | ψ (P − P_J ∝ Δν^ψ) |", "|---|---|---|---|---|---|---|"]
+    commits = set()
+    for scene, name, extra in runs:
+        d = os.path.join(c.out, name)
+        sh([c.bin, "ensemble", scene, "--seeds", "1-16", *extra, "--out", d, "--quiet"])
+        for r in rows(os.path.join(d, "summary.csv")):
+            f = lambda k, digits: ("%." + str(digits) + "f") % float(r[k])
+            lines.append("| %s | %s | %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s |" % (
+                scene, r["N"], r["seeds"], f("nu_J_mean", 4), f("nu_J_sd", 4), f("Z_c_mean", 3), f("Z_c_sd", 3),
+                f("beta", 3), f("beta_err", 3), f("psi", 3), f("psi_err", 3)))
+        for m in os.listdir(os.path.join(d, "members")):
+            if m.endswith(".json"):
+                with open(os.path.join(d, "members", m)) as fh:
+                    commits.add(json.load(fh).get("commit", "unrecorded"))
+    pics = os.path.join(ROOT, "assets", "readme")
+    for src, dst in (("z_excess.png", "ensemble_z_excess.png"), ("nu_j_width_vs_n.png", "ensemble_nu_j_width.png")):
+        shutil.copy(os.path.join(c.out, "periodic_sizes", src), os.path.join(pics, dst))
+    return "\n".join(lines) + (
+        "\n\n16 seeds per size; ν_J, Z_c: mean ± sd over the seeds; β, ψ: pooled fit ± bootstrap error. "
+        "`granular ensemble teaching --seeds 1-16` and `granular ensemble periodic --seeds 1-16 --sizes %s` "
+        "(folders and reports in build/readme/; members computed at %s; %s).\n" % (
+            ENSEMBLE_SIZES, ", ".join("`%s`" % x for x in sorted(commits)), machine()))
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
-    "ensemble": block_ensemble,
+    "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "soak": block_soak,

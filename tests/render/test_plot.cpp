@@ -222,7 +222,7 @@ TEST(EnsemblePlots, SeveralSizesAddTheJammingPointAgainstN) {
   const std::vector<EnsembleSummary> sizes = {summarise(small, 20), summarise(large, 20)};
   const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
   ASSERT_EQ(plots.size(), 5u);
-  EXPECT_EQ(plots[3].file, "nu_j_vs_n.png");
+  for (std::size_t i = 0; i < plots.size(); ++i) EXPECT_EQ(plots[i].file, ensemble_plot_files()[i]);
   const PlotSeries& mean = plots[3].spec.series[0];
   EXPECT_EQ(mean.x, (std::vector<double>{100, 400}));
   EXPECT_NEAR(mean.y[0], 0.833, 1e-12);

@@ -65,6 +65,7 @@ struct MemberResult {
   PowerFit beta, psi;               // this member's fits
   long long steps = 0;              // MD steps of all three parts
   double seconds = 0.0;
+  std::string commit;               // the build that computed it (build_info.hpp)
 };
 
 // The scene for one member: its seed (grains.radii.seed) and size. Throws
