@@ -28,6 +28,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +42,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ensemble_progress.hpp"
 #include "ensemble_report.hpp"
 #include "exit_codes.hpp"
 #include "front_door.hpp"
@@ -305,7 +307,10 @@ int run_ensemble(const EnsembleArgs& a) {
   sigaction(SIGTERM, &sa, nullptr);
 
   const std::size_t done_before = done.size();
-  std::mutex mutex;  // guards next, done, failure and stderr
+  EnsembleProgress progress(!a.quiet, members.size(), done, todo, jobs);
+  std::mutex mutex;  // guards next, done, failure and the workers' count
+  std::condition_variable worker_ended;
+  int workers_left = jobs;
   std::size_t next = 0;
   std::string failure;
   int failure_code = 0;
@@ -317,6 +322,7 @@ int run_ensemble(const EnsembleArgs& a) {
         if (next >= todo.size() || !failure.empty() || g_stop.load()) return;
         m = todo[next++];
       }
+      progress.started(m);
       try {
         MemberResult r = run_member(scene, m, opt, &g_stop);
         const std::string base = (mdir / member_name(r)).string();
@@ -325,18 +331,16 @@ int run_ensemble(const EnsembleArgs& a) {
         write_file_atomically(base + ".csv", rows.str(), "choose another --out");
         write_file_atomically(base + "_above.csv", above_csv(r), "choose another --out");
         write_file_atomically(base + ".json", member_json(r).dump(1) + "\n", "choose another --out");  // done
+        progress.finished(r);
         std::lock_guard<std::mutex> lock(mutex);
         done.push_back(r);
         if (a.stop_after_members >= 0 && static_cast<int>(done.size() - done_before) >= a.stop_after_members)
           g_stop.store(true);
-        if (!a.quiet)
-          std::cerr << fmt::format("granular: ensemble: {}/{} done: seed {}, N {}: nu_J = {:.5f}, Z_c = {:.3f}, "
-                                   "beta = {:.3g}, psi = {:.3g} ({:.1f} s)\n",
-                                   done.size(), members.size(), r.member.seed, r.grains, r.nu_j, r.z_c,
-                                   r.beta.exponent, r.psi.exponent, r.seconds);
       } catch (const MemberInterrupted&) {
+        progress.stopped(m);
         return;
       } catch (const Error& e) {
+        progress.stopped(m);
         std::lock_guard<std::mutex> lock(mutex);
         if (failure.empty()) {
           failure = fmt::format("seed {}, N {}: {}", m.seed, m.grains, e.what());
@@ -346,9 +350,25 @@ int run_ensemble(const EnsembleArgs& a) {
       }
     }
   };
+  auto counted_worker = [&] {
+    worker();
+    std::lock_guard<std::mutex> lock(mutex);
+    --workers_left;
+    worker_ended.notify_all();
+  };
   std::vector<std::thread> threads;
-  for (int k = 0; k < jobs; ++k) threads.emplace_back(worker);
+  for (int k = 0; k < jobs; ++k) threads.emplace_back(counted_worker);
+  {  // the bar ticks while the members run; the last worker's end wakes this at once
+    std::unique_lock<std::mutex> lock(mutex);
+    while (workers_left > 0) {
+      worker_ended.wait_for(lock, std::chrono::milliseconds(250));
+      lock.unlock();
+      progress.tick();
+      lock.lock();
+    }
+  }
   for (std::thread& t : threads) t.join();
+  progress.finish();
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
 

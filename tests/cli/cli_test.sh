@@ -457,6 +457,13 @@ CASES
     grep -qF "$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')" full/report.md || fail "report.md lacks the machine"
     grep -qE '^\| 100 \| 4 \| 0\.8[0-9]{3} ± 0\.0[0-9]{3} \|' full/report.md || fail "report.md's summary row: $(grep '^| 100' full/report.md)"
     [[ $(grep -c '^| [1-4] | 100 |' full/report.md) -eq 4 ]] || fail "report.md's seed rows"
+    # On a terminal (script(1) gives it one): one bar for the whole ensemble, redrawn
+    # in place under the member lines.
+    script -qec "$(printf '%q ' "$BIN" ensemble seed --seeds 1-2 --jobs 2 --out tty)" /dev/null >tty.txt 2>&1
+    grep -qF $'\r[########################] 2/2 members' tty.txt || fail "no full bar on a terminal: $(cat -v tty.txt | head -c 600)"
+    grep -qF $'\r[............' tty.txt || fail "no empty bar at the start on a terminal"
+    grep -qF "running: seed " tty.txt || fail "the bar does not name the running members"
+    [[ $(grep -c $'\r' err.txt) -eq 0 ]] || fail "a bar was drawn into a file (not a terminal)"
     # Interrupted after one member (as Ctrl-C would), then continued: nothing redone,
     # the same tables as the uninterrupted run.
     g ensemble seed --seeds 1-4 --jobs 2 --out part --stop-after-members 1
