@@ -141,6 +141,7 @@ json member_json(const MemberResult& r) {
           {"sweep", r.sweep.summary},
           {"above", above},
           {"beta", fit_json(r.beta)},
+          {"beta_iso", fit_json(r.beta_iso)},
           {"psi", fit_json(r.psi)},
           {"steps", r.steps},
           {"seconds", r.seconds},
@@ -168,6 +169,12 @@ MemberResult member_from(const json& j) {
                        a.at("pressure").get<double>(), or_nan(a.at("isostatic_excess")),
                        a.at("relax_steps").get<long long>()});
   r.beta = fit_from(j.at("beta"));
+  if (j.contains("beta_iso")) {
+    r.beta_iso = fit_from(j.at("beta_iso"));
+  } else {  // members from before the fit: it is a function of their compressions, made here as run_member makes it
+    const PowerSeries e = excess_series(r);
+    r.beta_iso = fit_power_law(e.x, e.y);
+  }
   r.psi = fit_from(j.at("psi"));
   r.steps = j.at("steps").get<long long>();
   r.seconds = j.at("seconds").get<double>();
@@ -180,25 +187,27 @@ std::string g17(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) 
 std::string seeds_csv(const std::vector<MemberResult>& members) {
   std::string s =
       "seed,N,nu_J,nu_unjammed,Z_c,isostatic_excess_at_J,P_J,nu_c_onset,nu_c_fit,nu_c,beta,beta_stderr,psi,"
-      "psi_stderr,steps,seconds\n";
+      "psi_stderr,steps,seconds,beta_iso,beta_iso_stderr\n";
   for (const MemberResult& r : members)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f}\n", r.member.seed, r.grains, g17(r.nu_j),
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{},{}\n", r.member.seed, r.grains, g17(r.nu_j),
                      g17(r.nu_unjammed), g17(r.z_c), g17(r.excess_at_j), g17(r.pressure_at_j),
                      r.sweep.z_found ? g17(r.sweep.z_nu_c) : "", r.sweep.p_found ? g17(r.sweep.p_nu_c) : "",
                      r.sweep.found ? g17(r.sweep.nu_c) : "", g17(r.beta.exponent), g17(r.beta.exponent_stderr),
-                     g17(r.psi.exponent), g17(r.psi.exponent_stderr), r.steps, r.seconds);
+                     g17(r.psi.exponent), g17(r.psi.exponent_stderr), r.steps, r.seconds, g17(r.beta_iso.exponent),
+                     g17(r.beta_iso.exponent_stderr));
   return s;
 }
 
 std::string summary_csv(const std::vector<EnsembleSummary>& sizes) {
   std::string s =
       "N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,beta_points,psi,"
-      "psi_err,psi_points\n";
+      "psi_err,psi_points,beta_iso,beta_iso_err,beta_iso_points\n";
   for (const EnsembleSummary& e : sizes)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.grains, e.members, g17(e.nu_j_mean),
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.grains, e.members, g17(e.nu_j_mean),
                      g17(e.nu_j_sd), g17(e.nu_c_mean), g17(e.nu_c_sd), e.nu_c_members, g17(e.z_c_mean), g17(e.z_c_sd),
                      g17(e.beta.fit.exponent), g17(e.beta.exponent_err), e.beta.fit.points, g17(e.psi.fit.exponent),
-                     g17(e.psi.exponent_err), e.psi.fit.points);
+                     g17(e.psi.exponent_err), e.psi.fit.points, g17(e.beta_iso.fit.exponent),
+                     g17(e.beta_iso.exponent_err), e.beta_iso.fit.points);
   return s;
 }
 
@@ -429,9 +438,11 @@ int run_ensemble(const EnsembleArgs& a) {
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomically((dir / "report.md").string(), ensemble_report(report), "choose another --out");
   for (const EnsembleSummary& e : summaries)
-    std::cout << fmt::format("N = {}: {} seeds: nu_J = {:.4f} +- {:.4f}, Z_c = {:.3f} +- {:.3f}; Z_rf - Z_c ~ dnu^{:.3f} "
-                             "+- {:.3f}, P - P_J ~ dnu^{:.3f} +- {:.3f}\n",
-                             e.grains, e.members, e.nu_j_mean, e.nu_j_sd, e.z_c_mean, e.z_c_sd, e.beta.fit.exponent,
+    std::cout << fmt::format("N = {}: {} seeds: nu_J = {:.4f} +- {:.4f}, Z_c = {:.3f} +- {:.3f}; contacts above "
+                             "isostatic ~ dnu^{:.3f} +- {:.3f}, Z_rf - Z_c ~ dnu^{:.3f} +- {:.3f}, P - P_J ~ dnu^{:.3f} "
+                             "+- {:.3f}\n",
+                             e.grains, e.members, e.nu_j_mean, e.nu_j_sd, e.z_c_mean, e.z_c_sd,
+                             e.beta_iso.fit.exponent, e.beta_iso.exponent_err, e.beta.fit.exponent,
                              e.beta.exponent_err, e.psi.fit.exponent, e.psi.exponent_err);
   std::cout << "the tables are in " << (dir / "seeds.csv").string() << " and " << (dir / "summary.csv").string()
             << ", the report in " << (dir / "report.md").string() << "\n";

@@ -43,15 +43,17 @@ std::string ensemble_report(const ReportInputs& in) {
        " in ν), and is then compressed to ν_J + Δν for Δν =";
   for (std::size_t i = 0; i < in.dnu.size(); ++i) s += fmt::format("{} {:.4g}", i ? "," : "", in.dnu[i]);
   s += ", every state relaxed by FIRE to certified rest. Z_c and P_J are the member's own Z_rf and P at ν_J; the "
-       "exponents are the pooled least-squares fits on log-log axes of Z_rf − Z_c ∝ Δν^β and P − P_J ∝ Δν^ψ over "
-       "all seeds, their errors the standard deviation over 1000 bootstrap resamples of the seeds.\n\n";
+       "exponents are the pooled least-squares fits on log-log axes over all seeds, their errors the standard "
+       "deviation over 1000 bootstrap resamples of the seeds: the contacts above the isostatic count ∝ Δν^β_iso "
+       "(Z_rf − Z_iso, the literature's Z − Z_c ∝ Δν^½), Z_rf − Z_c ∝ Δν^β (Z_c the member's own at ν_J, which "
+       "already holds some excess contacts) and P − P_J ∝ Δν^ψ.\n\n";
 
-  s += "## Summary\n\n| N | seeds | ν_J | ν_c (sweep) | Z_c | β | ψ |\n|---|---|---|---|---|---|---|\n";
+  s += "## Summary\n\n| N | seeds | ν_J | ν_c (sweep) | Z_c | β_iso | β | ψ |\n|---|---|---|---|---|---|---|---|\n";
   for (const EnsembleSummary& e : in.sizes)
-    s += fmt::format("| {} | {} | {} | {} ({} seeds) | {} | {} | {} |\n", e.grains, e.members,
+    s += fmt::format("| {} | {} | {} | {} ({} seeds) | {} | {} | {} | {} |\n", e.grains, e.members,
                      pm(e.nu_j_mean, e.nu_j_sd, 4), pm(e.nu_c_mean, e.nu_c_sd, 4), e.nu_c_members,
-                     pm(e.z_c_mean, e.z_c_sd, 3), pm(e.beta.fit.exponent, e.beta.exponent_err, 3),
-                     pm(e.psi.fit.exponent, e.psi.exponent_err, 3));
+                     pm(e.z_c_mean, e.z_c_sd, 3), pm(e.beta_iso.fit.exponent, e.beta_iso.exponent_err, 3),
+                     pm(e.beta.fit.exponent, e.beta.exponent_err, 3), pm(e.psi.fit.exponent, e.psi.exponent_err, 3));
   s += "\nν_J, ν_c and Z_c: mean ± standard deviation over the seeds; β and ψ: pooled fit ± bootstrap error. "
        "The same numbers in full precision: `summary.csv`.\n\n";
 

@@ -188,7 +188,8 @@ std::vector<EnsemblePlot> size_plots(const std::vector<EnsembleSummary>& sizes) 
 }  // namespace
 
 std::vector<std::string> ensemble_plot_files() {
-  return {"z_excess.png", "pressure.png", "nu_j_histogram.png", "nu_j_vs_n.png", "nu_j_width_vs_n.png"};
+  return {"z_excess.png",   "isostatic_excess.png", "pressure.png", "nu_j_histogram.png",
+          "nu_j_vs_n.png", "nu_j_width_vs_n.png"};
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -207,6 +208,10 @@ std::vector<EnsemblePlot> ensemble_plots(const std::vector<MemberResult>& member
       members, sizes, beta_series, [](const EnsembleSummary& e) -> const PooledFit& { return e.beta; },
       "z_excess.png", "Z_rf - Z_c", "beta",
       "Contacts gained by compression above the jamming point, Z_rf - Z_c against ν - ν_J"));
+  plots.push_back(excess_plot(
+      members, sizes, excess_series, [](const EnsembleSummary& e) -> const PooledFit& { return e.beta_iso; },
+      "isostatic_excess.png", "contacts above isostatic", "beta_iso",
+      "Contacts above the isostatic count against ν - ν_J (O'Hern et al.'s Z - Z_c ~ (ν - ν_J)^(1/2))"));
   plots.push_back(excess_plot(
       members, sizes, psi_series, [](const EnsembleSummary& e) -> const PooledFit& { return e.psi; },
       "pressure.png", "P - P_J", "psi", "Pressure gained by compression above the jamming point, P - P_J against ν - ν_J"));

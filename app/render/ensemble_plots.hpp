@@ -1,5 +1,6 @@
 // The plots of an ensemble (granular ensemble, ensemble.hpp): what compression
-// above nu_J adds to Z_rf and to P on log-log axes, the histogram of nu_J, and
+// above nu_J adds to Z_rf, the contacts above the isostatic count, and P on
+// log-log axes, the histogram of nu_J, and
 // with several sizes nu_J's mean and width against N.
 //
 // Design note. Every member shares the ensemble's dnu series, so at each dnu the

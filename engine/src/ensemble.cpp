@@ -151,9 +151,10 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
     const Measurement m = measure(w, settings.box.bulk_margin, rest_tolerance(p));
     r.above.push_back({dnu, nu, m.z_rattler_free, row_pressure(m, periodic), m.isostatic_excess, k});
   }
-  const PowerSeries b = beta_series(r), p_series = psi_series(r);
+  const PowerSeries b = beta_series(r), p_series = psi_series(r), e_series = excess_series(r);
   r.beta = fit_power_law(b.x, b.y);
   r.psi = fit_power_law(p_series.x, p_series.y);
+  r.beta_iso = fit_power_law(e_series.x, e_series.y);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.commit = build_commit();
   return r;
@@ -162,6 +163,12 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
 PowerSeries beta_series(const MemberResult& r) {
   PowerSeries s;
   for (const AbovePoint& a : r.above) s.x.push_back(a.dnu), s.y.push_back(a.z_rattler_free - r.z_c);
+  return s;
+}
+
+PowerSeries excess_series(const MemberResult& r) {
+  PowerSeries s;
+  for (const AbovePoint& a : r.above) s.x.push_back(a.dnu), s.y.push_back(a.isostatic_excess);
   return s;
 }
 
@@ -177,13 +184,14 @@ EnsembleSummary summarise(const std::vector<MemberResult>& same_size, int resamp
   if (same_size.empty()) return e;
   e.grains = same_size.front().grains;
   std::vector<double> nu_j, nu_c, z_c;
-  std::vector<PowerSeries> b, p;
+  std::vector<PowerSeries> b, p, x;
   for (const MemberResult& r : same_size) {
     nu_j.push_back(r.nu_j);
     z_c.push_back(r.z_c);
     if (r.sweep.found) nu_c.push_back(r.sweep.nu_c);
     b.push_back(beta_series(r));
     p.push_back(psi_series(r));
+    x.push_back(excess_series(r));
   }
   e.nu_j_mean = mean(nu_j), e.nu_j_sd = sd(nu_j);
   e.nu_c_mean = mean(nu_c), e.nu_c_sd = sd(nu_c);
@@ -191,6 +199,7 @@ EnsembleSummary summarise(const std::vector<MemberResult>& same_size, int resamp
   e.z_c_mean = mean(z_c), e.z_c_sd = sd(z_c);
   e.beta = fit_pooled(b, resamples, 1);
   e.psi = fit_pooled(p, resamples, 2);
+  e.beta_iso = fit_pooled(x, resamples, 3);
   return e;
 }
 

@@ -435,6 +435,7 @@ CASES
     head -n 1 full/summary.csv | grep -q '^N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,' ||
       fail "summary.csv header: $(head -n 1 full/summary.csv)"
     grep -q ',psi,psi_err,' full/summary.csv || fail "summary.csv lacks psi, psi_err"
+    grep -q ',beta_iso,beta_iso_err,beta_iso_points$' full/summary.csv || fail "summary.csv lacks beta_iso"
     [[ $(rows_of full/seeds.csv) -eq 4 ]] || fail "seeds.csv has $(rows_of full/seeds.csv) rows, expected 4"
     for s in 1 2 3 4; do
       [[ -s full/members/seed_${s}_N_100.csv && -s full/members/seed_${s}_N_100_above.csv ]] || fail "member $s files"
@@ -442,7 +443,7 @@ CASES
     # The plots (their pixels: tests/render/test_plot.cpp) and report.md, which
     # states the command, the commit and the machine and embeds every plot.
     expect_out "the report in full/report.md"
-    for p in z_excess pressure nu_j_histogram; do
+    for p in z_excess isostatic_excess pressure nu_j_histogram; do
       [[ $(head -c 8 full/$p.png | od -An -tx1 | tr -d ' ') == 89504e470d0a1a0a ]] || fail "full/$p.png is not a PNG"
       grep -qF "]($p.png)" full/report.md || fail "report.md does not embed $p.png"
     done
@@ -480,7 +481,7 @@ CASES
     expect_err "4 members (4 seeds x 1 sizes), $done_now done, $((4 - done_now)) to run"
     [[ $(stat -c %Y.%s "$first") == "$stamp" && $(md5sum <"$first") == "$sum" ]] || fail "a finished member was redone"
     cmp -s full/summary.csv part/summary.csv || fail "summary after resume differs: $(diff full/summary.csv part/summary.csv)"
-    cmp -s full/seeds.csv <(cut -d, -f1-15 part/seeds.csv | paste -d, - <(cut -d, -f16 full/seeds.csv)) ||
+    cmp -s <(cut -d, -f1-15,17- full/seeds.csv) <(cut -d, -f1-15,17- part/seeds.csv) ||
       fail "seeds.csv after resume differs (beyond the seconds column)"
     # Bad input: a clear error each, nothing overwritten.
     cp full/ensemble.json before.json

@@ -101,6 +101,12 @@ TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {
   ASSERT_TRUE(r.beta.ok) << r.beta.reason;
   EXPECT_GT(r.beta.exponent, 0.3);
   EXPECT_LT(r.beta.exponent, 0.8);
+  // The contacts above the isostatic count, the same law without the excess the
+  // state at nu_J already holds: near 1/2.
+  ASSERT_TRUE(r.beta_iso.ok) << r.beta_iso.reason;
+  EXPECT_GT(r.beta_iso.exponent, 0.3);
+  EXPECT_LT(r.beta_iso.exponent, 0.7);
+  for (const AbovePoint& a : r.above) EXPECT_GE(a.isostatic_excess, r.excess_at_j) << "compression adds contacts";
   EXPECT_FALSE(r.rows.empty());
   EXPECT_GT(r.steps, 0);
 }

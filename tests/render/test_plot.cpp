@@ -162,6 +162,7 @@ MemberResult synthetic_member(std::uint64_t seed, int n, double nu_j, double a, 
     p.dnu = d, p.nu = nu_j + d;
     p.z_rattler_free = r.z_c + a * std::pow(d, b);
     p.pressure = r.pressure_at_j + c * d;
+    p.isostatic_excess = 100.0 * a * std::sqrt(d);  // contacts above isostatic ~ dnu^(1/2)
     r.above.push_back(p);
   }
   return r;
@@ -173,7 +174,7 @@ TEST(EnsemblePlots, MarkersAreTheSeedMeansAndWhiskersTheirSpread) {
                                  synthetic_member(3, 100, 0.82, 3.0, 0.5, 0.4)};
   const std::vector<EnsembleSummary> sizes = {summarise(m, 50)};
   const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
-  ASSERT_EQ(plots.size(), 3u);  // one size: no plots against N
+  ASSERT_EQ(plots.size(), 4u);  // one size: no plots against N
   EXPECT_EQ(plots[0].file, "z_excess.png");
   const PlotSeries& z = plots[0].spec.series[0];
   ASSERT_EQ(z.x.size(), 3u);
@@ -195,13 +196,19 @@ TEST(EnsemblePlots, MarkersAreTheSeedMeansAndWhiskersTheirSpread) {
     EXPECT_NEAR(std::log(g.y[1] / g.y[0]) / std::log(g.x[1] / g.x[0]), slope, 1e-9);
     EXPECT_NEAR(g.y[0] * std::pow(1e-3 / g.x[0], slope), z.y[1], 1e-9 * z.y[1]);
   }
+  // The contacts above isostatic: mean 100 * 3 * sqrt(dnu), beta_iso = 1/2.
+  EXPECT_EQ(plots[1].file, "isostatic_excess.png");
+  const PlotSeries& iso = plots[1].spec.series[0];
+  ASSERT_EQ(iso.x.size(), 3u);
+  EXPECT_NEAR(iso.y[2], 300.0 * std::sqrt(1e-2), 1e-9);
+  EXPECT_NEAR(sizes[0].beta_iso.fit.exponent, 0.5, 1e-9);
   // P - P_J: linear in dnu with the mean prefactor 0.4; psi = 1.
-  const PlotSeries& p = plots[1].spec.series[0];
+  const PlotSeries& p = plots[2].spec.series[0];
   EXPECT_NEAR(p.y[2], 0.4 * 1e-2, 1e-12);
   EXPECT_NEAR(sizes[0].psi.fit.exponent, 1.0, 1e-9);
   // The histogram counts every seed once.
   double seeds = 0;
-  for (double c : plots[2].spec.series[0].y) seeds += c;
+  for (double c : plots[3].spec.series[0].y) seeds += c;
   EXPECT_EQ(seeds, 3.0);
 }
 
@@ -221,13 +228,13 @@ TEST(EnsemblePlots, SeveralSizesAddTheJammingPointAgainstN) {
   std::vector<MemberResult> small(m.begin(), m.begin() + 2), large(m.begin() + 2, m.end());
   const std::vector<EnsembleSummary> sizes = {summarise(small, 20), summarise(large, 20)};
   const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
-  ASSERT_EQ(plots.size(), 5u);
+  ASSERT_EQ(plots.size(), 6u);
   for (std::size_t i = 0; i < plots.size(); ++i) EXPECT_EQ(plots[i].file, ensemble_plot_files()[i]);
-  const PlotSeries& mean = plots[3].spec.series[0];
+  const PlotSeries& mean = plots[4].spec.series[0];
   EXPECT_EQ(mean.x, (std::vector<double>{100, 400}));
   EXPECT_NEAR(mean.y[0], 0.833, 1e-12);
   EXPECT_NEAR(mean.high[1] - mean.y[1], sizes[1].nu_j_sd, 1e-15);
-  const PlotSeries& width = plots[4].spec.series[0];
+  const PlotSeries& width = plots[5].spec.series[0];
   EXPECT_NEAR(width.y[1], sizes[1].nu_j_sd, 1e-15);
   EXPECT_NEAR(percentile({1, 2, 3, 4}, 50), 2.5, 1e-15);
   EXPECT_TRUE(std::isnan(percentile({}, 50)));

@@ -63,6 +63,7 @@ struct MemberResult {
   std::vector<Measurement> rows;    // the sweep's states (the results CSV)
   std::vector<AbovePoint> above;    // the compression series
   PowerFit beta, psi;               // this member's fits
+  PowerFit beta_iso;                // isostatic_excess ~ dnu^beta_iso (excess_series)
   long long steps = 0;              // MD steps of all three parts
   double seconds = 0.0;
   std::string commit;               // the build that computed it (build_info.hpp)
@@ -86,6 +87,13 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& m, const En
 // The Z_rf - Z_c and P - P_J series of a member against dnu, for the fits.
 PowerSeries beta_series(const MemberResult& r);
 PowerSeries psi_series(const MemberResult& r);
+// The contacts above the isostatic count (isostatic_excess, rest.hpp) against
+// dnu: Z_rf - Z_iso in contacts, with Z_iso the constraint count's own (4 in a
+// periodic box less 4/N' for the two translations, less the wall contacts' share
+// with walls), where Z_rf - Z_c subtracts the excess the state at nu_J already
+// holds (the bracket's width, the finite size), which bends the small-dnu points
+// down and steepens that fit. O'Hern et al.'s Z - Z_c ~ dnu^(1/2) is this one.
+PowerSeries excess_series(const MemberResult& r);
 
 // One size's summary.
 struct EnsembleSummary {
@@ -94,7 +102,7 @@ struct EnsembleSummary {
   double nu_c_mean = NAN, nu_c_sd = NAN;    // the sweep's combined nu_c, over members that found one
   int nu_c_members = 0;
   double z_c_mean = NAN, z_c_sd = NAN;
-  PooledFit beta, psi;
+  PooledFit beta, psi, beta_iso;
 };
 EnsembleSummary summarise(const std::vector<MemberResult>& same_size, int resamples = 1000);
 
