@@ -16,9 +16,10 @@ add_custom_command(
 
 # The commit the program is built from (granular/build_info.hpp), looked up at
 # every build and rewritten only when it changes.
+set(GRANULAR_COMMIT "" CACHE STRING "The commit to stamp (a tree without git); empty: ask git")
 set(GRANULAR_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp)
 add_custom_target(granular_build_commit
-  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANULAR_COMMIT_CPP} -DSOURCE=${PROJECT_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANULAR_COMMIT_CPP} -DSOURCE=${PROJECT_SOURCE_DIR} -DCOMMIT=${GRANULAR_COMMIT}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_commit.cmake
   BYPRODUCTS ${GRANULAR_COMMIT_CPP}
   COMMENT "Looking up the commit"

@@ -418,7 +418,7 @@ int run_ensemble(const EnsembleArgs& a) {
     for (int n : a.sizes) list += (list.empty() ? "" : ",") + std::to_string(n);
     report.command += " --sizes " + list;
   }
-  if (a.tolerance != EnsembleArgs{}.tolerance) report.command += fmt::format(" --tolerance {:g}", a.tolerance);
+  if (a.tolerance != EnsembleArgs{}.tolerance) report.command += fmt::format(" --tolerance {}", a.tolerance);
   for (const std::string& kv : a.sets) report.command += " --set " + shell_quote(kv);
   report.command += " --out " + shell_quote(a.out);
   report.scene_name = scene.name;
@@ -428,12 +428,15 @@ int run_ensemble(const EnsembleArgs& a) {
   report.tolerance = opt.tolerance;
   report.dnu = opt.dnu;
   report.plots = render::ensemble_plots(ordered, summaries);
+  for (const std::string& f : render::ensemble_plot_files()) fs::remove(dir / f, ec);  // none stale from an older run
   try {
     render::write_ensemble_plots(dir.string(), report.plots);
-  } catch (const render::GraphicsError& e) {
+  } catch (const std::exception& e) {  // no OpenGL here, or a picture that cannot be written
     report.plots_missing = e.what();
     report.plots.clear();
-    std::cerr << "granular: ensemble: the plots were not drawn (" << e.what() << "); the tables and report.md are\n";
+    for (const std::string& f : render::ensemble_plot_files()) fs::remove(dir / f, ec);
+    std::cerr << "granular: ensemble: the plots were not drawn (" << e.what()
+              << "); the tables and report.md are written\n";
   }
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomically((dir / "report.md").string(), ensemble_report(report), "choose another --out");

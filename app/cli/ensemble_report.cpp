@@ -44,8 +44,8 @@ std::string ensemble_report(const ReportInputs& in) {
   for (std::size_t i = 0; i < in.dnu.size(); ++i) s += fmt::format("{} {:.4g}", i ? "," : "", in.dnu[i]);
   s += ", every state relaxed by FIRE to certified rest. Z_c and P_J are the member's own Z_rf and P at ν_J; the "
        "exponents are the pooled least-squares fits on log-log axes over all seeds, their errors the standard "
-       "deviation over 1000 bootstrap resamples of the seeds: the contacts above the isostatic count ∝ Δν^β_iso "
-       "(Z_rf − Z_iso, the literature's Z − Z_c ∝ Δν^½), Z_rf − Z_c ∝ Δν^β (Z_c the member's own at ν_J, which "
+       "deviation over 1000 bootstrap resamples of the seeds: the number of contacts above the isostatic count "
+       "∝ Δν^β_iso (N′(Z_rf − Z_iso)/2, the literature's Z − Z_c ∝ Δν^½), Z_rf − Z_c ∝ Δν^β (Z_c the member's own at ν_J, which "
        "already holds some excess contacts) and P − P_J ∝ Δν^ψ.\n\n";
 
   s += "## Summary\n\n| N | seeds | ν_J | ν_c (sweep) | Z_c | β_iso | β | ψ |\n|---|---|---|---|---|---|---|---|\n";

@@ -133,10 +133,10 @@ void GuiApp::frame() {
   draw_annotation();
   draw_panel();
   draw_status_bar();
-  if (ensemble_.is_open()) {
+  {  // every frame: a window closed by its own button frees its textures on the next
     const Rect& d = regions_.drawing;
     const auto r = ensemble_.draw(d.x + 0.03f * d.w, d.y + 0.03f * d.h, 0.94f * d.w, 0.94f * d.h);
-    widgets_["ensemble_window"] = Rect{r[0], r[1], r[2], r[3]};
+    if (ensemble_.is_open()) widgets_["ensemble_window"] = Rect{r[0], r[1], r[2], r[3]};
   }
   ImGui::Render();
   int fb_w = 0, fb_h = 0;
@@ -173,15 +173,15 @@ render::View GuiApp::current_view() const {
 
 void GuiApp::open_ensemble(const std::string& dir) {
   ensemble_dir_ = dir;
-  const std::string problem = ensemble_.open(dir);
-  if (!ensemble_.is_open() || ensemble_.dir() != dir) {
-    ensemble_error_ = problem;
+  const EnsembleView::Opened o = ensemble_.open(dir);
+  if (!o.ok) {
+    ensemble_error_ = o.message;
     return;
   }
   ensemble_error_.clear();
-  notice(problem.empty() ? fmt::format("opened the ensemble {}: {} size(s), {} plot(s)", dir, ensemble_.rows(),
-                                       ensemble_.plots())
-                         : problem);
+  notice(o.message.empty() ? fmt::format("opened the ensemble {}: {} size(s), {} plot(s)", dir, ensemble_.rows(),
+                                         ensemble_.plots())
+                           : o.message);
 }
 
 void GuiApp::note(const std::string& name) {
@@ -569,6 +569,7 @@ void GuiApp::write_state(const std::string& path) const {
   j["selected"] = selected_ ? nlohmann::json::array({selected_->i, selected_->j}) : nlohmann::json();
   j["notice"] = notice_;
   j["load_error"] = load_error_;
+  j["render_error"] = render_error_;
   j["ensemble"] = {{"open", ensemble_.is_open()}, {"dir", ensemble_.dir()}, {"plots", ensemble_.plots()},
                    {"rows", ensemble_.rows()}, {"error", ensemble_error_}};
   j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;

@@ -48,23 +48,24 @@ void EnsembleView::release() {
 }
 
 void EnsembleView::close() {
+  closing_ = false;
   release();
   rows_.clear();
   header_.clear();
   open_ = false;
 }
 
-std::string EnsembleView::open(const std::string& dir) {
+EnsembleView::Opened EnsembleView::open(const std::string& dir) {
   const fs::path d(dir);
   std::error_code ec;
-  if (dir.empty()) return "type an ensemble's folder (the --out of granular ensemble) first";
-  if (!fs::is_directory(d, ec)) return dir + " is not a folder: give the --out folder of a granular ensemble";
+  if (dir.empty()) return {false, "type an ensemble's folder (the --out of granular ensemble) first"};
+  if (!fs::is_directory(d, ec)) return {false, dir + " is not a folder: give the --out folder of a granular ensemble"};
   if (!fs::exists(d / "ensemble.json", ec))
-    return dir + " is not an ensemble's folder (no ensemble.json): give the --out folder of a granular ensemble";
+    return {false, dir + " is not an ensemble's folder (no ensemble.json): give the --out folder of a granular ensemble"};
   std::ifstream f(d / "summary.csv");
   if (!f)
-    return dir + " holds an ensemble that is not finished (no summary.csv): run the same granular ensemble "
-                 "command again to finish it";
+    return {false, dir + " holds an ensemble that is not finished (no summary.csv): run the same granular "
+                         "ensemble command again to finish it"};
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::string line;
@@ -72,7 +73,7 @@ std::string EnsembleView::open(const std::string& dir) {
   while (std::getline(f, line))
     if (!line.empty()) rows.push_back(split_csv_line(line));
   if (header.empty() || header.front() != "N" || rows.empty())
-    return (d / "summary.csv").string() + " is not an ensemble's summary: run granular ensemble on the folder again";
+    return {false, (d / "summary.csv").string() + " is not an ensemble's summary: run granular ensemble on the folder again"};
 
   // Every plot there is, as a texture; a PNG that cannot be read is skipped and named.
   std::vector<Plot> plots;
@@ -102,10 +103,11 @@ std::string EnsembleView::open(const std::string& dir) {
   header_ = std::move(header);
   rows_ = std::move(rows);
   plots_ = std::move(plots);
-  return unreadable.empty() ? "" : "opened " + dir + ", but could not read " + unreadable;
+  return {true, unreadable.empty() ? "" : "opened " + dir + ", but could not read " + unreadable};
 }
 
 std::array<float, 4> EnsembleView::draw(float x, float y, float w, float h) {
+  if (closing_) close();  // closed last frame, whose drawing used the textures
   if (!open_) return {0, 0, 0, 0};
   ImGui::SetNextWindowPos({x, y}, ImGuiCond_Appearing);
   ImGui::SetNextWindowSize({w, h}, ImGuiCond_Appearing);
@@ -147,7 +149,7 @@ std::array<float, 4> EnsembleView::draw(float x, float y, float w, float h) {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", (fs::path(dir_) / p.file).string().c_str());
   }
   ImGui::End();
-  if (!keep) close();
+  if (!keep) closing_ = true;
   return {pos.x, pos.y, size.x, size.y};
 }
 

@@ -24,10 +24,14 @@ class EnsembleView {
   EnsembleView(const EnsembleView&) = delete;
   EnsembleView& operator=(const EnsembleView&) = delete;
 
-  // Reads DIR; "" when it opened, else why not (naming the fix; what was open stays).
-  std::string open(const std::string& dir);
+  struct Opened {
+    bool ok = false;
+    std::string message;  // why not (naming the fix), or what could not be read of it
+  };
+  // Reads DIR; on failure what was open stays.
+  Opened open(const std::string& dir);
   void close();
-  bool is_open() const { return open_; }
+  bool is_open() const { return open_ && !closing_; }
   // The window, first placed over (x, y, w, h); closing it closes the view.
   // Returns where it is (x, y, w, h).
   std::array<float, 4> draw(float x, float y, float w, float h);
@@ -46,6 +50,7 @@ class EnsembleView {
 
   const render::GlApi& gl_;
   bool open_ = false;
+  bool closing_ = false;  // the window's own close button: the textures go next frame, after this one drew them
   std::string dir_;
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;

@@ -136,6 +136,7 @@ EnsemblePlot histogram(const std::vector<MemberResult>& members, const std::vect
     b.bar_width = width * share;
     std::vector<double> counts(static_cast<std::size_t>(bins), 0.0);
     for (const MemberResult* r : same) {
+      if (!std::isfinite(r->nu_j)) continue;
       const int k = std::clamp(static_cast<int>(std::floor((r->nu_j - lo) / width)), 0, bins - 1);
       counts[static_cast<std::size_t>(k)] += 1;
     }

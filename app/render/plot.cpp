@@ -206,7 +206,7 @@ DrawList build_plot(const PlotSpec& spec, const Style& st, int width, int height
     if (s.kind == K::Markers) {
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         const auto p = f.to_pixel(s.x[i], s.y[i]);
-        if (i < s.low.size() && i < s.high.size()) {
+        if (i < s.low.size() && i < s.high.size() && !std::isnan(s.low[i]) && !std::isnan(s.high[i])) {
           const double lo = f.log_y && !(s.low[i] > 0) ? f.y_lo : s.low[i];  // a spread down to 0 runs off a log axis
           const auto q0 = f.to_pixel(s.x[i], lo), q1 = f.to_pixel(s.x[i], s.high[i]);
           if (std::isfinite(q0[0] + q0[1] + q1[1])) {

@@ -52,6 +52,6 @@ def med(jobs, scene="seed"):
     return statistics.median(float(x["seconds"]) for x in rows if x["jobs"] == jobs and x["scene"] == scene)
 
 
-print("seed, 16 seeds: %.2f s on 1 job, %.2f s on 2 (median of %d), ratio %.3f" %
+print("seed, 16 seeds: %.2f s on 1 job, %.2f s on 2 (median of %d): 2 jobs take %.3f of 1 (target <= 0.55)" %
       (med(1), med(2), repeats, med(2) / med(1)))
-print("teaching, 16 seeds, 2 jobs: %.1f s" % med(2, "teaching"))
+print("teaching, 16 seeds, 2 jobs: %.1f s (target <= 60 s)" % med(2, "teaching"))

@@ -107,6 +107,9 @@ TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {
   EXPECT_GT(r.beta_iso.exponent, 0.3);
   EXPECT_LT(r.beta_iso.exponent, 0.7);
   for (const AbovePoint& a : r.above) EXPECT_GE(a.isostatic_excess, r.excess_at_j) << "compression adds contacts";
+  const PowerSeries e = excess_series(r);
+  ASSERT_EQ(e.y.size(), r.above.size());
+  for (std::size_t k = 0; k < e.y.size(); ++k) EXPECT_EQ(e.y[k], r.above[k].isostatic_excess);
   EXPECT_FALSE(r.rows.empty());
   EXPECT_GT(r.steps, 0);
 }

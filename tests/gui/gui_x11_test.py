@@ -582,6 +582,15 @@ def case_ensemble_folder(s):
     s.click("ensemble_close")
     st = s.state()
     check(not st["ensemble"]["open"] and "ensemble_window" not in st["widgets"], "closed: %s" % st["ensemble"])
+    # Again, closed by the window's own button (its title bar's x): the drawing goes on without an error.
+    st = open_folder(good)
+    x, y, w, h = st["widgets"]["ensemble_window"]
+    s.click(at=(x + w - 11, y + 9))
+    st = s.wait(lambda st: not st["ensemble"]["open"], 10, "the window's close button to close it")
+    s.frames(5)
+    st = s.state()
+    check(st.get("render_error", "") == "" and st["message"] == "", "after closing: %s / %s" %
+          (st.get("render_error"), st["message"]))
 
 
 CASES = {

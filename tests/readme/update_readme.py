@@ -334,22 +334,24 @@ ENSEMBLE_SIZES = "250,500,1000,2000,4000,8000"
 
 def block_ensemble_sizes(c):
     runs = (("teaching", "teaching_16", []), ("periodic", "periodic_sizes", ["--sizes", ENSEMBLE_SIZES]))
-    lines = ["| scene | N | seeds | ν_J | Z_c | β (Z_rf − Z_c ∝ Δν^β) | ψ (P − P_J ∝ Δν^ψ) |", "|---|---|---|---|---|---|---|"]
+    lines = ["| scene | N | seeds | ν_J | Z_c | β_iso (contacts above isostatic ∝ Δν^β_iso) | β (Z_rf − Z_c ∝ Δν^β) "
+             "| ψ (P − P_J ∝ Δν^ψ) |", "|---|---|---|---|---|---|---|---|"]
     commits = set()
     for scene, name, extra in runs:
         d = os.path.join(c.out, name)
         sh([c.bin, "ensemble", scene, "--seeds", "1-16", *extra, "--out", d, "--quiet"])
         for r in rows(os.path.join(d, "summary.csv")):
             f = lambda k, digits: ("%." + str(digits) + "f") % float(r[k])
-            lines.append("| %s | %s | %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s |" % (
+            lines.append("| %s | %s | %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s |" % (
                 scene, r["N"], r["seeds"], f("nu_J_mean", 4), f("nu_J_sd", 4), f("Z_c_mean", 3), f("Z_c_sd", 3),
-                f("beta", 3), f("beta_err", 3), f("psi", 3), f("psi_err", 3)))
+                f("beta_iso", 3), f("beta_iso_err", 3), f("beta", 3), f("beta_err", 3), f("psi", 3), f("psi_err", 3)))
         for m in os.listdir(os.path.join(d, "members")):
             if m.endswith(".json"):
                 with open(os.path.join(d, "members", m)) as fh:
                     commits.add(json.load(fh).get("commit", "unrecorded"))
     pics = os.path.join(ROOT, "assets", "readme")
-    for src, dst in (("z_excess.png", "ensemble_z_excess.png"), ("nu_j_width_vs_n.png", "ensemble_nu_j_width.png")):
+    for src, dst in (("isostatic_excess.png", "ensemble_isostatic_excess.png"),
+                     ("nu_j_width_vs_n.png", "ensemble_nu_j_width.png")):
         shutil.copy(os.path.join(c.out, "periodic_sizes", src), os.path.join(pics, dst))
     return "\n".join(lines) + (
         "\n\n16 seeds per size; ν_J, Z_c: mean ± sd over the seeds; β, ψ: pooled fit ± bootstrap error. "
@@ -358,9 +360,17 @@ def block_ensemble_sizes(c):
             ENSEMBLE_SIZES, ", ".join("`%s`" % x for x in sorted(commits)), machine()))
 
 
+def block_ensemble_speed(c):
+    path = os.path.join(c.out, "ensemble_speed.csv")
+    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_ensemble.py"), c.build, path, "3"])
+    return "\n".join("    " + line for line in text.strip().splitlines()) + (
+        "\n\n`tests/bench/bench_ensemble.py` (%s; the runs with one and two jobs interleaved).\n" % machine())
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
+    "ensemble_speed": block_ensemble_speed,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "soak": block_soak,

@@ -162,7 +162,7 @@ MemberResult synthetic_member(std::uint64_t seed, int n, double nu_j, double a, 
     p.dnu = d, p.nu = nu_j + d;
     p.z_rattler_free = r.z_c + a * std::pow(d, b);
     p.pressure = r.pressure_at_j + c * d;
-    p.isostatic_excess = 100.0 * a * std::sqrt(d);  // contacts above isostatic ~ dnu^(1/2)
+    p.isostatic_excess = 100.0 * a * std::pow(d, 0.45);  // contacts above isostatic: another exponent than Z's
     r.above.push_back(p);
   }
   return r;
@@ -196,12 +196,12 @@ TEST(EnsemblePlots, MarkersAreTheSeedMeansAndWhiskersTheirSpread) {
     EXPECT_NEAR(std::log(g.y[1] / g.y[0]) / std::log(g.x[1] / g.x[0]), slope, 1e-9);
     EXPECT_NEAR(g.y[0] * std::pow(1e-3 / g.x[0], slope), z.y[1], 1e-9 * z.y[1]);
   }
-  // The contacts above isostatic: mean 100 * 3 * sqrt(dnu), beta_iso = 1/2.
+  // The contacts above isostatic: mean 100 * 3 * dnu^0.45, beta_iso = 0.45.
   EXPECT_EQ(plots[1].file, "isostatic_excess.png");
   const PlotSeries& iso = plots[1].spec.series[0];
   ASSERT_EQ(iso.x.size(), 3u);
-  EXPECT_NEAR(iso.y[2], 300.0 * std::sqrt(1e-2), 1e-9);
-  EXPECT_NEAR(sizes[0].beta_iso.fit.exponent, 0.5, 1e-9);
+  EXPECT_NEAR(iso.y[2], 300.0 * std::pow(1e-2, 0.45), 1e-9);
+  EXPECT_NEAR(sizes[0].beta_iso.fit.exponent, 0.45, 1e-9);
   // P - P_J: linear in dnu with the mean prefactor 0.4; psi = 1.
   const PlotSeries& p = plots[2].spec.series[0];
   EXPECT_NEAR(p.y[2], 0.4 * 1e-2, 1e-12);

@@ -88,11 +88,15 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& m, const En
 PowerSeries beta_series(const MemberResult& r);
 PowerSeries psi_series(const MemberResult& r);
 // The contacts above the isostatic count (isostatic_excess, rest.hpp) against
-// dnu: Z_rf - Z_iso in contacts, with Z_iso the constraint count's own (4 in a
-// periodic box less 4/N' for the two translations, less the wall contacts' share
-// with walls), where Z_rf - Z_c subtracts the excess the state at nu_J already
-// holds (the bracket's width, the finite size), which bends the small-dnu points
-// down and steepens that fit. O'Hern et al.'s Z - Z_c ~ dnu^(1/2) is this one.
+// dnu: N' (Z_rf - Z_iso) / 2, N' the backbone's grains and Z_iso the constraint
+// count's own Z (4 in a periodic box less 4/N' for the two translations, less
+// the wall contacts' share with walls). N' grows by 2-3 % over the series as
+// compression cages rattlers, so this count's exponent is that of Z_rf - Z_iso
+// to within about 0.01. Z_rf - Z_c instead subtracts the excess the state at
+// nu_J already holds (the bracket's width, the finite size), which bends the
+// small-dnu points down and steepens that fit. O'Hern et al.'s Z - Z_c ~
+// dnu^(1/2) is this one. A point with no excess (0 contacts above) has no
+// logarithm and is left out of the fit (PowerFit::left_out counts it).
 PowerSeries excess_series(const MemberResult& r);
 
 // One size's summary.
