@@ -87,20 +87,20 @@ void World::integrate_first_half() {
   PhaseTimer timer(profile_.integrate);
   const int n = s_.n_free;
   const double h = 0.5 * step_dt_, dt = step_dt_;
-  if (settings_.damping != DampingVelocity::HalfStep) {
-    // The predicted velocity v(t) + a(t) dt needs a(t), which is still in f.
-    // Walls keep velocity 0 in the tail of these arrays.
-    if (damp_vx_.size() != s_.size()) damp_vx_.setZero(s_.size()), damp_vy_.setZero(s_.size());
-    damp_vx_.head(n) = s_.vx.head(n) + dt * s_.fx.head(n) * s_.inv_mass.head(n);
-    damp_vy_.head(n) = s_.vy.head(n) + dt * s_.fy.head(n) * s_.inv_mass.head(n);
-  }
+  const bool predicted = settings_.damping != DampingVelocity::HalfStep;
+  // The predicted velocity v(t) + a(t) dt needs a(t), which is still in f.
+  // Walls keep velocity 0 in the tail of these arrays.
+  if (predicted && damp_vx_.size() != s_.size()) damp_vx_.setZero(s_.size()), damp_vy_.setZero(s_.size());
   // One pass: kick, drift, wrap, and the displacement since the neighbour list
   // was built (what update_neighbours decides on), so the grains' arrays are read
-  // once a step here instead of five times.
+  // once a step here instead of five times. Every grain on its own, so the parts
+  // of a threaded pass give the serial pass's numbers bit for bit.
   double* x = s_.x.data();
   double* y = s_.y.data();
   double* vx = s_.vx.data();
   double* vy = s_.vy.data();
+  double* pvx = predicted ? damp_vx_.data() : nullptr;
+  double* pvy = predicted ? damp_vy_.data() : nullptr;
   const double* fx = s_.fx.data();
   const double* fy = s_.fy.data();
   const double* inv_m = s_.inv_mass.data();
@@ -109,19 +109,42 @@ void World::integrate_first_half() {
   const bool tracked = list_.valid() && list_.reference_x().size() == n;
   const double* x0 = list_.reference_x().data();
   const double* y0 = list_.reference_y().data();
-  double drift2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    vx[i] += h * fx[i] * inv_m[i];
-    vy[i] += h * fy[i] * inv_m[i];
-    x[i] = wrap(x[i] + dt * vx[i], W);
-    y[i] = periodic_y ? wrap(y[i] + dt * vy[i], H) : y[i] + dt * vy[i];
-    if (tracked) {
-      const double dx = minimum_image(x[i] - x0[i], W);
-      const double dy = periodic_y ? minimum_image(y[i] - y0[i], H) : y[i] - y0[i];
-      drift2 = std::max(drift2, dx * dx + dy * dy);
+  auto part = [&](int begin, int end) {
+    double drift2 = 0.0;
+    for (int i = begin; i < end; ++i) {
+      if (predicted) {
+        pvx[i] = vx[i] + dt * fx[i] * inv_m[i];
+        pvy[i] = vy[i] + dt * fy[i] * inv_m[i];
+      }
+      vx[i] += h * fx[i] * inv_m[i];
+      vy[i] += h * fy[i] * inv_m[i];
+      x[i] = wrap(x[i] + dt * vx[i], W);
+      y[i] = periodic_y ? wrap(y[i] + dt * vy[i], H) : y[i] + dt * vy[i];
+      if (tracked) {
+        const double dx = minimum_image(x[i] - x0[i], W);
+        const double dy = periodic_y ? minimum_image(y[i] - y0[i], H) : y[i] - y0[i];
+        drift2 = std::max(drift2, dx * dx + dy * dy);
+      }
     }
-  }
+    return drift2;
+  };
+  double drift2 = 0.0;
+  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = part(begin, end); });
+  for (double d : part_max_) drift2 = std::max(drift2, d);
   max_drift2_ = tracked ? drift2 : INFINITY;
+}
+
+template <class Part>
+void World::for_grain_ranges(int n, Part&& part) {
+  // Threads only where a part is long enough to pay for waking the pool.
+  const int parts = workspace_ && n >= kParallelGrains ? workspace_->pool->size() : 1;
+  part_max_.assign(static_cast<std::size_t>(parts), 0.0);
+  if (parts == 1) return part(0, 0, n);
+  workspace_->pool->run([&](int k) {
+    const int begin = static_cast<int>(static_cast<long long>(n) * k / parts);
+    const int end = static_cast<int>(static_cast<long long>(n) * (k + 1) / parts);
+    part(k, begin, end);
+  });
 }
 
 void World::update_neighbours() {
@@ -198,8 +221,17 @@ void World::integrate_second_half() {
     half_vx_ = s_.vx.head(n);
     half_vy_ = s_.vy.head(n);
   }
-  s_.vx.head(n) += h * s_.fx.head(n) * s_.inv_mass.head(n);
-  s_.vy.head(n) += h * s_.fy.head(n) * s_.inv_mass.head(n);
+  double* vx = s_.vx.data();
+  double* vy = s_.vy.data();
+  const double* fx = s_.fx.data();
+  const double* fy = s_.fy.data();
+  const double* inv_m = s_.inv_mass.data();
+  for_grain_ranges(n, [&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      vx[i] += h * fx[i] * inv_m[i];
+      vy[i] += h * fy[i] * inv_m[i];
+    }
+  });
   if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0 && !dashpot_suspended_) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
     totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());

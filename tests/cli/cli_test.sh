@@ -450,7 +450,7 @@ CASES
     [[ ! -e full/nu_j_vs_n.png ]] || fail "a plot against N with one size"
     commit=$("$BIN" --version | sed 's/^granular //')
     if head=$(git -C "$SRC" rev-parse --short=12 HEAD 2>/dev/null); then
-      [[ $commit == "$head" || $commit == "$head-dirty" ]] || fail "granular --version says $commit, the tree is at $head"
+      [[ $commit == "$head" || $commit == "$head-dirty" ]] || fail "granular --version says $commit, the tree is at $head (the stamp is taken at build time: rebuild)"
     fi
     grep -qF "granular ensemble seed --seeds 1-4 --out full" full/report.md || fail "report.md lacks the command"
     grep -qF "at commit \`$commit\`" full/report.md || fail "report.md lacks the commit $commit"

@@ -183,6 +183,12 @@ class World {
   double time_ = 0.0;
   long long steps_ = 0;
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
+  // The integration's parts (threads > 1 and at least kParallelGrains free
+  // grains): part(k, begin, end) over equal ranges of [0, n), part_max_[k] its result.
+  static constexpr int kParallelGrains = 16384;
+  template <class Part>
+  void for_grain_ranges(int n, Part&& part);
+  std::vector<double> part_max_;
   double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
   bool dashpot_suspended_ = false;  // set_dashpot_suspended
   Poke poke_;
