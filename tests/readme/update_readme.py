@@ -354,10 +354,10 @@ def block_ensemble_sizes(c):
                      ("nu_j_width_vs_n.png", "ensemble_nu_j_width.png")):
         shutil.copy(os.path.join(c.out, "periodic_sizes", src), os.path.join(pics, dst))
     return "\n".join(lines) + (
-        "\n\n16 seeds per size; ν_J, Z_c: mean ± sd over the seeds; β, ψ: pooled fit ± bootstrap error. "
-        "`granular ensemble teaching --seeds 1-16` and `granular ensemble periodic --seeds 1-16 --sizes %s` "
-        "(folders and reports in build/readme/; members computed at %s; %s).\n" % (
-            ENSEMBLE_SIZES, ", ".join("`%s`" % x for x in sorted(commits)), machine()))
+        "\n\n16 seeds per size; ν_J, Z_c: mean ± sd over the seeds; β_iso, β, ψ: pooled fit ± bootstrap error "
+        "over the seeds. `granular ensemble teaching --seeds 1-16` and `granular ensemble periodic --seeds 1-16 "
+        "--sizes %s` (their folders, with report.md and the plots, in %s; members computed at %s; %s).\n" % (
+            ENSEMBLE_SIZES, os.path.relpath(c.out, ROOT), ", ".join("`%s`" % x for x in sorted(commits)), machine()))
 
 
 def block_ensemble_speed(c):
