@@ -285,7 +285,7 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
     case 3: {
       const long long n = r.i64(), n_free = r.i64();
       // 9 arrays of doubles and one of bytes per particle: check before allocating.
-      if (n < 0 || n_free < 0 || n_free > n || static_cast<unsigned long long>(n) * 73ULL != r.left())
+      if (n < 0 || n_free < 0 || n_free > n || r.left() % 73ULL != 0 || static_cast<unsigned long long>(n) != r.left() / 73ULL)
         r.fail("section STAT holds " + std::to_string(r.left()) + " bytes of particle data, which does not fit " +
                std::to_string(n) + " particles (" + std::to_string(n_free) + " free)");
       State& s = c.state;
@@ -353,7 +353,9 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       if (fields != kRowFields)
         r.fail("section ROWS has " + std::to_string(fields) + " fields per row, this version reads " +
                std::to_string(kRowFields));
-      if (count < 0 || static_cast<unsigned long long>(count) * static_cast<unsigned long long>(kRowFields) * 8ULL != r.left())
+      // Divide, not multiply: a huge count would wrap the product round to the size (a fuzzer found one).
+      const unsigned long long row_bytes = static_cast<unsigned long long>(kRowFields) * 8ULL;
+      if (count < 0 || r.left() % row_bytes != 0 || static_cast<unsigned long long>(count) != r.left() / row_bytes)
         r.fail("section ROWS holds " + std::to_string(r.left()) + " bytes, which does not fit " +
                std::to_string(count) + " rows");
       c.rows.reserve(static_cast<std::size_t>(count));

@@ -339,6 +339,20 @@ TEST(Checkpoint, EveryFlippedByteIsAnInputError) {
   }
 }
 
+// A ROWS count whose size in bytes wraps round 2^64 to the section's length (found
+// by fuzz_checkpoint, kept in its corpus): an input error, not a std::length_error.
+TEST(Checkpoint, ARowCountThatWrapsIsAnInputError) {
+  std::ifstream f(std::string(GRANULAR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/wrapping_row_count.ckpt",
+                  std::ios::binary);
+  ASSERT_TRUE(f) << "the corpus file";
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  constexpr std::size_t kHeader = 24;  // as the fuzzer does: a checksum forged to pass
+  ASSERT_GT(bytes.size(), kHeader + 8);
+  const std::uint64_t sum = checkpoint_checksum(bytes.data() + kHeader, bytes.size() - kHeader - 8);
+  for (int k = 0; k < 8; ++k) bytes[bytes.size() - 8 + k] = static_cast<char>((sum >> (8 * k)) & 0xff);
+  expect_input_error(bytes, "wrapped.ckpt", "a wrapping row count");
+}
+
 TEST(Checkpoint, ChecksumMismatchIsNamed) {
   std::string bad = serialize_checkpoint(sample());
   bad[bad.size() / 2] ^= 0x01;
