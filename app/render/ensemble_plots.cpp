@@ -53,17 +53,17 @@ EnsemblePlot excess_plot(const std::vector<MemberResult>& members, const std::ve
     const EnsembleSummary& e = sizes[si];
     const auto same = of_size(members, e.grains);
     if (same.empty()) continue;
-    const PowerSeries first = series(*same.front());
+    std::vector<PowerSeries> each;  // every member's series, made once
+    for (const MemberResult* r : same) each.push_back(series(*r));
+    const PowerSeries& first = each.front();
     PlotSeries m;
     m.kind = PlotSeries::Kind::Markers;
     m.colour = size_colour(si, sizes.size());
     m.label = fmt::format("N = {}: mean of {} seeds, 16-84 %", e.grains, same.size());
     for (std::size_t i = 0; i < first.x.size(); ++i) {
       std::vector<double> ys;
-      for (const MemberResult* r : same) {
-        const PowerSeries s = series(*r);
+      for (const PowerSeries& s : each)
         if (i < s.y.size() && std::isfinite(s.y[i])) ys.push_back(s.y[i]);
-      }
       const double mu = mean(ys);
       if (!(mu > 0)) {
         ++left_out;
