@@ -121,8 +121,12 @@ std::array<float, 4> EnsembleView::draw(float x, float y, float w, float h) {
   for (const char* name : wanted)
     for (std::size_t i = 0; i < header_.size(); ++i)
       if (header_[i] == name) cols.push_back(static_cast<int>(i));
+  // Scrolls sideways in a narrow window instead of squeezing the columns to nothing.
+  const float table_h = (static_cast<float>(rows_.size()) + 1.6f) * ImGui::GetTextLineHeightWithSpacing();
   if (!cols.empty() && ImGui::BeginTable("ensemble_summary", static_cast<int>(cols.size()),
-                                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+                                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg |
+                                             ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollX,
+                                         {0.0f, table_h})) {
     for (int c : cols) ImGui::TableSetupColumn(header_[static_cast<std::size_t>(c)].c_str());
     ImGui::TableHeadersRow();
     for (const auto& row : rows_) {
