@@ -8,6 +8,7 @@
 #include "granular/build_info.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
+#include "granular/fire.hpp"
 #include "granular/observables.hpp"
 #include "granular/relaxation.hpp"
 
@@ -127,10 +128,12 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   ProtocolSettings p = settings.protocol;
   p.relaxation = Relaxation::Fire;
   p.rest = RestCriterion::Certified;
-  World w = finder.jammed_state();
+  //    Minimisations like the finder's trials: FIRE with one inertia (fire.hpp).
+  UniformInertia minimiser = with_uniform_inertia(finder.jammed_state());
+  World& w = minimiser.world;
   const State& s0 = w.state();
   const double free_area = std::acos(-1.0) * s0.radius.head(s0.n_free).square().sum();
-  Relaxer relaxer(p, at_start.stability(), w.settings());
+  Relaxer relaxer(p, minimiser.stability, w.settings());
   for (double dnu : o.dnu) {
     const double nu = r.nu_j + dnu;
     compress_affinely_to(w, nu, free_area);

@@ -89,4 +89,33 @@ void FireRelaxation::restore(const Progress& p) {
   since_reset_ = p.since_reset;
 }
 
+UniformInertia with_uniform_inertia(const World& w) {
+  State s = w.state();
+  const int n = s.n_free;
+  double lo = 0.0, hi = 0.0;
+  reduced_mass_range(s, lo, hi);
+  if (n > 0) {
+    const double mean = s.mass.head(n).mean();
+    s.mass.head(n) = mean;
+    s.inv_mass.head(n) = 1.0 / mean;
+  }
+  s.vx.setZero();
+  s.vy.setZero();
+  double lo_u = 0.0, hi_u = 0.0;
+  reduced_mass_range(s, lo_u, hi_u);
+  WorldSettings ws = w.settings();
+  if (n > 0) ws.dt *= std::sqrt(lo_u / lo);  // collision times go as sqrt(m_ij)
+  StabilityInfo st = stability_info(lo_u, hi_u, ws.law.k_n, ws.law.gamma_n, ws.dt, ws.damping);
+  return {World(std::move(s), w.box(), ws), st};
+}
+
+World with_model_inertia(const World& minimised, const World& model) {
+  State s = minimised.state();
+  s.mass = model.state().mass;
+  s.inv_mass = model.state().inv_mass;
+  s.vx.setZero();
+  s.vy.setZero();
+  return World(std::move(s), minimised.box(), model.settings());
+}
+
 }  // namespace granular

@@ -49,8 +49,11 @@
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/fire.hpp"
+#include "granular/jamming.hpp"
 #include "granular/nu_c.hpp"
+#include "granular/observables.hpp"
 #include "granular/presets.hpp"
+#include "granular/relaxation.hpp"
 #include "granular/scene_file.hpp"
 #include "granular/stability.hpp"
 
@@ -343,6 +346,70 @@ TEST(Fire, FromOneStartFireAndTheDashpotFindTheSameMinimum) {
   EXPECT_EQ(f.rattlers, d.rattlers);
   EXPECT_DOUBLE_EQ(f.z_rattler_free, d.z_rattler_free);
   EXPECT_LT(f.relax_steps * 20, d.relax_steps) << "FIRE should need far fewer steps";
+}
+
+// FIRE's inertia (fire.hpp): a minimiser's masses are a device. From one start,
+// FIRE with the model's masses and FIRE with every grain at the mean mass reach
+// the same minimum of E_p; one inertia for all takes fewer steps. The copy keeps
+// dt / t_col of the smallest pair, and with_model_inertia gives the model back.
+TEST(FireInertia, OneInertiaForAllReachesTheModelsMinimumInFewerSteps) {
+  Experiment e(load_preset("seed", {"protocol.nu_end=0.86", "protocol.relaxation=fire",
+                                    "protocol.relaxation_threshold=1e-14"}));
+  while (!e.done()) e.advance(1 << 20);
+  const World& model = e.world();
+  const State& ms = model.state();
+  const int n = ms.n_free;
+  ASSERT_GT(ms.mass.head(n).maxCoeff() / ms.mass.head(n).minCoeff(), 5.0) << "the test needs unequal masses";
+
+  UniformInertia u = with_uniform_inertia(model);
+  const State& us = u.world.state();
+  const double mean = ms.mass.head(n).mean();
+  EXPECT_TRUE((us.mass.head(n) == mean).all());
+  EXPECT_TRUE((us.inv_mass.head(n) == 1.0 / mean).all());
+  EXPECT_TRUE((us.mass.tail(ms.size() - n) == ms.mass.tail(ms.size() - n)).all()) << "walls keep their mass";
+  EXPECT_TRUE((us.vx == 0.0).all() && (us.vy == 0.0).all());
+  EXPECT_TRUE((us.x == ms.x).all() && (us.y == ms.y).all());
+  EXPECT_GT(u.stability.m_ij_min, e.stability().m_ij_min);
+  EXPECT_NEAR(u.world.settings().dt / std::sqrt(u.stability.m_ij_min),
+              model.settings().dt / std::sqrt(e.stability().m_ij_min), 1e-12);
+  EXPECT_NEAR(u.stability.dt, u.world.settings().dt, 0.0);
+
+  ProtocolSettings p = e.settings().protocol;
+  p.relaxation = Relaxation::Fire;
+  p.rest = RestCriterion::Certified;
+  p.relaxation_threshold = 1e-14;
+  p.force_tolerance = 1e-6;
+  const double free_area = std::acos(-1.0) * ms.radius.head(n).square().sum();
+  auto relax = [&](World w, const StabilityInfo& st, long long& steps) {
+    compress_affinely_to(w, 0.861, free_area);
+    Relaxer r(p, st, w.settings());
+    r.restart(w, p);
+    for (steps = 1; !r.step(w, p, steps); ++steps) {
+      if (steps > 5000000) ADD_FAILURE() << "no rest in 5e6 steps";
+      if (steps > 5000000) break;
+    }
+    return measure(w, e.settings().box.bulk_margin, rest_tolerance(p));
+  };
+  long long steps_model = 0, steps_uniform = 0;
+  const Measurement a = relax(model, e.stability(), steps_model);
+  const Measurement b = relax(u.world, u.stability, steps_uniform);
+  std::printf("[fire] nu 0.861, model masses / one inertia: E_p %.9g / %.9g, P %.6e / %.6e, Z_rf %.4f / %.4f, "
+              "steps %lld / %lld\n",
+              a.potential, b.potential, wall_pressure(a), wall_pressure(b), a.z_rattler_free, b.z_rattler_free,
+              steps_model, steps_uniform);
+  EXPECT_EQ(a.at_rest, 1);
+  EXPECT_EQ(b.at_rest, 1);
+  EXPECT_NEAR(b.potential / a.potential, 1.0, 1e-6);
+  EXPECT_NEAR(wall_pressure(b) / wall_pressure(a), 1.0, 1e-4);
+  EXPECT_EQ(b.rattlers, a.rattlers);
+  EXPECT_DOUBLE_EQ(b.z_rattler_free, a.z_rattler_free);
+  EXPECT_LT(steps_uniform, steps_model);
+
+  const World back = with_model_inertia(u.world, model);
+  EXPECT_TRUE((back.state().mass == ms.mass).all());
+  EXPECT_TRUE((back.state().inv_mass == ms.inv_mass).all());
+  EXPECT_EQ(back.settings().dt, model.settings().dt);
+  EXPECT_TRUE((back.state().x == us.x).all());
 }
 
 // FIRE's certified states are force-balanced: wall pressures top and bottom and

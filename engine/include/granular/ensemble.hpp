@@ -7,7 +7,8 @@
 // protocol.nu_start and bisects to JamOptions::tolerance (jamming.hpp); the
 // state at nu_J (certified) is then compressed affinely to nu_J + dnu for a
 // log-spaced dnu series, each state from the one before and relaxed by FIRE to
-// certified rest, and each gives Z_rf and P. Z_c and P_J are the member's own
+// certified rest (with the finder's uniform inertia, fire.hpp), and each gives
+// Z_rf and P. Z_c and P_J are the member's own
 // Z_rf and P at nu_J, and the two power laws (power_law.hpp) are fitted to what
 // compression adds to them: Z_rf - Z_c and P - P_J against dnu. The state at nu_J
 // already holds a small pressure (the bracket is `tolerance` wide, and a finite

@@ -38,6 +38,17 @@
 //   FIRE restarts (dt, alpha, counters) at every compression.
 // - When it stops is not FIRE's business: the relaxation around it (relaxation.hpp)
 //   decides, with the rest certificate (rest.hpp) or the seed's kinetic criterion.
+// - FIRE's inertia (with_uniform_inertia, below). A minimiser's masses are a
+//   device: the minimum it reaches is a property of E_p alone. With the model's
+//   masses (here the area rule, a factor 11 between the lightest and the heaviest
+//   grain of the teaching scene) FIRE's step is set by the lightest pair while its
+//   slowest modes move the heaviest grains, so it needs up to sqrt(11) times more
+//   steps than one inertia for all. The jamming finder and an ensemble's states above nu_J,
+//   which only minimise, therefore run FIRE with every free grain at the mean free
+//   mass and a time step scaled to keep dt / t_col of the smallest pair (less than
+//   half the steps on `granular jam teaching`; README, Rest). Sweeps keep the
+//   model's masses: their states are the dynamics' (dashpot-fire hands FIRE a
+//   packing the dashpots chose) and the GUI shows that motion.
 // - Checkpoints save FIRE's progress (dt, alpha, counters), so a run resumed in the
 //   middle of a minimisation continues it bit for bit.
 #pragma once
@@ -45,6 +56,7 @@
 #include <cmath>
 
 #include "granular/settings.hpp"
+#include "granular/stability.hpp"
 #include "granular/world.hpp"
 
 namespace granular {
@@ -96,5 +108,19 @@ class FireRelaxation {
   long long steps_ = 0;           // since the restart
   double since_reset_ = 0;
 };
+
+// A world for minimising: w's configuration at rest (v = 0) with every free grain
+// at the mean free mass, its time step dt sqrt(m_ij,min' / m_ij,min) (the same
+// fraction of the smallest pair's collision time as w's), and the stability of
+// those masses for the Relaxer. Walls keep theirs (they do not move).
+struct UniformInertia {
+  World world;
+  StabilityInfo stability;
+};
+UniformInertia with_uniform_inertia(const World& w);
+
+// The minimised configuration back in the model: `model`'s masses and settings,
+// the positions of `minimised`, at rest (v = 0).
+World with_model_inertia(const World& minimised, const World& model);
 
 }  // namespace granular

@@ -23,6 +23,10 @@
 //   is narrower than `tolerance`. nu_J is the upper end: the least nu found
 //   jammed, whose state (certified) is the result.
 
+//   Inertia. Trials are minimisations, so they run FIRE with every free grain at
+//   the mean free mass (with_uniform_inertia, fire.hpp): fewer steps, the same
+//   minima. The state at nu_J is handed back with the scene's masses, at rest.
+
 // The finder advances in slices like Experiment, so the command line, the GUI's
 // engine thread and tests can drive it and stop anywhere.
 #pragma once
@@ -81,7 +85,8 @@ class JammingFinder {
   const std::vector<JamTrial>& trials() const { return trials_; }
   long long steps() const { return steps_; }
 
-  // After done(): nu_J, the certified state there and its measurement.
+  // After done(): nu_J, the certified state there (the scene's masses and step, v =
+  // 0) and its measurement (its kinetic energy is FIRE's, with the uniform inertia).
   double nu_j() const { return nu_jammed_; }
   const World& jammed_state() const { return *jammed_; }
   const Measurement& at_jamming() const { return at_jamming_; }
@@ -94,10 +99,11 @@ class JammingFinder {
   double grid_point(long long k) const;
 
   Settings settings_;   // protocol.relaxation forced to FIRE
-  StabilityInfo stability_;
+  StabilityInfo stability_;  // of the uniform inertia
   JamOptions options_;
   std::unique_ptr<World> reference_, base_, trial_, jammed_;  // base_: trials start from it
   std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest
+  std::unique_ptr<World> model_;     // R as given: the masses and step jammed_state() gets back
   std::unique_ptr<Relaxer> relaxer_;
   double free_area_ = 0.0, reference_nu_ = 0.0;
   double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
