@@ -15,7 +15,11 @@ option(GRANULAR_BUILD_FUZZERS "Build only the engine and its libFuzzer targets (
 
 # Reproducibility: the same scene and seed must give the same bits on every
 # x86-64 machine, so no fused multiply-add contraction and no -march=native.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# -fno-trapping-math and -fno-math-errno change no value: nothing here reads the
+# floating-point exception flags or errno, and they let the compiler turn a
+# select in a loop (a wrap at the periodic seam, a pair that does not touch) into
+# a vector blend and a square root into one instruction, so loops vectorise.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-trapping-math -fno-math-errno)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

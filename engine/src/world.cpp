@@ -27,11 +27,100 @@ class PhaseTimer {
   std::chrono::steady_clock::time_point t0_;
 };
 
-double wrap(double v, double period) {
-  if (v >= period) v -= period;
-  if (v < 0.0) v += period;
-  if (v >= period || v < 0.0) v -= period * std::floor(v / period);  // far outside: rare
-  return v;
+// The first half step's arrays and constants (World::integrate_first_half).
+struct FirstHalf {
+  double *x, *y, *vx, *vy, *pvx, *pvy, *drift2;
+  const double *fx, *fy, *inv_m, *x0, *y0;
+  double W, H, dt, h;
+};
+
+// One grain range of the first half step; returns the largest squared move since
+// the list's build. Specialised and free of branches, so the compiler vectorises
+// it: the wrap at the seam (one period back if past an edge) and the minimum image
+// (minimum_image, as selects) are exact. A grain that has moved more than a
+// period in one step (only a diverging run does) is put back by a floor after.
+template <bool Predicted, bool PeriodicY, bool Tracked>
+void first_half_loop(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                     double* __restrict pvx, double* __restrict pvy, double* __restrict drift,
+                     const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
+                     const double* __restrict x0, const double* __restrict y0, const double W, const double H,
+                     const double dt, const double h, int begin, int end) {
+  const double half_w = 0.5 * W, half_h = 0.5 * H;
+  for (int i = begin; i < end; ++i) {
+    if constexpr (Predicted) {
+      pvx[i] = vx[i] + dt * fx[i] * inv_m[i];
+      pvy[i] = vy[i] + dt * fy[i] * inv_m[i];
+    }
+    const double ux = vx[i] + h * fx[i] * inv_m[i];
+    const double uy = vy[i] + h * fy[i] * inv_m[i];
+    vx[i] = ux;
+    vy[i] = uy;
+    double xn = x[i] + dt * ux;
+    xn = xn >= W ? xn - W : xn;
+    xn = xn < 0.0 ? xn + W : xn;
+    double yn = y[i] + dt * uy;
+    if constexpr (PeriodicY) {
+      yn = yn >= H ? yn - H : yn;
+      yn = yn < 0.0 ? yn + H : yn;
+    }
+    x[i] = xn;
+    y[i] = yn;
+    if constexpr (Tracked) {
+      double dx = xn - x0[i];
+      dx = dx > half_w ? dx - W : (dx < -half_w ? dx + W : dx);
+      double dy = yn - y0[i];
+      if constexpr (PeriodicY) dy = dy > half_h ? dy - H : (dy < -half_h ? dy + H : dy);
+      drift[i] = dx * dx + dy * dy;
+    }
+  }
+}
+
+template <bool Predicted, bool PeriodicY, bool Tracked>
+double first_half(const FirstHalf& a, int begin, int end) {
+  first_half_loop<Predicted, PeriodicY, Tracked>(a.x, a.y, a.vx, a.vy, a.pvx, a.pvy, a.drift2, a.fx, a.fy, a.inv_m,
+                                                 a.x0, a.y0, a.W, a.H, a.dt, a.h, begin, end);
+  double* x = a.x;
+  double* y = a.y;
+  const double* x0 = a.x0;
+  const double* y0 = a.y0;
+  const double W = a.W, H = a.H;
+  // The reductions as separate vector passes (a max is exact in any order).
+  const int count = end - begin;
+  if (count <= 0) return 0.0;
+  const auto xs = Eigen::Map<const Eigen::ArrayXd>(x + begin, count);
+  bool outside = (xs < 0.0).any() || (xs >= W).any();
+  if constexpr (PeriodicY) {
+    const auto ys = Eigen::Map<const Eigen::ArrayXd>(y + begin, count);
+    outside = outside || (ys < 0.0).any() || (ys >= H).any();
+  }
+  double drift2 = 0.0;
+  if constexpr (Tracked) drift2 = std::max(0.0, Eigen::Map<const Eigen::ArrayXd>(a.drift2 + begin, count).maxCoeff());
+  if (outside) {
+    // Still outside after one period back: far outside, put back by a floor.
+    for (int i = begin; i < end; ++i) {
+      if (x[i] < 0.0 || x[i] >= W) x[i] -= W * std::floor(x[i] / W);
+      if constexpr (PeriodicY)
+        if (y[i] < 0.0 || y[i] >= H) y[i] -= H * std::floor(y[i] / H);
+      if constexpr (Tracked) {
+        const double dx = minimum_image(x[i] - x0[i], W);
+        const double dy = PeriodicY ? minimum_image(y[i] - y0[i], H) : y[i] - y0[i];
+        drift2 = std::max(drift2, dx * dx + dy * dy);
+      }
+    }
+  }
+  return drift2;
+}
+
+using FirstHalfPart = double (*)(const FirstHalf&, int, int);
+
+template <bool Predicted, bool PeriodicY>
+FirstHalfPart first_half_part(bool tracked) {
+  return tracked ? &first_half<Predicted, PeriodicY, true> : &first_half<Predicted, PeriodicY, false>;
+}
+
+FirstHalfPart first_half_part(bool predicted, bool periodic_y, bool tracked) {
+  if (predicted) return periodic_y ? first_half_part<true, true>(tracked) : first_half_part<true, false>(tracked);
+  return periodic_y ? first_half_part<false, true>(tracked) : first_half_part<false, false>(tracked);
 }
 
 }  // namespace
@@ -95,41 +184,28 @@ void World::integrate_first_half() {
   // was built (what update_neighbours decides on), so the grains' arrays are read
   // once a step here instead of five times. Every grain on its own, so the parts
   // of a threaded pass give the serial pass's numbers bit for bit.
-  double* x = s_.x.data();
-  double* y = s_.y.data();
-  double* vx = s_.vx.data();
-  double* vy = s_.vy.data();
-  double* pvx = predicted ? damp_vx_.data() : nullptr;
-  double* pvy = predicted ? damp_vy_.data() : nullptr;
-  const double* fx = s_.fx.data();
-  const double* fy = s_.fy.data();
-  const double* inv_m = s_.inv_mass.data();
-  const double W = box_.width, H = box_.height;
-  const bool periodic_y = box_.periodic_y;
+  FirstHalf a;
+  a.x = s_.x.data();
+  a.y = s_.y.data();
+  a.vx = s_.vx.data();
+  a.vy = s_.vy.data();
+  a.pvx = predicted ? damp_vx_.data() : nullptr;
+  a.pvy = predicted ? damp_vy_.data() : nullptr;
+  a.fx = s_.fx.data();
+  a.fy = s_.fy.data();
+  a.inv_m = s_.inv_mass.data();
+  a.W = box_.width;
+  a.H = box_.height;
+  a.dt = dt;
+  a.h = h;
   const bool tracked = list_.valid() && list_.reference_x().size() == n;
-  const double* x0 = list_.reference_x().data();
-  const double* y0 = list_.reference_y().data();
-  auto part = [&](int begin, int end) {
-    double drift2 = 0.0;
-    for (int i = begin; i < end; ++i) {
-      if (predicted) {
-        pvx[i] = vx[i] + dt * fx[i] * inv_m[i];
-        pvy[i] = vy[i] + dt * fy[i] * inv_m[i];
-      }
-      vx[i] += h * fx[i] * inv_m[i];
-      vy[i] += h * fy[i] * inv_m[i];
-      x[i] = wrap(x[i] + dt * vx[i], W);
-      y[i] = periodic_y ? wrap(y[i] + dt * vy[i], H) : y[i] + dt * vy[i];
-      if (tracked) {
-        const double dx = minimum_image(x[i] - x0[i], W);
-        const double dy = periodic_y ? minimum_image(y[i] - y0[i], H) : y[i] - y0[i];
-        drift2 = std::max(drift2, dx * dx + dy * dy);
-      }
-    }
-    return drift2;
-  };
+  a.x0 = list_.reference_x().data();
+  a.y0 = list_.reference_y().data();
+  if (tracked && drift2_.size() != n) drift2_.resize(n);
+  a.drift2 = drift2_.data();
+  const auto part = first_half_part(predicted, box_.periodic_y, tracked);
   double drift2 = 0.0;
-  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = part(begin, end); });
+  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = part(a, begin, end); });
   for (double d : part_max_) drift2 = std::max(drift2, d);
   max_drift2_ = tracked ? drift2 : INFINITY;
 }

@@ -182,6 +182,7 @@ class World {
   double last_dissipation_ = 0.0;
   double time_ = 0.0;
   long long steps_ = 0;
+  Eigen::ArrayXd drift2_;     // each grain's squared move since the list's build (scratch)
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
   // The integration's parts (threads > 1 and at least kParallelGrains free
   // grains): part(k, begin, end) over equal ranges of [0, n), part_max_[k] its result.
