@@ -43,10 +43,14 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
   settings_.protocol.relaxation = Relaxation::Fire;
   settings_.protocol.rest = RestCriterion::Certified;
   // Every trial only minimises: FIRE with one inertia for all grains (fire.hpp).
-  model_ = std::make_unique<World>(reference);
-  UniformInertia minimiser = with_uniform_inertia(reference);
-  reference_ = std::make_unique<World>(std::move(minimiser.world));
-  stability_ = minimiser.stability;
+  if (options_.uniform_inertia) {
+    model_ = std::make_unique<World>(reference);
+    UniformInertia minimiser = with_uniform_inertia(reference);
+    reference_ = std::make_unique<World>(std::move(minimiser.world));
+    stability_ = minimiser.stability;
+  } else {
+    reference_ = std::make_unique<World>(reference);
+  }
   const State& s = reference_->state();
   free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
   reference_nu_ = nu_of(*reference_);
@@ -191,7 +195,7 @@ void JammingFinder::finish_trial() {
   if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
     done_ = true;
     trial_.reset();
-    jammed_ = std::make_unique<World>(with_model_inertia(*jammed_, *model_));
+    if (model_) jammed_ = std::make_unique<World>(with_model_inertia(*jammed_, *model_));
     return;
   }
   begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));

@@ -6,6 +6,8 @@
 //                        kinetic threshold alone): the baseline, same process
 //   teaching_jam         `granular jam teaching` to dnu = 1e-4: the packing at rest
 //                        at nu_start, then the finder
+//   teaching_jam_scene_masses  the same with FIRE on the scene's masses
+//                        (JamOptions::uniform_inertia = false): the baseline
 //   seed_certified, seed_jam   the same for the seed's scene
 //
 //   bench_certified [--csv PATH] [--repeats R] [--task NAME]...
@@ -36,9 +38,10 @@ Outcome sweep(const std::string& preset, const std::vector<std::string>& o) {
   return {e.world().steps(), e.rows().empty() ? 0.0 : e.rows().back().nu};
 }
 
-Outcome jam(const std::string& preset) {
+Outcome jam(const std::string& preset, bool uniform_inertia = true) {
   Settings s = load_preset(preset);
   JamOptions opt;
+  opt.uniform_inertia = uniform_inertia;
   opt.tolerance = 1e-4;
   opt.nu_low = s.protocol.nu_start;
   opt.nu_high = s.protocol.nu_end;
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
       {"teaching_seed_literal",
        [] { return sweep("teaching", {"protocol.relaxation=dashpot", "protocol.rest=kinetic"}); }},
       {"teaching_jam", [] { return jam("teaching"); }},
+      {"teaching_jam_scene_masses", [] { return jam("teaching", false); }},
   };
   std::FILE* out = std::fopen(csv.c_str(), "w");
   if (!out) {

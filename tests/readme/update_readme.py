@@ -101,10 +101,14 @@ def block_certified(c):
     lines.append("| the same sweep, the seed's literal relaxation (baseline) | %s | %s | |"
                  % (t("teaching_seed_literal"), r["teaching_seed_literal"]["steps"]))
     lines.append("| `granular jam teaching` to dnu = 1e-4 | %s | %s | <= 5 s |" % (t("teaching_jam"), r["teaching_jam"]["steps"]))
+    lines.append("| the same, FIRE on the scene's masses (baseline) | %s | %s | |"
+                 % (t("teaching_jam_scene_masses"), r["teaching_jam_scene_masses"]["steps"]))
     ratio = float(r["teaching_certified"]["median_seconds"]) / float(r["teaching_seed_literal"]["median_seconds"])
+    jam_ratio = float(r["teaching_jam"]["median_seconds"]) / float(r["teaching_jam_scene_masses"]["median_seconds"])
     lines.append("")
-    lines.append("The certified teaching sweep takes %.2f times the seed's literal one, measured in the same process; "
-                 "`bench_certified --csv certified.csv` (%s)." % (ratio, machine()))
+    lines.append("The certified teaching sweep takes %.2f times the seed's literal one, and the jamming finder with one "
+                 "inertia %.2f times the finder on the scene's masses, measured in the same process; "
+                 "`bench_certified --csv certified.csv` (%s)." % (ratio, jam_ratio, machine()))
     return "\n".join(lines) + "\n"
 
 

@@ -53,6 +53,9 @@ struct JamOptions {
   double nu_high = 0.95;
   double start_nu = NAN;    // first probe (its grid point); NaN: R's own nu
   double step = 0.01;       // probe spacing before the bisection
+  // FIRE with one inertia for all grains (with_uniform_inertia, fire.hpp); false:
+  // the scene's masses, the baseline bench_certified times the default against.
+  bool uniform_inertia = true;
 
   // Every problem, each naming the option, the value and the fix.
   std::vector<std::string> validate() const;
@@ -103,7 +106,7 @@ class JammingFinder {
   JamOptions options_;
   std::unique_ptr<World> reference_, base_, trial_, jammed_;  // base_: trials start from it
   std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest
-  std::unique_ptr<World> model_;     // R as given: the masses and step jammed_state() gets back
+  std::unique_ptr<World> model_;     // R as given (uniform inertia): the masses jammed_state() gets back
   std::unique_ptr<Relaxer> relaxer_;
   double free_area_ = 0.0, reference_nu_ = 0.0;
   double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
