@@ -341,10 +341,12 @@ def block_ensemble_sizes(c):
     lines = ["| scene | N | seeds | ν_J | Z_c | β_iso (contacts above isostatic ∝ Δν^β_iso) | β (Z_rf − Z_c ∝ Δν^β) "
              "| ψ (P − P_J ∝ Δν^ψ) |", "|---|---|---|---|---|---|---|---|"]
     commits = set()
+    summary = []
     for scene, name, extra in runs:
         d = os.path.join(c.out, name)
         sh([c.bin, "ensemble", scene, "--seeds", "1-16", *extra, "--out", d, "--quiet"])
         for r in rows(os.path.join(d, "summary.csv")):
+            summary.append((scene, int(r["N"]), r))
             f = lambda k, digits: ("%." + str(digits) + "f") % float(r[k])
             lines.append("| %s | %s | %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s | %s ± %s |" % (
                 scene, r["N"], r["seeds"], f("nu_J_mean", 4), f("nu_J_sd", 4), f("Z_c_mean", 3), f("Z_c_sd", 3),
@@ -357,6 +359,20 @@ def block_ensemble_sizes(c):
     for src, dst in (("isostatic_excess.png", "ensemble_isostatic_excess.png"),
                      ("nu_j_width_vs_n.png", "ensemble_nu_j_width.png")):
         shutil.copy(os.path.join(c.out, "periodic_sizes", src), os.path.join(pics, dst))
+    # The ranges the prose below the table discusses.
+    big = [r for _, n, r in summary if n >= 500]
+    rng = lambda rs, k: (min(float(r[k]) for r in rs), max(float(r[k]) for r in rs))
+    b_lo, b_hi = rng(big, "beta_iso")
+    p_lo, p_hi = rng(big, "psi")
+    small = [r for sc, n, r in summary if sc == "periodic" and n == 250]
+    periodic = [r for sc, _, r in summary if sc == "periodic"]
+    j_lo, j_hi = rng(periodic, "nu_J_mean")
+    lines.append("")
+    lines.append("From 500 grains on, periodic or walled: β_iso %.2f–%.2f, ψ %.2f–%.2f; periodic ν_J %.4f–%.4f over "
+                 "all sizes%s." % (b_lo, b_hi, p_lo, p_hi, j_lo, j_hi,
+                                   "; at 250 grains β_iso = %.2f ± %.2f" % (float(small[0]["beta_iso"]),
+                                                                          float(small[0]["beta_iso_err"]))
+                                   if small else ""))
     return "\n".join(lines) + (
         "\n\n16 seeds per size; ν_J, Z_c: mean ± sd over the seeds; β_iso, β, ψ: pooled fit ± bootstrap error "
         "over the seeds. `granular ensemble teaching --seeds 1-16` and `granular ensemble periodic --seeds 1-16 "
