@@ -27,24 +27,19 @@ class PhaseTimer {
   std::chrono::steady_clock::time_point t0_;
 };
 
-// The first half step's arrays and constants (World::integrate_first_half).
-struct FirstHalf {
-  double *x, *y, *vx, *vy, *pvx, *pvy, *drift2;
-  const double *fx, *fy, *inv_m, *x0, *y0;
-  double W, H, dt, h;
-};
-
 // One grain range of the first half step; returns the largest squared move since
 // the list's build. Specialised and free of branches, so the compiler vectorises
-// it: the wrap at the seam (one period back if past an edge) and the minimum image
-// (minimum_image, as selects) are exact. A grain that has moved more than a
-// period in one step (only a diverging run does) is put back by a floor after.
+// it (with __restrict on the parameters): the wrap at the seam (one period back if
+// past an edge) and the minimum image (minimum_image, as selects) are exact. The
+// max and the check for a grain still outside are vector passes after the loop (a
+// max is exact in any order); a grain that has moved more than a period in one
+// step (only a diverging run does) is put back by a floor.
 template <bool Predicted, bool PeriodicY, bool Tracked>
-void first_half_loop(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
-                     double* __restrict pvx, double* __restrict pvy, double* __restrict drift,
-                     const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
-                     const double* __restrict x0, const double* __restrict y0, const double W, const double H,
-                     const double dt, const double h, int begin, int end) {
+double first_half(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                  double* __restrict pvx, double* __restrict pvy, double* __restrict drift,
+                  const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
+                  const double* __restrict x0, const double* __restrict y0, const double W, const double H,
+                  const double dt, const double h, const int begin, const int end) {
   const double half_w = 0.5 * W, half_h = 0.5 * H;
   for (int i = begin; i < end; ++i) {
     if constexpr (Predicted) {
@@ -73,18 +68,6 @@ void first_half_loop(double* __restrict x, double* __restrict y, double* __restr
       drift[i] = dx * dx + dy * dy;
     }
   }
-}
-
-template <bool Predicted, bool PeriodicY, bool Tracked>
-double first_half(const FirstHalf& a, int begin, int end) {
-  first_half_loop<Predicted, PeriodicY, Tracked>(a.x, a.y, a.vx, a.vy, a.pvx, a.pvy, a.drift2, a.fx, a.fy, a.inv_m,
-                                                 a.x0, a.y0, a.W, a.H, a.dt, a.h, begin, end);
-  double* x = a.x;
-  double* y = a.y;
-  const double* x0 = a.x0;
-  const double* y0 = a.y0;
-  const double W = a.W, H = a.H;
-  // The reductions as separate vector passes (a max is exact in any order).
   const int count = end - begin;
   if (count <= 0) return 0.0;
   const auto xs = Eigen::Map<const Eigen::ArrayXd>(x + begin, count);
@@ -94,9 +77,8 @@ double first_half(const FirstHalf& a, int begin, int end) {
     outside = outside || (ys < 0.0).any() || (ys >= H).any();
   }
   double drift2 = 0.0;
-  if constexpr (Tracked) drift2 = std::max(0.0, Eigen::Map<const Eigen::ArrayXd>(a.drift2 + begin, count).maxCoeff());
+  if constexpr (Tracked) drift2 = std::max(0.0, Eigen::Map<const Eigen::ArrayXd>(drift + begin, count).maxCoeff());
   if (outside) {
-    // Still outside after one period back: far outside, put back by a floor.
     for (int i = begin; i < end; ++i) {
       if (x[i] < 0.0 || x[i] >= W) x[i] -= W * std::floor(x[i] / W);
       if constexpr (PeriodicY)
@@ -111,7 +93,7 @@ double first_half(const FirstHalf& a, int begin, int end) {
   return drift2;
 }
 
-using FirstHalfPart = double (*)(const FirstHalf&, int, int);
+using FirstHalfPart = decltype(&first_half<false, false, false>);
 
 template <bool Predicted, bool PeriodicY>
 FirstHalfPart first_half_part(bool tracked) {
@@ -181,31 +163,21 @@ void World::integrate_first_half() {
   // Walls keep velocity 0 in the tail of these arrays.
   if (predicted && damp_vx_.size() != s_.size()) damp_vx_.setZero(s_.size()), damp_vy_.setZero(s_.size());
   // One pass: kick, drift, wrap, and the displacement since the neighbour list
-  // was built (what update_neighbours decides on), so the grains' arrays are read
-  // once a step here instead of five times. Every grain on its own, so the parts
-  // of a threaded pass give the serial pass's numbers bit for bit.
-  FirstHalf a;
-  a.x = s_.x.data();
-  a.y = s_.y.data();
-  a.vx = s_.vx.data();
-  a.vy = s_.vy.data();
-  a.pvx = predicted ? damp_vx_.data() : nullptr;
-  a.pvy = predicted ? damp_vy_.data() : nullptr;
-  a.fx = s_.fx.data();
-  a.fy = s_.fy.data();
-  a.inv_m = s_.inv_mass.data();
-  a.W = box_.width;
-  a.H = box_.height;
-  a.dt = dt;
-  a.h = h;
+  // was built (what update_neighbours decides on), then the max of those in a
+  // vector pass. Every grain on its own, so the parts of a threaded pass give the
+  // serial pass's numbers bit for bit.
+  double* pvx = predicted ? damp_vx_.data() : nullptr;
+  double* pvy = predicted ? damp_vy_.data() : nullptr;
   const bool tracked = list_.valid() && list_.reference_x().size() == n;
-  a.x0 = list_.reference_x().data();
-  a.y0 = list_.reference_y().data();
   if (tracked && drift2_.size() != n) drift2_.resize(n);
-  a.drift2 = drift2_.data();
   const auto part = first_half_part(predicted, box_.periodic_y, tracked);
+  auto run = [&](int begin, int end) {
+    return part(s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), pvx, pvy, drift2_.data(), s_.fx.data(),
+                s_.fy.data(), s_.inv_mass.data(), list_.reference_x().data(), list_.reference_y().data(),
+                box_.width, box_.height, dt, h, begin, end);
+  };
   double drift2 = 0.0;
-  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = part(a, begin, end); });
+  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = run(begin, end); });
   for (double d : part_max_) drift2 = std::max(drift2, d);
   max_drift2_ = tracked ? drift2 : INFINITY;
 }

@@ -385,8 +385,10 @@ TEST(FireInertia, OneInertiaForAllReachesTheModelsMinimumInFewerSteps) {
     Relaxer r(p, st, w.settings());
     r.restart(w, p);
     for (steps = 1; !r.step(w, p, steps); ++steps) {
-      if (steps > 5000000) ADD_FAILURE() << "no rest in 5e6 steps";
-      if (steps > 5000000) break;
+      if (steps > 5000000) {
+        ADD_FAILURE() << "no rest in 5e6 steps";
+        break;
+      }
     }
     return measure(w, e.settings().box.bulk_margin, rest_tolerance(p));
   };
