@@ -31,6 +31,7 @@
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
+#include "granular/vector_path.hpp"
 
 namespace granular::app {
 namespace {
@@ -95,9 +96,9 @@ int run_bench(const BenchArgs& a) {
   const int threads = start.settings().threads;
   if (!a.quiet)
     std::cerr << fmt::format("granular: bench '{}': {} grains and {} wall particles, {} steps x {} repeats, {} thread{} "
-                             "({} cores), dt = {:.6g}\n",
+                             "({} cores), dt = {:.6g}, vector path {} (GRANULAR_VECTOR_PATH)\n",
                              settings.name, grains, particles - grains, a.steps, a.repeat, threads,
-                             threads == 1 ? "" : "s", cores, start.settings().dt);
+                             threads == 1 ? "" : "s", cores, start.settings().dt, vector_path_name(active_vector_path()));
 
   struct Row {
     double seconds;
@@ -119,13 +120,13 @@ int run_bench(const BenchArgs& a) {
   if (!a.csv.empty()) {
     std::ofstream out(a.csv);
     out << "scene,repeat,threads,grains,particles,steps,seconds,grain_steps_per_s,integrate_s,neighbours_s,forces_s,"
-           "walls_s,observables_s\n";
+           "walls_s,observables_s,vector_path\n";
     for (std::size_t r = 0; r < rows.size(); ++r) {
       const StepProfile& p = rows[r].profile;
-      out << fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", settings.name, r + 1,
+      out << fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", settings.name, r + 1,
                          threads, grains, particles, a.steps, rows[r].seconds,
                          grains * static_cast<double>(a.steps) / rows[r].seconds, p.integrate, p.neighbours, p.forces,
-                         p.walls, p.observables);
+                         p.walls, p.observables, vector_path_name(active_vector_path()));
     }
     out.close();
     if (!out) {

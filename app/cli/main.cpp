@@ -45,6 +45,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "granular/build_info.hpp"
+#include "granular/vector_path.hpp"
 #include "gui/gui_app.hpp"
 
 namespace {
@@ -104,6 +105,8 @@ int parse_and_run(int argc, char** argv) {
               << "Run 'granular --help' or 'granular run --help' for the usage.\n";
     return granular::app::kExitUsage;
   }
+  if (const std::string why = granular::vector_path_warning(); !why.empty())
+    std::cerr << "granular: warning: " << why << "\n";
   return selected ? selected() : granular::app::kExitUsage;
 }
 

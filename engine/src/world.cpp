@@ -9,6 +9,7 @@
 
 #include "granular/error.hpp"
 #include "granular/stability.hpp"
+#include "granular/vector_path.hpp"
 
 namespace granular {
 namespace {
@@ -35,7 +36,7 @@ class PhaseTimer {
 // max is exact in any order); a grain that has moved more than a period in one
 // step (only a diverging run does) is put back by a floor.
 template <bool Predicted, bool PeriodicY, bool Tracked>
-double first_half(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+[[gnu::always_inline]] inline double first_half(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
                   double* __restrict pvx, double* __restrict pvy, double* __restrict drift,
                   const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
                   const double* __restrict x0, const double* __restrict y0, const double W, const double H,
@@ -93,16 +94,55 @@ double first_half(double* __restrict x, double* __restrict y, double* __restrict
   return drift2;
 }
 
-using FirstHalfPart = decltype(&first_half<false, false, false>);
+// The same loop compiled for each vector path (vector_path.hpp): only loads,
+// stores, + - * and selects per grain, and a max, so every path gives the same
+// bits; the wider ones take a quarter to a half of the baseline's time.
+#define GRANULAR_FIRST_HALF_ARGS                                                                                  \
+  double *__restrict x, double *__restrict y, double *__restrict vx, double *__restrict vy,                     \
+      double *__restrict pvx, double *__restrict pvy, double *__restrict drift, const double *__restrict fx,    \
+      const double *__restrict fy, const double *__restrict inv_m, const double *__restrict x0,                 \
+      const double *__restrict y0, const double W, const double H, const double dt, const double h, const int begin, \
+      const int end
+#define GRANULAR_FIRST_HALF_CALL x, y, vx, vy, pvx, pvy, drift, fx, fy, inv_m, x0, y0, W, H, dt, h, begin, end
 
-template <bool Predicted, bool PeriodicY>
-FirstHalfPart first_half_part(bool tracked) {
-  return tracked ? &first_half<Predicted, PeriodicY, true> : &first_half<Predicted, PeriodicY, false>;
+template <bool Predicted, bool PeriodicY, bool Tracked>
+double first_half_baseline(GRANULAR_FIRST_HALF_ARGS) {
+  return first_half<Predicted, PeriodicY, Tracked>(GRANULAR_FIRST_HALF_CALL);
+}
+#if GRANULAR_X86_VECTOR_PATHS
+template <bool Predicted, bool PeriodicY, bool Tracked>
+[[gnu::target("avx2")]] double first_half_avx2(GRANULAR_FIRST_HALF_ARGS) {
+  return first_half<Predicted, PeriodicY, Tracked>(GRANULAR_FIRST_HALF_CALL);
+}
+template <bool Predicted, bool PeriodicY, bool Tracked>
+[[gnu::target("avx512f")]] double first_half_avx512(GRANULAR_FIRST_HALF_ARGS) {
+  return first_half<Predicted, PeriodicY, Tracked>(GRANULAR_FIRST_HALF_CALL);
+}
+#endif
+
+using FirstHalfPart = double (*)(GRANULAR_FIRST_HALF_ARGS);
+#undef GRANULAR_FIRST_HALF_ARGS
+#undef GRANULAR_FIRST_HALF_CALL
+
+template <bool Predicted, bool PeriodicY, bool Tracked>
+FirstHalfPart first_half_part(VectorPath path) {
+#if GRANULAR_X86_VECTOR_PATHS
+  if (path == VectorPath::Avx512) return &first_half_avx512<Predicted, PeriodicY, Tracked>;
+  if (path == VectorPath::Avx2) return &first_half_avx2<Predicted, PeriodicY, Tracked>;
+#endif
+  (void)path;
+  return &first_half_baseline<Predicted, PeriodicY, Tracked>;
 }
 
-FirstHalfPart first_half_part(bool predicted, bool periodic_y, bool tracked) {
-  if (predicted) return periodic_y ? first_half_part<true, true>(tracked) : first_half_part<true, false>(tracked);
-  return periodic_y ? first_half_part<false, true>(tracked) : first_half_part<false, false>(tracked);
+template <bool Predicted, bool PeriodicY>
+FirstHalfPart first_half_part(bool tracked, VectorPath path) {
+  return tracked ? first_half_part<Predicted, PeriodicY, true>(path) : first_half_part<Predicted, PeriodicY, false>(path);
+}
+
+FirstHalfPart first_half_part(bool predicted, bool periodic_y, bool tracked, VectorPath path) {
+  if (predicted)
+    return periodic_y ? first_half_part<true, true>(tracked, path) : first_half_part<true, false>(tracked, path);
+  return periodic_y ? first_half_part<false, true>(tracked, path) : first_half_part<false, false>(tracked, path);
 }
 
 }  // namespace
@@ -170,7 +210,7 @@ void World::integrate_first_half() {
   double* pvy = predicted ? damp_vy_.data() : nullptr;
   const bool tracked = list_.valid() && list_.reference_x().size() == n;
   if (tracked && drift2_.size() != n) drift2_.resize(n);
-  const auto part = first_half_part(predicted, box_.periodic_y, tracked);
+  const auto part = first_half_part(predicted, box_.periodic_y, tracked, active_vector_path());
   auto run = [&](int begin, int end) {
     return part(s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), pvx, pvy, drift2_.data(), s_.fx.data(),
                 s_.fy.data(), s_.inv_mass.data(), list_.reference_x().data(), list_.reference_y().data(),

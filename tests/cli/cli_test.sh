@@ -529,6 +529,17 @@ CASES
     [[ $(rows_of bench.csv) -eq 3 ]] || fail "bench.csv has $(rows_of bench.csv) rows, expected 3"
     awk -F, 'NR > 1 && !($3 == 1 && $4 == 100 && $6 == 200 && $7 > 0 && $8 > 0) { bad = 1 } END { exit bad }' bench.csv ||
       fail "bench.csv rows: $(cat bench.csv)"
+    # The vector path in use, in the header line and the CSV; forced by the environment,
+    # an unknown one named with the fix.
+    expect_err "vector path "
+    GRANULAR_VECTOR_PATH=baseline g bench seed --steps 20 --repeat 1 --csv base.csv
+    expect_rc 0
+    expect_err "vector path baseline (GRANULAR_VECTOR_PATH)"
+    [[ $(tail -n 1 base.csv | awk -F, '{ print $NF }') == baseline ]] || fail "base.csv: $(cat base.csv)"
+    GRANULAR_VECTOR_PATH=avx9 g bench seed --steps 20 --repeat 1 --quiet
+    expect_rc 0
+    expect_err "GRANULAR_VECTOR_PATH=avx9 is not a vector path; using"
+    expect_err "(choose baseline, avx2 or avx512)"
     # From a configuration CSV, walls included.
     g run seed "${SHORT[@]}" --out a.csv --dump final.csv --quiet
     g bench seed --set grains.initial_configuration=final.csv --steps 50 --repeat 1 --quiet

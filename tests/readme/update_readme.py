@@ -387,13 +387,19 @@ def block_ensemble_speed(c):
         "\n\n`tests/bench/bench_ensemble.py` (%s; the runs with one and two jobs interleaved).\n" % machine())
 
 
+def block_vector_paths(c):
+    path = os.path.join(c.out, "vector_paths.csv")
+    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_vector_paths.py"), c.build, path, "3"])
+    return text.strip() + "\n\n`tests/bench/bench_vector_paths.py` (%s).\n" % machine()
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
     "ensemble_speed": block_ensemble_speed,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
-    "trajectory": block_trajectory, "bench": block_bench, "soak": block_soak,
+    "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "soak": block_soak,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}
