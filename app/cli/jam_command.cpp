@@ -12,12 +12,14 @@
 #include <CLI/CLI.hpp>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -41,6 +43,8 @@ struct JamArgs {
   std::vector<double> window;
   double from = NAN;
   std::string out;
+  int threads = 1;
+  bool threads_given = false;  // not given: 2 where the machine has 2 cores, else 1
   bool quiet = false;
 };
 
@@ -62,6 +66,13 @@ int run_jam(const JamArgs& a) {
   }
   opt.start_nu = a.from;
   opt.step = settings.protocol.step;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.threads = a.threads_given ? a.threads : std::min(2, cores);
+  if (opt.threads > cores && opt.threads <= 2) {
+    std::cerr << "granular: warning: --threads " << opt.threads << " on a machine with " << cores
+              << " core(s): running 1 trial at a time\n";
+    opt.threads = 1;
+  }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   const std::string out = a.out.empty() ? settings.name + "_nu_J.csv" : a.out;
   if (const std::string why = output_problem(out, false); !why.empty()) {
@@ -99,7 +110,13 @@ int run_jam(const JamArgs& a) {
                            "isostatic_excess = {:.0f}, P = {:.3g}; {} relaxations, {} steps; the state at nu_J is in {}\n",
                            finder.nu_j(), finder.nu_jammed(), finder.nu_unjammed(), opt.tolerance, m.z_rattler_free,
                            m.isostatic_excess, p, finder.trials().size(), finder.steps(), out);
-  if (!a.quiet) std::fprintf(stderr, "granular: jam: %.2f s\n", seconds);  // stdout stays the same run to run
+  if (!a.quiet) {  // stdout stays the same run to run, and on any number of threads
+    std::fprintf(stderr, "granular: jam: %.2f s", seconds);
+    if (opt.threads > 1)
+      std::fprintf(stderr, " on 2 threads (%lld steps of trials run ahead were not needed)",
+                   finder.discarded_steps());
+    std::fprintf(stderr, "\n");
+  }
   return kExitOk;
 }
 
@@ -122,10 +139,15 @@ void register_jam_command(CLI::App& app, Selected& selected) {
   sub->add_option("--from", a->from, "First probe at this nu (default: the packing's own, the window's low end)")
       ->type_name("NU");
   sub->add_option("--out", a->out, "Configuration CSV of the state at nu_J (default NAME_nu_J.csv)")->type_name("CSV");
+  auto* threads = sub->add_option("--threads", a->threads,
+                  "1, or 2: a second thread runs the search's next trial ahead (the same result, sooner); default 2 "
+                  "on a machine with 2 cores or more")
+      ->type_name("T");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->footer(std::string(kExitCodeHelp));
-  sub->callback([&selected, a, seed] {
+  sub->callback([&selected, a, seed, threads] {
     a->has_seed = seed->count() > 0;
+    a->threads_given = threads->count() > 0;
     selected = [a] { return guarded([a] { return run_jam(*a); }); };
   });
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "granular/error.hpp"
@@ -28,6 +29,9 @@ std::vector<std::string> JamOptions::validate() const {
                             nu_low == nu_high ? "empty" : "inverted"));
   if (!(std::isfinite(step) && step > 0.0 && step < 0.2))
     p.push_back(fmt::format("probe step {:.6g}: must be in (0, 0.2) (protocol.step)", step));
+  if (threads < 1 || threads > 2)
+    p.push_back(fmt::format("--threads {}: the finder runs 1 trial at a time, or 2 (the next one ahead); give 1 or 2",
+                            threads));
   if (!std::isnan(start_nu) && low_ok && high_ok && !(start_nu >= nu_low && start_nu <= nu_high))
     p.push_back(fmt::format("--from {:.6g}: must lie in the window [{:.6g}, {:.6g}]; move it or widen --window",
                             start_nu, nu_low, nu_high));
@@ -54,13 +58,14 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
   const State& s = reference_->state();
   free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
   reference_nu_ = nu_of(*reference_);
-  relaxer_ = std::make_unique<Relaxer>(settings_.protocol, stability_, reference_->settings());
+  // Trials ahead need worlds without a thread pool of their own (one core each).
+  if (options_.threads > 1 && reference_->settings().threads == 1) pool_ = std::make_unique<ThreadPool>(2);
   const double start = std::isnan(options_.start_nu) ? reference_nu_ : options_.start_nu;
   if (!(start >= options_.nu_low - 1e-12 && start <= options_.nu_high + 1e-12))
     throw Error(ErrorKind::Scene, fmt::format("the packing is at nu = {:.6g}, outside the window [{:.6g}, {:.6g}]: "
                                               "widen --window or start inside it with --from NU",
                                               start, options_.nu_low, options_.nu_high));
-  base_ = std::make_unique<World>(*reference_);
+  set_base(std::make_unique<World>(*reference_));
   probe_ = std::llround((start - reference_nu_) / options_.step);
   // The lowest grid point inside the window (a scan down ends there).
   low_index_ = static_cast<long long>(std::ceil((options_.nu_low - reference_nu_) / options_.step - 1e-9));
@@ -84,26 +89,112 @@ void compress_affinely_to(World& w, double nu, double free_area) {
   }
 }
 
+void JammingFinder::set_base(std::unique_ptr<World> base) {
+  base_ = std::move(base);
+  ++base_generation_;
+}
+
+JammingFinder::Trial JammingFinder::start_trial(double nu) const {
+  Trial t;
+  t.nu = nu;
+  t.base = base_generation_;
+  t.world = std::make_unique<World>(*base_);
+  compress_affinely_to(*t.world, nu, free_area_);
+  t.relaxer = std::make_unique<Relaxer>(settings_.protocol, stability_, reference_->settings());
+  t.relaxer->restart(*t.world, settings_.protocol);
+  return t;
+}
+
 void JammingFinder::begin_trial(double nu) {
-  trial_ = std::make_unique<World>(*base_);
-  compress_affinely_to(*trial_, nu, free_area_);
-  relaxer_->restart(*trial_, settings_.protocol);
-  trial_nu_ = nu;
-  trial_steps_ = 0;
+  // Taken from the trials ahead when the search went the way they assumed.
+  if (!ahead_.empty() && ahead_.front().nu == nu && ahead_.front().base == base_generation_) {
+    main_ = std::move(ahead_.front());
+    ahead_.erase(ahead_.begin());
+    return;
+  }
+  for (const Trial& t : ahead_) discarded_steps_ += t.steps;
+  ahead_.clear();
+  main_ = start_trial(nu);
+}
+
+long long JammingFinder::run_trial(Trial& t, long long max_steps, const std::atomic<bool>* stop) const {
+  const ProtocolSettings& p = settings_.protocol;
+  long long i = 0;
+  try {
+    while (i < max_steps && !t.finished && !(stop && stop->load(std::memory_order_relaxed))) {
+      ++i;
+      ++t.steps;
+      if (t.relaxer->step(*t.world, p, t.steps)) {
+        t.finished = true;
+      } else if (t.steps >= p.max_relax_steps) {
+        t.finished = true;
+        t.error = std::make_exception_ptr(Error(
+            ErrorKind::Relaxation,
+            fmt::format("jamming finder: protocol.max_relax_steps = {} reached at nu = {:.6g} without reaching "
+                        "rest: {}. Raise max_relax_steps or loosen protocol.force_tolerance.",
+                        p.max_relax_steps, t.nu, t.relaxer->residual(*t.world, p))));
+      }
+    }
+  } catch (...) {  // a diverging trial: its error is raised if the search takes it
+    t.finished = true;
+    t.error = std::current_exception();
+  }
+  return i;
+}
+
+double JammingFinder::foreseen_after(double nu, std::size_t ahead) const {
+  if (phase_ == Phase::Probe) {
+    // Scanning up, an unjammed probe is followed by the next grid point; scanning
+    // down, every probe is, to the window's low end. Both from R.
+    if (trials_.empty()) return NAN;  // the first probe decides the direction
+    const long long k = probe_ + (scanning_down_ ? -1 : 1) * static_cast<long long>(ahead + 1);
+    if (scanning_down_) return k < low_index_ ? NAN : grid_point(k);
+    if (nu >= options_.nu_high - 1e-12) return NAN;
+    return std::min(grid_point(k), options_.nu_high);
+  }
+  // Confirming or bisecting: if this trial is jammed the bracket is [nu_unjammed, nu]
+  // and the next trial its midpoint, from the same state.
+  if (std::isnan(nu_unjammed_) || nu - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) return NAN;
+  return 0.5 * (nu_unjammed_ + nu);
+}
+
+JammingFinder::Trial* JammingFinder::speculation() {
+  if (!pool_ || done_) return nullptr;
+  for (Trial& t : ahead_)
+    if (!t.finished) return &t;
+  if (ahead_.size() >= 8) return nullptr;
+  const double next = foreseen_after(ahead_.empty() ? main_.nu : ahead_.back().nu, ahead_.size());
+  if (std::isnan(next)) return nullptr;
+  ahead_.push_back(start_trial(next));
+  return &ahead_.back();
 }
 
 bool JammingFinder::advance(long long max_steps) {
-  const ProtocolSettings& p = settings_.protocol;
-  for (long long i = 0; i < max_steps && !done_; ++i) {
-    ++trial_steps_;
-    ++steps_;
-    if (relaxer_->step(*trial_, p, trial_steps_)) {
+  long long budget = max_steps;
+  while (budget > 0 && !done_) {
+    Trial* ahead = speculation();
+    long long ran = 0;
+    if (ahead) {
+      // Slices short enough that a finished main trial waits little for the other.
+      const long long slice = std::min<long long>(budget, 1024);
+      // The trial ahead stops when the main one does: the search goes on at once.
+      std::atomic<bool> main_done{false};
+      pool_->run([&](int k) {
+        if (k == 0) {
+          ran = run_trial(main_, slice);
+          main_done.store(true, std::memory_order_relaxed);
+        } else {
+          run_trial(*ahead, slice, &main_done);
+        }
+      });
+    } else {
+      ran = run_trial(main_, budget);
+    }
+    budget -= ran;
+    while (main_.finished && !done_) {  // a trial taken from ahead may be finished already
+      if (main_.error) std::rethrow_exception(main_.error);
+      steps_ += main_.steps;
       finish_trial();
-    } else if (trial_steps_ >= p.max_relax_steps) {
-      throw Error(ErrorKind::Relaxation,
-                  fmt::format("jamming finder: protocol.max_relax_steps = {} reached at nu = {:.6g} without reaching "
-                              "rest: {}. Raise max_relax_steps or loosen protocol.force_tolerance.",
-                              p.max_relax_steps, trial_nu_, relaxer_->residual(*trial_, p)));
     }
   }
   return done_;
@@ -111,13 +202,13 @@ bool JammingFinder::advance(long long max_steps) {
 
 void JammingFinder::finish_trial() {
   const ProtocolSettings& p = settings_.protocol;
-  Measurement m = measure(*trial_, settings_.box.bulk_margin, rest_tolerance(p));
-  m.relax_steps = trial_steps_;
-  const bool periodic = trial_->box().periodic_y;
+  Measurement m = measure(*main_.world, settings_.box.bulk_margin, rest_tolerance(p));
+  m.relax_steps = main_.steps;
+  const bool periodic = main_.world->box().periodic_y;
   const double pressure = row_pressure(m, periodic);
   const bool jammed = rigid_backbone(m) && pressure > p.force_floor;
-  trials_.push_back({trial_nu_, jammed, trial_steps_, pressure, m.z_rattler_free, m.isostatic_excess});
-  const double nu = trial_nu_;
+  trials_.push_back({main_.nu, jammed, main_.steps, pressure, m.z_rattler_free, m.isostatic_excess});
+  const double nu = main_.nu;
   const bool at_high = nu >= options_.nu_high - 1e-12;
   const bool at_low = probe_ <= low_index_;
   auto unjammed_at_high = [&] {
@@ -132,7 +223,7 @@ void JammingFinder::finish_trial() {
     // the bracket's low end, and the high end is found again from it, so that both
     // ends belong to one function of nu.
     phase_ = Phase::Confirm;
-    base_ = std::move(unjammed_state);
+    set_base(std::move(unjammed_state));
     nu_unjammed_ = grid_point(unjammed_index);
     nu_jammed_ = NAN;
     jammed_.reset();
@@ -145,7 +236,7 @@ void JammingFinder::finish_trial() {
       // Up from an unjammed packing: the first jammed grid point ends the scan.
       if (!jammed) {
         if (at_high) throw unjammed_at_high();
-        unjammed_ = std::move(trial_);
+        unjammed_ = std::move(main_.world);
         begin_trial(std::min(grid_point(++probe_), options_.nu_high));
         return;
       }
@@ -158,7 +249,7 @@ void JammingFinder::finish_trial() {
       lowest_jammed_index_ = probe_;
       unjammed_.reset();
     } else if (probe_ == lowest_jammed_index_ - 1) {
-      unjammed_ = std::move(trial_);
+      unjammed_ = std::move(main_.world);
     }
     if (!at_low) {
       begin_trial(grid_point(--probe_));
@@ -176,17 +267,17 @@ void JammingFinder::finish_trial() {
   if (jammed) {
     if (std::isnan(nu_jammed_) || nu < nu_jammed_) {
       nu_jammed_ = nu;
-      jammed_ = std::move(trial_);
+      jammed_ = std::move(main_.world);
       at_jamming_ = m;
     }
   } else if (std::isnan(nu_unjammed_) || nu > nu_unjammed_) {
     nu_unjammed_ = nu;
-    unjammed_ = std::move(trial_);
+    unjammed_ = std::move(main_.world);
   }
   if (phase_ == Phase::Confirm) {
     if (!jammed) {  // compress on from the last unjammed state
       if (at_high) throw unjammed_at_high();
-      base_ = std::move(unjammed_);
+      set_base(std::move(unjammed_));
       begin_trial(std::min(nu + options_.step, options_.nu_high));
       return;
     }
@@ -194,7 +285,9 @@ void JammingFinder::finish_trial() {
   }
   if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
     done_ = true;
-    trial_.reset();
+    for (const Trial& t : ahead_) discarded_steps_ += t.steps;
+    ahead_.clear();
+    main_ = Trial{};
     if (model_) jammed_ = std::make_unique<World>(with_model_inertia(*jammed_, *model_));
     return;
   }

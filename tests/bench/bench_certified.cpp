@@ -8,6 +8,9 @@
 //                        at nu_start, then the finder
 //   teaching_jam_scene_masses  the same with FIRE on the scene's masses
 //                        (JamOptions::uniform_inertia = false): the baseline
+//   teaching_jam_two_threads   teaching_jam with the next trial run ahead on a
+//                        second thread (JamOptions::threads = 2, the command's
+//                        default on 2 cores): the same trials, wall time
 //   seed_certified, seed_jam   the same for the seed's scene
 //
 //   bench_certified [--csv PATH] [--repeats R] [--task NAME]...
@@ -38,10 +41,11 @@ Outcome sweep(const std::string& preset, const std::vector<std::string>& o) {
   return {e.world().steps(), e.rows().empty() ? 0.0 : e.rows().back().nu};
 }
 
-Outcome jam(const std::string& preset, bool uniform_inertia = true) {
+Outcome jam(const std::string& preset, bool uniform_inertia = true, int threads = 1) {
   Settings s = load_preset(preset);
   JamOptions opt;
   opt.uniform_inertia = uniform_inertia;
+  opt.threads = threads;
   opt.tolerance = 1e-4;
   opt.nu_low = s.protocol.nu_start;
   opt.nu_high = s.protocol.nu_end;
@@ -79,6 +83,7 @@ int main(int argc, char** argv) {
        [] { return sweep("teaching", {"protocol.relaxation=dashpot", "protocol.rest=kinetic"}); }},
       {"teaching_jam", [] { return jam("teaching"); }},
       {"teaching_jam_scene_masses", [] { return jam("teaching", false); }},
+      {"teaching_jam_two_threads", [] { return jam("teaching", true, 2); }},
   };
   std::FILE* out = std::fopen(csv.c_str(), "w");
   if (!out) {

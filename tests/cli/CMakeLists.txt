@@ -29,6 +29,7 @@ set(GRANULAR_CLI_CASES
   non_utf8_names_resume
   deep_toml_key
   bench_command
+  jam_threads
   ensemble
   threads_option
   sweeps_that_could_not_end

@@ -517,6 +517,25 @@ CASES
     expect_rc 4
     ;;
 
+  jam_threads)
+    # granular jam on two threads: the same stdout as on one; bad counts named.
+    g jam seed --threads 1 --out one.csv
+    expect_rc 0
+    cp out.txt one.txt
+    g jam seed --threads 2 --out two.csv
+    expect_rc 0
+    expect_err "on 2 threads ("
+    sed 's/one.csv$//' one.txt > a.txt
+    sed 's/two.csv$//' out.txt > b.txt
+    cmp -s a.txt b.txt || fail "jam on 2 threads printed $(cat out.txt), on 1 $(cat one.txt)"
+    cmp -s one.csv two.csv || fail "the states at nu_J differ between 1 and 2 threads"
+    for bad in 0 3 -1; do
+      g jam seed --threads $bad
+      expect_rc 2
+      expect_err "--threads $bad: the finder runs 1 trial at a time, or 2"
+    done
+    ;;
+
   bench_command)
     # granular bench: grain-steps per second and a CSV row per repeat.
     g bench seed --steps 200 --repeat 3 --csv bench.csv

@@ -16,6 +16,8 @@
 //   rigid; the window and tolerance refuse bad values by name.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -288,6 +290,67 @@ TEST(JammingFinder, FromBelowAndFromAboveOnePackingGivesOneNuJ) {
   }
 }
 
+// A second thread running trials ahead changes nothing: the same trials, the same
+// nu_J, the same state there bit for bit, the steps counted as one thread's. From
+// below (the probing ahead goes up) and from above (it goes down; the bisection
+// ahead follows the jammed branch), in small slices as the GUI drives it.
+TEST(JammingFinder, TrialsAheadOnASecondThreadGiveTheOneThreadSearch) {
+  const Settings s = load_preset("seed", {"protocol.nu_start=0.75", "protocol.nu_end=0.75"});
+  Experiment e(s);
+  while (!e.done()) e.advance(1 << 20);
+  for (double from : {static_cast<double>(NAN), 0.89}) {
+    SCOPED_TRACE(from);
+    auto search = [&](int threads, long long slice) {
+      JamOptions o;
+      o.nu_low = 0.75, o.nu_high = 0.90, o.start_nu = from, o.threads = threads;
+      auto f = std::make_unique<JammingFinder>(s, e.stability(), e.world(), o);
+      while (!f->advance(slice)) {
+      }
+      return f;
+    };
+    const auto one = search(1, 1 << 16), two = search(2, 777);
+    ASSERT_EQ(one->trials().size(), two->trials().size());
+    for (std::size_t k = 0; k < one->trials().size(); ++k) {
+      EXPECT_EQ(one->trials()[k].nu, two->trials()[k].nu) << k;
+      EXPECT_EQ(one->trials()[k].steps, two->trials()[k].steps) << k;
+      EXPECT_EQ(one->trials()[k].jammed, two->trials()[k].jammed) << k;
+    }
+    EXPECT_EQ(one->nu_j(), two->nu_j());
+    EXPECT_EQ(one->steps(), two->steps());
+    EXPECT_TRUE((one->jammed_state().state().x == two->jammed_state().state().x).all());
+    EXPECT_TRUE((one->jammed_state().state().y == two->jammed_state().state().y).all());
+    EXPECT_EQ(one->discarded_steps(), 0);
+    std::printf("[jam ahead] from %.2f: %zu trials, %lld steps, %lld steps ahead not taken\n", from,
+                two->trials().size(), two->steps(), two->discarded_steps());
+  }
+}
+
+// A trial that cannot reach rest stops the search with the one-thread search's
+// error, whichever thread ran it; one ahead that the search never takes raises nothing.
+TEST(JammingFinder, TrialsAheadRaiseTheOneThreadSearchsError) {
+  const Settings s = load_preset("seed", {"protocol.nu_start=0.75", "protocol.nu_end=0.75"});
+  Experiment e(s);
+  while (!e.done()) e.advance(1 << 20);
+  Settings tight = s;
+  tight.protocol.max_relax_steps = 2500;  // enough far from nu_J, too few near it
+  auto error_with = [&](int threads) {
+    JamOptions o;
+    o.nu_low = 0.75, o.nu_high = 0.90, o.threads = threads;
+    return error_of([&] {
+      JammingFinder f(tight, e.stability(), e.world(), o);
+      while (!f.advance(1000)) {
+      }
+    });
+  };
+  const auto one = error_with(1), two = error_with(2);
+  ASSERT_TRUE(one.has_value());
+  ASSERT_TRUE(two.has_value());
+  EXPECT_EQ(one->kind(), ErrorKind::Relaxation);
+  EXPECT_EQ(std::string(one->what()), std::string(two->what()));
+  EXPECT_NE(std::string(two->what()).find("protocol.max_relax_steps = 2500 reached at nu = "), std::string::npos)
+      << two->what();
+}
+
 TEST(JammingFinder, RefusesBadOptionsByName) {
   struct Bad {
     std::function<void(JamOptions&)> set;
@@ -301,6 +364,8 @@ TEST(JammingFinder, RefusesBadOptionsByName) {
       {[](JamOptions& o) { o.nu_low = 0.9, o.nu_high = 0.8; }, "the window is inverted"},
       {[](JamOptions& o) { o.nu_high = 1.2; }, "the high end must be a packing fraction"},
       {[](JamOptions& o) { o.start_nu = 0.95; }, "--from 0.95: must lie in the window"},
+      {[](JamOptions& o) { o.threads = 0; }, "--threads 0"},
+      {[](JamOptions& o) { o.threads = 3; }, "--threads 3: the finder runs 1 trial at a time, or 2"},
   };
   for (const Bad& b : cases) {
     JamOptions o;

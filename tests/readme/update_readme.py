@@ -100,12 +100,17 @@ def block_certified(c):
                  % (t("teaching_certified"), r["teaching_certified"]["steps"]))
     lines.append("| the same sweep, the seed's literal relaxation (baseline) | %s | %s | |"
                  % (t("teaching_seed_literal"), r["teaching_seed_literal"]["steps"]))
-    lines.append("| `granular jam teaching` to dnu = 1e-4 | %s | %s | <= 5 s |" % (t("teaching_jam"), r["teaching_jam"]["steps"]))
+    lines.append("| `granular jam teaching --threads 1` to dnu = 1e-4 | %s | %s | |" % (t("teaching_jam"), r["teaching_jam"]["steps"]))
     lines.append("| the same, FIRE on the scene's masses (baseline) | %s | %s | |"
                  % (t("teaching_jam_scene_masses"), r["teaching_jam_scene_masses"]["steps"]))
+    lines.append("| `granular jam teaching` as it runs on 2 cores: the next trial ahead on a second thread | %s | %s "
+                 "| <= 5 s |" % (t("teaching_jam_two_threads"), r["teaching_jam_two_threads"]["steps"]))
     ratio = float(r["teaching_certified"]["median_seconds"]) / float(r["teaching_seed_literal"]["median_seconds"])
     jam_ratio = float(r["teaching_jam"]["median_seconds"]) / float(r["teaching_jam_scene_masses"]["median_seconds"])
+    two = float(r["teaching_jam_two_threads"]["median_seconds"]) / float(r["teaching_jam"]["median_seconds"])
     lines.append("")
+    lines.append("With the trials ahead the finder takes %.2f times its one-thread time, with the same trials, "
+                 "steps and nu_J. " % two)
     lines.append("The certified teaching sweep takes %.2f times the seed's literal one, and the jamming finder with one "
                  "inertia %.2f times the finder on the scene's masses, measured in the same process; "
                  "`bench_certified --csv certified.csv` (%s)." % (ratio, jam_ratio, machine()))

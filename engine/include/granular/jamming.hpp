@@ -23,6 +23,17 @@
 //   is narrower than `tolerance`. nu_J is the upper end: the least nu found
 //   jammed, whose state (certified) is the result.
 
+//   Speculation (JamOptions::threads = 2). Which trial comes next is known before
+//   the running one ends on one branch: in the bisection, if it is jammed, the
+//   next starts from the same state at the midpoint below it; in the probing, an
+//   unjammed probe (a jammed one, scanning down) is followed by the next grid
+//   point from R. A second thread runs that trial, and then its own successor on
+//   the same branch, while the current one relaxes; when the search takes that
+//   branch the trial is already under way, otherwise it is dropped. Every trial is
+//   a function of its start and its nu alone, so the trials, nu_J and the state
+//   there are the one-thread search's bit for bit (tests/engine/test_jamming.cpp);
+//   steps() counts the trials the search used, as one thread would.
+
 //   Inertia. Trials are minimisations, so they run FIRE with every free grain at
 //   the mean free mass (with_uniform_inertia, fire.hpp): fewer steps, the same
 //   minima. The state at nu_J is handed back with the scene's masses, at rest.
@@ -31,13 +42,17 @@
 // engine thread and tests can drive it and stop anywhere.
 #pragma once
 
+#include <atomic>
+#include <exception>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "granular/measurement.hpp"
 #include "granular/relaxation.hpp"
 #include "granular/settings.hpp"
 #include "granular/stability.hpp"
+#include "granular/thread_pool.hpp"
 #include "granular/world.hpp"
 
 namespace granular {
@@ -56,6 +71,9 @@ struct JamOptions {
   // FIRE with one inertia for all grains (with_uniform_inertia, fire.hpp); false:
   // the scene's masses, the baseline bench_certified times the default against.
   bool uniform_inertia = true;
+  // 2: a second thread runs the next trial ahead on one branch (Speculation,
+  // above); the same result as 1. Needs engine.threads = 1 (worlds without a pool).
+  int threads = 1;
 
   // Every problem, each naming the option, the value and the fix.
   std::vector<std::string> validate() const;
@@ -84,9 +102,11 @@ class JammingFinder {
   // The bracket so far (NaN until each end is known) and the trial running now.
   double nu_unjammed() const { return nu_unjammed_; }
   double nu_jammed() const { return nu_jammed_; }
-  double trial_nu() const { return trial_nu_; }
+  double trial_nu() const { return main_.nu; }
   const std::vector<JamTrial>& trials() const { return trials_; }
-  long long steps() const { return steps_; }
+  long long steps() const { return steps_ + (main_.finished ? 0 : main_.steps); }
+  // Steps of speculative trials the search did not take (threads = 2).
+  long long discarded_steps() const { return discarded_steps_; }
 
   // After done(): nu_J, the certified state there (the scene's masses and step, v =
   // 0) and its measurement (its kinetic energy is FIRE's, with the uniform inertia).
@@ -96,21 +116,42 @@ class JammingFinder {
   double reference_nu() const { return reference_nu_; }
 
  private:
+  struct Trial {
+    double nu = NAN;
+    long long base = -1;  // generation of the start state (base_generation_)
+    std::unique_ptr<World> world;
+    std::unique_ptr<Relaxer> relaxer;
+    long long steps = 0;
+    bool finished = false;
+    std::exception_ptr error;  // why it could not reach rest; raised when the search takes it
+  };
+
   void begin_trial(double nu);
+  void set_base(std::unique_ptr<World> base);
+  Trial start_trial(double nu) const;
+  // At most max_steps steps of t, fewer once *stop is set; the steps it took.
+  long long run_trial(Trial& t, long long max_steps, const std::atomic<bool>* stop = nullptr) const;
   void finish_trial();
+  // The trial after `t` on the branch the search can foresee (none: NaN), with
+  // `ahead` trials of the chain before it assumed to have taken that branch too.
+  double foreseen_after(double nu, std::size_t ahead) const;
+  Trial* speculation();
   double nu_of(const World& w) const;
   double grid_point(long long k) const;
 
   Settings settings_;   // protocol.relaxation forced to FIRE
   StabilityInfo stability_;  // of the uniform inertia
   JamOptions options_;
-  std::unique_ptr<World> reference_, base_, trial_, jammed_;  // base_: trials start from it
+  std::unique_ptr<World> reference_, base_, jammed_;  // base_: trials start from it
   std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest
   std::unique_ptr<World> model_;     // R as given (uniform inertia): the masses jammed_state() gets back
-  std::unique_ptr<Relaxer> relaxer_;
+  long long base_generation_ = 0;
+  Trial main_;                 // the trial the search is waiting for
+  std::vector<Trial> ahead_;   // speculative: ahead_[k] follows ahead_[k - 1] (main_ for k = 0)
+  std::unique_ptr<ThreadPool> pool_;
   double free_area_ = 0.0, reference_nu_ = 0.0;
-  double nu_unjammed_ = NAN, nu_jammed_ = NAN, trial_nu_ = NAN;
-  long long trial_steps_ = 0, steps_ = 0;
+  double nu_unjammed_ = NAN, nu_jammed_ = NAN;
+  long long steps_ = 0, discarded_steps_ = 0;
   long long probe_ = 0;  // grid index of the probe running or last run
   long long low_index_ = 0;  // the lowest grid index inside the window
   long long lowest_jammed_index_ = 0;
