@@ -31,7 +31,7 @@
 //   the same branch, while the current one relaxes; when the search takes that
 //   branch the trial is already under way, otherwise it is dropped. Every trial is
 //   a function of its start and its nu alone, so the trials, nu_J and the state
-//   there are the one-thread search's bit for bit (tests/engine/test_jamming.cpp);
+//   there are the one-thread search's bit for bit (tests/engine/test_rest.cpp);
 //   steps() counts the trials the search used, as one thread would.
 
 //   Inertia. Trials are minimisations, so they run FIRE with every free grain at
