@@ -162,7 +162,7 @@ JammingFinder::Trial* JammingFinder::speculation() {
   if (!pool_ || done_) return nullptr;
   for (Trial& t : ahead_)
     if (!t.finished) return &t;
-  if (ahead_.size() >= 8) return nullptr;
+  if (ahead_.size() >= 4) return nullptr;  // each holds a world: bounded memory on large scenes
   const double next = foreseen_after(ahead_.empty() ? main_.nu : ahead_.back().nu, ahead_.size());
   if (std::isnan(next)) return nullptr;
   ahead_.push_back(start_trial(next));
