@@ -257,10 +257,13 @@ def case_resize(s):
         check(play[0] >= p[0] and play[0] + play[2] <= w, "Play is off the panel at %dx%d" % (w, h))
         img = s.screenshot()
         check(img.size == (w, h), "screenshot %s at %dx%d" % (img.size, w, h))
-        # The colour bar's top label is in the drawing, not under the panel: bright
-        # text pixels just left of the panel's edge, in the top quarter.
+        # The colour bar's top labels are in the drawing, not under the panel: bright
+        # text pixels in the drawing's right 30 %, in the top quarter below the title
+        # rows. Cell and bar are centred together, so where the labels stand depends
+        # on the box's aspect, which the compression changes, and on how many digits
+        # the top force has: only that band is fixed.
         px = img.load()
-        bright = sum(1 for x in range(int(p[0]) - 120, int(p[0]) - 2) for y in range(0, h // 4)
+        bright = sum(1 for x in range(int(p[0] - 0.3 * d[2]), int(p[0]) - 2) for y in range(h // 12, h // 4)
                      if sum(px[x, y]) > 600)
         check(bright > 5, "no colour-bar label left of the panel at %dx%d" % (w, h))
 
