@@ -1,5 +1,5 @@
 // The speed of certified work (README, "Rest, and how nu_c is found"), one
-// thread, medians of R repeats, each task from scratch:
+// thread, medians of R repeats taken round by round, each task from scratch:
 //   teaching_certified   the teaching preset's sweep as it ships (FIRE to certified
 //                        rest, nu 0.78 -> 0.88, step 0.01)
 //   teaching_seed_literal the same sweep relaxed the seed's way (dashpot MD to the
@@ -92,21 +92,28 @@ int main(int argc, char** argv) {
   }
   std::printf("machine: %s\n", bench::machine().c_str());
   std::fprintf(out, "task,repeats,median_seconds,min_seconds,steps,result\n");
-  for (const auto& [name, run] : tasks) {
-    if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
-    std::vector<double> seconds;
-    Outcome o;
-    for (int r = 0; r < repeats; ++r) {
+  // Round by round, every task once a round: this VM's speed drifts between
+  // minutes, and a slow spell then costs every task one repeat instead of one
+  // task all of its repeats (the ratios above compare tasks).
+  std::vector<std::size_t> chosen;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    if (only.empty() || std::find(only.begin(), only.end(), tasks[k].first) != only.end()) chosen.push_back(k);
+  std::vector<std::vector<double>> seconds(tasks.size());
+  std::vector<Outcome> outcome(tasks.size());
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t k : chosen) {
       const auto t0 = std::chrono::steady_clock::now();
-      o = run();
-      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      outcome[k] = tasks[k].second();
+      seconds[k].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    const double med = bench::median(seconds), lo = *std::min_element(seconds.begin(), seconds.end());
+  }
+  for (std::size_t k : chosen) {
+    const std::string& name = tasks[k].first;
+    const Outcome& o = outcome[k];
+    const double med = bench::median(seconds[k]), lo = *std::min_element(seconds[k].begin(), seconds[k].end());
     std::fprintf(out, "%s,%d,%.4f,%.4f,%lld,%.6f\n", name.c_str(), repeats, med, lo, o.steps, o.value);
-    std::fflush(out);
     std::printf("%-22s median %7.3f s (min %.3f) over %d, %lld steps, result %.6f\n", name.c_str(), med, lo, repeats,
                 o.steps, o.value);
-    std::fflush(stdout);
   }
   std::fclose(out);
   return 0;
