@@ -71,11 +71,14 @@ template <bool Predicted, bool PeriodicY, bool Tracked>
   }
   const int count = end - begin;
   if (count <= 0) return 0.0;
+  // Vector reductions: any() of a comparison is a scalar loop with an exit test,
+  // which cost a fifth of this function. PropagateNumbers skips a NaN, as the
+  // comparisons did (the divergence guard is what answers a NaN).
   const auto xs = Eigen::Map<const Eigen::ArrayXd>(x + begin, count);
-  bool outside = (xs < 0.0).any() || (xs >= W).any();
+  bool outside = xs.minCoeff<Eigen::PropagateNumbers>() < 0.0 || xs.maxCoeff<Eigen::PropagateNumbers>() >= W;
   if constexpr (PeriodicY) {
     const auto ys = Eigen::Map<const Eigen::ArrayXd>(y + begin, count);
-    outside = outside || (ys < 0.0).any() || (ys >= H).any();
+    outside = outside || ys.minCoeff<Eigen::PropagateNumbers>() < 0.0 || ys.maxCoeff<Eigen::PropagateNumbers>() >= H;
   }
   double drift2 = 0.0;
   if constexpr (Tracked) drift2 = std::max(0.0, Eigen::Map<const Eigen::ArrayXd>(drift + begin, count).maxCoeff());

@@ -16,12 +16,11 @@
 //   rigid; the window and tolerance refuse bad values by name.
 #include <gtest/gtest.h>
 
-#include <memory>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
