@@ -5,7 +5,7 @@
 
 For each path this processor has (GRANULAR_VECTOR_PATH=baseline|avx2|avx512),
 interleaved so that every path sees the same machine: `granular jam teaching
---quiet` (FIRE: the first half step is a fifth of its step on the baseline path)
+--threads 1 --quiet` (FIRE, one thread: the first half step is a fifth of its step on the baseline path)
 and `granular bench teaching --steps 2000 --quiet` (dashpot MD from the loose
 placement, where integration is half the step). Every path must print the same
 `jam` line as the baseline: the paths give the same bits. CSV columns: path,
@@ -41,7 +41,7 @@ def supported():
 def run(path, task, repeat):
     env = dict(os.environ, GRANULAR_VECTOR_PATH=path)
     if task == "jam":
-        cmd = [binary, "jam", "teaching", "--quiet", "--out", os.path.join(tempfile.mkdtemp(), "j.csv")]
+        cmd = [binary, "jam", "teaching", "--threads", "1", "--quiet", "--out", os.path.join(tempfile.mkdtemp(), "j.csv")]
     else:
         cmd = [binary, "bench", "teaching", "--steps", "2000", "--quiet"]
     t0 = time.perf_counter()
@@ -75,7 +75,7 @@ def median(path, task):
 
 
 base_line = {r["output"] for r in rows if r["path"] == "baseline" and r["task"] == "jam"}
-print("| path | `granular jam teaching` | ratio | same result as baseline | `granular bench teaching`, "
+print("| path | `granular jam teaching --threads 1` | ratio | same result as baseline | `granular bench teaching`, "
       "ns per grain-step | ratio |")
 print("|---|---|---|---|---|---|")
 for path in paths:
