@@ -566,6 +566,9 @@ void GuiApp::write_state(const std::string& path) const {
   j["zoom"] = zoom_;
   j["pan"] = {pan_x_, pan_y_};
   j["hover"] = hover_;
+  // A text field has the keyboard (a ctrl+clicked slider turned into an input box):
+  // what a person waits to see before typing.
+  j["text_input"] = ImGui::GetCurrentContext() != nullptr && ImGui::GetIO().WantTextInput;
   j["selected"] = selected_ ? nlohmann::json::array({selected_->i, selected_->j}) : nlohmann::json();
   j["notice"] = notice_;
   j["load_error"] = load_error_;

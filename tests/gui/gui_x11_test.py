@@ -135,9 +135,17 @@ class Session:
     def type_value(self, name, text):
         """Ctrl+click a slider, type a value, Enter: as a user types a number."""
         self.click(name, ctrl=True)
+        # As a person does: type once the slider has become an input box, and go on
+        # once Enter has closed it (on a loaded machine a frame can take longer
+        # than the events).
+        self.wait(lambda st: st.get("text_input"), 5, "the input box of " + name)
         self.xdo("key", "ctrl+a")
+        # ImGui drops a character that reaches it in a frame where Ctrl still
+        # reads as held; a person's next key comes frames later.
+        self.frames(2)
         self.xdo("type", "--delay", "30", "--", text)
         self.xdo("key", "Return")
+        self.wait(lambda st: not st.get("text_input"), 5, "Enter to close the input box of " + name)
         self.frames(3)
 
     def screenshot(self):
