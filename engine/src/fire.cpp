@@ -41,16 +41,26 @@ void FireRelaxation::step(World& w) {
 
 void FireRelaxation::update(World& w) {
   const State& s = w.state();
-  const int n = s.n_free;
-  const auto fx = s.fx.head(n), fy = s.fy.head(n), vx = s.vx.head(n), vy = s.vy.head(n);
   // F1: the power of the force (the springs' alone: the dashpot is suspended).
-  const double power = (fx * vx + fy * vy).sum();
-  // |u|^2 = sum m v^2, |g|^2 = sum F^2 / m (mass-weighted coordinates).
-  const double g = std::sqrt((s.inv_mass.head(n) * (fx.square() + fy.square())).sum());
+  // |u|^2 = sum m v^2, |g|^2 = sum F^2 / m (mass-weighted coordinates). Each sum
+  // over the world's grain ranges (both cores on a large packing).
+  const auto sums = w.sums_over_grains<2>([&](int begin, int c_end) {
+    const int c = c_end - begin;
+    const auto fx = s.fx.segment(begin, c), fy = s.fy.segment(begin, c);
+    const auto vx = s.vx.segment(begin, c), vy = s.vy.segment(begin, c);
+    return std::array<double, 2>{(fx * vx + fy * vy).sum(),
+                                 (s.inv_mass.segment(begin, c) * (fx.square() + fy.square())).sum()};
+  });
+  const double power = sums[0];
+  const double g = std::sqrt(sums[1]);
   if (g == 0.0) return;  // no force anywhere (no contacts): nothing to relax, keep the MD
   if (power > 0.0) {
     // F2
-    const double u = std::sqrt((s.mass.head(n) * (vx.square() + vy.square())).sum());
+    const double u = std::sqrt(w.sums_over_grains<1>([&](int begin, int end) {
+      const int c = end - begin;
+      return std::array<double, 1>{
+          (s.mass.segment(begin, c) * (s.vx.segment(begin, c).square() + s.vy.segment(begin, c).square())).sum()};
+    })[0]);
     w.blend_velocities(1.0 - alpha_, alpha_ * u / g);
     // F3
     if (++positive_steps_ > p_.n_min) {
@@ -73,9 +83,17 @@ void FireRelaxation::update(World& w) {
 
 double FireRelaxation::max_force(const World& w) {
   const State& s = w.state();
-  const int n = s.n_free;
-  if (n == 0) return 0.0;
-  return std::sqrt((s.fx.head(n).square() + s.fy.head(n).square()).maxCoeff());
+  if (s.n_free == 0) return 0.0;
+  return std::sqrt(max_force2(w));
+}
+
+double max_force2(const World& w) {
+  const State& s = w.state();
+  if (s.n_free == 0) return 0.0;
+  return w.max_over_grains([&](int begin, int end) {
+    const int c = end - begin;
+    return (s.fx.segment(begin, c).square() + s.fy.segment(begin, c).square()).maxCoeff();
+  });
 }
 
 void FireRelaxation::restore(const Progress& p) {

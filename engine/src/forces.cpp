@@ -108,7 +108,9 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
                                    const Eigen::ArrayXd& vy, bool want_totals, ForceWorkspace* workspace) {
   s.fx.setZero();
   s.fy.setZero();
-  const int threads = workspace ? workspace->pool->size() : 1;
+  // Threads only where each has enough pairs to pay for waking the pool and
+  // adding its buffer: below that, one thread's sums (the same bits as 1 thread).
+  const int threads = workspace && list.pair_count() >= kParallelPairs ? workspace->pool->size() : 1;
   if (threads == 1)
     return dispatch(s, box, list, law, vx, vy, want_totals, Range{0, s.n_free, s.fx.data(), s.fy.data()});
 

@@ -5,7 +5,7 @@
 
 namespace granular {
 
-void NeighbourList::build(const State& s, const Box& box, double skin) {
+void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPool* pool) {
   const int n = s.size();
   const int n_free = s.n_free;
   skin_ = skin;
@@ -46,43 +46,67 @@ void NeighbourList::build(const State& s, const Box& box, double skin) {
     for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
   }
 
+  // The partners of grains [begin, end) into out, each grain's count into
+  // start_[i + 1] (made offsets below). Every grain on its own, so ranges listed
+  // apart and put end to end are the serial list, pair for pair.
+  auto list_range = [&](int begin, int end, std::vector<int>& out) {
+    int stencil[9];
+    for (int i = begin; i < end; ++i) {
+      const int c = cell_of_[i];
+      const int ix = c % nx, iy = c / nx;
+      int n_stencil = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        int jy = iy + dy;
+        if (box.periodic_y) {
+          jy = (jy + ny) % ny;
+        } else if (jy < 0 || jy >= ny) {
+          continue;
+        }
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jx = (ix + dx + nx) % nx;
+          const int cc = jy * nx + jx;
+          if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
+        }
+      }
+      const std::size_t first = out.size();
+      const double xi = s.x[i], yi = s.y[i], ri = s.radius[i];
+      for (int k = 0; k < n_stencil; ++k) {
+        const int cc = stencil[k];
+        for (int m = cell_start_[cc]; m < cell_start_[cc + 1]; ++m) {
+          const int j = cell_items_[m];
+          if (j <= i) continue;
+          const double ddx = minimum_image(xi - s.x[j], W);
+          double ddy = yi - s.y[j];
+          if (box.periodic_y) ddy = minimum_image(ddy, box.height);
+          const double reach = ri + s.radius[j] + skin;
+          if (ddx * ddx + ddy * ddy < reach * reach) out.push_back(j);
+        }
+      }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+      start_[i + 1] = static_cast<int>(out.size() - first);
+    }
+  };
+
   start_.assign(static_cast<std::size_t>(n_free) + 1, 0);
-  partner_.clear();
-  partner_.reserve(static_cast<std::size_t>(n_free) * 6);
-  int stencil[9];
-  for (int i = 0; i < n_free; ++i) {
-    const int c = cell_of_[i];
-    const int ix = c % nx, iy = c / nx;
-    int n_stencil = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      int jy = iy + dy;
-      if (box.periodic_y) {
-        jy = (jy + ny) % ny;
-      } else if (jy < 0 || jy >= ny) {
-        continue;
-      }
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int jx = (ix + dx + nx) % nx;
-        const int cc = jy * nx + jx;
-        if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
-      }
-    }
-    const std::size_t first = partner_.size();
-    const double xi = s.x[i], yi = s.y[i], ri = s.radius[i];
-    for (int k = 0; k < n_stencil; ++k) {
-      const int cc = stencil[k];
-      for (int m = cell_start_[cc]; m < cell_start_[cc + 1]; ++m) {
-        const int j = cell_items_[m];
-        if (j <= i) continue;
-        const double ddx = minimum_image(xi - s.x[j], W);
-        double ddy = yi - s.y[j];
-        if (box.periodic_y) ddy = minimum_image(ddy, box.height);
-        const double reach = ri + s.radius[j] + skin;
-        if (ddx * ddx + ddy * ddy < reach * reach) partner_.push_back(j);
-      }
-    }
-    std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
-    start_[i + 1] = static_cast<int>(partner_.size());
+  const int parts = pool && n_free >= kParallelGrains ? pool->size() : 1;
+  auto bound = [&](int k) { return static_cast<int>(static_cast<long long>(n_free) * k / parts); };
+  if (parts == 1) {
+    partner_.clear();
+    partner_.reserve(static_cast<std::size_t>(n_free) * 6);
+    list_range(0, n_free, partner_);
+    for (int i = 0; i < n_free; ++i) start_[i + 1] += start_[i];
+  } else {
+    // Each thread lists its range of grains into a chunk of its own; the counts
+    // become offsets, and each thread copies its chunk into place.
+    chunks_.resize(static_cast<std::size_t>(parts));
+    pool->run([&](int k) {
+      chunks_[k].clear();
+      chunks_[k].reserve(static_cast<std::size_t>(bound(k + 1) - bound(k)) * 6);
+      list_range(bound(k), bound(k + 1), chunks_[k]);
+    });
+    for (int i = 0; i < n_free; ++i) start_[i + 1] += start_[i];
+    partner_.resize(static_cast<std::size_t>(start_[n_free]));
+    pool->run([&](int k) { std::copy(chunks_[k].begin(), chunks_[k].end(), partner_.begin() + start_[bound(k)]); });
   }
 
   x0_ = s.x.head(n_free);

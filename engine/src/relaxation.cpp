@@ -94,9 +94,7 @@ bool Relaxer::relaxed(World& w, const ProtocolSettings& protocol, long long step
     start_fire(w);
     return false;
   }
-  const State& s = w.state();
-  const int n = s.n_free;
-  const double proxy = n > 0 ? (s.fx.head(n).square() + s.fy.head(n).square()).maxCoeff() : 0.0;
+  const double proxy = max_force2(w);
   const double limit = protocol.force_tolerance * progress_.force_scale;
   if (!(proxy <= limit * limit) && steps < progress_.next_check) return false;
   return check(w, protocol, steps);

@@ -153,12 +153,10 @@ FirstHalfPart first_half_part(bool predicted, bool periodic_y, bool tracked, Vec
 World::World(State s, Box box, WorldSettings settings)
     : s_(std::move(s)), box_(box), settings_(settings) {
   if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
-  list_.build(s_, box_, settings_.skin);
+  list_.build(s_, box_, settings_.skin, pool());
   totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
   last_dissipation_ = totals_.dissipation;
-  kinetic_ = 0.5 * (s_.mass.head(s_.n_free) *
-                    (s_.vx.head(s_.n_free).square() + s_.vy.head(s_.n_free).square()))
-                       .sum();
+  kinetic_ = kinetic_sum();
   wall_load_ = granular::wall_load(s_);
   ledger_.kinetic = kinetic_;
   ledger_.potential = totals_.potential;
@@ -168,9 +166,8 @@ World::World(State s, Box box, WorldSettings settings)
 World::World(State s, Box box, WorldSettings settings, const Counters& restore)
     : s_(std::move(s)), box_(box), settings_(settings) {
   if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
-  list_.build(s_, box_, settings_.skin);
-  const int n = s_.n_free;
-  kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
+  list_.build(s_, box_, settings_.skin, pool());
+  kinetic_ = kinetic_sum();
   wall_load_ = granular::wall_load(s_);
   time_ = restore.time;
   steps_ = restore.steps;
@@ -227,20 +224,47 @@ void World::integrate_first_half() {
 
 template <class Part>
 void World::for_grain_ranges(int n, Part&& part) {
-  // Threads only where a part is long enough to pay for waking the pool.
-  const int parts = workspace_ && n >= kParallelGrains ? workspace_->pool->size() : 1;
+  const int parts = grain_parts();
   part_max_.assign(static_cast<std::size_t>(parts), 0.0);
   if (parts == 1) return part(0, 0, n);
-  workspace_->pool->run([&](int k) {
+  pool()->run([&](int k) {
     const int begin = static_cast<int>(static_cast<long long>(n) * k / parts);
     const int end = static_cast<int>(static_cast<long long>(n) * (k + 1) / parts);
     part(k, begin, end);
   });
 }
 
+// Threads only where a part is long enough to pay for waking the pool.
+int World::grain_parts() const { return pool() && s_.n_free >= kParallelGrains ? pool()->size() : 1; }
+
+void World::for_grain_parts(const std::function<void(int, int, int)>& part) const {
+  const int n = s_.n_free, parts = grain_parts();
+  if (parts == 1) return part(0, 0, n);
+  pool()->run([&](int k) {
+    part(k, static_cast<int>(static_cast<long long>(n) * k / parts),
+         static_cast<int>(static_cast<long long>(n) * (k + 1) / parts));
+  });
+}
+
+double World::max_over_grains(const std::function<double(int, int)>& part) const {
+  if (grain_parts() == 1) return part(0, s_.n_free);
+  std::vector<double> each(static_cast<std::size_t>(grain_parts()));
+  for_grain_parts([&](int k, int begin, int end) { each[k] = part(begin, end); });
+  return *std::max_element(each.begin(), each.end());
+}
+
+double World::kinetic_sum() const {
+  const auto sums = sums_over_grains<1>([&](int begin, int end) {
+    const int c = end - begin;
+    return std::array<double, 1>{
+        (s_.mass.segment(begin, c) * (s_.vx.segment(begin, c).square() + s_.vy.segment(begin, c).square())).sum()};
+  });
+  return 0.5 * sums[0];
+}
+
 void World::update_neighbours() {
   PhaseTimer timer(profile_.neighbours);
-  if (list_.needs_rebuild(max_drift2_)) list_.build(s_, box_, settings_.skin);
+  if (list_.needs_rebuild(max_drift2_)) list_.build(s_, box_, settings_.skin, pool());
 }
 
 void World::compute_forces() {
@@ -422,7 +446,7 @@ void World::update_walls() {
 void World::update_observables() {
   PhaseTimer timer(profile_.observables);
   const int n = s_.n_free;
-  kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
+  kinetic_ = kinetic_sum();
   if (!std::isfinite(kinetic_)) {
     int bad = 0;
     for (int i = 0; i < n; ++i)
@@ -514,9 +538,12 @@ void World::diverged(const std::string& what, int grain) const {
 void World::blend_velocities(double a, double b) {
   const int n = s_.n_free;
   const double before = kinetic_;
-  s_.vx.head(n) = a * s_.vx.head(n) + b * s_.fx.head(n) * s_.inv_mass.head(n);
-  s_.vy.head(n) = a * s_.vy.head(n) + b * s_.fy.head(n) * s_.inv_mass.head(n);
-  kinetic_ = 0.5 * (s_.mass.head(n) * (s_.vx.head(n).square() + s_.vy.head(n).square())).sum();
+  for_grain_ranges(n, [&](int, int begin, int end) {
+    const int c = end - begin;
+    s_.vx.segment(begin, c) = a * s_.vx.segment(begin, c) + b * s_.fx.segment(begin, c) * s_.inv_mass.segment(begin, c);
+    s_.vy.segment(begin, c) = a * s_.vy.segment(begin, c) + b * s_.fy.segment(begin, c) * s_.inv_mass.segment(begin, c);
+  });
+  kinetic_ = kinetic_sum();
   if (!settings_.ledger) return;
   // Not work done by a force in the model: energy taken out of the grains (FIRE's
   // mass-weighted mixing never raises the kinetic energy, its reset zeroes it),
@@ -527,7 +554,7 @@ void World::blend_velocities(double a, double b) {
 
 void World::refresh_after_move() {
   const double before = totals_.potential;
-  list_.build(s_, box_, settings_.skin);
+  list_.build(s_, box_, settings_.skin, pool());
   totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
   add_poke(totals_);
   last_dissipation_ = totals_.dissipation;

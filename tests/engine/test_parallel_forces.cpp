@@ -1,11 +1,13 @@
 // The force pass split over threads gives the single-thread forces to round-off,
-// the same bits on every run for a given thread count, and conserves momentum.
+// the same bits on every run for a given thread count, and conserves momentum;
+// the rest of the step (neighbour build, integration, sums, FIRE) splits too.
 #include <gtest/gtest.h>
 
 #include <optional>
 #include <random>
 
 #include "granular/dense_packing.hpp"
+#include "granular/fire.hpp"
 #include "granular/world.hpp"
 
 namespace {
@@ -26,6 +28,7 @@ World kicked_world(int threads, int grains = 4000, double speed = 0.01, unsigned
 
 TEST(ParallelForces, MatchSingleThreadToRoundOff) {
   World one = kicked_world(1), two = kicked_world(2), three = kicked_world(3);
+  ASSERT_GE(one.neighbours().pair_count(), kParallelPairs) << "too few pairs to split the pass";
   for (int k = 0; k < 200; ++k) one.step(), two.step(), three.step();
   const State& a = one.state();
   for (const World* w : {&two, &three}) {
@@ -75,6 +78,68 @@ TEST(ParallelIntegration, DiluteGasMovesTheSameBitsOnOneAndTwoThreads) {
     EXPECT_TRUE((one.state().vy == two.state().vy).all()) << "mode " << m;
     EXPECT_EQ(one.neighbours().builds(), two.neighbours().builds()) << "mode " << m;
   }
+}
+
+// Below kParallelPairs the pass stays on one thread: a small scene's threads
+// would only wait for each other (and it gives the 1-thread bits).
+TEST(ParallelForces, SmallSceneKeepsOneThreadsBits) {
+  World one = kicked_world(1, 400), two = kicked_world(2, 400);
+  ASSERT_LT(one.neighbours().pair_count(), kParallelPairs);
+  for (int k = 0; k < 200; ++k) one.step(), two.step();
+  EXPECT_TRUE((one.state().x == two.state().x).all());
+  EXPECT_TRUE((one.state().fx == two.state().fx).all());
+  EXPECT_EQ(one.ledger().potential, two.ledger().potential);
+}
+
+// The list found by T threads (grain ranges listed apart and put end to end) is
+// the serial list, pair for pair, on a walled and a periodic packing.
+TEST(ParallelNeighbours, ThreadsListTheSerialPairs) {
+  DensePacking d = dense_packing(20000);
+  ASSERT_GE(d.state.n_free, NeighbourList::kParallelGrains);
+  Box walled = d.box;
+  walled.periodic_y = false;
+  for (const Box& box : {d.box, walled}) {
+    NeighbourList serial;
+    serial.build(d.state, box, 0.3);
+    for (int threads : {2, 3}) {
+      ThreadPool pool(threads);
+      NeighbourList split;
+      split.build(d.state, box, 0.3, &pool);
+      EXPECT_GT(serial.pair_count(), 0u);
+      EXPECT_EQ(serial.start(), split.start()) << threads << " threads";
+      EXPECT_EQ(serial.partner(), split.partner()) << threads << " threads";
+      split.build(d.state, box, 0.3, &pool);  // rebuilt into the same chunks
+      EXPECT_EQ(serial.partner(), split.partner()) << threads << " threads, second build";
+    }
+  }
+}
+
+// FIRE's sums and mixing over two threads' grain ranges: the one-thread descent to
+// round-off, the same bits on every run, and the kinetic energy the world reports
+// is the sum over its grains.
+TEST(ParallelFire, TwoThreadsDescendAsOneToRoundOff) {
+  auto descend = [](int threads) {
+    World w = kicked_world(threads, 20000, 0.01, 5);
+    FireRelaxation fire(FireParameters{}, w.settings().dt);
+    w.set_dashpot_suspended(true);
+    for (int k = 0; k < 60; ++k) fire.step(w), fire.update(w);
+    return w;
+  };
+  World one = descend(1), two = descend(2), again = descend(2);
+  ASSERT_GT(two.grain_parts(), 1);
+  const State& a = one.state();
+  const State& b = two.state();
+  const double vscale = a.vx.abs().maxCoeff();
+  ASSERT_GT(vscale, 0.0);
+  EXPECT_LT((a.x - b.x).abs().maxCoeff(), 1e-12);
+  EXPECT_LT((a.vx - b.vx).abs().maxCoeff(), 1e-9 * vscale);
+  EXPECT_NEAR(one.kinetic_energy(), two.kinetic_energy(), 1e-9 * one.kinetic_energy());
+  EXPECT_NEAR(FireRelaxation::max_force(one), FireRelaxation::max_force(two), 1e-9 * FireRelaxation::max_force(one));
+  EXPECT_TRUE((b.x == again.state().x).all());
+  EXPECT_TRUE((b.vx == again.state().vx).all());
+  EXPECT_EQ(two.kinetic_energy(), again.kinetic_energy());
+  const double ke = 0.5 * (b.mass.head(b.n_free) * (b.vx.head(b.n_free).square() + b.vy.head(b.n_free).square())).sum();
+  EXPECT_NEAR(two.kinetic_energy(), ke, 1e-12 * ke);
 }
 
 }  // namespace

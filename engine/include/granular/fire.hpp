@@ -109,6 +109,10 @@ class FireRelaxation {
   double since_reset_ = 0;
 };
 
+// The largest squared net force on a free grain (0 with none), over the world's
+// grain ranges: the relaxation's cheap per-step check, and max_force's square.
+double max_force2(const World& w);
+
 // A world for minimising: w's configuration at rest (v = 0) with every free grain
 // at the mean free mass, its time step dt sqrt(m_ij,min' / m_ij,min) (the same
 // fraction of the smallest pair's collision time as w's), and the stability of

@@ -31,7 +31,9 @@ struct ForceWorkspace {
 // Overwrites s.fx, s.fy for every particle (walls too: their force is the wall
 // load). The dashpot sees the velocity (vx, vy), which the integrator chooses
 // (DampingVelocity); wall particles have velocity 0. With a workspace of T > 1
-// threads the pass is split (deterministic for a given T).
+// threads and at least kParallelPairs listed pairs the pass is split (deterministic
+// for a given T).
+constexpr std::size_t kParallelPairs = 8192;
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
                                    const Eigen::ArrayXd& vy, bool want_totals,

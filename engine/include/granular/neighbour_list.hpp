@@ -17,12 +17,16 @@
 #include <vector>
 
 #include "granular/state.hpp"
+#include "granular/thread_pool.hpp"
 
 namespace granular {
 
 class NeighbourList {
  public:
-  void build(const State& s, const Box& box, double skin);
+  // With a pool of T > 1 threads and at least kParallelGrains free grains, the
+  // pairs are found in T ranges of grains at once; the list is the same either way.
+  void build(const State& s, const Box& box, double skin, ThreadPool* pool = nullptr);
+  static constexpr int kParallelGrains = 16384;
   bool needs_rebuild(const State& s, const Box& box) const;
   // The same test from the largest squared displacement since the build, which
   // the integrator measures while it moves the grains (one pass instead of two).
@@ -43,6 +47,7 @@ class NeighbourList {
  private:
   std::vector<int> start_, partner_;
   std::vector<int> cell_start_, cell_items_, cell_of_;
+  std::vector<std::vector<int>> chunks_;  // a parallel build's per-thread lists
   Eigen::ArrayXd x0_, y0_;
   double skin_ = 0.0;
   bool valid_ = false;

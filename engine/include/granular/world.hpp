@@ -10,8 +10,11 @@
 //   observables (kinetic energy, energy ledger, divergence guard)
 #pragma once
 
+#include <array>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "granular/contact_law.hpp"
 #include "granular/forces.hpp"
@@ -136,6 +139,27 @@ class World {
 
   Counters counters() const { return {time_, steps_, ledger_, last_dissipation_}; }
 
+  // The ranges of free grains the step's threads take: settings().threads of them
+  // with at least kParallelGrains free grains, one otherwise. A pass over grains
+  // outside the world (FIRE's sums, the relaxation's force check) splits the same
+  // way, so that the whole step uses the cores. part(k, begin, end) for each range.
+  int grain_parts() const;
+  void for_grain_parts(const std::function<void(int, int, int)>& part) const;
+  // K sums of part(begin, end) (a std::array<double, K>) over the ranges, added in
+  // range order: with one range, part(0, n) itself, the serial sums bit for bit.
+  template <std::size_t K, class Part>
+  std::array<double, K> sums_over_grains(Part&& part) const {
+    if (grain_parts() == 1) return part(0, s_.n_free);
+    std::vector<std::array<double, K>> each(static_cast<std::size_t>(grain_parts()));
+    for_grain_parts([&](int k, int begin, int end) { each[k] = part(begin, end); });
+    std::array<double, K> total = each[0];
+    for (std::size_t k = 1; k < each.size(); ++k)
+      for (std::size_t c = 0; c < K; ++c) total[c] += each[k][c];
+    return total;
+  }
+  // The largest of part(begin, end) over the ranges (exact in any order).
+  double max_over_grains(const std::function<double(int, int)>& part) const;
+
  private:
   void integrate_first_half();
   void update_neighbours();
@@ -184,11 +208,13 @@ class World {
   long long steps_ = 0;
   Eigen::ArrayXd drift2_;     // each grain's squared move since the list's build (scratch)
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
-  // The integration's parts (threads > 1 and at least kParallelGrains free
-  // grains): part(k, begin, end) over equal ranges of [0, n), part_max_[k] its result.
-  static constexpr int kParallelGrains = 16384;
+  // The integration's parts (grain_parts()): part(k, begin, end) over equal
+  // ranges of [0, n), part_max_[k] its result.
+  static constexpr int kParallelGrains = NeighbourList::kParallelGrains;
   template <class Part>
   void for_grain_ranges(int n, Part&& part);
+  double kinetic_sum() const;  // E_k of the free grains (sums_over_grains)
+  ThreadPool* pool() const { return workspace_ ? workspace_->pool.get() : nullptr; }
   std::vector<double> part_max_;
   double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
   bool dashpot_suspended_ = false;  // set_dashpot_suspended
