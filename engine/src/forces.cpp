@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace granular {
 namespace {
@@ -106,13 +107,14 @@ ForceWorkspace::~ForceWorkspace() = default;
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
                                    const Eigen::ArrayXd& vy, bool want_totals, ForceWorkspace* workspace) {
-  s.fx.setZero();
-  s.fy.setZero();
   // Threads only where each has enough pairs to pay for waking the pool and
   // adding its buffer: below that, one thread's sums (the same bits as 1 thread).
   const int threads = workspace && list.pair_count() >= kParallelPairs ? workspace->pool->size() : 1;
-  if (threads == 1)
+  if (threads == 1) {
+    s.fx.setZero();
+    s.fy.setZero();
     return dispatch(s, box, list, law, vx, vy, want_totals, Range{0, s.n_free, s.fx.data(), s.fy.data()});
+  }
 
   // Thread 0 sums into the state, thread k > 0 into buffer k - 1; ranges of free
   // grains hold equal numbers of listed pairs. Buffers are added in thread order.
@@ -129,20 +131,32 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
     bounds[k] = static_cast<int>(std::lower_bound(start.begin(), start.begin() + s.n_free + 1, target) - start.begin());
     bounds[k] = std::clamp(bounds[k], bounds[k - 1], s.n_free);
   }
+  // Every zeroing and addition is split over the threads too (by particle index:
+  // each element gets the same additions in the same order on any thread).
+  auto slice = [&](int k) {
+    const int begin = static_cast<int>(static_cast<long long>(n) * k / threads);
+    return std::pair<int, int>{begin, static_cast<int>(static_cast<long long>(n) * (k + 1) / threads) - begin};
+  };
   w.pool->run([&](int k) {
-    double* fx = s.fx.data();
-    double* fy = s.fy.data();
-    if (k > 0) {
-      w.fx[k - 1].setZero(n);
-      w.fy[k - 1].setZero(n);
-      fx = w.fx[k - 1].data();
-      fy = w.fy[k - 1].data();
-    }
+    const auto [begin, count] = slice(k);
+    s.fx.segment(begin, count).setZero();
+    s.fy.segment(begin, count).setZero();
+    if (k > 0) w.fx[k - 1].setZero(n), w.fy[k - 1].setZero(n);
+  });
+  w.pool->run([&](int k) {
+    double* fx = k > 0 ? w.fx[k - 1].data() : s.fx.data();
+    double* fy = k > 0 ? w.fy[k - 1].data() : s.fy.data();
     w.totals[k] = dispatch(s, box, list, law, vx, vy, want_totals, Range{bounds[k], bounds[k + 1], fx, fy});
+  });
+  w.pool->run([&](int k) {
+    const auto [begin, count] = slice(k);
+    for (int b = 0; b + 1 < threads; ++b) {
+      s.fx.segment(begin, count) += w.fx[b].segment(begin, count);
+      s.fy.segment(begin, count) += w.fy[b].segment(begin, count);
+    }
   });
   ForceTotals t;
   for (int k = 0; k < threads; ++k) {
-    if (k > 0) s.fx += w.fx[k - 1], s.fy += w.fy[k - 1];
     t.potential += w.totals[k].potential;
     t.dissipation += w.totals[k].dissipation;
     t.contacts += w.totals[k].contacts;

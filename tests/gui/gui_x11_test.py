@@ -345,6 +345,7 @@ def case_files(s):
     s.click("record")
     s.wait(lambda st: st["recording"], 5, "recording")
     time.sleep(1.5)
+    s.frames(15)  # every drawn frame is recorded: enough of them however loaded the machine
     s.click("record")
     st = s.wait(lambda st: st["notice"].startswith("recorded "), 60, "the MP4")
     mp4 = st["notice"].split()[1]
