@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
+# ccache (Debian's, installed by .ci/deps) where there is one: CI builds four
+# configurations of a fresh clone, and a rebuild of unchanged sources is a copy.
+find_program(GRANULAR_CCACHE ccache)
+if(GRANULAR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRANULAR_CCACHE})
+endif()
+
 option(GRANULAR_BUILD_TESTS "Build the test suite" ON)
 option(GRANULAR_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(GRANULAR_BUILD_FUZZERS "Build only the engine and its libFuzzer targets (clang; the fuzz preset)" OFF)

@@ -72,7 +72,8 @@ CLI::Option* add_set_option(CLI::App& sub, std::vector<std::string>& sets) {
 CLI::Option* add_threads_option(CLI::App& sub, int& threads) {
   return sub
       .add_option("--threads", threads,
-                  "Threads of the force pass (engine.threads; default 1); more than the cores are capped to them")
+                  "Threads of each step (engine.threads; default 1): the force pass from 8192 listed pairs, the rest from 16384 "
+                  "grains; more than the cores are capped to them")
       ->type_name("T")
       ->check(whole_number_in(1, 256, "threads", "--threads 2"), "T");
 }

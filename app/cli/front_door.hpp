@@ -42,7 +42,7 @@ CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed);
 std::function<std::string(const std::string&)> whole_number_in(long long lo, long long hi, std::string what,
                                                                std::string example);
 
-// --threads T: the force pass's threads (engine.threads), a whole number >= 1;
+// --threads T: the threads of each step (engine.threads), a whole number >= 1;
 // more than the cores are capped with a warning where the scene is built.
 CLI::Option* add_threads_option(CLI::App& sub, int& threads);
 

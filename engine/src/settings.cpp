@@ -321,7 +321,7 @@ std::vector<std::string> Settings::validate() const {
     c.add("protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
   if (engine.threads < 1 || engine.threads > kMaxThreads)
     c.fail("engine.threads", static_cast<long long>(engine.threads), "an integer in [1, " + std::to_string(kMaxThreads) + "]",
-           "the force pass's threads; more than the machine's cores are capped to them");
+           "the threads of each step; more than the machine's cores are capped to them");
   if (output.trajectory_every < 0)
     c.fail("output.trajectory_every", output.trajectory_every, "an integer >= 0",
            "the MD steps between trajectory frames; 0 writes one frame per recorded state");

@@ -8,13 +8,19 @@
 #include <vector>
 
 #include "granular/build_info.hpp"
+#include "granular/vector_path.hpp"
 
 namespace granular::bench {
 
 using granular::cpu_model;
 
+// The model, the threads and the widest vector unit (two machines sold under one
+// model name can differ there: the same "AMD EPYC" with and without AVX-512).
 inline std::string machine() {
-  return cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  const VectorPath widest = best_vector_path();
+  const char* vectors = widest == VectorPath::Avx512 ? "AVX-512" : widest == VectorPath::Avx2 ? "AVX2" : "SSE2";
+  return cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads, widest vectors " +
+         vectors;
 }
 
 inline double median(std::vector<double> v) {

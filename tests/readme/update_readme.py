@@ -38,13 +38,18 @@ def rows(path):
 
 
 def machine():
+    """The model, the cores, the widest vector unit (one model name covers machines
+    with and without AVX-512) and the system."""
     model = "unknown CPU"
+    flags = []
     with open("/proc/cpuinfo") as f:
         for line in f:
-            if line.startswith("model name"):
+            if line.startswith("model name") and model == "unknown CPU":
                 model = line.split(":", 1)[1].strip()
-                break
-    return "%s, %d cores, %s" % (model, os.cpu_count(), platform.platform(terse=True))
+            elif line.startswith("flags") and not flags:
+                flags = line.split(":", 1)[1].split()
+    vectors = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "SSE2"
+    return "%s, %d cores, widest vectors %s, %s" % (model, os.cpu_count(), vectors, platform.platform(terse=True))
 
 
 class Ctx:

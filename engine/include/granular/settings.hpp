@@ -126,7 +126,7 @@ struct OutputSettings {
 
 // How the engine runs, not what it simulates.
 struct EngineSettings {
-  // Threads of the force pass (WorldSettings::threads): results are bit-identical
+  // Threads of each step (WorldSettings::threads): results are bit-identical
   // run to run for a given count, and equal to one thread's to round-off. One by
   // default: the second core then draws (GUI) or writes frames (trajectories).
   // More than the machine's cores are capped to them, with a warning.

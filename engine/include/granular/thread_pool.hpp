@@ -1,5 +1,5 @@
-// A fixed set of worker threads that run the parts of one parallel phase (the
-// force pass) and return when all are done. The caller runs part 0 itself, so a
+// A fixed set of worker threads that run the parts of one parallel phase (a
+// phase of the step) and return when all are done. The caller runs part 0 itself, so a
 // pool of T threads has T - 1 workers. Parts are assigned to threads by index,
 // never by who is free first, so results are the same on every run.
 #pragma once

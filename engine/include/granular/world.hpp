@@ -61,9 +61,11 @@ struct WorldSettings {
   double skin = 0.3;           // Verlet-list skin, in x0
   bool ledger = true;          // energy sums in the force kernel (a few flops a contact)
   int containment_interval = 32;  // steps between wall-containment checks
-  // Threads for the force pass. With 1 the sums run in list order; with T > 1 each
-  // thread sums its share of grains into its own buffer and the buffers are added
-  // in thread order: deterministic for a given T, equal to 1 thread to round-off.
+  // Threads of the step. With 1 the sums run in list order; with T > 1 the force
+  // pass (from kParallelPairs listed pairs) has each thread sum its share of grains
+  // into its own buffer, the buffers added in thread order, and the rest of the
+  // step (from kParallelGrains free grains) splits into T ranges of grains:
+  // deterministic for a given T, equal to 1 thread to round-off.
   int threads = 1;
 };
 
