@@ -12,8 +12,10 @@ endif()
 # ccache (Debian's, installed by .ci/deps) where there is one: CI builds four
 # configurations of a fresh clone, and a rebuild of unchanged sources is a copy.
 find_program(GRANULAR_CCACHE ccache)
+# Paths relative to the source tree, so that a clone elsewhere hits the same cache.
 if(GRANULAR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRANULAR_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=true
+      ${GRANULAR_CCACHE})
 endif()
 
 option(GRANULAR_BUILD_TESTS "Build the test suite" ON)

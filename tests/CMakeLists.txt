@@ -3,6 +3,15 @@ include(GoogleTest)
 
 # Unit and physics tests of the engine: one executable, every tests/engine/*.cpp.
 file(GLOB GRANULAR_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+# The ThreadSanitizer preset runs only the tests of threads (its filter): it
+# compiles only the files that hold them.
+option(GRANULAR_THREAD_TESTS_ONLY "Engine tests: only the files of the threaded tests (the tsan preset)" OFF)
+if(GRANULAR_THREAD_TESTS_ONLY)
+  list(TRANSFORM GRANULAR_ENGINE_TESTS REPLACE ".*/" "")
+  list(FILTER GRANULAR_ENGINE_TESTS INCLUDE REGEX
+       "^test_(ensemble|parallel_forces|rest|simulation_thread|trajectory_writer)\\.cpp$")
+  list(TRANSFORM GRANULAR_ENGINE_TESTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/engine/)
+endif()
 add_executable(granular_engine_tests ${GRANULAR_ENGINE_TESTS})
 target_link_libraries(granular_engine_tests PRIVATE granular_engine GTest::gtest_main)
 target_compile_definitions(granular_engine_tests PRIVATE

@@ -111,8 +111,10 @@ std::string load_average() {
   return one.empty() ? "?" : one;
 }
 
-double engine_seconds(const Scene& sc, long long steps) {
-  World w(sc.state, sc.box, sc.world);
+double engine_seconds(const Scene& sc, long long steps, int threads = 1) {
+  WorldSettings ws = sc.world;
+  ws.threads = threads;
+  World w(sc.state, sc.box, ws);
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 0; k < steps; ++k) w.step();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -174,15 +176,17 @@ int main(int argc, char** argv) {
   }
   const std::string machine = bench::machine();
   std::printf("machine: %s (load average %s at the start)\n", machine.c_str(), load_average().c_str());
-  std::printf("scene: periodic box at nu = %.3g, %lld steps, median of %d, pair_style %s, engine on 1 thread\n\n",
-              o.nu, o.steps, o.repeats, o.pair.c_str());
+  std::printf("scene: periodic box at nu = %.3g, %lld steps, median of %d, pair_style %s, engine on 1 thread and on "
+              "%d (against lmp -np %d)\n\n",
+              o.nu, o.steps, o.repeats, o.pair.c_str(), o.np, o.np);
   std::printf("%9s %9s | %12s %12s %12s | %9s %9s\n", "particles", "contacts", "engine", "lmp", "lmp -np", "eng/lmp",
               "eng/lmpNP");
   std::printf("%9s %9s | %12s %12s %12s | %9s %9s\n", "", "", "p-steps/s", "p-steps/s", "p-steps/s", "", "");
   std::fprintf(out,
                "particles,contacts,nu,steps,repeats,pair_style,engine_seconds,engine_particle_steps_per_second,"
                "lammps_seconds,lammps_particle_steps_per_second,lammps_np,lammps_np_seconds,"
-               "lammps_np_particle_steps_per_second,ratio_engine_to_lammps,ratio_engine_to_lammps_np,machine\n");
+               "lammps_np_particle_steps_per_second,ratio_engine_to_lammps,ratio_engine_to_lammps_np,engine_np_seconds,"
+               "engine_np_particle_steps_per_second,ratio_engine_np_to_lammps_np,machine\n");
   int status = 0;
   for (int n : o.sizes) {
     const Scene sc = make_scene(n, o.nu);
@@ -201,11 +205,12 @@ int main(int argc, char** argv) {
     write_lammps_export(dir.string(), export_lammps(sc.settings, sc.state, sc.box, sc.world, lo));
     // Interleaved, so that a load that comes and goes on a shared machine hits
     // every column alike.
-    std::vector<double> eng, l1, lnp;
+    std::vector<double> eng, l1, lnp, eng_np;
     for (int r = 0; r < o.repeats; ++r) {
       eng.push_back(engine_seconds(sc, o.steps));
       l1.push_back(lammps_seconds(o, dir, 1));
       if (o.np > 1) lnp.push_back(lammps_seconds(o, dir, o.np));
+      if (o.np > 1) eng_np.push_back(engine_seconds(sc, o.steps, o.np));  // as many threads as LAMMPS's ranks
       std::fprintf(stderr, "bench_lammps: N = %d, repeat %d: engine %.3f s, lmp %.3f s, lmp -np %d %.3f s (load %s)\n",
                    n, r + 1, eng.back(), l1.back(), o.np, o.np > 1 ? lnp.back() : 0.0, load_average().c_str());
     }
@@ -214,11 +219,13 @@ int main(int argc, char** argv) {
     if (t1 <= 0 || (o.np > 1 && tn <= 0)) status = 3;
     const double re = work_units / te, r1 = t1 > 0 ? work_units / t1 : 0, rn = tn > 0 ? work_units / tn : 0;
     const double q1 = r1 > 0 ? re / r1 : 0, qn = rn > 0 ? re / rn : 0;
+    const double te_np = o.np > 1 ? bench::median(eng_np) : -1;
+    const double re_np = te_np > 0 ? work_units / te_np : 0, q_np = rn > 0 ? re_np / rn : 0;
     std::printf("%9d %9lld | %12.3g %12.3g %12.3g | %9.2f %9.2f\n", atoms, sc.contacts, re, r1, rn, q1, qn);
     std::fflush(stdout);
-    std::fprintf(out, "%d,%lld,%.6g,%lld,%d,%s,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.4g,%.4g,\"%s\"\n", atoms,
-                 sc.contacts, sc.nu, o.steps, o.repeats, o.pair.c_str(), te, re, t1, r1, o.np, tn, rn, q1, qn,
-                 machine.c_str());
+    std::fprintf(out, "%d,%lld,%.6g,%lld,%d,%s,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.4g,%.4g,%.6g,%.6g,%.4g,\"%s\"\n",
+                 atoms, sc.contacts, sc.nu, o.steps, o.repeats, o.pair.c_str(), te, re, t1, r1, o.np, tn, rn, q1, qn,
+                 te_np, re_np, q_np, machine.c_str());
     std::fflush(out);
   }
   std::fclose(out);

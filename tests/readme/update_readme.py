@@ -174,13 +174,13 @@ def block_throughput(c):
         one, two = by[n].get(1), by[n].get(2)
         lines.append("| %d | %.3g | %s | %.1f |" % (n, one, "%.3g" % two if two else "", 1e9 / one))
     lines += ["", "Against LAMMPS on the same scene, both timed in one run (`bench_lammps`), particle-steps per second:",
-              "", "| N | granular, 1 thread | LAMMPS serial | ratio | LAMMPS, %s ranks | granular / that |" %
-              (l[0]["lammps_np"] if l else "2"), "|---|---|---|---|---|---|"]
+              "", "| N | granular, 1 thread | LAMMPS serial | ratio | granular, {0} threads | LAMMPS, {0} ranks | ratio |"
+              .format(l[0]["lammps_np"] if l else "2"), "|---|---|---|---|---|---|---|"]
     for r in l:
-        lines.append("| %s | %.3g | %.3g | %.2fx | %.3g | %.2fx |" % (
+        lines.append("| %s | %.3g | %.3g | %.2fx | %.3g | %.3g | %.2fx |" % (
             r["particles"], float(r["engine_particle_steps_per_second"]), float(r["lammps_particle_steps_per_second"]),
-            float(r["ratio_engine_to_lammps"]), float(r["lammps_np_particle_steps_per_second"]),
-            float(r["ratio_engine_to_lammps_np"])))
+            float(r["ratio_engine_to_lammps"]), float(r["engine_np_particle_steps_per_second"]),
+            float(r["lammps_np_particle_steps_per_second"]), float(r["ratio_engine_np_to_lammps_np"])))
     lines.append("")
     lines.append("(%s)" % machine())
     return "\n".join(lines) + "\n"
