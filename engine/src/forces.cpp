@@ -131,30 +131,44 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
     bounds[k] = static_cast<int>(std::lower_bound(start.begin(), start.begin() + s.n_free + 1, target) - start.begin());
     bounds[k] = std::clamp(bounds[k], bounds[k - 1], s.n_free);
   }
-  // Every zeroing and addition is split over the threads too (by particle index:
-  // each element gets the same additions in the same order on any thread).
+  // From kParallelGrains particles on, the zeroing and the buffers' addition are
+  // split over the threads too (by particle index: each element gets the same
+  // additions in the same order on any thread); below, two more wake-ups of the
+  // pool would cost more than the passes.
+  const bool split_all = n >= NeighbourList::kParallelGrains;
   auto slice = [&](int k) {
     const int begin = static_cast<int>(static_cast<long long>(n) * k / threads);
     return std::pair<int, int>{begin, static_cast<int>(static_cast<long long>(n) * (k + 1) / threads) - begin};
   };
+  if (split_all) {
+    w.pool->run([&](int k) {
+      const auto [begin, count] = slice(k);
+      s.fx.segment(begin, count).setZero();
+      s.fy.segment(begin, count).setZero();
+      if (k > 0) w.fx[k - 1].setZero(n), w.fy[k - 1].setZero(n);
+    });
+  } else {
+    s.fx.setZero();
+    s.fy.setZero();
+  }
   w.pool->run([&](int k) {
-    const auto [begin, count] = slice(k);
-    s.fx.segment(begin, count).setZero();
-    s.fy.segment(begin, count).setZero();
-    if (k > 0) w.fx[k - 1].setZero(n), w.fy[k - 1].setZero(n);
-  });
-  w.pool->run([&](int k) {
+    if (!split_all && k > 0) w.fx[k - 1].setZero(n), w.fy[k - 1].setZero(n);
     double* fx = k > 0 ? w.fx[k - 1].data() : s.fx.data();
     double* fy = k > 0 ? w.fy[k - 1].data() : s.fy.data();
     w.totals[k] = dispatch(s, box, list, law, vx, vy, want_totals, Range{bounds[k], bounds[k + 1], fx, fy});
   });
-  w.pool->run([&](int k) {
+  auto add_buffers = [&](int k) {
     const auto [begin, count] = slice(k);
     for (int b = 0; b + 1 < threads; ++b) {
       s.fx.segment(begin, count) += w.fx[b].segment(begin, count);
       s.fy.segment(begin, count) += w.fy[b].segment(begin, count);
     }
-  });
+  };
+  if (split_all) {
+    w.pool->run(add_buffers);
+  } else {
+    for (int k = 0; k < threads; ++k) add_buffers(k);
+  }
   ForceTotals t;
   for (int k = 0; k < threads; ++k) {
     t.potential += w.totals[k].potential;
