@@ -119,6 +119,11 @@ void GuiApp::frame() {
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  // A window destroyed from outside after the loop's size check reads back a
+  // size GLFW took from a failed XGetWindowAttributes (the X error handler has
+  // marked it lost by then), which can be negative: ImGui would abort on it. No
+  // frame; the loop sees the loss and ends cleanly.
+  if (window_lost() || !(ImGui::GetIO().DisplaySize.x >= 0.0f && ImGui::GetIO().DisplaySize.y >= 0.0f)) return;
   ImGui::NewFrame();
   const ImGuiIO& io = ImGui::GetIO();
   float scale_x = 1, scale_y = 1;
