@@ -56,11 +56,8 @@ void FireRelaxation::update(World& w) {
   if (g == 0.0) return;  // no force anywhere (no contacts): nothing to relax, keep the MD
   if (power > 0.0) {
     // F2
-    const double u = std::sqrt(w.sums_over_grains<1>([&](int begin, int end) {
-      const int c = end - begin;
-      return std::array<double, 1>{
-          (s.mass.segment(begin, c) * (s.vx.segment(begin, c).square() + s.vy.segment(begin, c).square())).sum()};
-    })[0]);
+    // |u|^2 = 2 E_k, which the step has just summed (doubling a halved sum is exact).
+    const double u = std::sqrt(2.0 * w.kinetic_energy());
     w.blend_velocities(1.0 - alpha_, alpha_ * u / g);
     // F3
     if (++positive_steps_ > p_.n_min) {

@@ -217,21 +217,15 @@ void World::integrate_first_half() {
                 box_.width, box_.height, dt, h, begin, end);
   };
   double drift2 = 0.0;
-  for_grain_ranges(n, [&](int k, int begin, int end) { part_max_[k] = run(begin, end); });
+  for_grain_ranges([&](int k, int begin, int end) { part_max_[k] = run(begin, end); });
   for (double d : part_max_) drift2 = std::max(drift2, d);
   max_drift2_ = tracked ? drift2 : INFINITY;
 }
 
 template <class Part>
-void World::for_grain_ranges(int n, Part&& part) {
-  const int parts = grain_parts();
-  part_max_.assign(static_cast<std::size_t>(parts), 0.0);
-  if (parts == 1) return part(0, 0, n);
-  pool()->run([&](int k) {
-    const int begin = static_cast<int>(static_cast<long long>(n) * k / parts);
-    const int end = static_cast<int>(static_cast<long long>(n) * (k + 1) / parts);
-    part(k, begin, end);
-  });
+void World::for_grain_ranges(Part&& part) {
+  part_max_.assign(static_cast<std::size_t>(grain_parts()), 0.0);
+  for_grain_parts(part);
 }
 
 // Threads only where a part is long enough to pay for waking the pool.
@@ -341,7 +335,7 @@ void World::integrate_second_half() {
   const double* fx = s_.fx.data();
   const double* fy = s_.fy.data();
   const double* inv_m = s_.inv_mass.data();
-  for_grain_ranges(n, [&](int, int begin, int end) {
+  for_grain_ranges([&](int, int begin, int end) {
     for (int i = begin; i < end; ++i) {
       vx[i] += h * fx[i] * inv_m[i];
       vy[i] += h * fy[i] * inv_m[i];
@@ -536,9 +530,8 @@ void World::diverged(const std::string& what, int grain) const {
 }
 
 void World::blend_velocities(double a, double b) {
-  const int n = s_.n_free;
   const double before = kinetic_;
-  for_grain_ranges(n, [&](int, int begin, int end) {
+  for_grain_ranges([&](int, int begin, int end) {
     const int c = end - begin;
     s_.vx.segment(begin, c) = a * s_.vx.segment(begin, c) + b * s_.fx.segment(begin, c) * s_.inv_mass.segment(begin, c);
     s_.vy.segment(begin, c) = a * s_.vy.segment(begin, c) + b * s_.fy.segment(begin, c) * s_.inv_mass.segment(begin, c);

@@ -210,11 +210,10 @@ class World {
   long long steps_ = 0;
   Eigen::ArrayXd drift2_;     // each grain's squared move since the list's build (scratch)
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
-  // The integration's parts (grain_parts()): part(k, begin, end) over equal
-  // ranges of [0, n), part_max_[k] its result.
+  // The integration's parts (for_grain_parts), with part_max_[k] for part k's result.
   static constexpr int kParallelGrains = NeighbourList::kParallelGrains;
   template <class Part>
-  void for_grain_ranges(int n, Part&& part);
+  void for_grain_ranges(Part&& part);
   double kinetic_sum() const;  // E_k of the free grains (sums_over_grains)
   ThreadPool* pool() const { return workspace_ ? workspace_->pool.get() : nullptr; }
   std::vector<double> part_max_;
