@@ -132,6 +132,17 @@ class Session:
         time.sleep(ms / 1000.0)
         self.xdo("keyup", key)
 
+    def type_text(self, name, text, delay=20):
+        """Click a text field, select what it holds, type over it: as a person does,
+        waiting for the box to take keys and for Ctrl to be released before typing
+        (a character arriving while Ctrl still reads as held is dropped by ImGui)."""
+        self.click(name)
+        self.wait(lambda st: st.get("text_input"), 5, "the text box " + name)
+        self.xdo("key", "ctrl+a")
+        self.frames(2)
+        self.xdo("type", "--delay", str(delay), "--", text)
+        self.frames(2)
+
     def type_value(self, name, text):
         """Ctrl+click a slider, type a value, Enter: as a user types a number."""
         self.click(name, ctrl=True)
@@ -314,10 +325,7 @@ def case_scene_switch_fits_view(s):
         s.frames(1)
     s.wait(lambda st: st["zoom"] > 2.0, 5, "zoomed in")
     s.click("scene_header")
-    s.click("file")
-    s.xdo("key", "ctrl+a")
-    s.xdo("type", "--delay", "20", "seed-gamma2")
-    s.frames(2)
+    s.type_text("file", "seed-gamma2")
     s.click("load")
     st = s.wait(lambda st: st["scene"] == "seed-gamma2", 10, "the new scene")
     check(st["zoom"] == 1.0 and st["pan"] == [0.0, 0.0], "view not fitted: zoom %g pan %s" % (st["zoom"], st["pan"]))
@@ -328,10 +336,7 @@ def case_scene_switch_fits_view(s):
     grey = grain_pixels(img, d)
     check(grey > 500, "the canvas is blank after switching (%d grain pixels)" % grey)
     # A missing file says so.
-    s.click("file")
-    s.xdo("key", "ctrl+a")
-    s.xdo("type", "--delay", "20", "no/such/scene.toml")
-    s.frames(2)
+    s.type_text("file", "no/such/scene.toml")
     s.click("load")
     s.wait(lambda st: "no such file" in st["load_error"], 5, "'no such file'")
 
@@ -565,10 +570,7 @@ def case_ensemble_folder(s):
     s.click("ensemble_header")
 
     def open_folder(path):
-        s.click("ensemble_folder")
-        s.xdo("key", "ctrl+a")
-        s.xdo("type", "--delay", "15", "--", path)
-        s.frames(2)
+        s.type_text("ensemble_folder", path, delay=15)
         s.click("ensemble_open")
         return s.frames(3) or s.state()
 
