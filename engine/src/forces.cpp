@@ -4,6 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include "force_kernels.hpp"
+#include "granular/vector_path.hpp"
+
 namespace granular {
 namespace {
 
@@ -15,17 +18,12 @@ namespace {
 // caller), so that threads can each take a range into a buffer of their own.
 template <bool PeriodicY, bool Damped, bool Clamp, bool Totals>
 ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
-                   const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, int i_begin, int i_end, double* fx,
+                   const Eigen::ArrayXd& vx_a, const Eigen::ArrayXd& vy_a, int i_begin, int i_end, double* fx,
                    double* fy) {
   ForceTotals t;
-  const double W = box.width, H = box.height;
   const double k = law.k_n, g = law.gamma_n;
-  const int* start = list.start().data();
-  const int* partner = list.partner().data();
-  const double* x = s.x.data();
-  const double* y = s.y.data();
-  const double* rad = s.radius.data();
-  const double* mass = s.mass.data();
+  const detail::KernelArrays arrays(s, list, vx_a, vy_a);
+  const auto [start, partner, x, y, rad, mass, vx, vy] = arrays;
 
   for (int i = i_begin; i < i_end; ++i) {
     const double xi = x[i], yi = y[i], ri = rad[i], mi = mass[i];
@@ -33,11 +31,7 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
     double fxi = 0.0, fyi = 0.0;
     for (int m = start[i]; m < start[i + 1]; ++m) {
       const int j = partner[m];
-      const double dx = minimum_image(xi - x[j], W);
-      double dy = yi - y[j];
-      if constexpr (PeriodicY) dy = minimum_image(dy, H);
-      const double reach = ri + rad[j];
-      const double r2 = dx * dx + dy * dy;
+      const auto [dx, dy, reach, r2] = detail::separation<PeriodicY>(arrays, box, xi, yi, ri, j);
       if (r2 >= reach * reach) continue;
       const double r = std::sqrt(r2);
       const double overlap = reach - r;  // delta > 0: touching (physics.md fixes seed 1.1's sign)
@@ -93,8 +87,15 @@ ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, c
   return dispatch_totals<PeriodicY, true, false>(s, b, l, law, vx, vy, totals, r);
 }
 
+// The vector paths take a grain's partners four at a time (forces_four_lanes.cpp);
+// the baseline path runs the scalar kernel above. Both give the same bits.
 ForceTotals dispatch(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
                      const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
+  if (active_vector_path() != VectorPath::Baseline) {
+    const bool damped = law.gamma_n != 0.0;
+    if (const auto four = detail::four_lane_kernel(box.periodic_y, damped, damped && law.non_attractive, totals))
+      return four(s, box, list, law, vx, vy, r.begin, r.end, r.fx, r.fy);
+  }
   return box.periodic_y ? dispatch_law<true>(s, box, list, law, vx, vy, totals, r)
                         : dispatch_law<false>(s, box, list, law, vx, vy, totals, r);
 }

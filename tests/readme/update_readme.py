@@ -397,6 +397,15 @@ def block_ensemble_speed(c):
         "\n\n`tests/bench/bench_ensemble.py` (%s; the runs with one and two jobs interleaved).\n" % machine())
 
 
+def block_force_paths(c):
+    path = os.path.join(c.out, "force_paths.csv")
+    text = sh([os.path.join(c.bench, "bench_force_paths"), "--csv", path])
+    table = [line for line in text.splitlines() if line.startswith("|")]
+    return "\n".join(table) + ("\n\nMedians over 41 blocks of steps, the paths taking turns block by block from "
+                               "the same state, every path's grains bit-identical to the baseline's at the end; "
+                               "ratios are medians of the per-block ratios; `bench_force_paths` (%s).\n" % machine())
+
+
 def block_vector_paths(c):
     path = os.path.join(c.out, "vector_paths.csv")
     text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_vector_paths.py"), c.build, path, "3"])
@@ -409,7 +418,7 @@ BLOCKS = {
     "ensemble_speed": block_ensemble_speed,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
-    "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "soak": block_soak,
+    "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}

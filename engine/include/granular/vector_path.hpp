@@ -6,12 +6,16 @@
 // time from what the processor reports. It is loads, stores, + - * and selects
 // per grain and one max, which round the same at any width, so every path gives
 // the same bits (tests/engine/test_vector_path.cpp runs each path and compares).
-//   The force pass stays scalar on every path: a full neighbour list in blocks of
-//   eight grains with gathers, bit-identical to the half list, measured slower on
-//   this project's AMD EPYC (9.3 ns per grain-step with AVX-512 and 11.1 with
-//   AVX2, against 6.7 for the scalar half list, on `granular bench teaching`):
-//   it computes every pair twice, and gathers and 512-bit square roots are slow
-//   there.
+//   The force pass on the AVX2 and AVX-512 paths (forces_four_lanes.cpp) finds a
+// block of grains' touching pairs, computes their forces four at a time, and adds
+// them in list order; its lanes do the scalar kernel's operations, so its forces
+// and sums are the baseline's bits. The AVX-512 path runs the same four lanes:
+// the one AVX-512 machine this project measured on (an AMD EPYC) was slow at
+// 512-bit square roots and gathers (a full neighbour list in blocks of eight
+// grains with gathers was 1.4x slower there than the scalar half list), and the
+// AVX2-only machine this kernel was written on cannot time an eight-lane one.
+// Partners' values are loaded one by one into the lanes: vgatherdpd was slower.
+// `bench_force_paths` times the paths interleaved in one process.
 //
 // GRANULAR_VECTOR_PATH=baseline|avx2|avx512 forces one (tests and benchmarks use
 // set_vector_path). A path the processor lacks, or an unknown name, falls back to

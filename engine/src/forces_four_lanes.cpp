@@ -1,0 +1,187 @@
+// The force kernel for the AVX2 and AVX-512 vector paths (vector_path.hpp): the
+// touching pairs of a block of grains, their forces four at a time.
+//
+// Design note. In three stages per block of grains (up to 256 touching pairs):
+//   1. scalar: each listed pair's distance test, the scalar kernel's, writing
+//      the pair to the block and advancing by whether it touches (no branch);
+//   2. four lanes: every touching pair's force, dashpot power and energy, each
+//      lane doing the scalar kernel's operations in its order (the build has
+//      -ffp-contract=off), so every value is the same double;
+//   3. scalar, in list order: the sums onto each grain, its partner and the
+//      totals, made in the order the scalar kernel makes them.
+// So the forces and totals are the baseline's bits (tests/engine/test_vector_path.cpp).
+// What it buys: in the scalar kernel a grain's 0 to 7 partners and the touching
+// test are branches taken in no pattern, and every mispredicted one discards the
+// square roots and divisions in flight; here stage 2 has no branch at all, and
+// the three stages are streams the processor overlaps.
+#include "force_kernels.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#if GRANULAR_X86_VECTOR_PATHS
+#include <immintrin.h>
+#endif
+
+namespace granular::detail {
+
+#if GRANULAR_X86_VECTOR_PATHS
+namespace {
+
+#define GRANULAR_AVX2 [[gnu::target("avx2")]]
+
+// minimum_image (neighbour_list.hpp) in four lanes: the same two comparisons and
+// the same one addition or subtraction; a NaN passes through as it does there.
+GRANULAR_AVX2 inline __m256d minimum_image4(__m256d d, __m256d L, __m256d half, __m256d neg_half) {
+  const __m256d above = _mm256_cmp_pd(d, half, _CMP_GT_OQ);
+  const __m256d below = _mm256_cmp_pd(d, neg_half, _CMP_LT_OQ);
+  d = _mm256_blendv_pd(d, _mm256_sub_pd(d, L), above);
+  return _mm256_blendv_pd(d, _mm256_add_pd(d, L), below);
+}
+
+// Four partners' values: scalar loads put into one vector, which is faster than
+// vgatherdpd on the AMD EPYC (Zen 3) this was measured on.
+GRANULAR_AVX2 inline __m256d load4(const double* a, int j0, int j1, int j2, int j3) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadh_pd(_mm_load_sd(a + j0), a + j1)),
+                              _mm_loadh_pd(_mm_load_sd(a + j2), a + j3), 1);
+}
+
+// The contacts of a block of grains, in list order: owner, partner, and what the
+// four-lane stage computes for them.
+struct Block {
+  static constexpr int kContacts = 256;
+  std::vector<int> i, j;
+  std::vector<double> fx, fy, pe, de;
+  void reserve(int n) {
+    const std::size_t size = static_cast<std::size_t>(n) + 4;  // + the last vector's dead lanes
+    if (i.size() >= size) return;
+    i.resize(size), j.resize(size), fx.resize(size), fy.resize(size), pe.resize(size), de.resize(size);
+  }
+};
+
+template <bool PeriodicY, bool Damped, bool Clamp, bool Totals>
+GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
+                                  const Eigen::ArrayXd& vx_a, const Eigen::ArrayXd& vy_a, int i_begin, int i_end,
+                                  double* fx, double* fy) {
+  ForceTotals t;
+  const KernelArrays arrays(s, list, vx_a, vy_a);
+  const auto [start, partner, x, y, rad, mass, vx, vy] = arrays;
+  const double W = box.width, H = box.height;
+  const __m256d vW = _mm256_set1_pd(W), half_w = _mm256_set1_pd(0.5 * W), neg_half_w = _mm256_set1_pd(-0.5 * W);
+  const __m256d vH = _mm256_set1_pd(H), half_h = _mm256_set1_pd(0.5 * H), neg_half_h = _mm256_set1_pd(-0.5 * H);
+  const __m256d k = _mm256_set1_pd(law.k_n), g = _mm256_set1_pd(law.gamma_n);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+
+  int most = 0;  // a block holds at least one grain's partners
+  for (int i = i_begin; i < i_end; ++i) most = std::max(most, start[i + 1] - start[i]);
+  const int capacity = std::max(Block::kContacts, most);
+  thread_local Block c;  // each thread of a split force pass has its own
+  c.reserve(capacity);
+
+  int owner = -1;  // the grain whose sum fxi, fyi holds: added to it when its contacts end
+  double fxi = 0.0, fyi = 0.0;
+  int i = i_begin;
+  while (i < i_end) {
+    // Stage 1, scalar: the touching pairs of as many grains as fit, by the scalar
+    // kernel's test (not r2 >= reach^2, so that a NaN is kept as it is there).
+    int n = 0;
+    for (; i < i_end && n + (start[i + 1] - start[i]) <= capacity; ++i) {
+      const double xi = x[i], yi = y[i], ri = rad[i];
+      for (int m = start[i]; m < start[i + 1]; ++m) {
+        const int j = partner[m];
+        const auto [dx, dy, reach, r2] = separation<PeriodicY>(arrays, box, xi, yi, ri, j);
+        c.i[n] = i;
+        c.j[n] = j;
+        n += !(r2 >= reach * reach);
+      }
+    }
+    // The last vector's dead lanes: a real pair's indices, results never read.
+    for (int l = n; l < n + 4; ++l) c.i[l] = c.j[l] = i_begin;
+    // Stage 2, four contacts at a time: the scalar kernel's operations, lane by lane.
+    for (int b = 0; b < n; b += 4) {
+      const int* ci = c.i.data() + b;
+      const int* cj = c.j.data() + b;
+      const __m256d xi = load4(x, ci[0], ci[1], ci[2], ci[3]), xj = load4(x, cj[0], cj[1], cj[2], cj[3]);
+      const __m256d yi = load4(y, ci[0], ci[1], ci[2], ci[3]), yj = load4(y, cj[0], cj[1], cj[2], cj[3]);
+      const __m256d ri = load4(rad, ci[0], ci[1], ci[2], ci[3]), rj = load4(rad, cj[0], cj[1], cj[2], cj[3]);
+      const __m256d dx = minimum_image4(_mm256_sub_pd(xi, xj), vW, half_w, neg_half_w);
+      __m256d dy = _mm256_sub_pd(yi, yj);
+      if constexpr (PeriodicY) dy = minimum_image4(dy, vH, half_h, neg_half_h);
+      const __m256d reach = _mm256_add_pd(ri, rj);
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const __m256d r = _mm256_sqrt_pd(r2);
+      const __m256d overlap = _mm256_sub_pd(reach, r);
+      const __m256d apart = _mm256_cmp_pd(r, zero, _CMP_GT_OQ);  // r > 0: n has a direction
+      const __m256d inv_r = _mm256_and_pd(apart, _mm256_div_pd(one, r));
+      const __m256d nx = _mm256_and_pd(apart, _mm256_mul_pd(dx, inv_r));
+      const __m256d ny = _mm256_blendv_pd(one, _mm256_mul_pd(dy, inv_r), apart);
+      __m256d v_n = zero;
+      __m256d f = _mm256_mul_pd(k, overlap);
+      if constexpr (Damped) {
+        const __m256d vxi = load4(vx, ci[0], ci[1], ci[2], ci[3]), vxj = load4(vx, cj[0], cj[1], cj[2], cj[3]);
+        const __m256d vyi = load4(vy, ci[0], ci[1], ci[2], ci[3]), vyj = load4(vy, cj[0], cj[1], cj[2], cj[3]);
+        const __m256d mi = load4(mass, ci[0], ci[1], ci[2], ci[3]), mj = load4(mass, cj[0], cj[1], cj[2], cj[3]);
+        v_n = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(vxi, vxj), nx), _mm256_mul_pd(_mm256_sub_pd(vyi, vyj), ny));
+        const __m256d m_ij = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));  // reduced_mass
+        f = _mm256_sub_pd(f, _mm256_mul_pd(_mm256_mul_pd(g, m_ij), v_n));
+      }
+      if constexpr (Clamp) f = _mm256_blendv_pd(f, zero, _mm256_cmp_pd(f, zero, _CMP_LT_OQ));
+      _mm256_storeu_pd(c.fx.data() + b, _mm256_mul_pd(f, nx));
+      _mm256_storeu_pd(c.fy.data() + b, _mm256_mul_pd(f, ny));
+      if constexpr (Totals) {
+        const __m256d spring = _mm256_mul_pd(k, overlap);
+        _mm256_storeu_pd(c.pe.data() + b, _mm256_mul_pd(_mm256_mul_pd(half, spring), overlap));
+        _mm256_storeu_pd(c.de.data() + b, _mm256_mul_pd(_mm256_sub_pd(f, spring), v_n));
+      }
+    }
+    // Stage 3, scalar, in list order: the sums the scalar kernel makes, in its
+    // order (Newton's third law, seed 1.8-1.9). A grain's own sum is added once
+    // its contacts end; a grain with none adds +0.0 there, which changes nothing.
+    for (int q = 0; q < n; ++q) {
+      if (c.i[q] != owner) {
+        if (owner >= 0) fx[owner] += fxi, fy[owner] += fyi;
+        owner = c.i[q];
+        fxi = fyi = 0.0;
+      }
+      const double fxp = c.fx[q], fyp = c.fy[q];
+      fxi += fxp;
+      fyi += fyp;
+      fx[c.j[q]] -= fxp;
+      fy[c.j[q]] -= fyp;
+      if constexpr (Totals) {
+        t.potential += c.pe[q];
+        t.dissipation -= c.de[q];
+      }
+    }
+    if constexpr (Totals) t.contacts += n;
+  }
+  if (owner >= 0) fx[owner] += fxi, fy[owner] += fyi;
+  return t;
+}
+
+#undef GRANULAR_AVX2
+
+template <bool PeriodicY, bool Damped, bool Clamp>
+ForceKernel pick(bool totals) {
+  return totals ? &kernel4<PeriodicY, Damped, Clamp, true> : &kernel4<PeriodicY, Damped, Clamp, false>;
+}
+
+template <bool PeriodicY>
+ForceKernel pick(bool damped, bool clamp, bool totals) {
+  if (!damped) return pick<PeriodicY, false, false>(totals);
+  return clamp ? pick<PeriodicY, true, true>(totals) : pick<PeriodicY, true, false>(totals);
+}
+
+}  // namespace
+
+ForceKernel four_lane_kernel(bool periodic_y, bool damped, bool clamp, bool totals) {
+  return periodic_y ? pick<true>(damped, clamp, totals) : pick<false>(damped, clamp, totals);
+}
+
+#else
+
+ForceKernel four_lane_kernel(bool, bool, bool, bool) { return nullptr; }
+
+#endif
+
+}  // namespace granular::detail
