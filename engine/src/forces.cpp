@@ -90,8 +90,9 @@ ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, c
 // The vector paths take a grain's partners four at a time (forces_four_lanes.cpp);
 // the baseline path runs the scalar kernel above. Both give the same bits.
 ForceTotals dispatch(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
-                     const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
-  if (active_vector_path() != VectorPath::Baseline) {
+                     const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r,
+                     ForceKernelKind kernel) {
+  if (kernel == ForceKernelKind::FourLane && active_vector_path() != VectorPath::Baseline) {
     const bool damped = law.gamma_n != 0.0;
     if (const auto four = detail::four_lane_kernel(box.periodic_y, damped, damped && law.non_attractive, totals))
       return four(s, box, list, law, vx, vy, r.begin, r.end, r.fx, r.fy);
@@ -107,14 +108,15 @@ ForceWorkspace::~ForceWorkspace() = default;
 
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
-                                   const Eigen::ArrayXd& vy, bool want_totals, ForceWorkspace* workspace) {
+                                   const Eigen::ArrayXd& vy, bool want_totals, ForceWorkspace* workspace,
+                                   ForceKernelKind kernel) {
   // Threads only where each has enough pairs to pay for waking the pool and
   // adding its buffer: below that, one thread's sums (the same bits as 1 thread).
   const int threads = workspace && list.pair_count() >= kParallelPairs ? workspace->pool->size() : 1;
   if (threads == 1) {
     s.fx.setZero();
     s.fy.setZero();
-    return dispatch(s, box, list, law, vx, vy, want_totals, Range{0, s.n_free, s.fx.data(), s.fy.data()});
+    return dispatch(s, box, list, law, vx, vy, want_totals, Range{0, s.n_free, s.fx.data(), s.fy.data()}, kernel);
   }
 
   // Thread 0 sums into the state, thread k > 0 into buffer k - 1; ranges of free
@@ -156,7 +158,7 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
     if (!split_all && k > 0) w.fx[k - 1].setZero(n), w.fy[k - 1].setZero(n);
     double* fx = k > 0 ? w.fx[k - 1].data() : s.fx.data();
     double* fy = k > 0 ? w.fy[k - 1].data() : s.fy.data();
-    w.totals[k] = dispatch(s, box, list, law, vx, vy, want_totals, Range{bounds[k], bounds[k + 1], fx, fy});
+    w.totals[k] = dispatch(s, box, list, law, vx, vy, want_totals, Range{bounds[k], bounds[k + 1], fx, fy}, kernel);
   });
   auto add_buffers = [&](int k) {
     const auto [begin, count] = slice(k);

@@ -265,10 +265,13 @@ void World::compute_forces() {
   PhaseTimer timer(profile_.forces);
   ContactLaw law = settings_.law;
   if (dashpot_suspended_) law.gamma_n = 0.0;  // set_dashpot_suspended: the springs alone
-  if (settings_.damping == DampingVelocity::HalfStep)
-    totals_ = compute_contact_forces(s_, box_, list_, law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
-  else
-    totals_ = compute_contact_forces(s_, box_, list_, law, damp_vx_, damp_vy_, settings_.ledger, workspace_.get());
+  // The faster of two kernels with the same bits, timed on this state now and then.
+  const ForceKernelKind kernel = kernel_choice_.next();
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool half_step = settings_.damping == DampingVelocity::HalfStep;
+  totals_ = compute_contact_forces(s_, box_, list_, law, half_step ? s_.vx : damp_vx_, half_step ? s_.vy : damp_vy_,
+                                   settings_.ledger, workspace_.get(), kernel);
+  kernel_choice_.record(kernel, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   add_poke(totals_);
 }
 
@@ -343,7 +346,8 @@ void World::integrate_second_half() {
   });
   if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0 && !dashpot_suspended_) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
-    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get());
+    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get(),
+                                     kernel_choice_.chosen());
     add_poke(totals_);
     s_.vx.head(n) = half_vx_ + h * s_.fx.head(n) * s_.inv_mass.head(n);
     s_.vy.head(n) = half_vy_ + h * s_.fy.head(n) * s_.inv_mass.head(n);

@@ -208,3 +208,44 @@ TEST(VectorPath, ForcePassHandlesABigGrainAndANaNAsTheBaseline) {
 }
 
 }  // namespace
+
+namespace {
+
+using granular::ForceKernelChoice;
+using granular::ForceKernelKind;
+
+// Drives a choice through whole periods with made-up pass times: it runs the
+// kernel its last trial found faster, whichever that is, and asks again each period.
+ForceKernelKind settle(ForceKernelChoice& c, double scalar_seconds, double four_lane_seconds) {
+  for (long long p = 0; p < ForceKernelChoice::kPeriod; ++p) {
+    const ForceKernelKind k = c.next();
+    c.record(k, k == ForceKernelKind::Scalar ? scalar_seconds : four_lane_seconds);
+  }
+  return c.next();
+}
+
+TEST(ForceKernelChoice, RunsTheFasterKernelAndTimesBothAgainEachPeriod) {
+  ForceKernelChoice c;
+  EXPECT_EQ(c.next(), ForceKernelKind::FourLane) << "before any trial";
+  EXPECT_EQ(settle(c, 2.0, 1.0), ForceKernelKind::FourLane);
+  EXPECT_EQ(settle(c, 1.0, 2.0), ForceKernelKind::Scalar);
+  EXPECT_EQ(settle(c, 3.0, 1.5), ForceKernelKind::FourLane);
+  // Both kernels are timed in every period's trial.
+  int scalar = 0, four = 0;
+  for (long long p = 0; p < ForceKernelChoice::kPeriod; ++p) {
+    const ForceKernelKind k = c.next();
+    (k == ForceKernelKind::Scalar ? scalar : four) += 1;
+    c.record(k, 1.0);
+  }
+  EXPECT_GE(scalar, 3);
+  EXPECT_GE(four, 3);
+  // One interrupted trial pass does not decide: the fastest of each counts.
+  for (long long p = 0; p < ForceKernelChoice::kPeriod; ++p) {
+    const ForceKernelKind k = c.next();
+    const bool first_four_lane_trial = k == ForceKernelKind::FourLane && p == ForceKernelChoice::kPeriod - 5;
+    c.record(k, k == ForceKernelKind::Scalar ? 2.0 : (first_four_lane_trial ? 50.0 : 1.0));
+  }
+  EXPECT_EQ(c.next(), ForceKernelKind::FourLane);
+}
+
+}  // namespace

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "granular/contact_law.hpp"
+#include "granular/force_kernel_choice.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/state.hpp"
 #include "granular/thread_pool.hpp"
@@ -34,10 +35,14 @@ struct ForceWorkspace {
 // threads and at least kParallelPairs listed pairs the pass is split (deterministic
 // for a given T).
 constexpr std::size_t kParallelPairs = 8192;
+// kernel: FourLane runs the four-lane kernel where the vector path is AVX2 or
+// AVX-512, the scalar one on the baseline path; Scalar always the scalar one.
+// Both give the same bits (force_kernel_choice.hpp).
 ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList& list,
                                    const ContactLaw& law, const Eigen::ArrayXd& vx,
                                    const Eigen::ArrayXd& vy, bool want_totals,
-                                   ForceWorkspace* workspace = nullptr);
+                                   ForceWorkspace* workspace = nullptr,
+                                   ForceKernelKind kernel = ForceKernelKind::FourLane);
 
 // One touching pair, for observables and drawing.
 struct Contact {

@@ -198,6 +198,7 @@ class World {
   WorldSettings settings_;
   NeighbourList list_;
   std::shared_ptr<ForceWorkspace> workspace_;  // threads > 1 only; shared by copies
+  ForceKernelChoice kernel_choice_;
   StepProfile profile_;
   EnergyLedger ledger_;
   WallLoad wall_load_;
