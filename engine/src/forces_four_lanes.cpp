@@ -2,21 +2,22 @@
 // touching pairs of a block of grains, their forces four at a time.
 //
 // Design note. In three stages per block of grains (up to 256 touching pairs):
-//   1. scalar: each listed pair's distance test, the scalar kernel's, writing
-//      the pair to the block and advancing by whether it touches (no branch);
-//   2. four lanes: every touching pair's force, dashpot power and energy, each
-//      lane doing the scalar kernel's operations in its order (the build has
-//      -ffp-contract=off), so every value is the same double;
+//   1. four partners at a time: each listed pair's distance test, the scalar
+//      kernel's, the touching partners packed to the front of the block;
+//   2. four touching pairs at a time: their forces, dashpot power and energy,
+//      each lane doing the scalar kernel's operations in its order (the build
+//      has -ffp-contract=off), so every value is the same double;
 //   3. scalar, in list order: the sums onto each grain, its partner and the
 //      totals, made in the order the scalar kernel makes them.
 // So the forces and totals are the baseline's bits (tests/engine/test_vector_path.cpp).
 // What it buys: in the scalar kernel a grain's 0 to 7 partners and the touching
 // test are branches taken in no pattern, and every mispredicted one discards the
-// square roots and divisions in flight; here stage 2 has no branch at all, and
-// the three stages are streams the processor overlaps.
+// square roots and divisions in flight; here a grain with up to four partners is
+// one pass of stage 1 without a data-dependent branch, and stage 2 has none.
 #include "force_kernels.hpp"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #if GRANULAR_X86_VECTOR_PATHS
@@ -46,6 +47,25 @@ GRANULAR_AVX2 inline __m256d load4(const double* a, int j0, int j1, int j2, int 
                               _mm_loadh_pd(_mm_load_sd(a + j2), a + j3), 1);
 }
 
+// The byte shuffle that moves the 32-bit lanes set in a 4-bit mask to the front,
+// in order (the left-packing of the touching partners).
+GRANULAR_AVX2 inline __m128i pack_lanes(int mask) {
+  alignas(16) static constexpr auto table = [] {
+    std::array<std::array<unsigned char, 16>, 16> t{};
+    for (int m = 0; m < 16; ++m) {
+      int out = 0;
+      for (int l = 0; l < 4; ++l) {
+        if (!(m & (1 << l))) continue;
+        for (int b = 0; b < 4; ++b) t[m][4 * out + b] = static_cast<unsigned char>(4 * l + b);
+        ++out;
+      }
+      for (int b = 4 * out; b < 16; ++b) t[m][b] = 0x80;  // zero: past the packed lanes, never read
+    }
+    return t;
+  }();
+  return _mm_load_si128(reinterpret_cast<const __m128i*>(table[mask].data()));
+}
+
 // The contacts of a block of grains, in list order: owner, partner, and what the
 // four-lane stage computes for them.
 struct Block {
@@ -53,7 +73,7 @@ struct Block {
   std::vector<int> i, j;
   std::vector<double> fx, fy, pe, de;
   void reserve(int n) {
-    const std::size_t size = static_cast<std::size_t>(n) + 4;  // + the last vector's dead lanes
+    const std::size_t size = static_cast<std::size_t>(n) + 8;  // + stage 1's last stores, stage 2's dead lanes
     if (i.size() >= size) return;
     i.resize(size), j.resize(size), fx.resize(size), fy.resize(size), pe.resize(size), de.resize(size);
   }
@@ -71,6 +91,7 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
   const __m256d vH = _mm256_set1_pd(H), half_h = _mm256_set1_pd(0.5 * H), neg_half_h = _mm256_set1_pd(-0.5 * H);
   const __m256d k = _mm256_set1_pd(law.k_n), g = _mm256_set1_pd(law.gamma_n);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
 
   int most = 0;  // a block holds at least one grain's partners
   for (int i = i_begin; i < i_end; ++i) most = std::max(most, start[i + 1] - start[i]);
@@ -82,17 +103,31 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
   double fxi = 0.0, fyi = 0.0;
   int i = i_begin;
   while (i < i_end) {
-    // Stage 1, scalar: the touching pairs of as many grains as fit, by the scalar
-    // kernel's test (not r2 >= reach^2, so that a NaN is kept as it is there).
+    // Stage 1, four partners at a time: the scalar kernel's distance test (not
+    // r2 >= reach^2, so that a NaN is kept as it is there), the touching
+    // partners packed to the front in list order. A grain with up to four
+    // partners is one pass without a data-dependent branch.
     int n = 0;
     for (; i < i_end && n + (start[i + 1] - start[i]) <= capacity; ++i) {
-      const double xi = x[i], yi = y[i], ri = rad[i];
-      for (int m = start[i]; m < start[i + 1]; ++m) {
-        const int j = partner[m];
-        const auto [dx, dy, reach, r2] = separation<PeriodicY>(arrays, box, xi, yi, ri, j);
-        c.i[n] = i;
-        c.j[n] = j;
-        n += !(r2 >= reach * reach);
+      const __m256d xi = _mm256_set1_pd(x[i]), yi = _mm256_set1_pd(y[i]), ri = _mm256_set1_pd(rad[i]);
+      const __m128i owner4 = _mm_set1_epi32(i);
+      const int end = start[i + 1];
+      for (int m = start[i]; m < end; m += 4) {
+        const __m128i live = _mm_cmplt_epi32(lane, _mm_set1_epi32(end - m));  // past the end: j = 0, not touching
+        const __m128i j = _mm_maskload_epi32(partner + m, live);
+        const int j0 = _mm_cvtsi128_si32(j), j1 = _mm_extract_epi32(j, 1), j2 = _mm_extract_epi32(j, 2),
+                  j3 = _mm_extract_epi32(j, 3);
+        const __m256d dx = minimum_image4(_mm256_sub_pd(xi, load4(x, j0, j1, j2, j3)), vW, half_w, neg_half_w);
+        __m256d dy = _mm256_sub_pd(yi, load4(y, j0, j1, j2, j3));
+        if constexpr (PeriodicY) dy = minimum_image4(dy, vH, half_h, neg_half_h);
+        const __m256d reach = _mm256_add_pd(ri, load4(rad, j0, j1, j2, j3));
+        const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        const __m256d touching = _mm256_and_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ),
+                                               _mm256_castsi256_pd(_mm256_cvtepi32_epi64(live)));
+        const int mask = _mm256_movemask_pd(touching);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(c.j.data() + n), _mm_shuffle_epi8(j, pack_lanes(mask)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(c.i.data() + n), owner4);
+        n += __builtin_popcount(static_cast<unsigned>(mask));
       }
     }
     // The last vector's dead lanes: a real pair's indices, results never read.

@@ -13,6 +13,10 @@
 // records each path's force-phase and whole-step seconds; the CSV has one row per
 // scene, path and block, and the table gives the medians and the median of the
 // per-block ratios to the baseline.
+//   A second table, on the best path, runs the two kernels of that path and the
+// World's own choice between them (force_kernel_choice.hpp) on a dense packing
+// at rest (as FIRE leaves it: the same contacts every step) and moving, the same
+// way: one World each, block by block in turn.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -128,12 +132,59 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
+  // The kernels on the best path, and the World's choice between them.
+  granular::set_vector_path(paths.back());
+  std::printf("\n| packing | grains | kernel (%s path) | force pass, ns per grain-step | ratio to scalar |\n",
+              granular::vector_path_name(paths.back()));
+  std::printf("|---|---|---|---|---|\n");
+  struct Kernel {
+    const char* name;
+    bool forced;
+    granular::ForceKernelKind kind;
+  };
+  const Kernel kernels[] = {{"scalar", true, granular::ForceKernelKind::Scalar},
+                            {"four-lane", true, granular::ForceKernelKind::FourLane},
+                            {"the World's choice", false, granular::ForceKernelKind::FourLane}};
+  granular::DensePacking rest = granular::dense_packing(10000);
+  rest.world.threads = 1;
+  std::vector<Scene> packings;
+  packings.push_back({"at rest", rest.state, rest.box, rest.world});
+  packings.push_back(dense(10000));
+  packings.back().name = "moving";
+  for (const Scene& sc : packings) {
+    const int n = sc.state.n_free;
+    const int steps = std::max(5, per_block * 2000 / n);
+    std::vector<granular::World> worlds;
+    std::vector<std::vector<double>> force(3);
+    for (const Kernel& k : kernels) {
+      worlds.emplace_back(sc.state, sc.box, sc.world);
+      if (k.forced) worlds.back().force_kernel_choice().force(k.kind);
+    }
+    for (int b = 0; b < blocks; ++b) {
+      for (std::size_t k = 0; k < worlds.size(); ++k) {
+        worlds[k].reset_profile();
+        for (int q = 0; q < steps; ++q) worlds[k].step();
+        force[k].push_back(worlds[k].profile().forces);
+        std::fprintf(out, "%s,%d,%s,%d,%d,%.6g,\n", sc.name.c_str(), n, kernels[k].name, b, steps,
+                     worlds[k].profile().forces);
+      }
+    }
+    for (std::size_t k = 1; k < worlds.size(); ++k) identical = identical && same_bits(worlds[0].state(), worlds[k].state());
+    const double per = 1e9 / (static_cast<double>(n) * steps);
+    for (std::size_t k = 0; k < worlds.size(); ++k) {
+      std::vector<double> ratio;
+      for (int b = 0; b < blocks; ++b) ratio.push_back(force[k][b] / force[0][b]);
+      std::printf("| %s | %d | %s | %.2f | %.2f |\n", sc.name.c_str(), n, kernels[k].name,
+                  per * granular::bench::median(force[k]), granular::bench::median(ratio));
+    }
+    std::fflush(stdout);
+  }
   granular::set_vector_path(saved);
   std::fclose(out);
   if (!identical) {
     std::fprintf(stderr, "bench_force_paths: the paths' states differ: a vector path changed the physics\n");
     return 1;
   }
-  std::printf("\nevery path's grains bit-identical to the baseline's after every block\n");
+  std::printf("\nevery path's and kernel's grains bit-identical to the baseline's at the end\n");
   return 0;
 }

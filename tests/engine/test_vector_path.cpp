@@ -246,6 +246,14 @@ TEST(ForceKernelChoice, RunsTheFasterKernelAndTimesBothAgainEachPeriod) {
     c.record(k, k == ForceKernelKind::Scalar ? 2.0 : (first_four_lane_trial ? 50.0 : 1.0));
   }
   EXPECT_EQ(c.next(), ForceKernelKind::FourLane);
+  // Forced: that kernel on every pass, trials or not; reset() goes back to choosing.
+  c.force(ForceKernelKind::Scalar);
+  for (long long p = 0; p < 2 * ForceKernelChoice::kPeriod; ++p) {
+    ASSERT_EQ(c.next(), ForceKernelKind::Scalar) << "pass " << p;
+    c.record(ForceKernelKind::Scalar, 9.0);
+  }
+  c.reset();
+  EXPECT_EQ(settle(c, 2.0, 1.0), ForceKernelKind::FourLane);
 }
 
 }  // namespace

@@ -400,10 +400,18 @@ def block_ensemble_speed(c):
 def block_force_paths(c):
     path = os.path.join(c.out, "force_paths.csv")
     text = sh([os.path.join(c.bench, "bench_force_paths"), "--csv", path])
-    table = [line for line in text.splitlines() if line.startswith("|")]
-    return "\n".join(table) + ("\n\nMedians over 41 blocks of steps, the paths taking turns block by block from "
-                               "the same state, every path's grains bit-identical to the baseline's at the end; "
-                               "ratios are medians of the per-block ratios; `bench_force_paths` (%s).\n" % machine())
+    # Two tables, each a run of "|" lines.
+    tables, current = [], []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            current.append(line)
+        elif current:
+            tables.append("\n".join(current))
+            current = []
+    return "\n\n".join(tables) + (
+        "\n\nMedians over 41 blocks of steps, the paths (then the kernels) taking turns block by block from the "
+        "same state, every path's and kernel's grains bit-identical to the baseline's at the end; ratios are "
+        "medians of the per-block ratios; `bench_force_paths` (%s).\n" % machine())
 
 
 def block_vector_paths(c):

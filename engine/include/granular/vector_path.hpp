@@ -6,9 +6,9 @@
 // time from what the processor reports. It is loads, stores, + - * and selects
 // per grain and one max, which round the same at any width, so every path gives
 // the same bits (tests/engine/test_vector_path.cpp runs each path and compares).
-//   The force pass on the AVX2 and AVX-512 paths (forces_four_lanes.cpp) finds a
-// block of grains' touching pairs, computes their forces four at a time, and adds
-// them in list order; its lanes do the scalar kernel's operations, so its forces
+//   The force pass on the AVX2 and AVX-512 paths (forces_four_lanes.cpp) tests a
+// block of grains' partners four at a time, computes the touching pairs' forces
+// four at a time, and adds them in list order; its lanes do the scalar kernel's operations, so its forces
 // and sums are the baseline's bits. The AVX-512 path runs the same four lanes:
 // the one AVX-512 machine this project measured on (an AMD EPYC) was slow at
 // 512-bit square roots and gathers (a full neighbour list in blocks of eight

@@ -129,6 +129,8 @@ class World {
   const NeighbourList& neighbours() const { return list_; }
   const WorldSettings& settings() const { return settings_; }
   const StepProfile& profile() const { return profile_; }
+  // The force kernel's choice (force_kernel_choice.hpp); benchmarks force one.
+  ForceKernelChoice& force_kernel_choice() { return kernel_choice_; }
   void reset_profile() { profile_ = {}; }
   const EnergyLedger& ledger() const { return ledger_; }
   const WallLoad& wall_load() const { return wall_load_; }
