@@ -392,7 +392,7 @@ def block_ensemble_sizes(c):
 
 def block_ensemble_speed(c):
     path = os.path.join(c.out, "ensemble_speed.csv")
-    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_ensemble.py"), c.build, path, "3"])
+    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_ensemble.py"), c.build, path, "5"])
     return "\n".join("    " + line for line in text.strip().splitlines()) + (
         "\n\n`tests/bench/bench_ensemble.py` (%s; the runs with one and two jobs interleaved).\n" % machine())
 
@@ -416,7 +416,7 @@ def block_force_paths(c):
 
 def block_vector_paths(c):
     path = os.path.join(c.out, "vector_paths.csv")
-    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_vector_paths.py"), c.build, path, "3"])
+    text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_vector_paths.py"), c.build, path, "5"])
     return text.strip() + "\n\n`tests/bench/bench_vector_paths.py` (%s).\n" % machine()
 
 
