@@ -6,7 +6,8 @@
 //                    [--work PARTICLE_STEPS] [--repeats R] [--skin S] [--no-ledger]
 //
 // Each measurement runs about --work particle-steps (default 2e8) after a short
-// warm-up, from the same start, R times; the median is reported. The grains get
+// warm-up, from the same start, R times, the R rounds going over every size and
+// thread count in turn; the median is reported. The grains get
 // small random velocities (|v| ~ 0.02) so that contacts open and close and the
 // neighbour list is rebuilt at a realistic rate, as during a relaxation.
 #include <chrono>
@@ -72,37 +73,69 @@ int main(int argc, char** argv) {
   std::fprintf(out, "particles,threads,steps,repeats,median_seconds,particle_steps_per_second,"
                     "ns_per_particle_step,integrate,neighbours,forces,walls,observables,neighbour_builds,"
                     "listed_pairs_per_particle,bytes_per_particle\n");
+  // The packings first, each with the memory it and its World take; then the
+  // repeats round-robin over every size and thread count, so that a machine
+  // whose speed drifts (a shared one) hits every size alike and the ratio
+  // between sizes compares like with like.
+  struct Size {
+    granular::DensePacking d;
+    long long steps = 0;
+    double bytes = 0;
+  };
+  std::vector<Size> packings;
   for (long long n_target : sizes) {
-    for (long long t : threads) {
-      const double rss0 = resident_bytes();
-      granular::DensePacking d = granular::dense_packing(static_cast<int>(n_target));
-      std::mt19937_64 gen(42);
-      std::normal_distribution<double> kick(0.0, 0.014);  // |v| ~ 0.02 in 2D
-      for (int i = 0; i < d.state.n_free; ++i) d.state.vx[i] = kick(gen), d.state.vy[i] = kick(gen);
-      granular::WorldSettings ws = d.world;
-      ws.threads = static_cast<int>(t);
-      if (skin > 0) ws.skin = skin;
-      ws.ledger = ledger;
-      const int n = d.state.size();
-      const long long steps = std::max<long long>(20, static_cast<long long>(work / n));
-      std::vector<double> seconds;
-      granular::StepProfile profile;
-      long long builds = 0;
-      double bytes = 0, pairs = 0;
-      for (int r = 0; r < repeats; ++r) {
-        granular::World w(d.state, d.box, ws);
+    const double rss0 = resident_bytes();
+    Size z{granular::dense_packing(static_cast<int>(n_target))};
+    std::mt19937_64 gen(42);
+    std::normal_distribution<double> kick(0.0, 0.014);  // |v| ~ 0.02 in 2D
+    for (int i = 0; i < z.d.state.n_free; ++i) z.d.state.vx[i] = kick(gen), z.d.state.vy[i] = kick(gen);
+    if (skin > 0) z.d.world.skin = skin;
+    z.d.world.ledger = ledger;
+    const int n = z.d.state.size();
+    z.steps = std::max<long long>(20, static_cast<long long>(work / n));
+    {
+      granular::World w(z.d.state, z.d.box, z.d.world);
+      for (int k = 0; k < 10; ++k) w.step();
+      z.bytes = (resident_bytes() - rss0) / n;
+    }
+    packings.push_back(std::move(z));
+  }
+  struct Result {
+    std::vector<double> seconds;
+    granular::StepProfile profile;
+    long long builds = 0;
+    double pairs = 0;
+  };
+  std::vector<std::vector<Result>> results(packings.size(), std::vector<Result>(threads.size()));
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t p = 0; p < packings.size(); ++p) {
+      for (std::size_t q = 0; q < threads.size(); ++q) {
+        const Size& z = packings[p];
+        granular::WorldSettings ws = z.d.world;
+        ws.threads = static_cast<int>(threads[q]);
+        granular::World w(z.d.state, z.d.box, ws);
         for (int k = 0; k < 10; ++k) w.step();
-        if (r == 0) bytes = (resident_bytes() - rss0) / n;
         w.reset_profile();
         const long long b0 = w.neighbours().builds();
         const auto t0 = std::chrono::steady_clock::now();
-        for (long long k = 0; k < steps; ++k) w.step();
-        seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        profile = w.profile();
-        builds = w.neighbours().builds() - b0;
-        pairs = static_cast<double>(w.neighbours().pair_count()) / n;
+        for (long long k = 0; k < z.steps; ++k) w.step();
+        Result& res = results[p][q];
+        res.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        res.profile = w.profile();
+        res.builds = w.neighbours().builds() - b0;
+        res.pairs = static_cast<double>(w.neighbours().pair_count()) / z.d.state.size();
       }
-      const double med = granular::bench::median(seconds);
+    }
+  }
+  for (std::size_t p = 0; p < packings.size(); ++p) {
+    for (std::size_t q = 0; q < threads.size(); ++q) {
+      const Size& z = packings[p];
+      const Result& res = results[p][q];
+      const int n = z.d.state.size();
+      const long long t = threads[q], steps = z.steps, builds = res.builds;
+      const double pairs = res.pairs, bytes = z.bytes;
+      const granular::StepProfile& profile = res.profile;
+      const double med = granular::bench::median(res.seconds);
       const double rate = static_cast<double>(n) * static_cast<double>(steps) / med;
       const double total = profile.total() > 0 ? profile.total() : 1.0;
       std::printf("N = %8d  threads %lld  %.3g particle-steps/s  (%.1f ns each; forces %.0f%%, neighbours %.0f%%, "

@@ -166,13 +166,20 @@ def block_throughput(c):
         os.path.join(ROOT, "assets", "readme", "throughput.png")])
     t = rows(tp)
     l = rows(lm)
-    by = {}
+    by, memory = {}, {}
     for r in t:
         by.setdefault(int(r["particles"]), {})[int(r["threads"])] = float(r["particle_steps_per_second"])
-    lines = ["| N | granular, 1 thread | granular, 2 threads | ns per particle-step (1 thread) |", "|---|---|---|---|"]
+        if int(r["threads"]) == 1:
+            memory[int(r["particles"])] = float(r["bytes_per_particle"])
+    lines = ["| N | granular, 1 thread | granular, 2 threads | ns per particle-step (1 thread) | memory, bytes per "
+             "particle |", "|---|---|---|---|---|"]
     for n in sorted(by):
         one, two = by[n].get(1), by[n].get(2)
-        lines.append("| %d | %.3g | %s | %.1f |" % (n, one, "%.3g" % two if two else "", 1e9 / one))
+        lines.append("| %d | %.3g | %s | %.1f | %.0f |" % (n, one, "%.3g" % two if two else "", 1e9 / one, memory[n]))
+    small, big = min(by), max(by)
+    lines += ["", "From %d to %d particles the time per particle-step grows %.2fx (one thread). Memory is the growth "
+              "of the resident set over building the packing and its World, per particle (at 10^3 the program's fixed "
+              "pages dominate)." % (small, big, by[small][1] / by[big][1])]
     lines += ["", "Against LAMMPS on the same scene, both timed in one run (`bench_lammps`), particle-steps per second:",
               "", "| N | granular, 1 thread | LAMMPS serial | ratio | granular, {0} threads | LAMMPS, {0} ranks | ratio |"
               .format(l[0]["lammps_np"] if l else "2"), "|---|---|---|---|---|---|---|"]
