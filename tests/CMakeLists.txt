@@ -18,6 +18,15 @@ target_compile_definitions(granular_engine_tests PRIVATE
   GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANULAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(granular_engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The physics suites once more on the baseline vector path (the suites above run
+# on the best path the processor has; test_vector_path.cpp compares the paths'
+# bits). The two long runs ASan leaves out are left out here too.
+if(NOT GRANULAR_THREAD_TESTS_ONLY)
+  add_test(NAME engine.baseline_path
+           COMMAND granular_engine_tests
+                   "--gtest_filter=Collision*:ClosedForm*:Conservation*:EnergyLedger*:Walls*:WallPressure*:PeriodicSeam*:Guard*:Determinism*:Sweep*:Observables*:-Conservation.UndampedEnergyBoundedWithoutDrift:EnergyLedger.CorrectedBeatsHalfStepAndOrders")
+  set_tests_properties(engine.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 600)
+endif()
 
 # Command-line tests: the real binary, its messages and exit codes.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)

@@ -22,6 +22,11 @@ target_compile_definitions(granular_lammps_tests PRIVATE
   GRANULAR_MPIRUN="${GRANULAR_MPIRUN_EXECUTABLE}"
   GRANULAR_LAMMPS_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(granular_lammps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS lammps)
+# The trajectories against LAMMPS once more on the baseline vector path (above:
+# the best path the processor has).
+add_test(NAME lammps.baseline_path COMMAND granular_lammps_tests "--gtest_filter=LammpsAgreement.*:LammpsProtocol.*")
+set_tests_properties(lammps.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 300
+                     LABELS lammps)
 
 # The command line: granular export-lammps, its messages and exit codes, and the
 # exported scene run by lmp.
