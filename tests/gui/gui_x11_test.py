@@ -594,8 +594,10 @@ def case_ensemble_folder(s):
     total = len(range(y, min(y + h, img.size[1]), 3)) * len(range(x, min(x + w, img.size[0]), 3))
     check(cell > 0.2 * total, "plot area pixels: %d of %d in the ensemble window" % (cell, total))
     s.click("ensemble_close")
-    st = s.state()
-    check(not st["ensemble"]["open"] and "ensemble_window" not in st["widgets"], "closed: %s" % st["ensemble"])
+    # As a person watches for it: the window goes within a few frames of the click
+    # (on a loaded machine a frame can take longer than the click's two).
+    st = s.wait(lambda st: not st["ensemble"]["open"] and "ensemble_window" not in st["widgets"], 10,
+                "Close to close the ensemble window")
     # Again, closed by the window's own button (its title bar's x): the drawing goes on without an error.
     st = open_folder(good)
     x, y, w, h = st["widgets"]["ensemble_window"]
