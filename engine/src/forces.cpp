@@ -87,8 +87,9 @@ ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, c
   return dispatch_totals<PeriodicY, true, false>(s, b, l, law, vx, vy, totals, r);
 }
 
-// The vector paths take a grain's partners four at a time (forces_four_lanes.cpp);
-// the baseline path runs the scalar kernel above. Both give the same bits.
+// FourLane on an AVX2 or AVX-512 path: the four-lane kernel (forces_four_lanes.cpp);
+// Scalar, or the baseline path: the scalar kernel above. Both give the same bits,
+// so the World picks whichever its timing finds faster (force_kernel_choice.hpp).
 ForceTotals dispatch(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
                      const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r,
                      ForceKernelKind kernel) {
