@@ -27,11 +27,13 @@ def main():
     args = ap.parse_args()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     t = rows(args.throughput)
+    machine = ""
     for threads in sorted({r["threads"] for r in t}, key=int):
         pts = sorted((int(r["particles"]), float(r["ns_per_particle_step"])) for r in t if r["threads"] == threads)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"granular, {threads} thread(s)")
     if args.lammps:
         lam = rows(args.lammps)
+        machine = lam[0].get("machine", "") if lam else ""
         for key, label in (("lammps_particle_steps_per_second", "LAMMPS serial"),
                            ("lammps_np_particle_steps_per_second", "LAMMPS, 2 MPI ranks")):
             pts = sorted((int(r["particles"]), 1e9 / float(r[key])) for r in lam if float(r[key]) > 0)
@@ -40,9 +42,10 @@ def main():
     ax.set_yscale("log")
     ax.set_xlabel("particles N")
     ax.set_ylabel("ns per particle-step (lower is faster)")
-    ax.set_title("Dense packing near jamming, 2-core Intel Xeon")
+    # The machine the benchmarks name (bench_common.hpp), not one written here.
+    ax.set_title("Dense packing near jamming" + ("\n" + machine if machine else ""), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(loc="upper left", fontsize=9)
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
 
