@@ -16,19 +16,6 @@ struct KernelArrays {
   const double *x, *y, *rad, *mass, *vx, *vy;
 };
 
-// Grain i's separation from its partner j (minimum image) and their contact
-// distance: the one test of whether they touch, r2 < reach^2.
-struct Separation {
-  double dx, dy, reach, r2;
-};
-template <bool PeriodicY>
-inline Separation separation(const KernelArrays& a, const Box& box, double xi, double yi, double ri, int j) {
-  const double dx = minimum_image(xi - a.x[j], box.width);
-  double dy = yi - a.y[j];
-  if constexpr (PeriodicY) dy = minimum_image(dy, box.height);
-  return {dx, dy, ri + a.rad[j], dx * dx + dy * dy};
-}
-
 using ForceKernel = ForceTotals (*)(const State& s, const Box& box, const NeighbourList& list,
                                     const ContactLaw& law, const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy,
                                     int i_begin, int i_end, double* fx, double* fy);

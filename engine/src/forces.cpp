@@ -22,8 +22,7 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
                    double* fy) {
   ForceTotals t;
   const double k = law.k_n, g = law.gamma_n;
-  const detail::KernelArrays arrays(s, list, vx_a, vy_a);
-  const auto [start, partner, x, y, rad, mass, vx, vy] = arrays;
+  const auto [start, partner, x, y, rad, mass, vx, vy] = detail::KernelArrays(s, list, vx_a, vy_a);
 
   for (int i = i_begin; i < i_end; ++i) {
     const double xi = x[i], yi = y[i], ri = rad[i], mi = mass[i];
@@ -31,7 +30,11 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
     double fxi = 0.0, fyi = 0.0;
     for (int m = start[i]; m < start[i + 1]; ++m) {
       const int j = partner[m];
-      const auto [dx, dy, reach, r2] = detail::separation<PeriodicY>(arrays, box, xi, yi, ri, j);
+      const double dx = minimum_image(xi - x[j], box.width);
+      double dy = yi - y[j];
+      if constexpr (PeriodicY) dy = minimum_image(dy, box.height);
+      const double reach = ri + rad[j];
+      const double r2 = dx * dx + dy * dy;
       if (r2 >= reach * reach) continue;
       const double r = std::sqrt(r2);
       const double overlap = reach - r;  // delta > 0: touching (physics.md fixes seed 1.1's sign)

@@ -47,6 +47,25 @@ GRANULAR_AVX2 inline __m256d load4(const double* a, int j0, int j1, int j2, int 
                               _mm_loadh_pd(_mm_load_sd(a + j2), a + j3), 1);
 }
 
+// Four pairs' separations (minimum image) and contact distances, as the scalar
+// kernel computes them: stage 1 tests them, stage 2 computes them again for the
+// touching pairs (keeping them would mean packing four doubles per pair).
+struct Separation4 {
+  __m256d dx, dy, reach, r2;
+};
+struct Box4 {
+  __m256d w, half_w, neg_half_w, h, half_h, neg_half_h;
+};
+template <bool PeriodicY>
+GRANULAR_AVX2 inline Separation4 separation4(const KernelArrays& a, const Box4& b, __m256d xi, __m256d yi,
+                                             __m256d ri, int j0, int j1, int j2, int j3) {
+  const __m256d dx = minimum_image4(_mm256_sub_pd(xi, load4(a.x, j0, j1, j2, j3)), b.w, b.half_w, b.neg_half_w);
+  __m256d dy = _mm256_sub_pd(yi, load4(a.y, j0, j1, j2, j3));
+  if constexpr (PeriodicY) dy = minimum_image4(dy, b.h, b.half_h, b.neg_half_h);
+  const __m256d reach = _mm256_add_pd(ri, load4(a.rad, j0, j1, j2, j3));
+  return {dx, dy, reach, _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))};
+}
+
 // The byte shuffle that moves the 32-bit lanes set in a 4-bit mask to the front,
 // in order (the left-packing of the touching partners).
 GRANULAR_AVX2 inline __m128i pack_lanes(int mask) {
@@ -87,15 +106,13 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
   const KernelArrays arrays(s, list, vx_a, vy_a);
   const auto [start, partner, x, y, rad, mass, vx, vy] = arrays;
   const double W = box.width, H = box.height;
-  const __m256d vW = _mm256_set1_pd(W), half_w = _mm256_set1_pd(0.5 * W), neg_half_w = _mm256_set1_pd(-0.5 * W);
-  const __m256d vH = _mm256_set1_pd(H), half_h = _mm256_set1_pd(0.5 * H), neg_half_h = _mm256_set1_pd(-0.5 * H);
+  const Box4 b4{_mm256_set1_pd(W), _mm256_set1_pd(0.5 * W), _mm256_set1_pd(-0.5 * W),
+                _mm256_set1_pd(H), _mm256_set1_pd(0.5 * H), _mm256_set1_pd(-0.5 * H)};
   const __m256d k = _mm256_set1_pd(law.k_n), g = _mm256_set1_pd(law.gamma_n);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
 
-  int most = 0;  // a block holds at least one grain's partners
-  for (int i = i_begin; i < i_end; ++i) most = std::max(most, start[i + 1] - start[i]);
-  const int capacity = std::max(Block::kContacts, most);
+  int capacity = Block::kContacts;
   thread_local Block c;  // each thread of a split force pass has its own
   c.reserve(capacity);
 
@@ -108,20 +125,22 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
     // partners packed to the front in list order. A grain with up to four
     // partners is one pass without a data-dependent branch.
     int n = 0;
-    for (; i < i_end && n + (start[i + 1] - start[i]) <= capacity; ++i) {
+    for (; i < i_end; ++i) {
+      const int count = start[i + 1] - start[i];
+      if (n + count > capacity) {
+        if (n > 0) break;  // the block is full: its forces first
+        capacity = count;  // one grain with more partners than a block holds
+        c.reserve(capacity);
+      }
       const __m256d xi = _mm256_set1_pd(x[i]), yi = _mm256_set1_pd(y[i]), ri = _mm256_set1_pd(rad[i]);
       const __m128i owner4 = _mm_set1_epi32(i);
       const int end = start[i + 1];
       for (int m = start[i]; m < end; m += 4) {
         const __m128i live = _mm_cmplt_epi32(lane, _mm_set1_epi32(end - m));  // past the end: j = 0, not touching
         const __m128i j = _mm_maskload_epi32(partner + m, live);
-        const int j0 = _mm_cvtsi128_si32(j), j1 = _mm_extract_epi32(j, 1), j2 = _mm_extract_epi32(j, 2),
-                  j3 = _mm_extract_epi32(j, 3);
-        const __m256d dx = minimum_image4(_mm256_sub_pd(xi, load4(x, j0, j1, j2, j3)), vW, half_w, neg_half_w);
-        __m256d dy = _mm256_sub_pd(yi, load4(y, j0, j1, j2, j3));
-        if constexpr (PeriodicY) dy = minimum_image4(dy, vH, half_h, neg_half_h);
-        const __m256d reach = _mm256_add_pd(ri, load4(rad, j0, j1, j2, j3));
-        const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        const auto [dx, dy, reach, r2] =
+            separation4<PeriodicY>(arrays, b4, xi, yi, ri, _mm_cvtsi128_si32(j), _mm_extract_epi32(j, 1),
+                                   _mm_extract_epi32(j, 2), _mm_extract_epi32(j, 3));
         const __m256d touching = _mm256_and_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ),
                                                _mm256_castsi256_pd(_mm256_cvtepi32_epi64(live)));
         const int mask = _mm256_movemask_pd(touching);
@@ -136,14 +155,9 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
     for (int b = 0; b < n; b += 4) {
       const int* ci = c.i.data() + b;
       const int* cj = c.j.data() + b;
-      const __m256d xi = load4(x, ci[0], ci[1], ci[2], ci[3]), xj = load4(x, cj[0], cj[1], cj[2], cj[3]);
-      const __m256d yi = load4(y, ci[0], ci[1], ci[2], ci[3]), yj = load4(y, cj[0], cj[1], cj[2], cj[3]);
-      const __m256d ri = load4(rad, ci[0], ci[1], ci[2], ci[3]), rj = load4(rad, cj[0], cj[1], cj[2], cj[3]);
-      const __m256d dx = minimum_image4(_mm256_sub_pd(xi, xj), vW, half_w, neg_half_w);
-      __m256d dy = _mm256_sub_pd(yi, yj);
-      if constexpr (PeriodicY) dy = minimum_image4(dy, vH, half_h, neg_half_h);
-      const __m256d reach = _mm256_add_pd(ri, rj);
-      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const auto [dx, dy, reach, r2] =
+          separation4<PeriodicY>(arrays, b4, load4(x, ci[0], ci[1], ci[2], ci[3]), load4(y, ci[0], ci[1], ci[2], ci[3]),
+                                 load4(rad, ci[0], ci[1], ci[2], ci[3]), cj[0], cj[1], cj[2], cj[3]);
       const __m256d r = _mm256_sqrt_pd(r2);
       const __m256d overlap = _mm256_sub_pd(reach, r);
       const __m256d apart = _mm256_cmp_pd(r, zero, _CMP_GT_OQ);  // r > 0: n has a direction
