@@ -5,15 +5,24 @@
 #include <cmath>
 
 #include "granular/error.hpp"
+#include "granular/fire.hpp"
 #include "granular/live_parameters.hpp"
 
 namespace granular {
 
-Experiment::Experiment(const Settings& settings) : settings_(settings) {
+Experiment::Experiment(const Settings& settings, const ExperimentOptions& options) : settings_(settings) {
+  if (options.uniform_inertia && settings_.protocol.relaxation != Relaxation::Fire)
+    throw Error(ErrorKind::Scene, "one inertia for all grains is for sweeps relaxed by FIRE alone: with "
+                                  "protocol.relaxation = \"dashpot\" or \"dashpot-fire\" the masses are the dynamics'");
   InitialScene scene = build_scene(settings_);
   stability_ = scene.stability;
   warnings_ = std::move(scene.warnings);
   world_ = std::make_unique<World>(std::move(scene.state), scene.box, scene.world);
+  if (options.uniform_inertia) {
+    UniformInertia u = with_uniform_inertia(*world_);
+    world_ = std::make_unique<World>(std::move(u.world));
+    stability_ = u.stability;
+  }
   init_limits();
   // The placement is at rest but off the grid: start with the walls at the first
   // grid point above it (k < 0 is the unrecorded approach to nu_start).

@@ -109,7 +109,9 @@ UniformInertia with_uniform_inertia(const World& w) {
   const int n = s.n_free;
   double lo = 0.0, hi = 0.0;
   reduced_mass_range(s, lo, hi);
-  if (n > 0) {
+  // Masses already equal stay as they are (the mean of equal values can round
+  // off by an ulp): applied twice, the same world.
+  if (n > 0 && s.mass.head(n).minCoeff() != s.mass.head(n).maxCoeff()) {
     const double mean = s.mass.head(n).mean();
     s.mass.head(n) = mean;
     s.inv_mass.head(n) = 1.0 / mean;

@@ -32,6 +32,9 @@ std::vector<std::string> JamOptions::validate() const {
   if (threads < 1 || threads > 2)
     p.push_back(fmt::format("--threads {}: the finder runs 1 trial at a time, or 2 (the next one ahead); give 1 or 2",
                             threads));
+  if (from_jammed && !std::isnan(start_nu))
+    p.push_back(fmt::format("--from {:.6g}: a search from a jammed state starts just below it; give no start",
+                            start_nu));
   if (!std::isnan(start_nu) && low_ok && high_ok && !(start_nu >= nu_low && start_nu <= nu_high))
     p.push_back(fmt::format("--from {:.6g}: must lie in the window [{:.6g}, {:.6g}]; move it or widen --window",
                             start_nu, nu_low, nu_high));
@@ -65,6 +68,17 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
     throw Error(ErrorKind::Scene, fmt::format("the packing is at nu = {:.6g}, outside the window [{:.6g}, {:.6g}]: "
                                               "widen --window or start inside it with --from NU",
                                               start, options_.nu_low, options_.nu_high));
+  if (options_.from_jammed) {
+    const Measurement m = measure(*reference_, settings_.box.bulk_margin, rest_tolerance(settings_.protocol));
+    const double pressure = row_pressure(m, reference_->box().periodic_y);
+    if (!(rigid_backbone(m) && pressure > settings_.protocol.force_floor))
+      throw Error(ErrorKind::Scene,
+                  fmt::format("jamming finder: the state to decompress (nu = {:.6g}) is not jammed (P = {:.6g}, "
+                              "isostatic_excess = {:.6g}): give a jammed state at rest above the jamming point",
+                              reference_nu_, pressure, m.isostatic_excess));
+    descend_from(std::make_unique<World>(*reference_), m, reference_nu_);
+    return;
+  }
   set_base(std::make_unique<World>(*reference_));
   probe_ = std::llround((start - reference_nu_) / options_.step);
   // The lowest grid point inside the window (a scan down ends there).
@@ -99,6 +113,9 @@ JammingFinder::Trial JammingFinder::start_trial(double nu) const {
   t.nu = nu;
   t.base = base_generation_;
   t.world = std::make_unique<World>(*base_);
+  // From rest: a jammed start state keeps FIRE's last, tiny velocities, which
+  // would make a trial depend on how that state was reached.
+  t.world->blend_velocities(0.0, 0.0);
   compress_affinely_to(*t.world, nu, free_area_);
   t.relaxer = std::make_unique<Relaxer>(settings_.protocol, stability_, reference_->settings());
   t.relaxer->restart(*t.world, settings_.protocol);
@@ -145,17 +162,19 @@ long long JammingFinder::run_trial(Trial& t, long long max_steps, const std::ato
 double JammingFinder::foreseen_after(double nu, std::size_t ahead) const {
   if (phase_ == Phase::Probe) {
     // Scanning up, an unjammed probe is followed by the next grid point; scanning
-    // down, every probe is, to the window's low end. Both from R.
+    // down, every probe is, to the window's low end. Both from R, whose generation
+    // stays while probing.
     if (trials_.empty()) return NAN;  // the first probe decides the direction
     const long long k = probe_ + (scanning_down_ ? -1 : 1) * static_cast<long long>(ahead + 1);
     if (scanning_down_) return k < low_index_ ? NAN : grid_point(k);
     if (nu >= options_.nu_high - 1e-12) return NAN;
     return std::min(grid_point(k), options_.nu_high);
   }
-  // Confirming or bisecting: if this trial is jammed the bracket is [nu_unjammed, nu]
-  // and the next trial its midpoint, from the same state.
-  if (std::isnan(nu_unjammed_) || nu - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) return NAN;
-  return 0.5 * (nu_unjammed_ + nu);
+  // Descending or bisecting: a jammed trial becomes the start of the next, so only
+  // the unjammed branch is known ahead: the bracket [nu, nu_jammed] and its
+  // midpoint, from the same state (and so on up, each assumed unjammed).
+  if (nu_jammed_ - nu <= options_.tolerance * (1.0 + 1e-9)) return NAN;
+  return 0.5 * (nu + nu_jammed_);
 }
 
 JammingFinder::Trial* JammingFinder::speculation() {
@@ -200,6 +219,28 @@ bool JammingFinder::advance(long long max_steps) {
   return done_;
 }
 
+void JammingFinder::descend_from(std::unique_ptr<World> jammed, const Measurement& m, double nu) {
+  // Bracketed from above: from here on every trial decompresses the newest jammed
+  // state at rest, first by one step (Descend), then into the bracket (Bisect).
+  phase_ = Phase::Descend;
+  nu_jammed_ = nu;
+  nu_unjammed_ = NAN;
+  at_jamming_ = m;
+  set_base(std::move(jammed));
+  descend_or_fail(nu, m);
+}
+
+void JammingFinder::descend_or_fail(double nu, const Measurement& m) {
+  const double next = nu - options_.step;
+  if (next < options_.nu_low - 1e-9 * options_.step)
+    throw Error(ErrorKind::Scene,
+                fmt::format("jamming finder: the packing is still jammed at nu = {:.6g}, the window's low end "
+                            "(P = {:.6g}, isostatic_excess = {:.6g}), so it cannot be decompressed below its jamming "
+                            "point inside the window: lower --window's low end (or protocol.nu_start)",
+                            nu, row_pressure(m, base_->box().periodic_y), m.isostatic_excess));
+  begin_trial(next);
+}
+
 void JammingFinder::finish_trial() {
   const ProtocolSettings& p = settings_.protocol;
   Measurement m = measure(*main_.world, settings_.box.bulk_margin, rest_tolerance(p));
@@ -211,76 +252,51 @@ void JammingFinder::finish_trial() {
   const double nu = main_.nu;
   const bool at_high = nu >= options_.nu_high - 1e-12;
   const bool at_low = probe_ <= low_index_;
-  auto unjammed_at_high = [&] {
-    return Error(ErrorKind::Scene,
-                 fmt::format("jamming finder: the packing is not jammed at nu = {:.6g}, the window's high end (no "
-                             "rigid backbone holds a load), so its jamming point lies above the window: raise "
-                             "--window's high end (or protocol.nu_end)",
-                             nu));
-  };
-  auto bracketed = [&](std::unique_ptr<World> unjammed_state, long long unjammed_index) {
-    // Bracketed on R's grid. From here on trials start from the unjammed state at
-    // the bracket's low end, and the high end is found again from it, so that both
-    // ends belong to one function of nu.
-    phase_ = Phase::Confirm;
-    set_base(std::move(unjammed_state));
-    nu_unjammed_ = grid_point(unjammed_index);
-    nu_jammed_ = NAN;
-    jammed_.reset();
-    begin_trial(std::min(nu_unjammed_ + options_.step, options_.nu_high));
-  };
 
   if (phase_ == Phase::Probe) {
     if (trials_.size() == 1) scanning_down_ = jammed;  // the first probe decides the direction
     if (!scanning_down_) {
       // Up from an unjammed packing: the first jammed grid point ends the scan.
-      if (!jammed) {
-        if (at_high) throw unjammed_at_high();
-        unjammed_ = std::move(main_.world);
-        begin_trial(std::min(grid_point(++probe_), options_.nu_high));
-        return;
-      }
-      return bracketed(std::move(unjammed_), probe_ - 1);
+      if (jammed) return descend_from(std::move(main_.world), m, nu);
+      if (at_high)
+        throw Error(ErrorKind::Scene,
+                    fmt::format("jamming finder: the packing is not jammed at nu = {:.6g}, the window's high end (no "
+                                "rigid backbone holds a load), so its jamming point lies above the window: raise "
+                                "--window's high end (or protocol.nu_end)",
+                                nu));
+      begin_trial(std::min(grid_point(++probe_), options_.nu_high));
+      return;
     }
     // Down from a jammed one, through every grid point to the window's low end:
-    // the bracket is the lowest jammed point and the unjammed one below it, which
-    // is what a scan from below finds even where the answer changes more than once.
+    // the lowest jammed grid point is where a scan from below stops too, even
+    // where the answer changes more than once.
     if (jammed) {
+      lowest_jammed_ = std::move(main_.world);
+      lowest_jammed_at_ = m;
       lowest_jammed_index_ = probe_;
-      unjammed_.reset();
-    } else if (probe_ == lowest_jammed_index_ - 1) {
-      unjammed_ = std::move(main_.world);
     }
     if (!at_low) {
       begin_trial(grid_point(--probe_));
       return;
     }
-    if (!unjammed_)
+    if (lowest_jammed_index_ == low_index_)
       throw Error(ErrorKind::Scene,
                   fmt::format("jamming finder: the packing is still jammed at nu = {:.6g}, the window's low end "
                               "(P = {:.6g}, isostatic_excess = {:.6g}), so it cannot be decompressed below its jamming "
                               "point inside the window: lower --window's low end (or protocol.nu_start)",
-                              grid_point(lowest_jammed_index_), pressure, m.isostatic_excess));
-    return bracketed(std::move(unjammed_), lowest_jammed_index_ - 1);
+                              grid_point(lowest_jammed_index_), row_pressure(lowest_jammed_at_, periodic),
+                              lowest_jammed_at_.isostatic_excess));
+    const Measurement at = lowest_jammed_at_;
+    return descend_from(std::move(lowest_jammed_), at, grid_point(lowest_jammed_index_));
   }
 
-  if (jammed) {
-    if (std::isnan(nu_jammed_) || nu < nu_jammed_) {
-      nu_jammed_ = nu;
-      jammed_ = std::move(main_.world);
-      at_jamming_ = m;
-    }
-  } else if (std::isnan(nu_unjammed_) || nu > nu_unjammed_) {
+  if (jammed) {  // the newest jammed state: the next trials decompress it
+    nu_jammed_ = nu;
+    at_jamming_ = m;
+    set_base(std::move(main_.world));
+    if (phase_ == Phase::Descend) return descend_or_fail(nu, m);
+  } else {
     nu_unjammed_ = nu;
-    unjammed_ = std::move(main_.world);
-  }
-  if (phase_ == Phase::Confirm) {
-    if (!jammed) {  // compress on from the last unjammed state
-      if (at_high) throw unjammed_at_high();
-      set_base(std::move(unjammed_));
-      begin_trial(std::min(nu + options_.step, options_.nu_high));
-      return;
-    }
     phase_ = Phase::Bisect;
   }
   if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
@@ -288,7 +304,7 @@ void JammingFinder::finish_trial() {
     for (const Trial& t : ahead_) discarded_steps_ += t.steps;
     ahead_.clear();
     main_ = Trial{};
-    if (model_) jammed_ = std::make_unique<World>(with_model_inertia(*jammed_, *model_));
+    jammed_ = model_ ? std::make_unique<World>(with_model_inertia(*base_, *model_)) : std::move(base_);
     return;
   }
   begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));

@@ -27,9 +27,12 @@
 
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
+#include "granular/fire.hpp"
 #include "granular/jamming.hpp"
 #include "granular/nu_c.hpp"
+#include "granular/observables.hpp"
 #include "granular/presets.hpp"
+#include "granular/relaxation.hpp"
 #include "granular/rest.hpp"
 #include "granular/walls.hpp"
 
@@ -287,6 +290,92 @@ TEST(JammingFinder, FromBelowAndFromAboveOnePackingGivesOneNuJ) {
       EXPECT_LT(f.nu_j, 0.88);
     }
   }
+}
+
+// A sweep relaxed by FIRE alone can run with one inertia (experiment.hpp): every
+// free grain at the scene's mean free mass, every recorded state certified at
+// rest; the dashpot routes, whose masses are the dynamics', refuse it by name.
+TEST(RestCertificate, ASweepWithOneInertiaIsCertifiedWithEqualMasses) {
+  const Settings s = load_preset("periodic", {"grains.count=150", "box.width=13", "protocol.nu_start=0.80",
+                                              "protocol.nu_end=0.86"});
+  ASSERT_EQ(s.protocol.relaxation, Relaxation::Fire);
+  const double mean_mass = Experiment(s).world().state().mass.head(150).mean();
+  ExperimentOptions one;
+  one.uniform_inertia = true;
+  Experiment e(s, one);
+  const State& st = e.world().state();
+  EXPECT_EQ(st.mass.head(st.n_free).minCoeff(), st.mass.head(st.n_free).maxCoeff());
+  EXPECT_NEAR(st.mass[0], mean_mass, 1e-12);
+  EXPECT_GT(e.world().settings().dt, Experiment(s).world().settings().dt) << "the step of the heavier smallest pair";
+  while (!e.done()) e.advance(1 << 20);
+  ASSERT_EQ(e.rows().size(), 7u);
+  for (const Measurement& m : e.rows()) EXPECT_TRUE(m.at_rest) << m.nu;
+  EXPECT_TRUE(rigid_backbone(e.rows().back())) << "0.86 is above the periodic box's jamming point";
+
+  const Settings dashpot = load_preset("seed");
+  const auto refused = error_of([&] { Experiment x(dashpot, one); });
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->kind(), ErrorKind::Scene);
+  EXPECT_NE(std::string(refused->what()).find("protocol.relaxation"), std::string::npos) << refused->what();
+}
+
+// After the probes the search only decompresses: every trial lies below the
+// least nu found jammed so far and starts from that jammed state, so nu_J is
+// where the packing found jammed loses rigidity (jamming.hpp, Decompression).
+// From that state given as R (from_jammed) the search skips the probes and
+// gives the same nu_J, state and trials after them.
+TEST(JammingFinder, AfterTheProbesEveryTrialDecompressesTheNewestJammedState) {
+  const Settings s = load_preset("periodic", {"grains.count=150", "box.width=13", "protocol.nu_start=0.75",
+                                              "protocol.nu_end=0.75"});
+  Experiment e(s);
+  while (!e.done()) e.advance(1 << 20);
+  JamOptions o;
+  o.nu_low = 0.75, o.nu_high = 0.90;
+  JammingFinder probed(s, e.stability(), e.world(), o);
+  while (!probed.advance(1 << 16)) {
+  }
+  const std::vector<JamTrial>& t = probed.trials();
+  std::size_t first_jammed = 0;
+  while (first_jammed < t.size() && !t[first_jammed].jammed) ++first_jammed;
+  ASSERT_LT(first_jammed + 2, t.size()) << "probes up to a jammed grid point, then a search below it";
+  double least = t[first_jammed].nu;
+  for (std::size_t k = first_jammed + 1; k < t.size(); ++k) {
+    EXPECT_LT(t[k].nu, least) << "trial " << k << " is not below the least jammed nu";
+    if (t[k].jammed) least = t[k].nu;
+  }
+  EXPECT_EQ(probed.nu_j(), least);
+  EXPECT_LE(probed.nu_j() - probed.nu_unjammed(), o.tolerance * (1 + 1e-9));
+
+  // The same search from the first jammed probe's state, which the probes reach
+  // from R: compress R to that nu and relax it as the finder's trial does.
+  Settings fire = s;
+  fire.protocol.relaxation = Relaxation::Fire;
+  UniformInertia u = with_uniform_inertia(e.world());
+  World jammed = u.world;
+  const State& st = jammed.state();
+  compress_affinely_to(jammed, t[first_jammed].nu, std::acos(-1.0) * st.radius.head(st.n_free).square().sum());
+  Relaxer r(fire.protocol, u.stability, jammed.settings());
+  r.restart(jammed, fire.protocol);
+  for (long long k = 1; !r.step(jammed, fire.protocol, k); ++k) ASSERT_LT(k, fire.protocol.max_relax_steps);
+  JamOptions from = o;
+  from.from_jammed = true;
+  JammingFinder direct(s, u.stability, jammed, from);
+  while (!direct.advance(1 << 16)) {
+  }
+  ASSERT_EQ(direct.trials().size(), t.size() - first_jammed - 1);
+  for (std::size_t k = 0; k < direct.trials().size(); ++k) {
+    EXPECT_EQ(direct.trials()[k].nu, t[first_jammed + 1 + k].nu) << k;
+    EXPECT_EQ(direct.trials()[k].steps, t[first_jammed + 1 + k].steps) << k;
+  }
+  EXPECT_EQ(direct.nu_j(), probed.nu_j());
+  EXPECT_TRUE((direct.jammed_state().state().x == probed.jammed_state().state().x).all());
+
+  // An unjammed state is refused, by name.
+  const auto refused = error_of([&] { JammingFinder f(s, e.stability(), e.world(), from); });
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->kind(), ErrorKind::Scene);
+  EXPECT_NE(std::string(refused->what()).find("the state to decompress (nu = 0.75) is not jammed"), std::string::npos)
+      << refused->what();
 }
 
 // A second thread running trials ahead changes nothing: the same trials, the same

@@ -14,6 +14,16 @@
 // rest certificate (rest.hpp) holds. A state that cannot reach rest within
 // protocol.max_relax_steps is not recorded: advance() throws Error(Relaxation)
 // naming nu and the residual.
+//   One inertia (ExperimentOptions::uniform_inertia). A sweep relaxed by FIRE
+// alone (protocol.relaxation = "fire") only minimises E_p at each state: its
+// masses are FIRE's metric, not dynamics anyone watches. An ensemble member runs
+// such a sweep with every free grain at the mean free mass and the step scaled to
+// keep dt / t_col of the smallest pair (with_uniform_inertia, fire.hpp), as the
+// jamming finder's trials do: FIRE's step is then no longer set by the lightest
+// pair while its slowest modes move the heaviest. The states are minima of the
+// same packing, certified the same way; the command line's and the GUI's sweeps
+// keep the scene's masses (the dashpot route needs them, and the GUI shows the
+// motion).
 #pragma once
 
 #include <functional>
@@ -41,9 +51,15 @@ struct ProtocolState {
   Relaxer::Progress relaxer;       // inside the running relaxation
 };
 
+struct ExperimentOptions {
+  // FIRE with one inertia for all grains (above); only with protocol.relaxation =
+  // "fire" (the constructor throws Error(Scene) otherwise).
+  bool uniform_inertia = false;
+};
+
 class Experiment {
  public:
-  explicit Experiment(const Settings& settings);  // throws Error
+  explicit Experiment(const Settings& settings, const ExperimentOptions& options = {});  // throws Error
   // Resume: the world's state and counters and the protocol state (with the
   // relaxation's progress) as saved.
   Experiment(const Settings& settings, State state, Box box, const World::Counters& counters,

@@ -11,23 +11,36 @@
 //   nu), from `start_nu`'s grid point, every one started from R. From an unjammed
 //   start the scan goes up to the first jammed point; from a jammed one it goes
 //   down through every grid point to the window's low end and keeps the lowest
-//   jammed point. Either way the bracket [a, a + step] is the lowest jammed grid
-//   point and the one below it, whichever side the search came from (expanded
-//   copies of R below its own nu hold no load; near nu_J the answer can change
-//   more than once, and the lowest change is the jamming point).
-//   Bisection. From then on every trial starts from one state: the unjammed state
-//   at rest at the bracket's low end a, as O'Hern et al. compress from their last
-//   unjammed state. The high end is found again from it (a + step, and on while
-//   unjammed, each new unjammed state becoming the start), so that both ends of
-//   the bracket belong to one function of nu; then it bisects until the bracket
-//   is narrower than `tolerance`. nu_J is the upper end: the least nu found
-//   jammed, whose state (certified) is the result.
+//   jammed point. Either way the search goes on from the lowest jammed grid point,
+//   whichever side it came from (expanded copies of R below its own nu hold no
+//   load; near nu_J the answer can change more than once, and the lowest change is
+//   the jamming point).
+//   Decompression. From then on every trial starts from the newest jammed state
+//   at rest, scaled down: the packing found jammed is followed down to where it
+//   loses rigidity, the jamming point of that packing as P -> 0 (Goodrich, Liu &
+//   Nagel, PRL 109, 095704, 2012, prepare jammed packings and decompress them).
+//   Descend: one step below it (and on down while still jammed, each jammed state
+//   becoming the start) to an unjammed trial; Bisect: the midpoint of the bracket,
+//   from the newest jammed state, until the bracket is narrower than `tolerance`.
+//   nu_J is the upper end: the least nu found jammed, whose state (certified) is
+//   the result. Why down and not up: a trial from a jammed state only opens
+//   contacts or shortens overlaps of a network already at rest, and relaxes in a
+//   few thousand steps where a compression from an unjammed state must find a new
+//   network (critical slowing down): `granular jam teaching` took 206277 steps
+//   bisecting up from the unjammed state (ef5a05e), 74533 now. A decompressed
+//   packing unjams a little above the nu where compression from below first jams
+//   it (hysteresis, a few 1e-4 here).
+//   From a sweep (JamOptions::from_jammed). A sweep that compresses each state from
+//   the one before has bracketed the jamming point on its own grid already. Given
+//   its first jammed state as R, the finder skips the probing and descends from R
+//   by `step` (the sweep's last unjammed nu). R must be jammed (the constructor
+//   says so otherwise).
 
 //   Speculation (JamOptions::threads = 2). Which trial comes next is known before
-//   the running one ends on one branch: in the bisection, if it is jammed, the
-//   next starts from the same state at the midpoint below it; in the probing, an
-//   unjammed probe (a jammed one, scanning down) is followed by the next grid
-//   point from R. A second thread runs that trial, and then its own successor on
+//   the running one ends on one branch: descending or bisecting, if it is
+//   unjammed, the next starts from the same state at the midpoint above it; in the
+//   probing, an unjammed probe (a jammed one, scanning down) is followed by the
+//   next grid point from R. A second thread runs that trial, and then its own successor on
 //   the same branch, while the current one relaxes; when the search takes that
 //   branch the trial is already under way, otherwise it is dropped. Every trial is
 //   a function of its start and its nu alone, so the trials, nu_J and the state
@@ -67,7 +80,10 @@ struct JamOptions {
   double nu_low = 0.5;      // the search never goes below or above these
   double nu_high = 0.95;
   double start_nu = NAN;    // first probe (its grid point); NaN: R's own nu
-  double step = 0.01;       // probe spacing before the bisection
+  double step = 0.01;       // probe spacing, and the first step down from a jammed state
+  // R is jammed at rest: no probes, the search descends from it (From a sweep,
+  // above). Excludes start_nu.
+  bool from_jammed = false;
   // FIRE with one inertia for all grains (with_uniform_inertia, fire.hpp); false:
   // the scene's masses, the baseline bench_certified times the default against.
   bool uniform_inertia = true;
@@ -127,6 +143,10 @@ class JammingFinder {
   };
 
   void begin_trial(double nu);
+  // The search goes on down from a jammed state at rest (Decompression, above).
+  void descend_from(std::unique_ptr<World> jammed, const Measurement& m, double nu);
+  // One step below nu, or the window's-low-end error.
+  void descend_or_fail(double nu, const Measurement& m);
   void set_base(std::unique_ptr<World> base);
   Trial start_trial(double nu) const;
   // At most max_steps steps of t, fewer once *stop is set; the steps it took.
@@ -143,7 +163,8 @@ class JammingFinder {
   StabilityInfo stability_;  // of the uniform inertia
   JamOptions options_;
   std::unique_ptr<World> reference_, base_, jammed_;  // base_: trials start from it
-  std::unique_ptr<World> unjammed_;  // the newest unjammed state at rest
+  std::unique_ptr<World> lowest_jammed_;  // scanning down: the lowest jammed probe so far
+  Measurement lowest_jammed_at_;
   std::unique_ptr<World> model_;     // R as given (uniform inertia): the masses jammed_state() gets back
   long long base_generation_ = 0;
   Trial main_;                 // the trial the search is waiting for
@@ -156,7 +177,7 @@ class JammingFinder {
   long long low_index_ = 0;  // the lowest grid index inside the window
   long long lowest_jammed_index_ = 0;
   bool scanning_down_ = false;
-  enum class Phase { Probe, Confirm, Bisect } phase_ = Phase::Probe;
+  enum class Phase { Probe, Descend, Bisect } phase_ = Phase::Probe;
   bool done_ = false;
   std::vector<JamTrial> trials_;
   Measurement at_jamming_;
