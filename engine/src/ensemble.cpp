@@ -85,36 +85,57 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   r.member = member;
   r.grains = settings.grains.count;
 
-  // 1. The sweep, the scene's own protocol.
+  // 1. The sweep, the scene's own protocol (FIRE alone: with one inertia, as the
+  //    finder's trials; experiment.hpp). It brackets the jamming point on its grid,
+  //    and the finder starts from its first jammed state (its last state if none).
+  const ProtocolSettings& sp = settings.protocol;
+  auto jammed = [&](const Measurement& m) {
+    return rigid_backbone(m) && row_pressure(m, periodic) > sp.force_floor;
+  };
+  std::unique_ptr<World> start;
+  bool start_jammed = false;
+  double nu_below = NAN;  // the sweep's last unjammed nu before its first jammed one
+  StabilityInfo stability;
   {
-    Experiment e(settings);
+    ExperimentOptions eo;
+    eo.uniform_inertia = sp.relaxation == Relaxation::Fire;
+    Experiment e(settings, eo);
+    const auto keep = [&](const Measurement& m, const World& w) {
+      if (start_jammed) return;
+      start_jammed = jammed(m);
+      if (!start_jammed) nu_below = m.nu;
+      start = std::make_unique<World>(w);
+    };
     while (!e.done()) {
       check_stop(stop);
-      e.advance(kSlice);
+      e.advance(kSlice, keep);
     }
     r.rows = e.rows();
     r.steps += e.world().steps();
+    stability = e.stability();
     NuCOptions nopt;
     nopt.periodic = periodic;
     r.sweep = estimate_nu_c(r.rows, nopt);
   }
+  if (!start) throw Error(ErrorKind::Scene, "ensemble: the sweep recorded no state");
 
-  // 2. The jamming point, from the scene at rest at nu_start (granular jam).
+  // 2. The jamming point (granular jam's search, jamming.hpp): decompressing the
+  //    sweep's first jammed state ("From a sweep"); a sweep that never jams leaves
+  //    its last state, from which the finder probes on up to nu_end + 0.05.
   JamOptions jo;
   jo.tolerance = o.tolerance;
-  jo.nu_low = settings.protocol.nu_start;
-  jo.nu_high = std::min(0.95, settings.protocol.nu_end + 0.05);
-  jo.step = settings.protocol.step_unit == StepUnit::PackingFraction ? settings.protocol.step : 0.01;
-  Settings start = settings;
-  start.protocol.nu_start = start.protocol.nu_end = jo.nu_low;
-  start.protocol.step_unit = StepUnit::PackingFraction;
-  Experiment at_start(start);
-  while (!at_start.done()) {
-    check_stop(stop);
-    at_start.advance(kSlice);
+  jo.from_jammed = start_jammed;
+  jo.nu_low = sp.nu_start;
+  jo.nu_high = std::min(0.95, sp.nu_end + 0.05);
+  const double step = sp.step_unit == StepUnit::PackingFraction ? sp.step : 0.01;
+  if (start_jammed && !std::isnan(nu_below)) {
+    const State& st = start->state();
+    const double nu = std::acos(-1.0) * st.radius.head(st.n_free).square().sum() / start->box().area();
+    jo.step = nu - nu_below;  // the first trial down is at the sweep's last unjammed nu
+  } else {
+    jo.step = step;
   }
-  r.steps += at_start.world().steps();
-  JammingFinder finder(settings, at_start.stability(), at_start.world(), jo);
+  JammingFinder finder(settings, stability, *start, jo);
   while (!finder.advance(kSlice)) check_stop(stop);
   r.steps += finder.steps();
   r.nu_j = finder.nu_j();

@@ -3,6 +3,7 @@
 // its own nu_J, its pressure rising as the harmonic law says, and stops when told.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -11,6 +12,7 @@
 
 #include "granular/ensemble.hpp"
 #include "granular/error.hpp"
+#include "granular/observables.hpp"
 #include "granular/presets.hpp"
 
 namespace {
@@ -84,6 +86,14 @@ TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {
   EXPECT_LT(r.nu_j, 0.90);
   EXPECT_LE(r.nu_j - r.nu_unjammed, o.tolerance * (1 + 1e-9));
   EXPECT_GE(r.excess_at_j, 0.0) << "the state at nu_J is rigid";
+  // The search decompresses the sweep's first jammed state (jamming.hpp, From a
+  // sweep): nu_J lies at or below it and above the sweep's start.
+  const auto first_jammed = std::find_if(r.rows.begin(), r.rows.end(), [](const Measurement& m) {
+    return rigid_backbone(m) && row_pressure(m, false) > 1e-6;
+  });
+  ASSERT_NE(first_jammed, r.rows.end()) << "the seed's sweep jams below nu = 0.90";
+  EXPECT_LE(r.nu_j, first_jammed->nu + 1e-12);
+  EXPECT_GE(r.nu_j, scene.protocol.nu_start);
   ASSERT_EQ(r.above.size(), o.dnu.size());
   for (std::size_t k = 0; k < r.above.size(); ++k) {
     EXPECT_NEAR(r.above[k].nu, r.nu_j + o.dnu[k], 1e-12);

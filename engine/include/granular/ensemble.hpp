@@ -3,8 +3,11 @@
 // its own jamming point; and the ensemble's summary over its members.
 //
 // Design note. After O'Hern et al. (PRE 68, 011306, 2003): each member is
-// measured from its own nu_J. The finder starts from the scene at rest at
-// protocol.nu_start and bisects to JamOptions::tolerance (jamming.hpp); the
+// measured from its own nu_J. The sweep (the scene's protocol; FIRE alone runs
+// with one inertia, experiment.hpp) brackets the jamming point from below, and
+// the finder decompresses its first jammed state to JamOptions::tolerance
+// (jamming.hpp, From a sweep; a sweep that never jams hands over its last state,
+// and the finder probes on up from it); the
 // state at nu_J (certified) is then compressed affinely to nu_J + dnu for a
 // log-spaced dnu series, each state from the one before and relaxed by FIRE to
 // certified rest (with the finder's uniform inertia, fire.hpp), and each gives
