@@ -52,6 +52,7 @@
 #include "granular/scene_file.hpp"
 #include "granular/trajectory.hpp"
 #include "render/ensemble_plots.hpp"
+#include "render/headless.hpp"
 #include "render/render_error.hpp"
 
 namespace granular::app {
@@ -323,13 +324,38 @@ int run_ensemble(const EnsembleArgs& a) {
   std::size_t next = 0;
   std::string failure;
   int failure_code = 0;
+  // The plots' GL context takes longer to make than to draw with (llvmpipe
+  // compiles its shaders): the first worker left without a member makes it while
+  // the others finish theirs, and releases it for this thread to draw with
+  // (OsMesaContext: current in one thread at a time). No OpenGL: the error waits
+  // for the plots.
+  std::unique_ptr<render::Headless> headless;
+  std::string headless_error;
+  std::once_flag headless_once;
+  auto prepare_plots = [&] {
+    std::call_once(headless_once, [&] {
+      try {
+        headless = std::make_unique<render::Headless>(render::kEnsemblePlotWidth, render::kEnsemblePlotHeight);
+        headless->release();
+      } catch (const std::exception& e) {
+        headless.reset();
+        headless_error = e.what();
+      }
+    });
+  };
   auto worker = [&] {
     for (;;) {
       EnsembleMember m;
+      bool idle = false;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (next >= todo.size() || !failure.empty() || g_stop.load()) return;
-        m = todo[next++];
+        if (!failure.empty() || g_stop.load()) return;
+        if (next >= todo.size()) idle = true;
+        else m = todo[next++];
+      }
+      if (idle) {
+        prepare_plots();
+        return;
       }
       progress.started(m);
       try {
@@ -430,7 +456,10 @@ int run_ensemble(const EnsembleArgs& a) {
   report.plots = render::ensemble_plots(ordered, summaries);
   for (const std::string& f : render::ensemble_plot_files()) fs::remove(dir / f, ec);  // none stale from an older run
   try {
-    render::write_ensemble_plots(dir.string(), report.plots);
+    prepare_plots();  // made already by an idle worker, unless none was
+    if (!headless) throw render::GraphicsError(headless_error);
+    headless->make_current();
+    render::write_ensemble_plots(dir.string(), report.plots, *headless);
   } catch (const std::exception& e) {  // no OpenGL here, or a picture that cannot be written
     report.plots_missing = e.what();
     report.plots.clear();

@@ -224,6 +224,11 @@ std::vector<EnsemblePlot> ensemble_plots(const std::vector<MemberResult>& member
 
 void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots, int width, int height) {
   Headless h(width, height);
+  write_ensemble_plots(dir, plots, h);
+}
+
+void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots, Headless& h) {
+  const int width = h.width(), height = h.height();
   const FontAtlas& font = h.renderer().font(font_scale_for(width, height));
   for (const EnsemblePlot& p : plots) {
     const DrawList list = build_plot(p.spec, h.renderer().style(), width, height, font);

@@ -42,7 +42,11 @@ double percentile(std::vector<double> v, double p);
 
 // Draws each plot headless into dir/file, width x height. Throws GraphicsError
 // (no OSMesa) or Error(Output) (a file that cannot be written).
-void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots, int width = 960,
-                          int height = 640);
+inline constexpr int kEnsemblePlotWidth = 960, kEnsemblePlotHeight = 640;
+void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots,
+                          int width = kEnsemblePlotWidth, int height = kEnsemblePlotHeight);
+class Headless;
+// The same into a target made beforehand (current in the calling thread).
+void write_ensemble_plots(const std::string& dir, const std::vector<EnsemblePlot>& plots, Headless& h);
 
 }  // namespace granular::render

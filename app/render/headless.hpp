@@ -23,6 +23,9 @@ class Headless {
   void draw(const Snapshot& s, const RenderOptions& options);
 
   const GlApi& gl() const { return context_.gl(); }
+  // Hands the context from one thread to another (OsMesaContext).
+  void make_current() { context_.make_current(); }
+  void release() { context_.release(); }
   Renderer& renderer() { return *renderer_; }
   int width() const { return target_->width(); }
   int height() const { return target_->height(); }

@@ -84,6 +84,13 @@ OsMesaContext::OsMesaContext() {
   }
 }
 
+void OsMesaContext::make_current() {
+  if (!make_current_(context_, buffer_, 0x1401 /* GL_UNSIGNED_BYTE */, 4, 4))
+    throw GraphicsError(std::string("OSMesaMakeCurrent failed in ") + library_name_);
+}
+
+void OsMesaContext::release() { make_current_(nullptr, nullptr, 0, 0, 0); }
+
 OsMesaContext::~OsMesaContext() {
   if (!context_) return;
   // Unbind first, so that no destroyed context stays current.

@@ -20,6 +20,11 @@ class OsMesaContext {
   OsMesaContext& operator=(const OsMesaContext&) = delete;
 
   const GlApi& gl() const { return gl_; }
+  // A context is current in one thread at a time: release() in the thread that
+  // made it, make_current() in the next (the ensemble prepares its plots' context
+  // on an idle worker and draws on the main thread). Throw GraphicsError.
+  void make_current();
+  void release();
   const char* library() const { return library_name_; }
 
  private:
