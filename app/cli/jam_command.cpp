@@ -88,7 +88,7 @@ int run_jam(const JamArgs& a) {
   for (const std::string& w : e.warnings()) std::cerr << "granular: warning: " << w << "\n";
   if (!a.quiet)
     std::cerr << "granular: jam: relaxing '" << settings.name << "' at nu = " << fmt::format("{:.4f}", opt.nu_low)
-              << " (the packing every trial starts from)\n";
+              << " (the packing the probes start from)\n";
   while (!e.done()) e.advance(4096);
 
   JammingFinder finder(settings, e.stability(), e.world(), opt);

@@ -448,6 +448,14 @@ CASES
       grep -qF "]($p.png)" full/report.md || fail "report.md does not embed $p.png"
     done
     [[ ! -e full/nu_j_vs_n.png ]] || fail "a plot against N with one size"
+    # The plots' context is made by the worker left idle first; with no OSMesa
+    # that worker's error reaches the plots as a message, and the tables and
+    # report.md are written.
+    GRANULAR_OSMESA_LIBRARY=libdoesnotexist.so g ensemble seed --seeds 1-3 --jobs 2 --out noplots
+    expect_rc 0
+    expect_err "the plots were not drawn (" "cannot load libdoesnotexist.so"
+    [[ -s noplots/seeds.csv && -s noplots/report.md ]] || fail "no tables or report without OSMesa"
+    [[ ! -e noplots/z_excess.png ]] || fail "a plot without OSMesa"
     commit=$("$BIN" --version | sed 's/^granular //')
     if head=$(git -C "$SRC" rev-parse --short=12 HEAD 2>/dev/null); then
       [[ $commit == "$head" || $commit == "$head-dirty" ]] || fail "granular --version says $commit, the tree is at $head (the stamp is taken at build time: rebuild)"
