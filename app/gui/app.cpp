@@ -604,6 +604,9 @@ void GuiApp::write_state(const std::string& path) const {
     j["grains"] = st->settings.grains.count;
     j["poke_force"] = st->poke_force;
     j["nu_j"] = std::isnan(st->jam.nu_j) ? nlohmann::json() : nlohmann::json(st->jam.nu_j);
+    j["jam_running"] = st->jam.running;
+    j["jam_trials"] = st->jam.trials;
+    j["jam_result"] = st->jam.result;
     nlohmann::json p;
     for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value;
     j["parameters"] = p;

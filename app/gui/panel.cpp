@@ -108,11 +108,17 @@ void GuiApp::section_messages() {
     if (ImGui::Button(st->direction > 0 ? "Decompress" : "Compress again")) sim_->post(command::Reverse{});
     note("reverse");
   }
-  if (st && st->jam.running)
-    ImGui::Text("Finding nu_J: between %.5f and %.5f, trial %d at %.5f", st->jam.nu_unjammed, st->jam.nu_jammed,
-                st->jam.trials + 1, st->jam.trial_nu);
-  else if (st && !st->jam.result.empty())
+  if (st && st->jam.running) {
+    // Probing, neither end is known yet; descending from the first jammed state,
+    // only the upper one (jamming.hpp).
+    const double lo = st->jam.nu_unjammed, hi = st->jam.nu_jammed;
+    const std::string where = !std::isnan(lo) && !std::isnan(hi) ? fmt::format("between {:.5f} and {:.5f}", lo, hi)
+                              : !std::isnan(hi)                    ? fmt::format("jammed at {:.5f}, going down", hi)
+                                                                   : std::string("probing the grid");
+    ImGui::Text("Finding nu_J: %s, trial %d at %.5f", where.c_str(), st->jam.trials + 1, st->jam.trial_nu);
+  } else if (st && !st->jam.result.empty()) {
     ImGui::TextWrapped("%s", st->jam.result.c_str());
+  }
   if (!notice_.empty()) ImGui::TextWrapped("%s", notice_.c_str());
   if (load_error_.empty() && (!st || st->message.empty()) && render_error_.empty() && notice_.empty() &&
       ensemble_error_.empty() &&

@@ -123,6 +123,9 @@ void SimulationThread::apply(const Command& c) {
               o.step = experiment_->settings().protocol.step_unit == StepUnit::PackingFraction
                            ? experiment_->settings().protocol.step
                            : 0.01;
+              // A packing still looser than the window (a fresh scene, before Play):
+              // the probes start at the window's low end, compressed from it.
+              if (experiment_->nu() < o.nu_low) o.start_nu = o.nu_low;
               jam_ = std::make_unique<JammingFinder>(experiment_->settings(), experiment_->stability(),
                                                      experiment_->world(), o);
               status_.jam = JamStatus{};

@@ -158,6 +158,21 @@ TEST(SimulationThread, FindsTheJammingPointOfThePackingNow) {
   EXPECT_EQ(f->status.jam.at_jamming.at_rest, 1);
 }
 
+// The same on a fresh scene, before Play: the packing is still at the placement's
+// nu = 0.45, below the finder's window, and the probes start at its low end.
+TEST(SimulationThread, FindsTheJammingPointOfAFreshScene) {
+  SimulationThread sim(load_preset("seed"), /*start_running=*/false);
+  sim.post(command::FindJamming{1e-3});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) {
+    return !fr.status.jam.running && (!std::isnan(fr.status.jam.nu_j) || !fr.status.jam.result.empty());
+  });
+  ASSERT_NE(f, nullptr);
+  EXPECT_NE(f->status.jam.result.find("nu_J = "), std::string::npos) << f->status.jam.result;
+  EXPECT_GT(f->status.jam.nu_j, 0.78);
+  EXPECT_LT(f->status.jam.nu_j, 0.88);
+  EXPECT_EQ(f->status.jam.at_jamming.at_rest, 1);
+}
+
 TEST(SimulationThread, DestroyedMidRunWithoutReading) {
   for (int i = 0; i < 5; ++i) {
     SimulationThread sim(load_preset("teaching"));

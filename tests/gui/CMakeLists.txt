@@ -22,7 +22,7 @@ target_link_libraries(send_wm_close PRIVATE PkgConfig::GRANULAR_TEST_X11)
 set(GRANULAR_GUI_X11_CASES
   brisk_keys quit_key wm_close window_destroyed typed_values resize messages_do_not_move_controls
   scene_switch_fits_view files finished_sweep results_table picking_across_the_seam poke lesson
-  plots_follow_the_boundary export_frame ensemble_folder
+  plots_follow_the_boundary export_frame ensemble_folder find_nu_j
   large_scene_stays_responsive)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}

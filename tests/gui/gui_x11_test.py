@@ -551,6 +551,23 @@ def case_lesson(s):
     s.wait(lambda st: st["lesson"] == 3, 120, "chapter 3")
 
 
+def case_find_nu_j(s):
+    """Find nu_J, clicked as a person does: the panel follows the search (the
+    screenshots show its status line), the result lands in the panel, and the
+    sweep can go on after it."""
+    s.click("find_nu_j")
+    st = s.wait(lambda st: st["jam_running"] and st["jam_trials"] >= 3, 60, "the search under way")
+    s.screenshot()
+    st = s.wait(lambda st: not st["jam_running"] and st["nu_j"] is not None, 120, "nu_J found")
+    check(0.82 < st["nu_j"] < 0.87, "nu_J = %s" % st["nu_j"])
+    check(st["jam_result"].startswith("nu_J = "), "the result line: %r" % st["jam_result"])
+    check(st["jam_trials"] >= 8, "%d trials: probes, a step down and a bisection to 1e-4" % st["jam_trials"])
+    s.screenshot()
+    rows = st["rows"]
+    s.tap("space", 30)
+    s.wait(lambda st: st["rows"] > rows, 60, "the sweep going on after the search")
+
+
 def case_plots_follow_the_boundary(s):
     """The periodic box's pressure plot is the virial's, with a unit."""
     st = s.wait(lambda st: st.get("plots"), 30, "the plots")
@@ -627,6 +644,7 @@ CASES = {
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "lesson": ("seed", ("--lesson",)),
     "plots_follow_the_boundary": ("periodic", ()),
+    "find_nu_j": ("teaching", ("--paused",)),
     "ensemble_folder": ("seed", ("--paused",)),
 }
 
