@@ -89,22 +89,17 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   //    finder's trials; experiment.hpp). It brackets the jamming point on its grid,
   //    and the finder starts from its first jammed state (its last state if none).
   const ProtocolSettings& sp = settings.protocol;
-  auto jammed = [&](const Measurement& m) {
-    return rigid_backbone(m) && row_pressure(m, periodic) > sp.force_floor;
-  };
-  std::unique_ptr<World> start;
-  bool start_jammed = false;
-  double nu_below = NAN;  // the sweep's last unjammed nu before its first jammed one
+  std::unique_ptr<World> start;  // the sweep's first jammed state
+  double nu_start_state = NAN, nu_below = NAN;  // its nu, and the last unjammed row's before it
   StabilityInfo stability;
   {
     ExperimentOptions eo;
     eo.uniform_inertia = sp.relaxation == Relaxation::Fire;
     Experiment e(settings, eo);
     const auto keep = [&](const Measurement& m, const World& w) {
-      if (start_jammed) return;
-      start_jammed = jammed(m);
-      if (!start_jammed) nu_below = m.nu;
-      start = std::make_unique<World>(w);
+      if (start) return;
+      if (is_jammed(m, periodic, sp.force_floor)) start = std::make_unique<World>(w), nu_start_state = m.nu;
+      else nu_below = m.nu;
     };
     while (!e.done()) {
       check_stop(stop);
@@ -116,25 +111,21 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
     NuCOptions nopt;
     nopt.periodic = periodic;
     r.sweep = estimate_nu_c(r.rows, nopt);
+    if (!start) start = std::make_unique<World>(e.world());  // never jammed: its last state, at rest
   }
-  if (!start) throw Error(ErrorKind::Scene, "ensemble: the sweep recorded no state");
 
   // 2. The jamming point (granular jam's search, jamming.hpp): decompressing the
   //    sweep's first jammed state ("From a sweep"); a sweep that never jams leaves
   //    its last state, from which the finder probes on up to nu_end + 0.05.
   JamOptions jo;
   jo.tolerance = o.tolerance;
-  jo.from_jammed = start_jammed;
+  jo.from_jammed = !std::isnan(nu_start_state);
   jo.nu_low = sp.nu_start;
   jo.nu_high = std::min(0.95, sp.nu_end + 0.05);
-  const double step = sp.step_unit == StepUnit::PackingFraction ? sp.step : 0.01;
-  if (start_jammed && !std::isnan(nu_below)) {
-    const State& st = start->state();
-    const double nu = std::acos(-1.0) * st.radius.head(st.n_free).square().sum() / start->box().area();
-    jo.step = nu - nu_below;  // the first trial down is at the sweep's last unjammed nu
-  } else {
-    jo.step = step;
-  }
+  // The first trial down is at the sweep's last unjammed nu.
+  jo.step = jo.from_jammed && !std::isnan(nu_below) ? nu_start_state - nu_below
+            : sp.step_unit == StepUnit::PackingFraction ? sp.step
+                                                        : 0.01;
   JammingFinder finder(settings, stability, *start, jo);
   while (!finder.advance(kSlice)) check_stop(stop);
   r.steps += finder.steps();

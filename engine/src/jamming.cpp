@@ -41,6 +41,10 @@ std::vector<std::string> JamOptions::validate() const {
   return p;
 }
 
+bool is_jammed(const Measurement& m, bool periodic, double force_floor) {
+  return rigid_backbone(m) && row_pressure(m, periodic) > force_floor;
+}
+
 JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stability, const World& reference,
                              const JamOptions& options)
     : settings_(settings), stability_(stability), options_(options) {
@@ -70,12 +74,12 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
                                               start, options_.nu_low, options_.nu_high));
   if (options_.from_jammed) {
     const Measurement m = measure(*reference_, settings_.box.bulk_margin, rest_tolerance(settings_.protocol));
-    const double pressure = row_pressure(m, reference_->box().periodic_y);
-    if (!(rigid_backbone(m) && pressure > settings_.protocol.force_floor))
+    const bool periodic = reference_->box().periodic_y;
+    if (!is_jammed(m, periodic, settings_.protocol.force_floor))
       throw Error(ErrorKind::Scene,
                   fmt::format("jamming finder: the state to decompress (nu = {:.6g}) is not jammed (P = {:.6g}, "
                               "isostatic_excess = {:.6g}): give a jammed state at rest above the jamming point",
-                              reference_nu_, pressure, m.isostatic_excess));
+                              reference_nu_, row_pressure(m, periodic), m.isostatic_excess));
     descend_from(std::make_unique<World>(*reference_), m, reference_nu_);
     return;
   }
@@ -247,7 +251,7 @@ void JammingFinder::finish_trial() {
   m.relax_steps = main_.steps;
   const bool periodic = main_.world->box().periodic_y;
   const double pressure = row_pressure(m, periodic);
-  const bool jammed = rigid_backbone(m) && pressure > p.force_floor;
+  const bool jammed = is_jammed(m, periodic, p.force_floor);
   trials_.push_back({main_.nu, jammed, main_.steps, pressure, m.z_rattler_free, m.isostatic_excess});
   const double nu = main_.nu;
   const bool at_high = nu >= options_.nu_high - 1e-12;
@@ -279,13 +283,7 @@ void JammingFinder::finish_trial() {
       begin_trial(grid_point(--probe_));
       return;
     }
-    if (lowest_jammed_index_ == low_index_)
-      throw Error(ErrorKind::Scene,
-                  fmt::format("jamming finder: the packing is still jammed at nu = {:.6g}, the window's low end "
-                              "(P = {:.6g}, isostatic_excess = {:.6g}), so it cannot be decompressed below its jamming "
-                              "point inside the window: lower --window's low end (or protocol.nu_start)",
-                              grid_point(lowest_jammed_index_), row_pressure(lowest_jammed_at_, periodic),
-                              lowest_jammed_at_.isostatic_excess));
+    // Jammed at the window's low end itself: descend_or_fail says so.
     const Measurement at = lowest_jammed_at_;
     return descend_from(std::move(lowest_jammed_), at, grid_point(lowest_jammed_index_));
   }

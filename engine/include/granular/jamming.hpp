@@ -75,6 +75,11 @@ namespace granular {
 // both periods): the finder's trial, and an ensemble's compressions above nu_J.
 void compress_affinely_to(World& w, double nu, double free_area);
 
+// The finder's verdict on a state at rest: a rigid backbone (rest.hpp) holding a
+// pressure above force_floor (protocol.force_floor). What the sweeps that hand
+// the finder its start (ensemble.cpp) test their rows with too.
+bool is_jammed(const Measurement& m, bool periodic, double force_floor);
+
 struct JamOptions {
   double tolerance = 1e-4;  // stop when nu_jammed - nu_unjammed <= tolerance
   double nu_low = 0.5;      // the search never goes below or above these
