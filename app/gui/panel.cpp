@@ -32,6 +32,17 @@ float button_width(const char* label) {
   return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
 }
 
+// A tooltip of a sentence or two, wrapped to a readable width that also fits a
+// small window (a long line ran off the screen's edge at 800 x 600).
+void wrapped_tooltip(const std::string& text) {
+  const float width = std::min(32.0f * ImGui::GetFontSize(), 0.9f * ImGui::GetIO().DisplaySize.x);
+  ImGui::BeginTooltip();
+  ImGui::PushTextWrapPos(width);
+  ImGui::TextUnformatted(text.c_str());
+  ImGui::PopTextWrapPos();
+  ImGui::EndTooltip();
+}
+
 PlotSpec plot_spec(const char* id, float height, std::string x_title, std::string y_title) {
   PlotSpec p;
   p.id = id;
@@ -115,7 +126,7 @@ void GuiApp::section_messages() {
     const std::string where = !std::isnan(lo) && !std::isnan(hi) ? fmt::format("between {:.5f} and {:.5f}", lo, hi)
                               : !std::isnan(hi)                    ? fmt::format("jammed at {:.5f}, going down", hi)
                                                                    : std::string("probing the grid");
-    ImGui::Text("Finding nu_J: %s, trial %d at %.5f", where.c_str(), st->jam.trials + 1, st->jam.trial_nu);
+    ImGui::TextWrapped("Finding nu_J: %s, trial %d at %.5f", where.c_str(), st->jam.trials + 1, st->jam.trial_nu);
   } else if (st && !st->jam.result.empty()) {
     ImGui::TextWrapped("%s", st->jam.result.c_str());
   }
@@ -150,8 +161,8 @@ void GuiApp::section_run() {
   if (ImGui::Button("Export frame (e)")) export_frame();
   note("export_frame");
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("The state now, in full precision, into the output folder: extended XYZ (OVITO, ASE), VTK .vtp "
-                      "(ParaView), its contacts as LAMMPS dump local, and the configuration CSV.");
+    wrapped_tooltip("The state now, in full precision, into the output folder: extended XYZ (OVITO, ASE), VTK .vtp "
+                    "(ParaView), its contacts as LAMMPS dump local, and the configuration CSV.");
   // The frame count goes inside the button, as wide as a six-digit count, so
   // that nothing after it moves while it counts.
   const float record_w = std::max(button_width("Stop (999999 frames)"), button_width("Record"));
@@ -167,8 +178,10 @@ void GuiApp::section_run() {
   }
   note("find_nu_j");
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("The jamming point of the packing now: compress and decompress copies of it, each relaxed to "
-                      "rest, bisecting to %.0e in nu (O'Hern et al. 2003). The sweep waits meanwhile.", jam_tolerance_);
+    wrapped_tooltip(fmt::format("The jamming point of the packing now: copies of it compressed until one jams, then "
+                                "that one decompressed, each relaxed to rest, bisecting to {:.0e} in nu (O'Hern et al. "
+                                "2003). The sweep waits meanwhile.",
+                                jam_tolerance_));
   same_line_if_fits(button_width("Lesson") + ImGui::GetFrameHeight());
   if (ImGui::Checkbox("Lesson", &lesson_on_)) {
     lesson_.restart();
