@@ -16,7 +16,7 @@ namespace {
 //
 // It sums the pairs of free grains [i_begin, i_end) into fx, fy (zeroed by the
 // caller), so that threads can each take a range into a buffer of their own.
-template <bool PeriodicY, bool Damped, bool Clamp, bool Totals>
+template <bool PeriodicY, bool Sheared, bool Damped, bool Clamp, bool Totals>
 ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
                    const Eigen::ArrayXd& vx_a, const Eigen::ArrayXd& vy_a, int i_begin, int i_end, double* fx,
                    double* fy) {
@@ -30,9 +30,13 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
     double fxi = 0.0, fyi = 0.0;
     for (int m = start[i]; m < start[i + 1]; ++m) {
       const int j = partner[m];
-      const double dx = minimum_image(xi - x[j], box.width);
-      double dy = yi - y[j];
-      if constexpr (PeriodicY) dy = minimum_image(dy, box.height);
+      double dx = xi - x[j], dy = yi - y[j];
+      if constexpr (Sheared) {
+        sheared_separation(box, dx, dy);
+      } else {
+        dx = minimum_image(dx, box.width);
+        if constexpr (PeriodicY) dy = minimum_image(dy, box.height);
+      }
       const double reach = ri + rad[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= reach * reach) continue;
@@ -75,19 +79,19 @@ struct Range {
   double* fy;
 };
 
-template <bool PeriodicY, bool Damped, bool Clamp>
+template <bool PeriodicY, bool Sheared, bool Damped, bool Clamp>
 ForceTotals dispatch_totals(const State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
                             const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
-  return totals ? kernel<PeriodicY, Damped, Clamp, true>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy)
-                : kernel<PeriodicY, Damped, Clamp, false>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy);
+  return totals ? kernel<PeriodicY, Sheared, Damped, Clamp, true>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy)
+                : kernel<PeriodicY, Sheared, Damped, Clamp, false>(s, b, l, law, vx, vy, r.begin, r.end, r.fx, r.fy);
 }
 
-template <bool PeriodicY>
+template <bool PeriodicY, bool Sheared = false>
 ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, const ContactLaw& law,
                          const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r) {
-  if (law.gamma_n == 0.0) return dispatch_totals<PeriodicY, false, false>(s, b, l, law, vx, vy, totals, r);
-  if (law.non_attractive) return dispatch_totals<PeriodicY, true, true>(s, b, l, law, vx, vy, totals, r);
-  return dispatch_totals<PeriodicY, true, false>(s, b, l, law, vx, vy, totals, r);
+  if (law.gamma_n == 0.0) return dispatch_totals<PeriodicY, Sheared, false, false>(s, b, l, law, vx, vy, totals, r);
+  if (law.non_attractive) return dispatch_totals<PeriodicY, Sheared, true, true>(s, b, l, law, vx, vy, totals, r);
+  return dispatch_totals<PeriodicY, Sheared, true, false>(s, b, l, law, vx, vy, totals, r);
 }
 
 // FourLane on an AVX2 or AVX-512 path: the four-lane kernel (forces_four_lanes.cpp);
@@ -96,6 +100,8 @@ ForceTotals dispatch_law(const State& s, const Box& b, const NeighbourList& l, c
 ForceTotals dispatch(const State& s, const Box& box, const NeighbourList& list, const ContactLaw& law,
                      const Eigen::ArrayXd& vx, const Eigen::ArrayXd& vy, bool totals, const Range& r,
                      ForceKernelKind kernel) {
+  // A Lees-Edwards box (the moduli's finite-strain check) takes the scalar kernel.
+  if (box.lees_edwards) return dispatch_law<true, true>(s, box, list, law, vx, vy, totals, r);
   if (kernel == ForceKernelKind::FourLane && active_vector_path() != VectorPath::Baseline) {
     const bool damped = law.gamma_n != 0.0;
     if (const auto four = detail::four_lane_kernel(box.periodic_y, damped, damped && law.non_attractive, totals))
@@ -193,9 +199,13 @@ std::vector<Contact> find_contacts(const State& s, const Box& box, const Neighbo
   for (int i = 0; i < s.n_free; ++i) {
     for (int m = start[i]; m < start[i + 1]; ++m) {
       const int j = partner[m];
-      const double dx = minimum_image(s.x[i] - s.x[j], box.width);
-      double dy = s.y[i] - s.y[j];
-      if (box.periodic_y) dy = minimum_image(dy, box.height);
+      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      if (box.lees_edwards) {
+        sheared_separation(box, dx, dy);
+      } else {
+        dx = minimum_image(dx, box.width);
+        if (box.periodic_y) dy = minimum_image(dy, box.height);
+      }
       const double reach = s.radius[i] + s.radius[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= reach * reach) continue;

@@ -35,7 +35,14 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
   cell_of_.resize(static_cast<std::size_t>(n));
   cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
   for (int i = 0; i < n; ++i) {
-    const int c = cell_y(s.y[i]) * nx + cell_x(s.x[i]);
+    double xi = s.x[i], yi = s.y[i];
+    if (box.lees_edwards) {  // grains are not wrapped in y there: file each by its image in the box
+      const double k = std::floor(yi / box.height);
+      yi -= k * box.height;
+      xi -= k * box.shear_x;
+      xi -= W * std::floor(xi / W);
+    }
+    const int c = cell_y(yi) * nx + cell_x(xi);
     cell_of_[i] = c;
     ++cell_start_[c + 1];
   }
@@ -49,21 +56,29 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
   // The partners of grains [begin, end) into out, each grain's count into
   // start_[i + 1] (made offsets below). Every grain on its own, so ranges listed
   // apart and put end to end are the serial list, pair for pair.
+  // Lees-Edwards: a row of cells across the y seam is seen shifted by shear_x, so
+  // there the stencil takes the five columns around the shifted one.
+  const int seam_shift = box.lees_edwards ? static_cast<int>(std::floor(box.shear_x / cx)) : 0;
   auto list_range = [&](int begin, int end, std::vector<int>& out) {
-    int stencil[9];
+    int stencil[15];
     for (int i = begin; i < end; ++i) {
       const int c = cell_of_[i];
       const int ix = c % nx, iy = c / nx;
       int n_stencil = 0;
       for (int dy = -1; dy <= 1; ++dy) {
         int jy = iy + dy;
+        int x_from = ix - 1, x_to = ix + 1;
+        if (box.lees_edwards && (jy < 0 || jy >= ny)) {
+          const int shift = jy < 0 ? seam_shift : -seam_shift;  // below the seam: images sit shear_x to the left
+          x_from = ix + shift - 2, x_to = ix + shift + 2;
+        }
         if (box.periodic_y) {
           jy = (jy + ny) % ny;
         } else if (jy < 0 || jy >= ny) {
           continue;
         }
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = (ix + dx + nx) % nx;
+        for (int jx0 = x_from; jx0 <= x_to; ++jx0) {
+          const int jx = ((jx0 % nx) + nx) % nx;
           const int cc = jy * nx + jx;
           if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
         }
@@ -75,9 +90,13 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
         for (int m = cell_start_[cc]; m < cell_start_[cc + 1]; ++m) {
           const int j = cell_items_[m];
           if (j <= i) continue;
-          const double ddx = minimum_image(xi - s.x[j], W);
-          double ddy = yi - s.y[j];
-          if (box.periodic_y) ddy = minimum_image(ddy, box.height);
+          double ddx = xi - s.x[j], ddy = yi - s.y[j];
+          if (box.lees_edwards) {
+            sheared_separation(box, ddx, ddy);
+          } else {
+            ddx = minimum_image(ddx, W);
+            if (box.periodic_y) ddy = minimum_image(ddy, box.height);
+          }
           const double reach = ri + s.radius[j] + skin;
           if (ddx * ddx + ddy * ddy < reach * reach) out.push_back(j);
         }

@@ -133,4 +133,16 @@ std::string Relaxer::residual(const World& w, const ProtocolSettings& protocol) 
                            rest_tolerance(protocol));
 }
 
+long long relax_until_rest(World& w, Relaxer& r, const ProtocolSettings& protocol, const std::string& what) {
+  r.restart(w, protocol);
+  for (long long k = 1;; ++k) {
+    if (r.step(w, protocol, k)) return k;
+    if (k >= protocol.max_relax_steps)
+      throw Error(ErrorKind::Relaxation,
+                  fmt::format("{}: protocol.max_relax_steps = {} reached without reaching rest: {}. Raise "
+                              "max_relax_steps or loosen protocol.force_tolerance.",
+                              what, protocol.max_relax_steps, r.residual(w, protocol)));
+  }
+}
+
 }  // namespace granular

@@ -44,11 +44,20 @@ void move_top_wall(State& s, Box& box, double y_top) {
     if (s.kind[i] == GrainKind::Top) s.y[i] = y_top;
 }
 
+void shift_top_wall(State& s, const Box& box, double dx) {
+  for (int i = s.n_free; i < s.size(); ++i)
+    if (s.kind[i] == GrainKind::Top) {
+      const double x = s.x[i] + dx;
+      s.x[i] = x - box.width * std::floor(x / box.width);
+    }
+}
+
 WallLoad wall_load(const State& s) {
   WallLoad w;
   for (int i = s.n_free; i < s.size(); ++i) {
     if (s.kind[i] == GrainKind::Top) {
       w.top += s.fy[i];
+      w.top_x += s.fx[i];
     } else {
       w.bottom -= s.fy[i];
     }

@@ -210,7 +210,9 @@ void World::integrate_first_half() {
   double* pvy = predicted ? damp_vy_.data() : nullptr;
   const bool tracked = list_.valid() && list_.reference_x().size() == n;
   if (tracked && drift2_.size() != n) drift2_.resize(n);
-  const auto part = first_half_part(predicted, box_.periodic_y, tracked, active_vector_path());
+  // A Lees-Edwards box keeps y unwrapped (state.hpp): the walls' pass wraps x alone.
+  const bool wrap_y = box_.periodic_y && !box_.lees_edwards;
+  const auto part = first_half_part(predicted, wrap_y, tracked, active_vector_path());
   auto run = [&](int begin, int end) {
     return part(s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), pvx, pvy, drift2_.data(), s_.fx.data(),
                 s_.fy.data(), s_.inv_mass.data(), list_.reference_x().data(), list_.reference_y().data(),
@@ -571,6 +573,7 @@ void World::scale_affine(double sx, double sy) {
   if (box_.periodic_y) {
     box_.width *= sx;
     box_.height *= sy;
+    box_.shear_x *= sx;  // the image lattice's vector (shear_x, H) deforms with the grains
     s_.x.head(n) *= sx;
     s_.y.head(n) *= sy;
   } else {
@@ -578,6 +581,24 @@ void World::scale_affine(double sx, double sy) {
     s_.y.head(n) = box_.y_bottom + (s_.y.head(n) - box_.y_bottom) * sy;
     granular::move_top_wall(s_, box_, box_.y_bottom + (box_.y_top - box_.y_bottom) * sy);
   }
+  refresh_after_move();
+}
+
+void World::shift_top_wall(double dx) {
+  if (box_.periodic_y) throw Error(ErrorKind::Scene, "a periodic box has no top wall to move");
+  granular::shift_top_wall(s_, box_, dx);
+  refresh_after_move();
+}
+
+void World::shear_affine(double gamma) {
+  if (!box_.periodic_y)
+    throw Error(ErrorKind::Scene, "a simple shear of the cell needs a periodic box (box.boundary = \"periodic\")");
+  const int n = s_.n_free;
+  box_.lees_edwards = true;
+  // Relative to the cell's lower edge, where the sheared images meet the box.
+  s_.x.head(n) += gamma * s_.y.head(n);
+  box_.shear_x += gamma * box_.height;
+  for (int i = 0; i < n; ++i) s_.x[i] -= box_.width * std::floor(s_.x[i] / box_.width);
   refresh_after_move();
 }
 

@@ -105,4 +105,9 @@ class Relaxer {
   std::string warning_;
 };
 
+// Steps w with r from a restart until r calls it relaxed; the steps taken.
+// Throws Error(Relaxation) naming `what` and the residual after
+// protocol.max_relax_steps.
+long long relax_until_rest(World& w, Relaxer& r, const ProtocolSettings& protocol, const std::string& what);
+
 }  // namespace granular

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct Box {
   double y_bottom = 0.0;  // walls only: centre line of the bottom row
   double y_top = 0.0;     // walls only: centre line of the top row
   double wall_radius = 0.5;
+  // Lees-Edwards images (periodic box only): the image one period up sits shear_x
+  // to the right, so the simple shear x += gamma y is shear_x += gamma H
+  // (World::shear_affine). Once on, grains are no longer wrapped in y, where a
+  // wrap would need an x shift; every distance takes sheared_separation().
+  bool lees_edwards = false;
+  double shear_x = 0.0;
 
   // The height nu is measured in: between the wall rows' centre lines less one wall
   // diameter (physics.md, Measured), or the box height when fully periodic.
@@ -43,5 +50,13 @@ struct Box {
   }
   double area() const { return width * packing_height(); }
 };
+
+// The minimum-image separation in a Lees-Edwards box, for any dx, dy.
+inline void sheared_separation(const Box& b, double& dx, double& dy) {
+  const double k = std::nearbyint(dy / b.height);
+  dy -= k * b.height;
+  dx -= k * b.shear_x;
+  dx -= b.width * std::nearbyint(dx / b.width);
+}
 
 }  // namespace granular

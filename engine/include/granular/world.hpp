@@ -114,6 +114,11 @@ class World {
   // positions and books the change of potential energy as work done on the grains.
   void move_top_wall(double y_top);
   void scale_affine(double sx, double sy);  // about y_bottom (walls) or the origin
+  // Simple shear x += gamma y of a periodic box, its images made Lees-Edwards
+  // (Box::shear_x += gamma H); throws Error(Scene) with walls.
+  void shear_affine(double gamma);
+  // Moves the top wall row along x by dx (walls only; the moduli's check).
+  void shift_top_wall(double dx);
 
   // Settings that take effect on the next step. An experiment's live changes go
   // through Experiment::set_parameter, which validates them and keeps its
