@@ -35,6 +35,13 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)  # every message and label that carries a number
 find_package(Threads REQUIRED)
+# The vibrational spectrum's lowest modes (shift-invert Lanczos), header-only.
+find_package(spectra 1.0 REQUIRED CONFIG)
+# CHOLMOD (SuiteSparse; Debian 12's ships no CMake files): the moduli's
+# supernodal Cholesky on large backbones. Without it the engine uses Eigen's LDL^T.
+find_path(GRANULAR_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
+find_library(GRANULAR_CHOLMOD_LIBRARY cholmod)
+find_library(GRANULAR_SUITESPARSECONFIG_LIBRARY suitesparseconfig)
 
 add_subdirectory(engine)
 if(GRANULAR_BUILD_FUZZERS)

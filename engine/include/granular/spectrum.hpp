@@ -1,0 +1,65 @@
+// The vibrational spectrum of a state at rest: eigenmodes of the mass-weighted
+// dynamical matrix D = M^-1/2 H M^-1/2 over the backbone (docs/mechanics.md).
+//
+// Design note. D's eigenvalues are the squared frequencies omega^2 (k_n / m in the
+// model's units: omega in 1 / t0), its eigenvectors e the modes; a grain's
+// displacement in a mode is e_i / sqrt(m_i). The lowest K come from shift-invert
+// Lanczos (Spectra) about a shift just below 0 on the sparse matrix, factorised
+// once (the moduli's solver); the whole spectrum from a dense symmetric
+// eigensolver (Eigen), for backbones up to kFullSpectrumGrains. In a periodic box
+// the two translations are zero modes: they are found with the others and
+// removed (the two modes with the most weight on uniform translation), so mode 0
+// is the lowest non-trivial one. A negative omega^2 is an unstable direction,
+// kept and counted (the factorisation's inertia), its omega written as
+// -sqrt(-omega^2). The participation ratio (sum |e_i|^2)^2 / (N' sum |e_i|^4)
+// tells an extended mode (of order 1) from one localised on a few grains (~1/N').
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "granular/hessian.hpp"
+#include "granular/state.hpp"
+
+namespace granular {
+
+inline constexpr int kFullSpectrumGrains = 4000;
+
+struct Spectrum {
+  std::vector<int> grains;           // slot -> free grain (the Hessian's)
+  std::vector<double> eigenvalues;   // omega^2, ascending, the trivial modes removed
+  std::vector<double> participation; // per mode
+  Eigen::MatrixXd displacements;     // 2 N' x modes: (x, y) of each slot, each column of unit norm; empty when not asked
+  long long negative_modes = 0;      // eigenvalues of D below 0 (all of them, not only those listed)
+  int trivial_removed = 0;           // 2 in a periodic box
+  bool full = false;                 // every mode, not only the lowest
+  std::string method;
+  double seconds = 0.0;
+  // omega of mode k: sqrt(omega^2), or -sqrt(-omega^2) for an unstable mode.
+  double omega(std::size_t k) const;
+};
+
+// The lowest `count` non-trivial modes. Throws Error(Scene) when count exceeds the
+// backbone's non-trivial degrees of freedom (naming both).
+Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int count, bool vectors = true);
+// Every mode; throws Error(Scene) above kFullSpectrumGrains backbone grains.
+Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors = true);
+
+// D(omega) on log-spaced bins: the fraction of modes per unit omega, so that
+// sum D d(omega) = 1 over the stable modes.
+struct DensityOfStates {
+  std::vector<double> lower, upper, centre;  // bin edges and geometric centres
+  std::vector<double> density;
+  std::vector<long long> count;
+};
+DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade = 8);
+
+// The crossover frequency omega*, below which D(omega) falls off the plateau: the
+// lowest omega at which D reaches half its plateau, the plateau being the median
+// of D over the bins between the lowest mode and omega_peak / 2 (omega_peak where
+// D is largest), with the crossing interpolated in log omega. NaN when the
+// spectrum has too few bins below the peak to tell.
+double omega_star(const DensityOfStates& d);
+
+}  // namespace granular

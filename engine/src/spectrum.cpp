@@ -1,0 +1,244 @@
+#include "granular/spectrum.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <Spectra/SymEigsShiftSolver.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "granular/error.hpp"
+#include "stiffness_solver.hpp"
+
+namespace granular {
+namespace {
+
+// D = M^-1/2 H M^-1/2 (sparse), one mass per slot.
+Eigen::SparseMatrix<double> dynamical_matrix(const State& s, const Hessian& h) {
+  Eigen::VectorXd inv_sqrt_m(h.dofs());
+  for (std::size_t k = 0; k < h.grains.size(); ++k) {
+    const double v = 1.0 / std::sqrt(s.mass[h.grains[k]]);
+    inv_sqrt_m[2 * static_cast<Eigen::Index>(k)] = inv_sqrt_m[2 * static_cast<Eigen::Index>(k) + 1] = v;
+  }
+  return inv_sqrt_m.asDiagonal() * h.matrix * inv_sqrt_m.asDiagonal();
+}
+
+// (D - sigma I)^-1 x for Spectra's shift-invert mode, factorised once per shift.
+class ShiftInvert {
+ public:
+  using Scalar = double;
+  explicit ShiftInvert(const Eigen::SparseMatrix<double>& d) : d_(d) {}
+  Eigen::Index rows() const { return d_.rows(); }
+  Eigen::Index cols() const { return d_.cols(); }
+  void set_shift(double sigma) {
+    Eigen::SparseMatrix<double> identity(d_.rows(), d_.cols());
+    identity.setIdentity();
+    const Eigen::SparseMatrix<double> shifted = d_ - sigma * identity;
+    factor_.compute(shifted);
+    if (!factor_.ok())
+      throw Error(ErrorKind::Scene, fmt::format("the dynamical matrix shifted by {:.3g} has a zero pivot", sigma));
+  }
+  void perform_op(const double* x_in, double* y_out) const { factor_.solve(x_in, y_out); }
+  long long below_shift() const { return factor_.negative_pivots(); }
+  const std::string& solver() const { return factor_.name(); }
+
+ private:
+  const Eigen::SparseMatrix<double>& d_;
+  SymmetricFactor factor_;
+};
+
+// Weight of a unit mode on the uniform translations (mass-weighted).
+double translation_weight(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::VectorXd& sqrt_m) {
+  double tx = 0.0, ty = 0.0;
+  const double norm2 = sqrt_m.squaredNorm() / 2.0;  // each of x, y carries half
+  for (Eigen::Index k = 0; k < sqrt_m.size(); k += 2) tx += e[k] * sqrt_m[k], ty += e[k + 1] * sqrt_m[k + 1];
+  return (tx * tx + ty * ty) / norm2;
+}
+
+double participation(const Eigen::Ref<const Eigen::VectorXd>& e) {
+  double s2 = 0.0, s4 = 0.0;
+  const Eigen::Index n = e.size() / 2;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double a = e[2 * k] * e[2 * k] + e[2 * k + 1] * e[2 * k + 1];
+    s2 += a;
+    s4 += a * a;
+  }
+  return s4 > 0.0 ? s2 * s2 / (static_cast<double>(n) * s4) : 0.0;
+}
+
+// Fills sp from eigenpairs of D (values ascending, columns unit): the trivial
+// modes dropped, participation computed, displacements e / sqrt(m) renormalised.
+void keep_modes(const State& s, const Box& box, const Hessian& h, const Eigen::VectorXd& values,
+                const Eigen::MatrixXd& vectors, int wanted, bool keep_vectors, Spectrum& sp) {
+  Eigen::VectorXd sqrt_m(h.dofs());
+  for (std::size_t k = 0; k < h.grains.size(); ++k)
+    sqrt_m[2 * static_cast<Eigen::Index>(k)] = sqrt_m[2 * static_cast<Eigen::Index>(k) + 1] = std::sqrt(s.mass[h.grains[k]]);
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<char> drop(order.size(), 0);
+  if (box.periodic_y) {
+    std::vector<double> w(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) w[k] = translation_weight(vectors.col(static_cast<Eigen::Index>(k)), sqrt_m);
+    for (int t = 0; t < 2 && t < static_cast<int>(order.size()); ++t) {
+      std::size_t best = 0;
+      double wmax = -1.0;
+      for (std::size_t k = 0; k < order.size(); ++k)
+        if (!drop[k] && w[k] > wmax) wmax = w[k], best = k;
+      drop[best] = 1;
+      ++sp.trivial_removed;
+    }
+  }
+  std::vector<Eigen::Index> kept;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (!drop[k]) kept.push_back(static_cast<Eigen::Index>(k));
+  if (wanted >= 0 && static_cast<int>(kept.size()) > wanted) kept.resize(static_cast<std::size_t>(wanted));
+  if (keep_vectors) sp.displacements.resize(h.dofs(), static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t c = 0; c < kept.size(); ++c) {
+    const Eigen::Index k = kept[c];
+    sp.eigenvalues.push_back(values[k]);
+    sp.participation.push_back(participation(vectors.col(k)));
+    if (keep_vectors) {
+      Eigen::VectorXd u = vectors.col(k).cwiseQuotient(sqrt_m);
+      sp.displacements.col(static_cast<Eigen::Index>(c)) = u / u.norm();
+    }
+  }
+}
+
+int nontrivial_dofs(const Box& box, const Hessian& h) { return h.dofs() - (box.periodic_y ? 2 : 0); }
+
+}  // namespace
+
+double Spectrum::omega(std::size_t k) const {
+  const double v = eigenvalues[k];
+  return v >= 0.0 ? std::sqrt(v) : -std::sqrt(-v);
+}
+
+Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int count, bool vectors) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int available = nontrivial_dofs(box, h);
+  if (count < 1 || count > available)
+    throw Error(ErrorKind::Scene,
+                fmt::format("--modes {}: the backbone has {} grains and so {} non-trivial modes{}; ask for 1 to {}",
+                            count, h.grains.size(), std::max(available, 0),
+                            box.periodic_y ? " (two translations removed)" : "", std::max(available, 0)));
+  Spectrum sp;
+  sp.grains = h.grains;
+  const int trivial = box.periodic_y ? 2 : 0;
+  const int nev = count + trivial;
+  const int n = h.dofs();
+  // Lanczos needs nev < ncv <= n; small problems go to the dense solver.
+  if (n <= 400 || nev + 2 >= n) {
+    Spectrum all = full_spectrum(s, box, h, vectors);
+    all.full = false;
+    all.eigenvalues.resize(static_cast<std::size_t>(count));
+    all.participation.resize(static_cast<std::size_t>(count));
+    if (vectors) all.displacements.conservativeResize(Eigen::NoChange, count);
+    all.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return all;
+  }
+  const Eigen::SparseMatrix<double> d = dynamical_matrix(s, h);
+  ShiftInvert op(d);
+  // Just below 0: the translations (0) and any unstable mode lie nearest.
+  const double sigma = -1e-9;
+  const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
+  Spectra::SymEigsShiftSolver<ShiftInvert> eigs(op, nev, ncv, sigma);
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
+  if (eigs.info() != Spectra::CompInfo::Successful)
+    throw Error(ErrorKind::Relaxation,
+                fmt::format("the lowest {} modes did not converge (Lanczos with {} vectors)", nev, ncv));
+  const Eigen::VectorXd found = eigs.eigenvalues();
+  const Eigen::MatrixXd found_vecs = eigs.eigenvectors();
+  std::vector<Eigen::Index> by_value(static_cast<std::size_t>(found.size()));
+  std::iota(by_value.begin(), by_value.end(), 0);
+  std::sort(by_value.begin(), by_value.end(), [&](Eigen::Index a, Eigen::Index b) { return found[a] < found[b]; });
+  Eigen::VectorXd values(found.size());
+  Eigen::MatrixXd vecs(found_vecs.rows(), found_vecs.cols());
+  for (std::size_t k = 0; k < by_value.size(); ++k) {
+    values[static_cast<Eigen::Index>(k)] = found[by_value[k]];
+    vecs.col(static_cast<Eigen::Index>(k)) = found_vecs.col(by_value[k]);
+  }
+  sp.negative_modes = op.below_shift();
+  sp.method = "shift-invert Lanczos (Spectra), " + op.solver();
+  keep_modes(s, box, h, values, vecs, count, vectors, sp);
+  sp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sp;
+}
+
+Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (static_cast<int>(h.grains.size()) > kFullSpectrumGrains)
+    throw Error(ErrorKind::Scene,
+                fmt::format("the whole spectrum of a backbone of {} grains (a dense {} x {} matrix) is over the {} "
+                            "grains it is computed for; ask for the lowest modes with --modes K instead",
+                            h.grains.size(), h.dofs(), h.dofs(), kFullSpectrumGrains));
+  Spectrum sp;
+  sp.grains = h.grains;
+  sp.full = true;
+  sp.method = "dense symmetric eigensolver (Eigen)";
+  if (h.dofs() == 0) return sp;
+  const Eigen::MatrixXd d = Eigen::MatrixXd(dynamical_matrix(s, h));
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d, vectors || box.periodic_y ? Eigen::ComputeEigenvectors
+                                                                                 : Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& values = es.eigenvalues();
+  for (Eigen::Index k = 0; k < values.size(); ++k) sp.negative_modes += values[k] < -1e-9;
+  if (vectors || box.periodic_y) {
+    keep_modes(s, box, h, values, es.eigenvectors(), -1, vectors, sp);
+  } else {
+    for (Eigen::Index k = 0; k < values.size(); ++k) sp.eigenvalues.push_back(values[k]), sp.participation.push_back(NAN);
+  }
+  sp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sp;
+}
+
+DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade) {
+  DensityOfStates d;
+  std::vector<double> w;
+  for (std::size_t k = 0; k < sp.eigenvalues.size(); ++k)
+    if (sp.eigenvalues[k] > 0.0) w.push_back(std::sqrt(sp.eigenvalues[k]));
+  if (w.empty() || bins_per_decade < 1) return d;
+  const auto [lo_it, hi_it] = std::minmax_element(w.begin(), w.end());
+  const double step = 1.0 / bins_per_decade;
+  const double first = std::floor(std::log10(*lo_it) / step) * step;
+  const int bins = std::max(1, static_cast<int>(std::ceil((std::log10(*hi_it) - first) / step + 1e-12)));
+  d.count.assign(static_cast<std::size_t>(bins), 0);
+  for (int b = 0; b < bins; ++b) {
+    d.lower.push_back(std::pow(10.0, first + b * step));
+    d.upper.push_back(std::pow(10.0, first + (b + 1) * step));
+    d.centre.push_back(std::sqrt(d.lower.back() * d.upper.back()));
+  }
+  for (double v : w) {
+    int b = static_cast<int>(std::floor((std::log10(v) - first) / step));
+    b = std::clamp(b, 0, bins - 1);
+    ++d.count[static_cast<std::size_t>(b)];
+  }
+  for (int b = 0; b < bins; ++b)
+    d.density.push_back(static_cast<double>(d.count[static_cast<std::size_t>(b)]) /
+                        (static_cast<double>(w.size()) * (d.upper[static_cast<std::size_t>(b)] - d.lower[static_cast<std::size_t>(b)])));
+  return d;
+}
+
+double omega_star(const DensityOfStates& d) {
+  const std::size_t n = d.density.size();
+  if (n < 4) return NAN;
+  const std::size_t peak = static_cast<std::size_t>(std::max_element(d.density.begin(), d.density.end()) - d.density.begin());
+  std::vector<double> plateau;
+  for (std::size_t b = 0; b < n; ++b)
+    if (d.centre[b] <= 0.5 * d.centre[peak] && d.count[b] > 0) plateau.push_back(d.density[b]);
+  if (plateau.size() < 3) return NAN;
+  std::nth_element(plateau.begin(), plateau.begin() + static_cast<std::ptrdiff_t>(plateau.size() / 2), plateau.end());
+  const double half = 0.5 * plateau[plateau.size() / 2];
+  // The first bin from below at or above half the plateau, interpolated in log omega.
+  for (std::size_t b = 0; b < n; ++b) {
+    if (d.density[b] < half) continue;
+    if (b == 0) return d.centre[0];
+    const double x0 = std::log(d.centre[b - 1]), x1 = std::log(d.centre[b]);
+    const double y0 = d.density[b - 1], y1 = d.density[b];
+    return std::exp(x0 + (half - y0) / (y1 - y0) * (x1 - x0));
+  }
+  return NAN;
+}
+
+}  // namespace granular

@@ -1,0 +1,143 @@
+// The vibrational spectrum (spectrum.hpp):
+// - a compressed triangular crystal's whole spectrum against its phonons in
+//   closed form, D(q) = sum over the six neighbours of (1 - cos q.d) K_d / m;
+// - the sparse shift-invert path against the dense one on polydisperse packings
+//   (periodic and walled);
+// - participation: extended phonons against a mode localised on a light grain;
+// - D(omega) normalised, omega* found on a packing above jamming, negative modes
+//   counted, too many modes refused by name.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "granular/error.hpp"
+#include "granular/moduli.hpp"
+#include "granular/spectrum.hpp"
+#include "mechanics_fixtures.hpp"
+
+namespace {
+
+using namespace granular;
+
+Hessian hessian_of(const World& w) {
+  const std::vector<Contact> c = w.contacts();
+  return build_hessian(w.state(), c, find_rattlers(w.state(), c), w.settings().law.k_n);
+}
+
+// Every phonon omega^2 of the nx x ny crystal (unit masses, k_n = 1), ascending.
+std::vector<double> crystal_phonons(int nx, int ny, double a, double radius) {
+  const double pi = std::acos(-1.0), t = (2.0 * radius - a) / a;
+  const double w = nx * a, h = ny * a * std::sqrt(3.0) / 2.0;
+  std::vector<double> out;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const double qx = 2 * pi * i / w, qy = 2 * pi * j / h;
+      Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
+      for (int k = 0; k < 6; ++k) {
+        const double th = k * pi / 3;
+        const Eigen::Vector2d n(std::cos(th), std::sin(th));
+        const Eigen::Matrix2d kd = n * n.transpose() - t * (Eigen::Matrix2d::Identity() - n * n.transpose());
+        d += (1.0 - std::cos(a * (qx * n.x() + qy * n.y()))) * kd;
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(d);
+      out.push_back(es.eigenvalues()[0]);
+      out.push_back(es.eigenvalues()[1]);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Spectrum, TriangularCrystalIsItsPhonons) {
+  const int nx = 8, ny = 8;
+  for (double a : {0.95, 0.7}) {  // stable, and over-compressed (negative branches)
+    SCOPED_TRACE(a);
+    const World w = test::triangular_crystal(nx, ny, a);
+    const Spectrum sp = full_spectrum(w.state(), w.box(), hessian_of(w));
+    std::vector<double> expected = crystal_phonons(nx, ny, a, 0.5);
+    // The two translations (q = 0) are what full_spectrum removes.
+    auto zero = std::min_element(expected.begin(), expected.end(), [](double x, double y) { return std::fabs(x) < std::fabs(y); });
+    expected.erase(zero);
+    zero = std::min_element(expected.begin(), expected.end(), [](double x, double y) { return std::fabs(x) < std::fabs(y); });
+    expected.erase(zero);
+    ASSERT_EQ(sp.eigenvalues.size(), expected.size());
+    EXPECT_EQ(sp.trivial_removed, 2);
+    for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(sp.eigenvalues[k], expected[k], 1e-10) << k;
+    const long long negative = std::count_if(expected.begin(), expected.end(), [](double v) { return v < -1e-9; });
+    EXPECT_EQ(sp.negative_modes, negative);
+    EXPECT_EQ(elastic_moduli(w).negative_modes > 0, negative > 0);
+  }
+}
+
+TEST(Spectrum, ShiftInvertEqualsDense) {
+  for (const char* preset : {"periodic", "seed"}) {
+    SCOPED_TRACE(preset);
+    const World w = test::above_jamming(preset, 300, 0.01, 1e-9);
+    const Hessian h = hessian_of(w);
+    ASSERT_GT(h.dofs(), 400);  // the sparse path
+    const Spectrum dense = full_spectrum(w.state(), w.box(), h);
+    const Spectrum lanczos = lowest_modes(w.state(), w.box(), h, 12);
+    EXPECT_NE(lanczos.method.find("Lanczos"), std::string::npos);
+    ASSERT_EQ(lanczos.eigenvalues.size(), 12u);
+    for (std::size_t k = 0; k < 12; ++k) {
+      EXPECT_NEAR(lanczos.eigenvalues[k], dense.eigenvalues[k], 1e-9 * std::max(1.0, dense.eigenvalues.back()));
+      // Same mode up to sign, where the eigenvalue is not degenerate.
+      const bool alone = (k == 0 || dense.eigenvalues[k] - dense.eigenvalues[k - 1] > 1e-6) &&
+                         dense.eigenvalues[k + 1] - dense.eigenvalues[k] > 1e-6;
+      if (alone)
+        EXPECT_NEAR(std::fabs(lanczos.displacements.col(k).dot(dense.displacements.col(k))), 1.0, 1e-6) << k;
+      EXPECT_NEAR(lanczos.participation[k], dense.participation[k], 1e-6);
+    }
+    EXPECT_EQ(lanczos.negative_modes, dense.negative_modes);
+    EXPECT_GT(lanczos.eigenvalues[0], 0.0);
+  }
+}
+
+TEST(Spectrum, ParticipationTellsExtendedFromLocalised) {
+  World crystal = test::triangular_crystal(10, 10, 0.95);
+  const Spectrum sp = full_spectrum(crystal.state(), crystal.box(), hessian_of(crystal));
+  // Plane waves: 2/3 for one; mixtures of degenerate ones down to about 0.44.
+  for (double p : sp.participation) EXPECT_GT(p, 0.4);
+  // One grain a hundred times lighter: the highest mode rattles it alone.
+  State s = crystal.state();
+  s.mass[37] = 0.01;
+  const Spectrum light = full_spectrum(s, crystal.box(), hessian_of(crystal));
+  EXPECT_LT(light.participation.back(), 0.05);
+  EXPECT_GT(std::fabs(light.displacements(2 * 37, light.displacements.cols() - 1)) +
+                std::fabs(light.displacements(2 * 37 + 1, light.displacements.cols() - 1)),
+            0.9);
+}
+
+TEST(Spectrum, DensityOfStatesIsNormalisedAndHasACrossover) {
+  const World w = test::above_jamming("periodic", 400, 0.03, 1e-9);
+  const Spectrum sp = full_spectrum(w.state(), w.box(), hessian_of(w), false);
+  const DensityOfStates d = density_of_states(sp, 8);
+  ASSERT_GT(d.density.size(), 8u);
+  double integral = 0.0;
+  long long counted = 0;
+  for (std::size_t b = 0; b < d.density.size(); ++b) integral += d.density[b] * (d.upper[b] - d.lower[b]), counted += d.count[b];
+  EXPECT_NEAR(integral, 1.0, 1e-12);
+  EXPECT_EQ(counted, static_cast<long long>(sp.eigenvalues.size()) - sp.negative_modes);
+  const double ws = omega_star(d);
+  EXPECT_TRUE(std::isfinite(ws));
+  EXPECT_GT(ws, std::sqrt(sp.eigenvalues.front()));
+  EXPECT_LT(ws, std::sqrt(sp.eigenvalues.back()));
+}
+
+TEST(Spectrum, TooManyModesAreRefusedByName) {
+  const World w = test::triangular_crystal(6, 6, 0.95);
+  const Hessian h = hessian_of(w);
+  try {
+    lowest_modes(w.state(), w.box(), h, 71);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Scene);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--modes 71"), std::string::npos) << what;
+    EXPECT_NE(what.find("70 non-trivial modes"), std::string::npos) << what;
+  }
+  EXPECT_EQ(lowest_modes(w.state(), w.box(), h, 70).eigenvalues.size(), 70u);
+}
+
+}  // namespace
