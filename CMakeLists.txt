@@ -22,6 +22,24 @@ option(GRANULAR_BUILD_TESTS "Build the test suite" ON)
 option(GRANULAR_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(GRANULAR_BUILD_FUZZERS "Build only the engine and its libFuzzer targets (clang; the fuzz preset)" OFF)
 
+# The Python module (python/): on by default where Debian's pybind11 is found.
+# Debian's interpreter, not the first python3 on PATH (a pyenv one has no numpy),
+# unless one is named with -DPython3_EXECUTABLE=...; the tests run with the same.
+if(NOT GRANULAR_BUILD_FUZZERS)
+  if(NOT DEFINED Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+endif()
+set(GRANULAR_PYTHON_DEFAULT OFF)
+if(pybind11_FOUND)
+  set(GRANULAR_PYTHON_DEFAULT ON)
+endif()
+option(GRANULAR_BUILD_PYTHON "Build the Python module (import granular; python/)" ${GRANULAR_PYTHON_DEFAULT})
+
 # Reproducibility: the same scene and seed must give the same bits on every
 # x86-64 machine, so no fused multiply-add contraction and no -march=native.
 # -fno-trapping-math and -fno-math-errno change no value: nothing here reads the
@@ -50,6 +68,9 @@ if(GRANULAR_BUILD_FUZZERS)
   return()
 endif()
 add_subdirectory(app)
+if(GRANULAR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GRANULAR_BUILD_TESTS)
   enable_testing()
