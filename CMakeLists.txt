@@ -68,11 +68,13 @@ if(GRANULAR_BUILD_FUZZERS)
   return()
 endif()
 add_subdirectory(app)
-if(GRANULAR_BUILD_PYTHON)
-  add_subdirectory(python)
-endif()
 
 if(GRANULAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# After enable_testing(): its pytest run is a CTest test.
+if(GRANULAR_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
