@@ -46,3 +46,22 @@ def test_jam_equals_the_cli(granular_binary, tmp_path):
     # Its configuration file is the CLI's, byte for byte.
     state.to_configuration(tmp_path / "py.csv")
     assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "j.csv").read_bytes()
+
+
+def test_ensemble_equals_the_cli_tables(granular_binary, tmp_path):
+    import subprocess
+    subprocess.run([granular_binary, "ensemble", "seed", "--seeds", "1-2", "--jobs", "2", "--out", str(tmp_path / "e"),
+                    "--quiet"], check=True, capture_output=True)
+    e = granular.ensemble("seed", seeds=range(1, 3), jobs=2)
+    for table, csv in (("members", "seeds.csv"), ("summary", "summary.csv")):
+        lines = (tmp_path / "e" / csv).read_text().splitlines()
+        header = lines[0].split(",")
+        assert list(e[table]) == header
+        for k, name in enumerate(header):
+            if name == "seconds":  # wall time (the CSV rounds it to ms)
+                continue
+            expected = np.array([float(c.split(",")[k]) if c.split(",")[k] else np.nan for c in lines[1:]])
+            assert np.array_equal(e[table][name].astype(float), expected, equal_nan=True), (table, name)
+    assert len(e["sweeps"]) == 2 and e["sweeps"][0]["nu"][0] == pytest.approx(0.75)
+    with pytest.raises(granular.SceneError, match="at least 10"):
+        granular.ensemble("seed", seeds=[1], sizes=[5])

@@ -34,3 +34,9 @@ def test_render_image_and_file(tmp_path):
     import pytest
     with pytest.raises(ValueError, match="color_by"):
         granular.render(state, color_by="rainbow")
+
+
+def test_the_docs_show_the_script_that_runs():
+    doc = (HERE.parent.parent / "docs" / "python.md").read_text()
+    script = (HERE.parent / "examples" / "tutorial.py").read_text()
+    assert "```python\n" + script + "```" in doc
