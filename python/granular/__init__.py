@@ -26,6 +26,8 @@ from ._granular import (  # noqa: F401
     __commit__,
     ensemble,
     jam,
+    moduli,
+    modes,
     render,
     results_header,
     run,
@@ -55,5 +57,5 @@ Scene.save = _scene_save
 
 __all__ = [
     "Box", "DivergenceError", "Error", "GraphicsError", "InputError", "NotAtRestError", "OutputError",
-    "Renderer", "Run", "Scene", "SceneError", "State", "World", "ensemble", "jam", "render", "results_header", "run",
+    "Renderer", "Run", "Scene", "SceneError", "State", "World", "ensemble", "jam", "moduli", "modes", "render", "results_header", "run",
 ]

@@ -39,6 +39,7 @@ void bind_state(py::module_& m);
 void bind_world(py::module_& m);
 void bind_protocols(py::module_& m);  // run, jam, ensemble
 void bind_render(py::module_& m);
+void bind_moduli(py::module_& m);   // moduli, modes
 
 // ---- a scene ----
 struct PyScene {

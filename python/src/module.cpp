@@ -5,7 +5,7 @@
 #include "granular/build_info.hpp"
 
 PYBIND11_MODULE(_granular, m) {
-  m.doc() = "granular's engine from Python: scenes, worlds, states, sweeps, the jamming finder, ensembles, pictures";
+  m.doc() = "granular's engine from Python: scenes, worlds, states, sweeps, the jamming finder, ensembles, moduli and modes, pictures";
   namespace gp = granular::python;
   gp::bind_errors(m);
   gp::bind_scene(m);
@@ -13,7 +13,6 @@ PYBIND11_MODULE(_granular, m) {
   gp::bind_world(m);
   gp::bind_protocols(m);
   gp::bind_render(m);
-  // The elastic moduli (engine/include/granular/moduli.hpp, `granular moduli`)
-  // join here as gp::bind_moduli(m) in python/src/moduli.cpp once they land.
+  gp::bind_moduli(m);
   m.attr("__commit__") = granular::build_commit();
 }

@@ -1,0 +1,36 @@
+"""moduli() and modes() of a State: the engine's linear response, from Python."""
+import numpy as np
+import pytest
+
+import granular
+
+
+@pytest.fixture(scope="module")
+def compressed():
+    """The periodic scene's packing 0.01 above its jamming point, at rest."""
+    nu_j, at_j = granular.jam("periodic")
+    w = granular.World("periodic", state=at_j)
+    w.compress_to(nu_j + 0.01)
+    w.relax()
+    return w.state
+
+
+def test_moduli_of_a_jammed_periodic_state(compressed):
+    m = granular.moduli(compressed)
+    assert m["periodic"] and m["backbone"] > 0 and not m["singular"]
+    assert m["bulk"] > 0 and m["shear_pure"] > 0
+    assert m["bulk"] < m["bulk_affine"]  # the non-affine relaxation only softens
+    assert np.isnan(m["wall_normal_stiffness"])
+    assert m["pressure"] == pytest.approx(compressed.P_virial, rel=1e-6)
+    with pytest.raises(ValueError, match="solver"):
+        granular.moduli(compressed, solver="nosuch")
+
+
+def test_lowest_modes_are_the_full_spectrum_s(compressed):
+    full = granular.modes(compressed)
+    low = granular.modes(compressed, count=5, vectors=True)
+    assert full["full"] and full["trivial_removed"] == 2
+    assert np.all(np.diff(full["omega2"]) >= 0)
+    assert np.allclose(low["omega2"], full["omega2"][:5], rtol=1e-8)
+    assert low["displacements"].shape == (2 * len(low["grains"]), 5)
+    assert ((low["participation"] > 0) & (low["participation"] <= 1)).all()
