@@ -60,6 +60,12 @@ find_package(spectra 1.0 REQUIRED CONFIG)
 find_path(GRANULAR_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
 find_library(GRANULAR_CHOLMOD_LIBRARY cholmod)
 find_library(GRANULAR_SUITESPARSECONFIG_LIBRARY suitesparseconfig)
+# LAPACK's divide-and-conquer symmetric eigensolver (through LAPACKE; Debian's
+# OpenBLAS provides LAPACK): the whole vibrational spectrum, 6x Eigen's speed at
+# 2000 x 2000. Without it the engine uses Eigen's.
+find_path(GRANULAR_LAPACKE_INCLUDE lapacke.h)
+find_library(GRANULAR_LAPACKE_LIBRARY lapacke)
+find_package(LAPACK)
 
 add_subdirectory(engine)
 if(GRANULAR_BUILD_FUZZERS)

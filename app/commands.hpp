@@ -20,5 +20,6 @@ void register_export_command(CLI::App& app, Selected& selected);  // app/cli/exp
 void register_jam_command(CLI::App& app, Selected& selected);     // app/cli/jam_command.cpp
 void register_bench_command(CLI::App& app, Selected& selected);   // app/cli/bench_command.cpp
 void register_ensemble_command(CLI::App& app, Selected& selected);  // app/cli/ensemble_command.cpp
+void register_moduli_command(CLI::App& app, Selected& selected);    // app/cli/moduli_command.cpp
 
 }  // namespace granular::app

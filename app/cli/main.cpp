@@ -86,6 +86,7 @@ int parse_and_run(int argc, char** argv) {
   granular::app::register_jam_command(app, selected);
   granular::app::register_bench_command(app, selected);
   granular::app::register_ensemble_command(app, selected);
+  granular::app::register_moduli_command(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -136,35 +136,15 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   r.excess_at_j = mj.isostatic_excess;
   r.pressure_at_j = row_pressure(mj, periodic);
 
-  // 3. Above nu_J: each state from the one before, relaxed by FIRE to certified rest.
-  ProtocolSettings p = settings.protocol;
-  p.relaxation = Relaxation::Fire;
-  p.rest = RestCriterion::Certified;
-  //    Minimisations like the finder's trials: FIRE with one inertia (fire.hpp).
-  UniformInertia minimiser = with_uniform_inertia(finder.jammed_state());
-  World& w = minimiser.world;
-  const State& s0 = w.state();
-  const double free_area = std::acos(-1.0) * s0.radius.head(s0.n_free).square().sum();
-  Relaxer relaxer(p, minimiser.stability, w.settings());
+  // 3. Above nu_J: each state from the one before, relaxed by FIRE to certified
+  //    rest with one inertia, like the finder's trials (jamming.hpp).
+  CompressionAboveJamming above(finder.jammed_state(), r.nu_j, settings.protocol);
+  const std::string who = fmt::format("ensemble: seed {}, N {}", member.seed, r.grains);
   for (double dnu : o.dnu) {
-    const double nu = r.nu_j + dnu;
-    compress_affinely_to(w, nu, free_area);
-    relaxer.restart(w, p);
-    long long k = 0;
-    for (;;) {
-      if (k % kSlice == 0) check_stop(stop);
-      ++k;
-      if (relaxer.step(w, p, k)) break;
-      if (k >= p.max_relax_steps)
-        throw Error(ErrorKind::Relaxation,
-                    fmt::format("ensemble: seed {}, N {}: protocol.max_relax_steps = {} reached at nu_J + {:.3g} = "
-                                "{:.6g} without reaching rest: {}. Raise max_relax_steps or loosen "
-                                "protocol.force_tolerance.",
-                                member.seed, r.grains, p.max_relax_steps, dnu, nu, relaxer.residual(w, p)));
-    }
+    const long long k = above.advance_to(dnu, [stop] { check_stop(stop); }, who);
     r.steps += k;
-    const Measurement m = measure(w, settings.box.bulk_margin, rest_tolerance(p));
-    r.above.push_back({dnu, nu, m.z_rattler_free, row_pressure(m, periodic), m.isostatic_excess, k});
+    const Measurement m = measure(above.world(), settings.box.bulk_margin, rest_tolerance(above.protocol()));
+    r.above.push_back({dnu, r.nu_j + dnu, m.z_rattler_free, row_pressure(m, periodic), m.isostatic_excess, k});
   }
   const PowerSeries b = beta_series(r), p_series = psi_series(r), e_series = excess_series(r);
   r.beta = fit_power_law(b.x, b.y);

@@ -12,12 +12,7 @@ namespace granular {
 
 FiniteStrainModuli finite_strain_moduli(const World& at_rest, const FiniteStrainOptions& o) {
   FiniteStrainModuli out;
-  ProtocolSettings p;
-  p.relaxation = Relaxation::Fire;
-  p.rest = RestCriterion::Certified;
-  p.force_tolerance = o.force_tolerance;
-  p.relaxation_threshold = 1e-16;  // a speed of 1e-8: the force certificate decides
-  p.max_relax_steps = o.max_relax_steps;
+  const ProtocolSettings p = fire_to_force_balance(o.force_tolerance, o.max_relax_steps);
   const UniformInertia minimiser = with_uniform_inertia(at_rest);
   const double k_n = at_rest.settings().law.k_n;
   const double e = o.strain;

@@ -308,4 +308,40 @@ void JammingFinder::finish_trial() {
   begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));
 }
 
+namespace {
+ProtocolSettings fire_certified(ProtocolSettings p) {
+  p.relaxation = Relaxation::Fire;
+  p.rest = RestCriterion::Certified;
+  return p;
+}
+}  // namespace
+
+CompressionAboveJamming::CompressionAboveJamming(const World& jammed, double nu_j, const ProtocolSettings& protocol)
+    : protocol_(fire_certified(protocol)),
+      minimiser_(with_uniform_inertia(jammed)),
+      relaxer_(protocol_, minimiser_.stability, minimiser_.world.settings()),
+      nu_j_(nu_j) {
+  const State& s = minimiser_.world.state();
+  free_area_ = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
+}
+
+long long CompressionAboveJamming::advance_to(double dnu, const std::function<void()>& poll, const std::string& who) {
+  constexpr long long kSlice = 4096;
+  World& w = minimiser_.world;
+  const double nu = nu_j_ + dnu;
+  compress_affinely_to(w, nu, free_area_);
+  relaxer_.restart(w, protocol_);
+  long long k = 0;
+  for (;;) {
+    if (k % kSlice == 0 && poll) poll();
+    ++k;
+    if (relaxer_.step(w, protocol_, k)) return k;
+    if (k >= protocol_.max_relax_steps)
+      throw Error(ErrorKind::Relaxation,
+                  fmt::format("{}: protocol.max_relax_steps = {} reached at nu_J + {:.3g} = {:.6g} without reaching "
+                              "rest: {}. Raise max_relax_steps or loosen protocol.force_tolerance.",
+                              who, protocol_.max_relax_steps, dnu, nu, relaxer_.residual(w, protocol_)));
+  }
+}
+
 }  // namespace granular

@@ -133,6 +133,16 @@ std::string Relaxer::residual(const World& w, const ProtocolSettings& protocol) 
                            rest_tolerance(protocol));
 }
 
+ProtocolSettings fire_to_force_balance(double force_tolerance, long long max_steps) {
+  ProtocolSettings p;
+  p.relaxation = Relaxation::Fire;
+  p.rest = RestCriterion::Certified;
+  p.force_tolerance = force_tolerance;
+  p.relaxation_threshold = 1e-16;
+  p.max_relax_steps = max_steps;
+  return p;
+}
+
 long long relax_until_rest(World& w, Relaxer& r, const ProtocolSettings& protocol, const std::string& what) {
   r.restart(w, protocol);
   for (long long k = 1;; ++k) {

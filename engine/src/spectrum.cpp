@@ -11,6 +11,9 @@
 
 #include "granular/error.hpp"
 #include "stiffness_solver.hpp"
+#if GRANULAR_HAVE_LAPACKE
+#include <lapacke.h>
+#endif
 
 namespace granular {
 namespace {
@@ -179,13 +182,25 @@ Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool ve
   sp.full = true;
   sp.method = "dense symmetric eigensolver (Eigen)";
   if (h.dofs() == 0) return sp;
-  const Eigen::MatrixXd d = Eigen::MatrixXd(dynamical_matrix(s, h));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d, vectors || box.periodic_y ? Eigen::ComputeEigenvectors
-                                                                                 : Eigen::EigenvaluesOnly);
-  const Eigen::VectorXd& values = es.eigenvalues();
+  // The translations are told apart by their vectors, so a periodic box needs them.
+  const bool need_vectors = vectors || box.periodic_y;
+  Eigen::MatrixXd d = Eigen::MatrixXd(dynamical_matrix(s, h));
+  Eigen::VectorXd values(d.rows());
+#if GRANULAR_HAVE_LAPACKE
+  // LAPACK's divide and conquer (dsyevd): a sixth of Eigen's time at 2000 rows.
+  sp.method = "dense symmetric eigensolver (LAPACK dsyevd)";
+  const int n = static_cast<int>(d.rows());
+  if (LAPACKE_dsyevd(LAPACK_COL_MAJOR, need_vectors ? 'V' : 'N', 'L', n, d.data(), n, values.data()) != 0)
+    throw Error(ErrorKind::Relaxation, "the dense eigensolver (LAPACK dsyevd) did not converge");
+  const Eigen::MatrixXd& modes = d;  // overwritten with the eigenvectors
+#else
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d, need_vectors ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+  values = es.eigenvalues();
+  const Eigen::MatrixXd& modes = need_vectors ? es.eigenvectors() : d;
+#endif
   for (Eigen::Index k = 0; k < values.size(); ++k) sp.negative_modes += values[k] < -1e-9;
-  if (vectors || box.periodic_y) {
-    keep_modes(s, box, h, values, es.eigenvectors(), -1, vectors, sp);
+  if (need_vectors) {
+    keep_modes(s, box, h, values, modes, -1, vectors, sp);
   } else {
     for (Eigen::Index k = 0; k < values.size(); ++k) sp.eigenvalues.push_back(values[k]), sp.participation.push_back(NAN);
   }

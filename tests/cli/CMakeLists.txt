@@ -37,6 +37,9 @@ set(GRANULAR_CLI_CASES
   toml_scene_and_defaults
   seed_option
   dump_reads_back
+  moduli_above_jam
+  moduli_sweep_and_frames
+  moduli_bad_input
   nu_c_full_sweep)
 
 foreach(case IN LISTS GRANULAR_CLI_CASES)

@@ -420,6 +420,73 @@ CASES
     expect_rc 0
     [[ $(rows_of b.csv) -ge 1 ]] || fail "the run from the dump recorded nothing"
     ;;
+  moduli_above_jam)
+    # granular moduli --above-jam: nu_J found, then the states above it; a row
+    # each with numbers where promised, the spectra as files.
+    g moduli periodic --above-jam 1e-3,1e-2 --modes 3 --spectrum spec --out m.csv
+    expect_rc 0
+    expect_out "2 states measured; the moduli are in m.csv, the spectra in spec"
+    expect_err "granular: moduli: nu_J = "
+    [[ $(rows_of m.csv) -eq 2 ]] || fail "m.csv has $(rows_of m.csv) rows, expected 2"
+    head -n 1 m.csv | grep -q '^nu,dnu,grains,backbone,Z_rattler_free,P,force_balance_max,polish_steps,isostatic_excess,B,G_simple,G_pure,' ||
+      fail "m.csv header: $(head -n 1 m.csv)"
+    # B, G_simple, G_pure and lowest_eigenvalue are numbers on every row, never nan.
+    awk -F, 'NR > 1 && ($10 == "" || $11 == "" || $12 == "" || $20 == "") { bad = 1 } END { exit bad }' m.csv ||
+      fail "an empty modulus: $(cat m.csv)"
+    ! grep -qi nan m.csv || fail "nan in m.csv"
+    awk -F, 'NR > 1 && !($10 > 0.1) { bad = 1 } END { exit bad }' m.csv || fail "B not finite and positive: $(cat m.csv)"
+    for k in 000 001; do
+      [[ -s spec/state_${k}_modes.csv && -s spec/state_${k}_dos.csv ]] || fail "spectrum files of state $k"
+      [[ $(head -c 8 spec/state_${k}_dos.png | od -An -tx1 | tr -d ' ') == 89504e470d0a1a0a ]] || fail "spec/state_${k}_dos.png is not a PNG"
+    done
+    [[ $(rows_of spec/state_001_modes.csv) -gt 900 ]] || fail "the whole spectrum has $(rows_of spec/state_001_modes.csv) modes"
+    ;;
+  moduli_sweep_and_frames)
+    # Every state of the sweep (G = 0 below jamming, > 0 above), and one frame
+    # read back with its cell; a frame not at rest and a CSV without a cell refused.
+    g moduli seed --set protocol.nu_start=0.82 --set protocol.nu_end=0.86 --out s.csv --quiet
+    expect_rc 0
+    [[ $(rows_of s.csv) -eq 5 ]] || fail "s.csv has $(rows_of s.csv) rows, expected 5"
+    head -n 2 s.csv | tail -n 1 | grep -q ',0,0,0,0,,,' || fail "no backbone at nu = 0.82 should give stiffness 0 with a note: $(head -n 2 s.csv)"
+    grep -q 'no backbone' s.csv || fail "no note for the unjammed state"
+    awk -F, 'END { exit !($16 > 0 && $17 > 0) }' s.csv || fail "walls at nu = 0.86 not stiff: $(tail -n 1 s.csv)"
+    g run periodic --set protocol.nu_end=0.85 --trajectory traj --out r.csv --quiet
+    expect_rc 0
+    last=$(ls traj/frame_*.xyz | tail -n 1)
+    g moduli --configuration "$last" --modes 2 --out f.csv
+    expect_rc 0
+    [[ $(rows_of f.csv) -eq 1 ]] || fail "f.csv has $(rows_of f.csv) rows"
+    expect_out "1 state measured"
+    awk -F, 'END { exit !($10 > 0.1) }' f.csv || fail "the frame's B: $(cat f.csv)"
+    g run periodic --set protocol.nu_end=0.81 --trajectory moving --set output.trajectory_every=50 --out r2.csv --quiet
+    moving=$(ls moving/frame_*.xyz | head -n 3 | tail -n 1)
+    g moduli --configuration "$moving"
+    expect_rc 3
+    expect_err "the state is not at rest"
+    g moduli --configuration r.csv
+    expect_rc 3
+    expect_err "configuration CSV, which has no cell"
+    ;;
+  moduli_bad_input)
+    g moduli periodic --above-jam 0.5
+    expect_rc 2
+    expect_err "--above-jam 0.5: must be a distance in nu above the jamming point in (0, 0.2)"
+    g moduli seed --at-nu 0.835
+    expect_rc 2
+    expect_err "--at-nu 0.835 is not a state this sweep records"
+    g moduli seed --at-nu 0.84 --above-jam 1e-3
+    expect_rc 1
+    expect_err "two ways to choose"
+    g moduli
+    expect_rc 1
+    expect_err "give a SCENE or --configuration FRAME.xyz"
+    g moduli seed --at-nu 0.88 --modes 100000 --set protocol.nu_start=0.88
+    expect_rc 2
+    expect_err "--modes 100000: the backbone has"
+    g moduli --configuration nowhere.xyz
+    expect_rc 3
+    expect_err "nowhere.xyz: not a regular file"
+    ;;
   nu_c_full_sweep)
     g run seed --out s.csv --quiet
     expect_rc 0

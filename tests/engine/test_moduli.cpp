@@ -13,6 +13,7 @@
 
 #include "granular/finite_strain.hpp"
 #include "granular/jamming.hpp"
+#include "granular/mechanics.hpp"
 #include "granular/moduli.hpp"
 #include "granular/observables.hpp"
 #include "mechanics_fixtures.hpp"
@@ -97,6 +98,29 @@ TEST(Moduli, LinearResponseEqualsFiniteStrainWalled) {
   EXPECT_NEAR(lr.wall_shear_stiffness / fs.wall_shear_stiffness, 1.0, 1e-3)
       << lr.wall_shear_stiffness << " vs " << fs.wall_shear_stiffness;
   EXPECT_LT(lr.wall_shear_stiffness, lr.wall_shear_affine);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace granular;
+
+TEST(Mechanics, ThePolishMeasuresAMinimum) {
+  // A state certified at the sweeps' 1e-3 is relaxed on before it is measured:
+  // its moduli are those of the same packing relaxed directly to 1e-9.
+  const World loose = test::above_jamming("periodic", 300, 1e-3, 1e-3);
+  const World tight = test::above_jamming("periodic", 300, 1e-3, 1e-9);
+  const Mechanics a = measure_mechanics(loose), b = measure_mechanics(tight);
+  EXPECT_LE(a.force_balance, 1e-7);
+  EXPECT_GT(a.polish_steps, 0);
+  EXPECT_EQ(b.polish_steps, 0);  // already at 1e-9
+  EXPECT_NEAR(a.moduli.bulk / b.moduli.bulk, 1.0, 1e-3);
+  EXPECT_NEAR(a.moduli.shear_pure / b.moduli.shear_pure, 1.0, 1e-2);
+  EXPECT_NEAR(a.lowest_eigenvalue / b.lowest_eigenvalue, 1.0, 1e-2);
+  EXPECT_EQ(a.negative_modes, 0);
+  EXPECT_TRUE(std::isfinite(a.isostatic_excess));
+  EXPECT_NEAR(a.z_rattler_free, b.z_rattler_free, 0.02);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # libFuzzer targets (the `fuzz` preset: clang, AddressSanitizer and UBSan): the
-# scene file with --set overrides, the configuration CSV and the checkpoint. Each
+# scene file with --set overrides, the configuration CSV, the checkpoint and the extended XYZ frame. Each
 # is a ctest test that fuzzes for GRANULAR_FUZZ_SECONDS from its seed corpus
 # (README, Testing: longer runs).
 set(GRANULAR_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz test runs")
@@ -7,7 +7,8 @@ set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 set(seeds_scene ${corpus}/scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SOURCE_DIR}/tests/data)
 set(seeds_configuration ${corpus}/configuration ${PROJECT_SOURCE_DIR}/tests/data)
 set(seeds_checkpoint ${corpus}/checkpoint)
-foreach(target scene configuration checkpoint)
+set(seeds_extxyz ${corpus}/extxyz)
+foreach(target scene configuration checkpoint extxyz)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE granular_engine)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -57,10 +57,12 @@
 
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "granular/fire.hpp"
 #include "granular/measurement.hpp"
 #include "granular/relaxation.hpp"
 #include "granular/settings.hpp"
@@ -186,6 +188,32 @@ class JammingFinder {
   bool done_ = false;
   std::vector<JamTrial> trials_;
   Measurement at_jamming_;
+};
+
+// The states nu_J + dnu above a jamming point (O'Hern et al. 2003): the state at
+// nu_J compressed affinely to each nu_J + dnu in turn, each from the one before,
+// and relaxed by FIRE to certified rest with one inertia for every grain
+// (with_uniform_inertia): what an ensemble member measures above its own nu_J,
+// and `granular moduli --above-jam`.
+class CompressionAboveJamming {
+ public:
+  // jammed: the finder's state at nu_J (at rest); protocol: the scene's, run as
+  // FIRE with the certified rest.
+  CompressionAboveJamming(const World& jammed, double nu_j, const ProtocolSettings& protocol);
+  // Compresses to nu_J + dnu and relaxes; poll() every 4096 steps (it may throw
+  // to stop). Returns the relaxation's steps; throws Error(Relaxation), its
+  // message starting with `who`, after protocol.max_relax_steps.
+  long long advance_to(double dnu, const std::function<void()>& poll, const std::string& who);
+  // The state now, with one inertia (masses do not change a minimum).
+  const World& world() const { return minimiser_.world; }
+  const ProtocolSettings& protocol() const { return protocol_; }
+  double nu_j() const { return nu_j_; }
+
+ private:
+  ProtocolSettings protocol_;
+  UniformInertia minimiser_;
+  Relaxer relaxer_;
+  double nu_j_ = 0.0, free_area_ = 0.0;
 };
 
 }  // namespace granular

@@ -105,6 +105,11 @@ class Relaxer {
   std::string warning_;
 };
 
+// FIRE to the certified rest at a force tolerance, the kinetic threshold out of
+// the way (1e-16: a speed of 1e-8): minimisations that only want a minimum (the
+// moduli's polish and finite strain).
+ProtocolSettings fire_to_force_balance(double force_tolerance, long long max_steps);
+
 // Steps w with r from a restart until r calls it relaxed; the steps taken.
 // Throws Error(Relaxation) naming `what` and the residual after
 // protocol.max_relax_steps.

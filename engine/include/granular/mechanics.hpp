@@ -1,0 +1,56 @@
+// The mechanics of one state at rest, as the command line, the ensemble and the
+// GUI report it: the moduli (moduli.hpp), the lowest modes or the whole
+// spectrum (spectrum.hpp), D(omega) and omega*.
+//
+// Design note: the polish. Linear response describes a minimum of E_p. A state
+// the sweeps call at rest (|net force| <= 1e-3 of the mean contact force) can sit
+// on the flank of a soft valley: on the periodic scene 1e-3 above nu_J one such
+// state had a lowest omega^2 of 1.2e-6 and B = -0.076, G_pure = -1.15; relaxed
+// on to 1e-9 its lowest omega^2 is 1.1e-4 and B = 0.376, G_pure = 0.0179, which
+// finite strain confirms to 4 digits. So the mechanics are measured on a copy
+// relaxed on by FIRE (one inertia) to rest_tolerance (1e-7: the moduli move by
+// under 1e-4 from there to 1e-9), whose positions the numbers then describe.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "granular/moduli.hpp"
+#include "granular/spectrum.hpp"
+
+namespace granular {
+
+class World;
+
+struct MechanicsOptions {
+  int modes = 1;          // lowest non-trivial modes to find (0: none, so no lowest_eigenvalue)
+  bool spectrum = false;  // the whole spectrum (backbones up to kFullSpectrumGrains), for D(omega) and omega*
+  bool mode_vectors = true;
+  ModuliSolver solver = ModuliSolver::Auto;
+  // The force balance the state is relaxed on to first (relative, as
+  // protocol.force_tolerance, with its floor of 1e-6); 0: measured as it is.
+  double rest_tolerance = 1e-7;
+  long long max_polish_steps = 2'000'000;
+};
+
+struct Mechanics {
+  ElasticModuli moduli;
+  Spectrum modes;               // the lowest `modes` (or every one with `spectrum`)
+  double lowest_eigenvalue = NAN;  // omega^2 of the lowest non-trivial mode
+  long long negative_modes = 0;
+  DensityOfStates dos;          // with `spectrum`
+  double omega_star = NAN;      // with `spectrum`
+  long long polish_steps = 0;   // FIRE steps of the polish (0: it was at rest_tolerance already)
+  double force_balance = NAN;   // max |net force| / <f> on the backbone of the state measured
+  double z_rattler_free = NAN;
+  double isostatic_excess = NAN;  // backbone bonds less what rigidity needs (rest.hpp); NaN without a backbone
+  std::string note;             // why a number is missing or what is odd (unstable, no backbone)
+};
+
+// Of the world's state, polished (above), with its masses (they set the modes,
+// not the moduli). Throws Error(Scene) when the backbone has fewer non-trivial
+// modes than asked (lowest_modes; with no backbone there are none to find),
+// Error(Relaxation) when the polish does not reach rest_tolerance.
+Mechanics measure_mechanics(const World& w, const MechanicsOptions& options = {});
+
+}  // namespace granular

@@ -1,0 +1,89 @@
+// The extended XYZ reader (extxyz_reader.hpp): the frames the trajectory writer
+// makes read back bit for bit (periodic and walled), and what it must refuse.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "granular/error.hpp"
+#include "granular/extxyz_reader.hpp"
+#include "granular/trajectory_formats.hpp"
+#include "granular/trajectory_frame.hpp"
+#include "mechanics_fixtures.hpp"
+
+namespace {
+
+using namespace granular;
+
+std::string frame_text(const World& w) {
+  std::string out;
+  append_extxyz(out, make_trajectory_frame(w, true));
+  return out;
+}
+
+void expect_same(const World& w, const ExtXyzFrame& f) {
+  const State& a = w.state();
+  const State& b = f.state;
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.n_free, b.n_free);
+  for (int i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.x[i], b.x[i]) << i;
+    EXPECT_EQ(a.y[i], b.y[i]) << i;
+    EXPECT_EQ(a.radius[i], b.radius[i]) << i;
+    EXPECT_EQ(a.mass[i], b.mass[i]) << i;
+    EXPECT_EQ(a.vx[i], b.vx[i]) << i;
+    EXPECT_EQ(a.kind[i], b.kind[i]) << i;
+  }
+  EXPECT_EQ(f.box.periodic_y, w.box().periodic_y);
+  EXPECT_EQ(f.box.width, w.box().width);
+  EXPECT_TRUE(f.relaxed);
+  EXPECT_TRUE(f.has_mass);
+  EXPECT_EQ(f.law.k_n, w.settings().law.k_n);
+  EXPECT_EQ(f.law.gamma_n, w.settings().law.gamma_n);
+}
+
+TEST(ExtXyzReader, PeriodicFrameReadsBackBitForBit) {
+  const World w = test::packing_at("periodic", 80, 0.86, 1e-3);
+  const ExtXyzFrame f = parse_extxyz_frame(frame_text(w), "p.xyz");
+  expect_same(w, f);
+  EXPECT_EQ(f.box.height, w.box().height);
+}
+
+TEST(ExtXyzReader, WalledFrameReadsBackBitForBit) {
+  const World w = test::packing_at("seed", 80, 0.84, 1e-3);
+  const ExtXyzFrame f = parse_extxyz_frame(frame_text(w), "w.xyz");
+  expect_same(w, f);
+  EXPECT_EQ(f.box.y_bottom, w.box().y_bottom);
+  EXPECT_EQ(f.box.y_top, w.box().y_top);
+  EXPECT_EQ(f.box.wall_radius, w.box().wall_radius);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_extxyz_frame(text, "bad.xyz");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ExtXyzReader, RefusesWhatIsNotOneRectangularFrame) {
+  const World w = test::packing_at("periodic", 20, 0.80, 1e-3);
+  const std::string good = frame_text(w);
+  EXPECT_NE(error_of("x,y,radius\n1,1,0.5\n").find("configuration CSV, which has no cell"), std::string::npos);
+  EXPECT_NE(error_of(good + good).find("more than one frame"), std::string::npos);
+  std::string no_cell = good;
+  no_cell.replace(no_cell.find("Lattice="), 8, "Lattic_=");
+  EXPECT_NE(error_of(no_cell).find("has no cell"), std::string::npos);
+  std::string tilted = good;
+  tilted.replace(tilted.find(" 0 0 0 "), 7, " 0.5 0 0 ");
+  EXPECT_NE(error_of(tilted).find("not a rectangle"), std::string::npos);
+  std::string no_radius = good;
+  no_radius.replace(no_radius.find(":radius:"), 8, ":radiux:");
+  EXPECT_NE(error_of(no_radius).find("no radius:R:1 column"), std::string::npos);
+  std::string short_count = good;
+  short_count.replace(0, short_count.find('\n'), "999");
+  EXPECT_NE(error_of(short_count).find("says 999 particles"), std::string::npos);
+}
+
+}  // namespace
