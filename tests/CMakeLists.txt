@@ -58,3 +58,8 @@ add_test(NAME readme.quoted_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py $<TARGET_FILE:granular>
                  ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 600 LABELS cli)
+# Every generated block of the README and docs/ holds numbers: not empty, no nan,
+# no table without rows.
+add_test(NAME readme.blocks_hold_numbers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_blocks.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme.blocks_hold_numbers PROPERTIES TIMEOUT 120 LABELS cli)

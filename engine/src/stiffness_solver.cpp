@@ -29,8 +29,7 @@ void SymmetricFactor::compute(const Eigen::SparseMatrix<double>& a, ModuliSolver
   negative_ = 0;
   impl_->use_llt = false;
 #if GRANULAR_HAVE_CHOLMOD
-  const bool try_llt = which == ModuliSolver::Cholmod || (which == ModuliSolver::Auto && rows_ >= kCholmodFrom);
-  if (try_llt) {
+  if (which == ModuliSolver::Cholmod) {
     impl_->llt.compute(a);
     if (impl_->llt.info() == Eigen::Success) {
       // Positive definite: no negative mode. A Cholesky factor's diagonal is the

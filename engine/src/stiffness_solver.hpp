@@ -4,9 +4,11 @@
 //
 // Simplicial LDL^T (Eigen, AMD ordering) gives the inertia: D's signs are the
 // matrix's eigenvalues' signs (Sylvester), so it counts negative modes and sees a
-// zero pivot. CHOLMOD's supernodal LL^T (Debian's libsuitesparse, when found) is
-// faster on large matrices but exists only for a positive-definite one; Auto
-// tries it first from kCholmodFrom rows on and falls back to LDL^T when it fails.
+// zero pivot. It is what Auto uses: CHOLMOD's supernodal LL^T (Debian's
+// SuiteSparse, when found), which exists only for a positive-definite matrix,
+// was slower at every size bench_moduli measures (up to 10^4 grains), and stays
+// selectable (ModuliSolver::Cholmod), falling back to LDL^T when the matrix is
+// not positive definite.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,7 +22,6 @@ namespace granular {
 
 class SymmetricFactor {
  public:
-  static constexpr int kCholmodFrom = 4000;
   SymmetricFactor();
   ~SymmetricFactor();
   SymmetricFactor(SymmetricFactor&&) noexcept;

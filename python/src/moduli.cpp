@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "granular/hessian.hpp"
+#include "granular/mechanics.hpp"
 #include "granular/moduli.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/spectrum.hpp"
@@ -21,15 +22,17 @@ ModuliSolver solver_of(const std::string& name) {
   throw py::value_error(fmt::format("solver='{}': one of auto, simplicial, cholmod", name));
 }
 
-py::dict moduli(const PyState& p, const std::string& solver_name) {
-  const ModuliSolver solver = solver_of(solver_name);
-  ElasticModuli e;
+py::dict moduli(const PyState& p, const std::string& solver_name, double rest_tolerance) {
+  MechanicsOptions o;
+  o.solver = solver_of(solver_name);
+  o.rest_tolerance = rest_tolerance;
+  o.modes = 0;
+  Mechanics mech;
   {
     py::gil_scoped_release release;
-    const State s = p.core();
-    const Hessian h = build_hessian(s, p.contacts, find_rattlers(s, p.contacts), p.world.law.k_n);
-    e = elastic_moduli(s, p.box, h, solver);
+    mech = measure_mechanics(p.rebuild(), o);  // polished on first, as granular moduli does
   }
+  const ElasticModuli& e = mech.moduli;
   py::dict d;
   d["periodic"] = e.periodic;
   d["grains"] = e.grains;
@@ -52,6 +55,10 @@ py::dict moduli(const PyState& p, const std::string& solver_name) {
   d["solver"] = e.solver;
   d["note"] = e.note;
   d["seconds"] = e.seconds;
+  d["polish_steps"] = mech.polish_steps;
+  d["force_balance_max"] = mech.force_balance;
+  d["Z_rattler_free"] = mech.z_rattler_free;
+  d["isostatic_excess"] = mech.isostatic_excess;
   return d;
 }
 
@@ -91,7 +98,9 @@ py::dict modes(const PyState& p, std::optional<int> count, bool vectors) {
 
 void bind_moduli(py::module_& m) {
   m.def("moduli", &moduli, py::arg("state"), py::kw_only(), py::arg("solver") = "auto",
-        "Elastic moduli of a state at rest by linear response with the non-affine correction: periodic B, "
+        py::arg("rest_tolerance") = MechanicsOptions{}.rest_tolerance,
+        "Elastic moduli of a state at rest by linear response with the non-affine correction, measured (as granular "
+        "moduli does) on a copy relaxed on by FIRE to a force balance of rest_tolerance (0: as it is): periodic B, "
         "G_simple, G_pure (and their affine parts), between walls the wall's normal and tangential stiffness per "
         "unit length; negative_modes, singular and a note say when a value is 0, NaN or from an unstable state");
   m.def("modes", &modes, py::arg("state"), py::kw_only(), py::arg("count") = py::none(), py::arg("vectors") = false,

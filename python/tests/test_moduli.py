@@ -21,7 +21,11 @@ def test_moduli_of_a_jammed_periodic_state(compressed):
     assert m["bulk"] > 0 and m["shear_pure"] > 0
     assert m["bulk"] < m["bulk_affine"]  # the non-affine relaxation only softens
     assert np.isnan(m["wall_normal_stiffness"])
-    assert m["pressure"] == pytest.approx(compressed.P_virial, rel=1e-6)
+    assert m["force_balance_max"] <= 1e-7  # measured on a copy relaxed on (granular moduli's polish)
+    as_is = granular.moduli(compressed, rest_tolerance=0)
+    assert as_is["polish_steps"] == 0
+    assert as_is["pressure"] == pytest.approx(compressed.P_virial, rel=1e-6)
+    assert m["bulk"] == pytest.approx(as_is["bulk"], rel=1e-2)
     with pytest.raises(ValueError, match="solver"):
         granular.moduli(compressed, solver="nosuch")
 

@@ -427,6 +427,91 @@ def block_vector_paths(c):
     return text.strip() + "\n\n`tests/bench/bench_vector_paths.py` (%s).\n" % machine()
 
 
+def block_moduli(c):
+    """granular moduli above the jamming point of the periodic and the seed's scenes."""
+    dnu = "1e-4,3e-4,1e-3,3e-3,1e-2,3e-2"
+    out = []
+    for scene in ("periodic", "seed"):
+        work = tempfile.mkdtemp()
+        sh([c.bin, "moduli", scene, "--above-jam", dnu, "--spectrum", "spec", "--out", "m.csv", "--quiet"], cwd=work)
+        r = rows(os.path.join(work, "m.csv"))
+        shutil.copy(os.path.join(work, "m.csv"), os.path.join(c.out, "moduli_%s.csv" % scene))
+        f = lambda x, d="%.4g": (d % float(x)) if x not in ("", "nan") else "—"
+        if scene == "periodic":
+            out += ["`granular moduli periodic --above-jam %s --spectrum DIR` (500 grains, nu_J = %.6f):" %
+                    (dnu, float(r[0]["nu"]) - float(r[0]["dnu"])), "",
+                    "| dnu | Z_rf | P | B | G_simple | G_pure | G_pure / B | affine G_pure | lowest omega^2 | omega* |",
+                    "|---|---|---|---|---|---|---|---|---|---|"]
+            for x in r:
+                out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    f(x["dnu"], "%.0e"), f(x["Z_rattler_free"], "%.3f"), f(x["P"], "%.3g"), f(x["B"]),
+                    f(x["G_simple"]), f(x["G_pure"]), f(str(float(x["G_pure"]) / float(x["B"]))),
+                    f(x["G_pure_affine"]), f(x["lowest_eigenvalue"], "%.3g"), f(x["omega_star"], "%.3g")))
+        else:
+            out += ["", "`granular moduli seed --above-jam %s` (100 grains between rough walls), the top wall's "
+                    "stiffness per unit length:" % dnu, "",
+                    "| dnu | Z_rf | P | normal | affine normal | shear | affine shear | lowest omega^2 |",
+                    "|---|---|---|---|---|---|---|---|"]
+            for x in r:
+                out.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    f(x["dnu"], "%.0e"), f(x["Z_rattler_free"], "%.3f"), f(x["P"], "%.3g"),
+                    f(x["wall_normal_stiffness"]), f(x["wall_normal_affine"]), f(x["wall_shear_stiffness"]),
+                    f(x["wall_shear_affine"]), f(x["lowest_eigenvalue"], "%.3g")))
+    out += ["", "(%s)" % machine()]
+    return "\n".join(out) + "\n"
+
+
+def block_moduli_speed(c):
+    path = os.path.join(c.out, "bench_moduli.csv")
+    sh([os.path.join(c.bench, "bench_moduli"), "--sizes", "1000,2000,10000", "--repeat", "5", "--csv", path])
+    r = rows(path)
+    target = {("moduli", "2000"): "<= 0.2 s", ("moduli", "10000"): "<= 2 s",
+              ("lowest_20_modes", "10000"): "<= 5 s", ("full_spectrum", "1000"): "<= 2 s"}
+    tasks = ["hessian", "moduli", "moduli_solve_simplicial", "moduli_solve_cholmod", "lowest_20_modes", "full_spectrum"]
+    names = {"hessian": "Hessian", "moduli": "moduli (contacts, rattlers, Hessian, LDL^T, 3 strains)",
+             "moduli_solve_simplicial": "the solve, simplicial LDL^T (used)",
+             "moduli_solve_cholmod": "the solve, CHOLMOD supernodal LL^T",
+             "lowest_20_modes": "lowest 20 modes (shift-invert Lanczos)",
+             "full_spectrum": "whole spectrum with vectors (LAPACK dsyevd)"}
+    out = ["| scene | grains | task | median | target |", "|---|---|---|---|---|"]
+    for scene in ("periodic", "seed"):
+        for n in ("1000", "2000", "10000"):
+            by = {x["task"]: x for x in r if x["scene"] == scene and x["grains"] == n}
+            for t in tasks:
+                if t in by:
+                    out.append("| %s | %s | %s | %.3f s | %s |" % (scene, n, names[t], float(by[t]["median_s"]),
+                                                                  target.get((t, n), "")))
+            if "cholmod_over_simplicial" in by:
+                out.append("| %s | %s | CHOLMOD / LDL^T | %.2f | |" % (scene, n, float(by["cholmod_over_simplicial"]["median_s"])))
+    out += ["", "(%s; medians of 5, 3 for the modes and the spectrum)" % machine()]
+    return "\n".join(out) + "\n"
+
+
+def block_moduli_accuracy(c):
+    path = os.path.join(c.out, "bench_moduli_accuracy.csv")
+    sh([os.path.join(c.bench, "bench_moduli_accuracy"), "--csv", path])
+    r = rows(path)
+    out = ["| dnu | polish to | FIRE steps | seconds | B | G_pure | error of B | error of G_pure | error of G_simple |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for x in r:
+        tol = "none (1e-3)" if float(x["tolerance"]) == 0 else "%g" % float(x["tolerance"])
+        out.append("| %.0e | %s | %s | %.3f | %.6g | %.6g | %.1e | %.1e | %.1e |" % (
+            float(x["dnu"]), tol, x["polish_steps"], float(x["seconds"]), float(x["B"]), float(x["G_pure"]),
+            float(x["err_B"]), float(x["err_G_pure"]), float(x["err_G_simple"])))
+    out += ["", "The reference (polished to 1e-10) against finite strain (strain 1e-3 dnu):", "",
+            "| dnu | B | finite strain | G_simple | finite strain | G_pure | finite strain |", "|---|---|---|---|---|---|---|"]
+    seen = set()
+    for x in r:
+        if x["dnu"] in seen or float(x["tolerance"]) != 1e-9:
+            continue
+        seen.add(x["dnu"])
+        out.append("| %.0e | %.7g | %.7g | %.7g | %.7g | %.7g | %.7g |" % (
+            float(x["dnu"]), float(x["B"]), float(x["fs_B"]), float(x["G_simple"]), float(x["fs_G_simple"]),
+            float(x["G_pure"]), float(x["fs_G_pure"])))
+    out += ["", "(%s)" % machine()]
+    return "\n".join(out) + "\n"
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
@@ -434,6 +519,7 @@ BLOCKS = {
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
+    "moduli": block_moduli, "moduli_speed": block_moduli_speed, "moduli_accuracy": block_moduli_accuracy,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}
@@ -449,18 +535,21 @@ def main():
         print("\n".join(BLOCKS))
         return 0
     c = Ctx(a.build)
-    readme = os.path.join(ROOT, "README.md")
-    text = open(readme).read()
+    # The blocks live in the README and in docs/*.md; each is written where its markers are.
+    docs = [os.path.join(ROOT, "README.md")] + sorted(
+        os.path.join(ROOT, "docs", f) for f in os.listdir(os.path.join(ROOT, "docs")) if f.endswith(".md"))
     names = [n for n in a.only.split(",") if n] or [n for n in BLOCKS if n not in ON_REQUEST]
     for name in names:
         pattern = re.compile(r"(<!-- begin:%s -->\n)(.*?)(<!-- end:%s -->)" % (name, name), re.S)
-        if not pattern.search(text):
-            print("update_readme: no block %s in README.md" % name, file=sys.stderr)
+        where = [p for p in docs if pattern.search(open(p).read())]
+        if not where:
+            print("update_readme: no block %s in README.md or docs/" % name, file=sys.stderr)
             continue
         print("update_readme: %s ..." % name, file=sys.stderr)
         body = BLOCKS[name](c)
-        text = pattern.sub(lambda m: m.group(1) + body + m.group(3), text)
-        open(readme, "w").write(text)  # after each block: a long run interrupted keeps what it made
+        for path in where:
+            text = pattern.sub(lambda m: m.group(1) + body + m.group(3), open(path).read())
+            open(path, "w").write(text)  # after each block: a long run interrupted keeps what it made
     return 0
 
 

@@ -17,8 +17,8 @@
 // the stiffnesses per unit length of wall, d2E/dd2 / W = dL/dd / W, L the wall's
 // load.
 //   The solve. H is factorised once (LDL^T, Eigen's simplicial with an AMD
-// ordering, or CHOLMOD's supernodal Cholesky where Debian has it and the matrix
-// is positive definite) and all strains are solved against it. In a periodic box
+// ordering; CHOLMOD's supernodal Cholesky on request, slower at the sizes
+// measured) and all strains are solved against it. In a periodic box
 // the two translations are zero modes of H; Xi is orthogonal to them (its forces
 // sum to zero), so one backbone grain is pinned, which removes them and changes
 // nothing else. The inertia of the factorisation (Sylvester's law: D's signs are
