@@ -155,36 +155,41 @@ Row measure_row(const World& w, double bulk_margin, const RestTolerance& tol, co
   return r;
 }
 
-// The sweep's grid holds each --at-nu target (as `granular render --at-nu` asks).
-void check_targets(const Settings& s, const std::vector<double>& targets) {
+// The sweep's grid index of each --at-nu target (as `granular render --at-nu`
+// asks, the targets must be states it records).
+std::vector<long long> grid_targets(const Settings& s, const std::vector<double>& targets) {
   const ProtocolSettings& p = s.protocol;
+  std::vector<long long> k_of;
   for (double t : targets) {
     if (!(t > 0.0 && t < 1.0))
-      throw Error(ErrorKind::Scene, fmt::format("--at-nu {:.6g}: must be a packing fraction in (0, 1), e.g. --at-nu 0.86", t));
+      throw Error(ErrorKind::Scene, fmt::format("--at-nu {:.10g}: must be a packing fraction in (0, 1), e.g. --at-nu 0.86", t));
     if (p.step_unit != StepUnit::PackingFraction)
       throw Error(ErrorKind::Scene, "--at-nu needs a sweep on a nu grid (protocol.step_unit = \"nu\"); this one "
                                     "records every relaxed state: leave --at-nu out to measure them all");
     const double k = (t - p.nu_start) / p.step;
-    if (t < p.nu_start - 1e-12 || t > p.nu_end + 1e-12 || std::fabs(k - std::round(k)) > 1e-6)
+    const long long last = std::llround((p.nu_end - p.nu_start) / p.step);
+    if (std::fabs(k - std::round(k)) > 1e-6 || std::llround(k) < 0 || std::llround(k) > last)
       throw Error(ErrorKind::Scene,
-                  fmt::format("--at-nu {:.6g} is not a state this sweep records (nu = {:.4g}, {:.4g}, ... {:.4g}, "
+                  fmt::format("--at-nu {:.10g} is not a state this sweep records (nu = {:.4g}, {:.4g}, ... {:.4g}, "
                               "steps of {:g}); choose one of them or change protocol.nu_start, step or nu_end with --set",
                               t, p.nu_start, p.nu_start + p.step, p.nu_end, p.step));
+    k_of.push_back(std::llround(k));
   }
+  return k_of;
 }
 
 std::vector<Row> rows_of_sweep(const Settings& settings, const ModuliArgs& a, const MechanicsOptions& o) {
-  check_targets(settings, a.at_nu);
+  const std::vector<long long> wanted_k = grid_targets(settings, a.at_nu);
   std::vector<Row> rows;
   Experiment e(settings);
   for (const std::string& w : e.warnings()) std::cerr << "granular: warning: " << w << "\n";
-  const auto wanted = [&](double nu) {
-    if (a.at_nu.empty()) return true;
-    return std::any_of(a.at_nu.begin(), a.at_nu.end(), [nu](double t) { return std::fabs(t - nu) < 1e-9; });
+  const auto wanted = [&](const Measurement& m) {
+    if (wanted_k.empty()) return true;
+    return m.direction > 0 && std::find(wanted_k.begin(), wanted_k.end(), m.grid_index) != wanted_k.end();
   };
   while (!e.done())
     e.advance(1 << 14, [&](const Measurement& m, const World& w) {
-      if (!wanted(m.nu)) return;
+      if (!wanted(m)) return;
       Row r;
       r.m = m;
       r.nu = m.nu;
@@ -246,13 +251,18 @@ std::vector<Row> rows_of_frame(const ModuliArgs& a, const MechanicsOptions& o) {
   ws.law = f.law;
   const World w(f.state, f.box, ws);
   const RestTolerance tol;  // the defaults: kinetic 1e-6, force 1e-3
-  Row r = measure_row(w, 0.0, tol, o);
+  // At rest first: the polish would otherwise take up to its step limit and
+  // hide the cause.
+  Row r;
+  r.m = measure(w, 0.0, tol);
+  r.nu = r.m.nu;
   if (!r.m.at_rest)
     throw Error(ErrorKind::Input,
                 fmt::format("{}: the state is not at rest ({}): moduli describe a state at mechanical equilibrium. "
                             "Give a frame recorded at rest (relaxed=T: a state the sweep records, or the GUI's Export "
                             "frame while paused at rest)",
                             a.configuration, describe_residual(Relaxer::certify(w, ProtocolSettings{}), tol)));
+  r.mech = measure_mechanics(w, o);
   return {r};
 }
 
@@ -325,9 +335,11 @@ void register_moduli_command(CLI::App& app, Selected& selected) {
   sub->add_option("--configuration", a->configuration,
                   "One state at rest from an extended XYZ frame (granular run --trajectory, the GUI's Export frame)")
       ->type_name("FRAME.xyz");
-  sub->add_option("--modes", a->modes, "Lowest non-trivial modes to find per state (default 1: the lowest eigenvalue)")
+  sub->add_option("--modes", a->modes,
+                  "Lowest non-trivial modes to find per state, 0 to 1000 (default 1: the lowest eigenvalue; "
+                  "--spectrum for all of them)")
       ->type_name("K")
-      ->check(CLI::Range(0, 1000000));
+      ->check(CLI::Range(0, 1000));
   sub->add_option("--out", a->out, "CSV of the moduli, a row per state (default NAME_moduli.csv)")->type_name("CSV");
   sub->add_option("--spectrum", a->spectrum_dir,
                   "Also the whole spectrum of each state (backbones up to 4000 grains): its modes and D(omega) as CSV "

@@ -198,6 +198,11 @@ ExtXyzFrame parse_extxyz_frame(std::string_view content, const std::string& sour
   const Column* mass = column("mass");
   const Column* kind = column("kind");
   const Column* type = kind ? nullptr : column("type");
+  if (velo && velo->count < 2) r.fail(2, "Properties: velo must have 2 or 3 components (velo:R:3)");
+  for (const Column* c : {radius, mass, kind, type})
+    if (c && c->count != 1) r.fail(2, fmt::format("Properties: {} must have one component ({}:{}:1)", c->name, c->name, c->type));
+  if (!(f.law.k_n > 0.0)) r.fail(2, fmt::format("k_n = {:g} must be > 0", f.law.k_n));
+  if (!(f.law.gamma_n >= 0.0)) r.fail(2, fmt::format("gamma_n = {:g} must be >= 0", f.law.gamma_n));
   const int words = columns.back().first + columns.back().count;
 
   struct Particle {
@@ -259,6 +264,18 @@ ExtXyzFrame parse_extxyz_frame(std::string_view content, const std::string& sour
     s.inv_mass[i] = i < s.n_free && q.mass > 0.0 ? 1.0 / q.mass : 0.0;
     s.kind[static_cast<std::size_t>(i)] = q.kind;
   }
+  // The engine's conditions on a cell: wider than two interaction ranges, so the
+  // minimum image is the only image (as a scene's box must be), and not so
+  // sparse that a cell list of it would not fit in memory.
+  const double r_max = s.radius.maxCoeff();
+  const double range = 2.0 * r_max;
+  if (!(w > 2.0 * range) || (periodic && !(ly > 2.0 * range)))
+    r.fail(2, fmt::format("the cell {:g} x {:g} is too small for its largest grain (radius {:g}): a periodic side must "
+                          "exceed twice the largest interaction range, {:g}",
+                          w, ly, r_max, 2.0 * range));
+  if (w * ly > 1e6 * static_cast<double>(n) + 1e6)
+    r.fail(2, fmt::format("the cell {:g} x {:g} holds {} particles: over a million units of area each, not a packing",
+                          w, ly, n));
   f.has_mass = mass != nullptr;
   f.has_velocity = velo != nullptr;
   Box& b = f.box;

@@ -16,15 +16,24 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
   // particles. Fewer than 3 cells along a periodic axis would make the +-1 stencil
   // visit a cell twice, so the stencil below is deduplicated instead of assumed.
   const double W = box.width;
-  const int nx = std::max(1, static_cast<int>(std::floor(W / cutoff)));
-  const double cx = W / nx;
   double y_lo = 0.0, span_y = box.height;
   if (!box.periodic_y) {
     y_lo = n > 0 ? s.y.minCoeff() : 0.0;
     span_y = n > 0 ? s.y.maxCoeff() - y_lo : 1.0;
     span_y = std::max(span_y, cutoff);
   }
-  const int ny = std::max(1, static_cast<int>(std::floor(span_y / cutoff)));
+  // At most about four cells a particle: a nearly empty cell (a frame read from
+  // a file) would otherwise ask for more cells than memory holds. Larger cells
+  // list the same pairs (partners are sorted), so the list does not change.
+  double fx = std::max(1.0, std::floor(W / cutoff)), fy = std::max(1.0, std::floor(span_y / cutoff));
+  const double most = 4.0 * n + 64.0;
+  if (fx * fy > most) {
+    const double shrink = std::sqrt(most / (fx * fy));
+    fx = std::clamp(std::floor(fx * shrink), 1.0, most);
+    fy = std::clamp(std::floor(fy * shrink), 1.0, std::max(1.0, std::floor(most / fx)));
+  }
+  const int nx = static_cast<int>(fx), ny = static_cast<int>(fy);
+  const double cx = W / nx;
   const double cy = span_y / ny;
   const int n_cells = nx * ny;
 

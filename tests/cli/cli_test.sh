@@ -447,9 +447,13 @@ CASES
     g moduli seed --set protocol.nu_start=0.82 --set protocol.nu_end=0.86 --out s.csv --quiet
     expect_rc 0
     [[ $(rows_of s.csv) -eq 5 ]] || fail "s.csv has $(rows_of s.csv) rows, expected 5"
-    head -n 2 s.csv | tail -n 1 | grep -q ',0,0,0,0,,,' || fail "no backbone at nu = 0.82 should give stiffness 0 with a note: $(head -n 2 s.csv)"
+    # Columns: 4 backbone, 16-19 the wall stiffnesses and their affine parts.
+    awk -F, 'NR == 2 { exit !($4 == 0 && $16 == "0" && $17 == "0" && $18 == "0" && $19 == "0") }' s.csv ||
+      fail "no backbone at nu = 0.82 should give stiffness 0: $(head -n 2 s.csv)"
     grep -q 'no backbone' s.csv || fail "no note for the unjammed state"
-    awk -F, 'END { exit !($16 > 0 && $17 > 0) }' s.csv || fail "walls at nu = 0.86 not stiff: $(tail -n 1 s.csv)"
+    # The normal stiffness is positive; the shear one a number (it can be negative).
+    awk -F, 'END { exit !($4 > 50 && $16 > 0 && $17 != "" && $18 > $16 && $19 > 0) }' s.csv ||
+      fail "walls at nu = 0.86: $(tail -n 1 s.csv)"
     g run periodic --set protocol.nu_end=0.85 --trajectory traj --out r.csv --quiet
     expect_rc 0
     last=$(ls traj/frame_*.xyz | tail -n 1)
@@ -480,9 +484,12 @@ CASES
     g moduli
     expect_rc 1
     expect_err "give a SCENE or --configuration FRAME.xyz"
-    g moduli seed --at-nu 0.88 --modes 100000 --set protocol.nu_start=0.88
+    g moduli seed --at-nu 0.88 --modes 1000 --set protocol.nu_start=0.88
     expect_rc 2
-    expect_err "--modes 100000: the backbone has"
+    expect_err "--modes 1000: the backbone has"
+    g moduli seed --at-nu 0.830000005 --set protocol.nu_start=0.82 --set protocol.nu_end=0.84
+    expect_rc 0
+    expect_out "1 state measured"
     g moduli --configuration nowhere.xyz
     expect_rc 3
     expect_err "nowhere.xyz: not a regular file"

@@ -72,8 +72,9 @@ inline World packing_at(const std::string& preset, int grains, double nu, double
 // At rest nu_J + dnu above the jamming point of the packing `preset` makes at
 // 0.80 (the finder's search, then an affine compression and FIRE), certified at
 // force_tolerance, with one inertia for all grains.
-inline World above_jamming(const std::string& preset, int grains, double dnu, double force_tolerance = 1e-11) {
-  const auto e = experiment_at(preset, grains, 0.80, 1e-3);
+inline World above_jamming(const std::string& preset, int grains, double dnu, double force_tolerance = 1e-11,
+                           std::vector<std::string> extra = {}) {
+  const auto e = experiment_at(preset, grains, 0.80, 1e-3, std::move(extra));
   JamOptions jo;
   jo.nu_low = 0.80;
   jo.nu_high = 0.92;

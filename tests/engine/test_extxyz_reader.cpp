@@ -86,4 +86,39 @@ TEST(ExtXyzReader, RefusesWhatIsNotOneRectangularFrame) {
   EXPECT_NE(error_of(short_count).find("says 999 particles"), std::string::npos);
 }
 
+TEST(ExtXyzReader, RefusesColumnsAndCellsTheEngineCannotUse) {
+  const std::string head = "1\nLattice=\"4 0 0 0 4 0 0 0 1\" pbc=\"T T F\" Properties=";
+  // velo with one component would read past the line (or take the next column).
+  EXPECT_NE(error_of(head + "pos:R:2:radius:R:1:velo:R:1\n1 1 0.5 0\n").find("velo must have 2 or 3"), std::string::npos);
+  EXPECT_NE(error_of(head + "pos:R:2:radius:R:2\n1 1 0.5 0.5\n").find("radius must have one component"), std::string::npos);
+  EXPECT_NE(error_of("1\nLattice=\"1.8 0 0 0 1.8 0 0 0 1\" pbc=\"T T F\" Properties=pos:R:2:radius:R:1\n1 1 0.5\n")
+                .find("too small for its largest grain"), std::string::npos);
+  EXPECT_NE(error_of("1\nLattice=\"1e5 0 0 0 1e5 0 0 0 1\" pbc=\"T T F\" Properties=pos:R:2:radius:R:1\n1 1 0.5\n")
+                .find("not a packing"), std::string::npos);
+  EXPECT_EQ(error_of(head + "pos:R:2:radius:R:1\n1 1 0.5\n"), "");  // the smallest frame that is fine
+  EXPECT_NE(error_of("1\nLattice=\"4 0 0 0 4 0 0 0 1\" pbc=\"T F T\" Properties=pos:R:2:radius:R:1\n1 1 0.5\n")
+                .find("pbc must be"), std::string::npos);
+  EXPECT_NE(error_of("1\nLattice=\"4 0 0 0 4 0 0 0 1\" pbc=\"T F F\" Properties=pos:R:2:radius:R:1\n1 1 0.5\n")
+                .find("walls are missing"), std::string::npos);
+  EXPECT_NE(error_of(head.substr(0, head.size() - 11) + "k_n=0 Properties=pos:R:2:radius:R:1\n1 1 0.5\n").find("k_n = 0 must be > 0"),
+            std::string::npos);
+}
+
+TEST(ExtXyzReader, ReadsTypesAndAPlainFrame) {
+  // Walls by LAMMPS's types (1 free, 2 bottom, 3 top), no velocities, no masses.
+  const std::string text =
+      "5\nLattice=\"4 0 0 0 4 0 0 0 1\" Origin=\"0 -0.5 0\" pbc=\"T F F\" Properties=type:I:1:pos:R:3:radius:R:1\n"
+      "2 1 0 0 0.5\n2 3 0 0 0.5\n1 2 1.5 0 0.4\n3 1 3 0 0.5\n3 3 3 0 0.5\n";
+  const ExtXyzFrame f = parse_extxyz_frame(text, "types.xyz");
+  EXPECT_EQ(f.state.n_free, 1);
+  EXPECT_EQ(f.state.radius[0], 0.4);
+  EXPECT_FALSE(f.box.periodic_y);
+  EXPECT_EQ(f.box.y_bottom, 0.0);
+  EXPECT_EQ(f.box.y_top, 3.0);
+  EXPECT_FALSE(f.has_mass);
+  EXPECT_FALSE(f.has_velocity);
+  EXPECT_EQ(f.state.kind[1], GrainKind::Bottom);
+  EXPECT_EQ(f.state.kind[4], GrainKind::Top);
+}
+
 }  // namespace

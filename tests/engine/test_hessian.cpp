@@ -18,7 +18,7 @@ using namespace granular;
 // Spring forces k (R_i + R_j - r) n on every free grain from every overlapping pair
 // (free-free and free-wall), no neighbour list; `keep` says which free grains
 // take part.
-Eigen::VectorXd brute_forces(const State& s, const Box& box, const std::vector<char>& keep) {
+Eigen::VectorXd brute_forces(const State& s, const Box& box, const std::vector<char>& keep, double k_n) {
   const int n = s.size();
   Eigen::VectorXd f = Eigen::VectorXd::Zero(2 * s.n_free);
   for (int i = 0; i < s.n_free; ++i) {
@@ -35,8 +35,8 @@ Eigen::VectorXd brute_forces(const State& s, const Box& box, const std::vector<c
       const double r = std::sqrt(dx * dx + dy * dy);
       const double overlap = s.radius[i] + s.radius[j] - r;
       if (overlap <= 0) continue;
-      f[2 * i] += overlap * dx / r;
-      f[2 * i + 1] += overlap * dy / r;
+      f[2 * i] += k_n * overlap * dx / r;
+      f[2 * i + 1] += k_n * overlap * dy / r;
     }
   }
   return f;
@@ -44,7 +44,7 @@ Eigen::VectorXd brute_forces(const State& s, const Box& box, const std::vector<c
 
 Hessian hessian_of(const World& w) {
   const std::vector<Contact> contacts = w.contacts();
-  return build_hessian(w.state(), contacts, find_rattlers(w.state(), contacts), 1.0);
+  return build_hessian(w.state(), contacts, find_rattlers(w.state(), contacts), w.settings().law.k_n);
 }
 
 // max |H - (-dF/dx)| over the backbone, relative to max |H|.
@@ -61,7 +61,8 @@ double finite_difference_error(const World& w, const Hessian& h) {
       const int g = h.grains[a];
       (c == 0 ? plus.x : plus.y)[g] += eps;
       (c == 0 ? minus.x : minus.y)[g] -= eps;
-      const Eigen::VectorXd df = (brute_forces(plus, w.box(), keep) - brute_forces(minus, w.box(), keep)) / (2 * eps);
+      const double k = w.settings().law.k_n;
+      const Eigen::VectorXd df = (brute_forces(plus, w.box(), keep, k) - brute_forces(minus, w.box(), keep, k)) / (2 * eps);
       for (std::size_t b = 0; b < h.grains.size(); ++b)
         for (int d = 0; d < 2; ++d) {
           const double fd = -df[2 * h.grains[b] + d];
@@ -87,6 +88,14 @@ TEST(Hessian, MatchesFiniteDifferencesPeriodic) {
 
 TEST(Hessian, MatchesFiniteDifferencesWalled) {
   const World w = test::packing_at("seed", 60, 0.88, 1e-6);
+  EXPECT_LT(finite_difference_error(w), 1e-6);
+}
+
+TEST(Hessian, MatchesFiniteDifferencesWithAnotherSpringConstant) {
+  // k_n = 2.5: the tension term is f / r = k_n delta / r, not delta / r.
+  World w = test::packing_at("periodic", 60, 0.88, 1e-3, {"contact.k_n=2.5"});
+  w.scale_affine(0.97, 0.97);
+  ASSERT_EQ(w.settings().law.k_n, 2.5);
   EXPECT_LT(finite_difference_error(w), 1e-6);
 }
 

@@ -7,7 +7,11 @@
 // - Grains that cross the y seam keep their neighbours (y is not wrapped there).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <set>
+#include <utility>
 
 #include "granular/fire.hpp"
 #include "granular/relaxation.hpp"
@@ -46,6 +50,27 @@ Brute brute(const World& w) {
   return out;
 }
 
+// Every touching pair, as (i, j) with i < j, by brute force with the sheared image.
+std::set<std::pair<int, int>> brute_pairs(const State& s, const Box& b) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i < s.n_free; ++i)
+    for (int j = i + 1; j < s.n_free; ++j) {
+      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const double k = std::round(dy / b.height);
+      dy -= k * b.height;
+      dx -= k * b.shear_x;
+      dx -= b.width * std::round(dx / b.width);
+      if (dx * dx + dy * dy < std::pow(s.radius[i] + s.radius[j], 2)) out.insert({i, j});
+    }
+  return out;
+}
+
+std::set<std::pair<int, int>> engine_pairs(const World& w) {
+  std::set<std::pair<int, int>> out;
+  for (const Contact& c : w.contacts()) out.insert({std::min(c.i, c.j), std::max(c.i, c.j)});
+  return out;
+}
+
 TEST(LeesEdwards, PairsAndForcesEqualBruteForceAtEveryStrain) {
   const World base = test::packing_at("periodic", 150, 0.86, 1e-3, {"contact.gamma_n=0"});
   for (double gamma : {1e-9, 1e-4, 0.01, 0.1, 0.37, 1.3}) {
@@ -80,11 +105,41 @@ TEST(LeesEdwards, DynamicsAcrossTheSeamKeepNeighbours) {
   const double h = w.box().height;
   for (int round = 0; round < 20; ++round) {
     for (int k = 0; k < 50; ++k) w.step();
-    const Brute b = brute(w);
-    ASSERT_EQ(static_cast<long long>(w.contacts().size()), b.contacts) << "after " << w.steps() << " steps";
+    ASSERT_EQ(engine_pairs(w), brute_pairs(w.state(), w.box())) << "after " << w.steps() << " steps";
     for (int i = 0; i < w.state().n_free; ++i) crossed = crossed || w.state().y[i] < 0.0 || w.state().y[i] >= h;
   }
   EXPECT_TRUE(crossed) << "no grain crossed the seam: the test did not test it";
+}
+
+TEST(LeesEdwards, RandomBoxesAndShearsListEveryPair) {
+  // Boxes from one cell a side to ten, offsets from -3 W to +3 W, grains placed
+  // anywhere: the sheared list is the brute force's, pair for pair. (A stencil
+  // of three columns across the seam instead of five fails it.)
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int boxes = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Box b;
+    b.periodic_y = true;
+    b.width = 2.2 + u(rng) * 18.0;
+    b.height = 2.2 + u(rng) * 10.0;
+    // Dense enough that many pairs straddle the seam.
+    const int n = 2 + static_cast<int>(u(rng) * 1.2 * b.width * b.height);
+    State s;
+    s.resize(n);
+    s.n_free = n;
+    for (int i = 0; i < n; ++i) {
+      s.x[i] = u(rng) * b.width, s.y[i] = u(rng) * b.height;
+      s.radius[i] = 0.3 + 0.2 * u(rng);
+      s.mass[i] = s.inv_mass[i] = 1.0;
+    }
+    WorldSettings ws;
+    World w(s, b, ws);
+    w.shear_affine((u(rng) - 0.5) * 6.0 * b.width / b.height);
+    EXPECT_EQ(engine_pairs(w), brute_pairs(w.state(), w.box())) << "trial " << trial;
+    ++boxes;
+  }
+  EXPECT_EQ(boxes, 300);
 }
 
 }  // namespace

@@ -88,6 +88,17 @@ TEST(Moduli, LinearResponseEqualsFiniteStrainPeriodic) {
   EXPECT_LT(lr.shear_simple, 0.5 * lr.shear_simple_affine);
 }
 
+TEST(Moduli, LinearResponseEqualsFiniteStrainWithAnotherSpringConstant) {
+  // k_n = 2.5 and gamma_n = 0.3: the moduli scale with k_n and the dashpot plays no part at rest.
+  const World w = test::above_jamming("periodic", 150, 0.01, 1e-11, {"contact.k_n=2.5", "contact.gamma_n=0.3"});
+  ASSERT_EQ(w.settings().law.k_n, 2.5);
+  const ElasticModuli lr = elastic_moduli(w);
+  const FiniteStrainModuli fs = finite_strain_moduli(w);
+  EXPECT_NEAR(lr.bulk / fs.bulk, 1.0, 1e-3) << lr.bulk << " vs " << fs.bulk;
+  EXPECT_NEAR(lr.shear_pure / fs.shear_pure, 1.0, 1e-3) << lr.shear_pure << " vs " << fs.shear_pure;
+  EXPECT_NEAR(lr.shear_simple / fs.shear_simple, 1.0, 1e-3) << lr.shear_simple << " vs " << fs.shear_simple;
+}
+
 TEST(Moduli, LinearResponseEqualsFiniteStrainWalled) {
   const World w = test::above_jamming("seed", 150, 0.01);
   const ElasticModuli lr = elastic_moduli(w);

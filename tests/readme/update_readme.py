@@ -498,7 +498,7 @@ def block_moduli_accuracy(c):
         out.append("| %.0e | %s | %s | %.3f | %.6g | %.6g | %.1e | %.1e | %.1e |" % (
             float(x["dnu"]), tol, x["polish_steps"], float(x["seconds"]), float(x["B"]), float(x["G_pure"]),
             float(x["err_B"]), float(x["err_G_pure"]), float(x["err_G_simple"])))
-    out += ["", "The reference (polished to 1e-10) against finite strain (strain 1e-3 dnu):", "",
+    out += ["", "The state polished to 1e-9 against finite strain (strain 1e-3 dnu, relaxed to 1e-10):", "",
             "| dnu | B | finite strain | G_simple | finite strain | G_pure | finite strain |", "|---|---|---|---|---|---|---|"]
     seen = set()
     for x in r:

@@ -4,12 +4,10 @@
 //
 // Design note: the polish. Linear response describes a minimum of E_p. A state
 // the sweeps call at rest (|net force| <= 1e-3 of the mean contact force) can sit
-// on the flank of a soft valley: on the periodic scene 1e-3 above nu_J one such
-// state had a lowest omega^2 of 1.2e-6 and B = -0.076, G_pure = -1.15; relaxed
-// on to 1e-9 its lowest omega^2 is 1.1e-4 and B = 0.376, G_pure = 0.0179, which
-// finite strain confirms to 4 digits. So the mechanics are measured on a copy
-// relaxed on by FIRE (one inertia) to rest_tolerance (1e-7: the moduli move by
-// under 1e-4 from there to 1e-9), whose positions the numbers then describe.
+// on the flank of a soft valley, where its lowest omega^2 is too small and its
+// moduli can come out negative (docs/mechanics.md, "Polish against error", has
+// one). So the mechanics are measured on a copy relaxed on by FIRE (one inertia)
+// to rest_tolerance, whose positions the numbers then describe.
 #pragma once
 
 #include <cmath>
