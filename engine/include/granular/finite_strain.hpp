@@ -14,7 +14,7 @@ namespace granular {
 
 struct FiniteStrainOptions {
   double strain = 1e-5;            // e, or the wall displacement in x0
-  double force_tolerance = 1e-11;  // of the certificate each deformed state meets
+  double force_tolerance = 1e-10;  // of the certificate each deformed state meets (FIRE stalls near 1e-10 on low-pressure walled states)
   long long max_relax_steps = 2'000'000;
 };
 
