@@ -18,7 +18,10 @@
 //    where a number is substituted (set, change_box): the walls land on the
 //    engine's grid heights bit for bit. Equal-style variables serve thermo output
 //    and messages only;
-//  - a data-file density becomes mass through 4/3 pi r^3 (see lammps_exact_density).
+//  - a data-file density becomes mass through 4/3 pi r^3 (see lammps_exact_density);
+//  - user text (the scene's name, the command line) appears only inside comments
+//    and the data file's title, escaped by lammps_comment_text so that it cannot
+//    end the comment, continue it onto the next command, or start a command.
 #include "granular/lammps_export.hpp"
 
 #include <fmt/format.h>
@@ -34,6 +37,7 @@
 
 #include "granular/error.hpp"
 #include "granular/scene_builder.hpp"
+#include "granular/user_text.hpp"
 
 namespace granular {
 namespace {
@@ -46,6 +50,30 @@ std::string g17(double v) {
     if (std::strtod(text.c_str(), nullptr) == v) break;
   }
   return text;
+}
+
+// User text as it may stand in a `#` comment or the data file's title line. LAMMPS
+// (Input::file) reads a line up to a newline as a C string (a NUL drops the rest of
+// the line and joins the next one to it), goes on to the next line when the last
+// printable character is '&' or the line holds an odd number of """, and only then
+// strips the comment. So control characters become \xNN, a third '"' in a row and
+// a final '&' too: the text stays on its line and the next command stays one.
+std::string lammps_comment_text(std::string_view text) {
+  const std::string escaped = escape_control_characters(text);
+  std::string out;
+  int quotes = 0;  // '"' just written in a row
+  for (const char c : escaped) {
+    quotes = c == '"' ? quotes + 1 : 0;
+    if (quotes == 3) {
+      out += "\\x22";
+      quotes = 0;
+    } else {
+      out += c;
+    }
+  }
+  const std::size_t last = out.find_last_not_of(' ');
+  if (last != std::string::npos && out[last] == '&') out.replace(last, 1, "\\x26");
+  return out;
 }
 
 // LAMMPS's MY_PI, as math_const.h spells it.
@@ -63,7 +91,7 @@ int lammps_type(GrainKind k) {
 std::string data_file(const Settings& settings, const State& s, const Box& box, LammpsExport& e,
                       std::string& masses) {
   std::ostringstream out;
-  out << "granular scene '" << settings.name << "': " << s.n_free << " free grains, " << s.size() - s.n_free
+  out << "granular scene '" << lammps_comment_text(settings.name) << "': " << s.n_free << " free grains, " << s.size() - s.n_free
       << " wall particles (atom_style sphere, 2D; types 1 free, 2 bottom wall, 3 top wall)\n\n";
   out << s.size() << " atoms\n3 atom types\n\n";
   out << "0 " << g17(box.width) << " xlo xhi\n";
@@ -111,9 +139,9 @@ std::string data_file(const Settings& settings, const State& s, const Box& box, 
 std::string header(const Settings& settings, const State& s, const LammpsExportOptions& o, const LammpsExport& e,
                    bool periodic) {
   std::ostringstream h;
-  h << "# in.granular: LAMMPS input for the granular scene '" << settings.name << "' (" << s.n_free
-    << " free grains, " << s.size() - s.n_free << " wall particles).\n";
-  if (!o.command_line.empty()) h << "# Written by: " << o.command_line << "\n";
+  h << "# in.granular: LAMMPS input for the granular scene '" << lammps_comment_text(settings.name) << "' ("
+    << s.n_free << " free grains, " << s.size() - s.n_free << " wall particles).\n";
+  if (!o.command_line.empty()) h << "# Written by: " << lammps_comment_text(o.command_line) << "\n";
   h << "#\n"
        "# Run it from this folder (the script loops with `jump SELF`, so give it as a file, not on stdin):\n"
        "#   lmp -in in.granular                      # serial\n"

@@ -23,6 +23,7 @@
 #include <toml++/toml.h>
 
 #include "granular/error.hpp"
+#include "granular/user_text.hpp"
 
 namespace granular {
 namespace {
@@ -434,14 +435,29 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
       else
         type_error("a boolean (true or false)");
       return;
-    case Type::String:
+    case Type::String: {
+      std::string text;
       if (auto str = n.as_string())
-        k.s(s) = str->get();
+        text = str->get();
       else if (raw)
-        k.s(s) = *raw;
-      else
+        text = *raw;
+      else {
         type_error("a string");
+        return;
+      }
+      // The name and the paths go into files other programs read (a LAMMPS script,
+      // a data file's title, CSV rows): a line break there would start a command.
+      if (const auto at = control_character_at(text)) {
+        problems.push_back(where + key + " = " + describe(toml::value<std::string>(text)) + ": " +
+                           control_character_name(static_cast<unsigned char>(text[*at])) + " at byte " +
+                           std::to_string(*at + 1) +
+                           "; text keys may hold no control character (line break, tab, NUL, any byte below "
+                           "0x20, DEL): remove it");
+        return;
+      }
+      k.s(s) = std::move(text);
       return;
+    }
     case Type::Enum: {
       std::string text;
       if (auto str = n.as_string())
@@ -502,6 +518,17 @@ struct Reader {
 };
 
 void apply_override(Settings& s, const std::string& o, std::vector<std::string>& problems) {
+  // An override is one line of text: a control character is refused wherever it
+  // stands (a newline after the value would hide a second TOML line in it), and the
+  // message shows it escaped rather than echoing it to the terminal.
+  if (const auto at = control_character_at(o)) {
+    problems.push_back("--set " + escape_control_characters(o) + ": " +
+                       control_character_name(static_cast<unsigned char>(o[*at])) + " at byte " +
+                       std::to_string(*at + 1) +
+                       "; an override may hold no control character (line break, tab, NUL, any byte below 0x20, "
+                       "DEL): remove it");
+    return;
+  }
   const std::string where = "--set " + o + ": ";
   const auto eq = o.find('=');
   if (eq == std::string::npos) {

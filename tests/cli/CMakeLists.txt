@@ -9,6 +9,7 @@ set(GRANULAR_CLI_CASES
   usage_same_output_twice
   unknown_key
   wrong_type
+  control_characters_refused
   out_of_range
   box_too_narrow
   grains_cannot_be_placed

@@ -136,6 +136,27 @@ case "$CASE" in
     [[ $(rows_of r.csv) -eq 3 ]] || fail "expected 3 rows in r.csv, got $(rows_of r.csv)"
     ;;
 
+  control_characters_refused)
+    # A line break in a text key was copied into the exported LAMMPS script as a
+    # command (issue 31, item 1): refused in the file and in --set, shown escaped.
+    printf 'name = "evil\\nshell touch PWNED\\nprint hi"\n' >evil.toml
+    g run evil.toml --out r.csv
+    expect_rc 2
+    expect_error_prefix
+    expect_err 'evil.toml:1: name = "evil\nshell touch PWNED\nprint hi": U+000A, a line break at byte 5' "remove it"
+    [[ ! -e r.csv ]] || fail "a refused scene left a results CSV"
+    g export-lammps evil.toml out
+    expect_rc 2
+    [[ ! -e out ]] || fail "a refused scene made the export folder"
+    g run seed --set "name=$(printf 'a\nclear\nb')" --out r.csv
+    expect_rc 2
+    expect_err '--set name=a\x0aclear\x0ab: U+000A, a line break at byte 7'
+    [[ $(wc -l <err.txt) -eq 1 ]] || fail "the override's line breaks reached the terminal"
+    g jam seed --set "output.dump=$(printf 'd\tcsv')"
+    expect_rc 2
+    expect_err "U+0009, a tab"
+    ;;
+
   # ---- during the run ----
   runaway_divergence)
     # Passes validation, but the wall jumps by 0.1 in nu with a coarse dt.

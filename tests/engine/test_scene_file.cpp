@@ -195,7 +195,7 @@ dump = ""
 // Every field away from its default, still valid.
 Settings unusual_settings() {
   Settings s;
-  s.name = "a \"quoted\" name with \\ backslash,\ttab, newline\n and unicode \xC3\xA9";
+  s.name = "a \"quoted\" name with \\ backslash, 'apostrophes', # and unicode \xC3\xA9";
   s.box.boundary = Boundary::Periodic;
   s.box.width = 12.345678901234567;
   s.box.wall_spacing = 0.9;
@@ -370,8 +370,8 @@ TEST(SceneOverride, MalformedOverridesAreSceneErrors) {
   expect_scene_error("", {"grains.count", "1.5", "expected an integer"}, {"grains.count=1.5"});
   expect_scene_error("", {"contact.non_attractive", "yes", "boolean"}, {"contact.non_attractive=yes"});
   expect_scene_error("", {"box.boundary", "\"wall\"", "\"walls\"", "\"periodic\""}, {"box.boundary=wall"});
-  // An override is one value: a second TOML line makes the whole thing a string.
-  expect_scene_error("", {"box.width", "expected a number"}, {"box.width=1\nbox.aspect = 2"});
+  // An override is one line: a second TOML line in it is refused, shown escaped.
+  expect_scene_error("", {"--set box.width=1\\x0abox.aspect = 2", "a line break"}, {"box.width=1\nbox.aspect = 2"});
 }
 
 TEST(SceneOverride, OverriddenValuesAreValidated) {
@@ -552,7 +552,7 @@ TEST(SceneErrors, DotsThatAreNotKeyPartsAreNotCounted) {
       "name = \"" + many + "\"\n",
       "name = '" + many + "'\n",
       "# " + many + "\n",
-      "name = '''\n" + many + "\n'''\n",
+      "name = '''\n" + many + "'''\n",
       "name = \"\"\"" + many + "\\\"" + many + "\"\"\"\n",
       "[box]\nwidth = 12.5 # " + many + "\n",
   };
@@ -581,6 +581,39 @@ TEST(SceneErrors, TextThatIsNotAsciiOutsideStringsIsRefusedWithItsLine) {
   }
   EXPECT_EQ(parse_scene("name = \"sc\xc3\xa8ne\" # caf\xc3\xa9\n", "u.toml").name, "sc\xc3\xa8ne");
   EXPECT_EQ(parse_scene("", "u.toml", {"name=\xc3\x91"}).name, "\xc3\x91");  // an override's bare text
+}
+
+// A line break in the name became a command in the exported LAMMPS script (issue
+// 31, item 1): every text key refuses control characters, from a file and --set.
+TEST(SceneErrors, ControlCharactersInTextKeysAreRefusedNamingKeyAndValue) {
+  for (const char* key : {"name", "grains.initial_configuration", "output.csv", "output.dump", "output.trajectory"}) {
+    const std::string k = key;
+    const auto dot = k.rfind('.');
+    const std::string text = (dot == std::string::npos ? "" : "[" + k.substr(0, dot) + "]\n") +
+                             k.substr(dot == std::string::npos ? 0 : dot + 1) + " = \"evil\\nshell touch PWNED\"\n";
+    expect_scene_error(text, {"bad.toml:", k + " = \"evil\\nshell touch PWNED\"", "U+000A, a line break at byte 5",
+                              "no control character", "remove it"});
+  }
+  expect_scene_error("name = \"a\\u0000b\"\n", {"name = \"a\\u0000b\"", "U+0000, a NUL byte at byte 2"});
+  expect_scene_error("name = \"tab\\there\"\n", {"U+0009, a tab at byte 4"});
+  expect_scene_error("name = \"del\\u007f\"\n", {"U+007F, DEL at byte 4"});
+  expect_scene_error("name = '''\na\nb'''\n", {"name = \"a\\nb\"", "a line break"});
+  // --set: the override shown escaped, never echoed raw to the terminal.
+  const auto e = scene_error("", {"name=a\nclear\nb"});
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->exit_code(), 2);
+  const std::string what = e->what();
+  EXPECT_NE(what.find("--set name=a\\x0aclear\\x0ab: U+000A, a line break at byte 7"), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  expect_scene_error("", {"--set name=\"a\\x0ab\"", "an override may hold no control character"},
+                     {"name=\"a\nb\""});
+  // A number followed by a hidden second line.
+  expect_scene_error("", {"--set grains.count=5\\x0a# x"}, {"grains.count=5\n# x"});
+  expect_scene_error("", {"U+0009, a tab"}, {"output.csv=\tr.csv"});
+  // What stays allowed: other bytes, UTF-8 and not.
+  EXPECT_EQ(parse_scene("name = \"a 'b' \\\"c\\\" # $ & \\\\ \xc3\xa9\"\n", "ok.toml").name,
+            "a 'b' \"c\" # $ & \\ \xc3\xa9");
+  EXPECT_EQ(parse_scene("", "ok.toml", {"name=sc\xe8ne"}).name, "sc\xe8ne");
 }
 
 TEST(SceneOverride, ValuesTooDeepForTheReaderAreText) {

@@ -57,6 +57,25 @@ grep -q "warning: time.damping_velocity" err.txt || fail "a non-half-step dampin
 grep -q "^boundary        p p p" box/in.granular || fail "periodic box: boundary p p p"
 grep -q "change_box" box/in.granular || fail "periodic box: compressed by change_box"
 
+# ---- user text never becomes a command (issue 31, item 1) ----
+printf 'name = "evil\\nshell touch PWNED"\n' >evil.toml
+"$BIN" export-lammps evil.toml evil >out.txt 2>err.txt
+[[ $? -eq 2 ]] || fail "a name holding a line break: exit code should be 2"
+grep -qF 'name = "evil\nshell touch PWNED": U+000A, a line break' err.txt || fail "the refusal should name the key and the value: $(cat err.txt)"
+[[ ! -e evil ]] || fail "a refused scene made its export folder"
+# The parser never sees a file's path: a legal name with line breaks in it goes into
+# the script's header (the command line), and must stay a comment there.
+scene=$'plain\nshell touch PWNED\n.toml'
+printf 'name = "plain"\n' >"$scene"
+"$BIN" export-lammps "$scene" hostile --run 10 -q >out.txt 2>err.txt || fail "export of a scene with a line break in its path failed: $(cat err.txt)"
+grep -q '^shell' hostile/in.granular && fail "the scene's path became a command in in.granular"
+grep -qF '# Written by: granular export-lammps plain\x0ashell touch PWNED\x0a.toml hostile' hostile/in.granular ||
+  fail "the command line should be in the header, escaped: $(grep 'Written by' hostile/in.granular)"
+if [[ -n "$LMP" ]]; then
+  (cd hostile && OMP_NUM_THREADS=1 "$LMP" -in in.granular -log log.lammps -screen none) || fail "lmp failed on the hostile export"
+  [[ ! -e hostile/PWNED ]] || fail "LAMMPS ran a command from the scene's path"
+fi
+
 # ---- LAMMPS runs it ----
 if [[ -n "$LMP" ]]; then
   "$BIN" run seed --set protocol.nu_end=0.78 --out engine.csv --quiet >/dev/null 2>err.txt || fail "granular run failed"

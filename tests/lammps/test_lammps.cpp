@@ -31,6 +31,7 @@
 #include "granular/lammps_export.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/presets.hpp"
+#include "granular/user_text.hpp"
 
 #ifndef GRANULAR_LMP
 #define GRANULAR_LMP ""
@@ -253,6 +254,128 @@ TEST(LammpsExport, MassesInLammpsAreOursBitForBit) {
     ++rows;
   }
   EXPECT_EQ(rows, scene.state.size());
+}
+
+// ---- user text: a name or a command line never becomes a command ----
+
+// The commands LAMMPS 29Sep2021 reads from an input script (Input::file, then
+// Input::parse): a line is read up to '\n' as a C string, so a NUL drops the rest
+// of its line and the next line joins it; a line whose last printable character
+// is '&', or that holds an odd number of """, goes on into the next one; then
+// everything from a '#' outside quotes on is a comment.
+std::vector<std::string> lammps_commands(const std::string& script) {
+  std::vector<std::string> commands;
+  std::string line;
+  auto triples = [](const std::string& t) {
+    int n = 0;
+    for (std::size_t p = t.find("\"\"\""); p != std::string::npos; p = t.find("\"\"\"", p + 3)) ++n;
+    return n;
+  };
+  auto finish = [&commands](const std::string& text) {
+    std::string cmd;
+    char quote = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const char c = text[i];
+      if (quote == 0 && c == '#') break;
+      if (text.compare(i, 3, "\"\"\"") == 0 && (quote == 0 || quote == 'T')) {
+        quote = quote ? 0 : 'T';
+        cmd += "\"\"\"";
+        i += 2;
+        continue;
+      }
+      if ((c == '"' || c == '\'') && (quote == 0 || quote == c)) quote = quote ? 0 : c;
+      cmd += c;
+    }
+    const std::size_t b = cmd.find_first_not_of(" \t\r\n\f\v"), e = cmd.find_last_not_of(" \t\r\n\f\v");
+    if (b != std::string::npos) commands.push_back(cmd.substr(b, e - b + 1));
+  };
+  std::istringstream in(script);
+  for (std::string raw; std::getline(in, raw);) {
+    if (const std::size_t nul = raw.find('\0'); nul != std::string::npos) {
+      line += raw.substr(0, nul);  // fgets goes on reading over it
+      continue;
+    }
+    line += raw;
+    const std::size_t last = line.find_last_not_of(" \t\r\f\v");
+    if (last != std::string::npos && line[last] == '&') {
+      line.erase(last);
+      continue;
+    }
+    if (triples(line) % 2) {
+      line += '\n';
+      continue;
+    }
+    finish(line);
+    line.clear();
+  }
+  finish(line);
+  return commands;
+}
+
+// Hostile text that a parser would refuse (a checkpoint, a program building
+// Settings itself, a file name on the command line may still carry it).
+const std::vector<std::string>& hostile_texts() {
+  static const std::vector<std::string> t = {
+      "evil\nshell touch PWNED\nprint hi",
+      "cr\rshell touch PWNED",
+      std::string("nul\0shell touch PWNED", 21),
+      "continued &",
+      "continued &  ",
+      "&\nshell touch PWNED",
+      "open \"\"\" triple",
+      "\"\"\"\"\"\"\"",
+      "tab\tand DEL\x7f and \x1b[31m escape",
+      "#hash $(v_x) ${k} 'single' \"double\"",
+      "sc\xc3\xa8ne and Latin-1 \xe8",
+  };
+  return t;
+}
+
+TEST(LammpsExport, UserTextNeverBecomesACommand) {
+  LammpsExportOptions o;
+  o.command_line = "granular export-lammps seed out";
+  Settings plain = load_preset("seed");
+  plain.name = "scene";
+  const LammpsExport want = export_lammps(plain, o);
+  const std::vector<std::string> want_commands = lammps_commands(want.input);
+  ASSERT_GT(want_commands.size(), 50u);
+  ASSERT_EQ(want_commands.front(), "units           lj");
+  auto after_title = [](const std::string& data) { return data.substr(data.find('\n')); };
+  for (const std::string& text : hostile_texts()) {
+    SCOPED_TRACE(escape_control_characters(text));
+    Settings s = plain;
+    s.name = text;
+    o.command_line = "granular export-lammps " + text + " out";
+    const LammpsExport e = export_lammps(s, o);
+    EXPECT_EQ(lammps_commands(e.input), want_commands);
+    // The data file: one title line, the rest as for a plain name.
+    EXPECT_EQ(after_title(e.data), after_title(want.data));
+    EXPECT_FALSE(control_character_at(e.data.substr(0, e.data.find('\n'))));
+    EXPECT_EQ(e.masses, want.masses);
+  }
+  // Plain text is written as it is.
+  EXPECT_NE(want.input.find("granular scene 'scene' ("), std::string::npos);
+  Settings s = plain;
+  s.name = "evil\nshell touch PWNED";
+  EXPECT_NE(export_lammps(s, o).input.find("granular scene 'evil\\x0ashell touch PWNED' ("), std::string::npos);
+}
+
+TEST(LammpsExport, LammpsRunsAHostileNameAsAComment) {
+  REQUIRE_LAMMPS();
+  const fs::path dir = work_dir("hostile_name");
+  Settings s = load_preset("seed");
+  LammpsExportOptions o;
+  o.run_steps = 1;
+  for (std::size_t k = 0; k < hostile_texts().size(); ++k) {
+    s.name = hostile_texts()[k];
+    o.command_line = "granular export-lammps " + hostile_texts()[k];
+    write_lammps_export(dir.string(), export_lammps(s, o));
+    const int rc = run_lammps(dir);
+    EXPECT_FALSE(fs::exists(dir / "PWNED")) << escape_control_characters(hostile_texts()[k]);
+    ASSERT_EQ(rc, 0) << escape_control_characters(hostile_texts()[k]) << "\n" << slurp(dir / "screen.txt");
+    // The run itself happened: the one step was taken.
+    EXPECT_NE(slurp(dir / "log.lammps").find("Loop time of"), std::string::npos);
+  }
 }
 
 // ---- trajectories ----
