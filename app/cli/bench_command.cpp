@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "front_door.hpp"
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
@@ -71,7 +73,7 @@ int run_bench(const BenchArgs& a) {
   }
   const Settings settings = resolve_scene(a.scene, sets, a.has_seed ? std::optional<std::uint64_t>(a.seed) : std::nullopt);
   if (!a.csv.empty())
-    if (const std::string why = output_problem(a.csv, false); !why.empty()) {
+    if (const std::string why = output_problem(a.csv, true); !why.empty()) {
       print_error("cannot write the bench CSV '" + a.csv + "': " + why + ". Choose another path with --csv FILE.");
       return static_cast<int>(ErrorKind::Output);
     }
@@ -118,7 +120,7 @@ int run_bench(const BenchArgs& a) {
   }
 
   if (!a.csv.empty()) {
-    std::ofstream out(a.csv);
+    std::ostringstream out;
     out << "scene,repeat,threads,grains,particles,steps,seconds,grain_steps_per_s,integrate_s,neighbours_s,forces_s,"
            "walls_s,observables_s,vector_path\n";
     for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -128,11 +130,7 @@ int run_bench(const BenchArgs& a) {
                          grains * static_cast<double>(a.steps) / rows[r].seconds, p.integrate, p.neighbours, p.forces,
                          p.walls, p.observables, vector_path_name(active_vector_path()));
     }
-    out.close();
-    if (!out) {
-      print_error("writing the bench CSV '" + a.csv + "' failed (is the disk full?)");
-      return static_cast<int>(ErrorKind::Output);
-    }
+    write_file_atomically(a.csv, out.str(), "free some disk space or choose another path with --csv", "the bench CSV");
   }
   std::vector<double> seconds;
   for (const Row& r : rows) seconds.push_back(r.seconds);

@@ -46,6 +46,7 @@
 #include "ensemble_report.hpp"
 #include "exit_codes.hpp"
 #include "front_door.hpp"
+#include "granular/atomic_file.hpp"
 #include "granular/ensemble.hpp"
 #include "granular/error.hpp"
 #include "granular/results_csv.hpp"

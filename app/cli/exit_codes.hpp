@@ -17,7 +17,7 @@ inline constexpr const char* kExitCodeHelp =
     "  1    usage error (unknown option, missing argument)\n"
     "  2    invalid scene (unknown key, wrong type, value out of range, impossible geometry)\n"
     "  3    unreadable or corrupt input file (scene, initial configuration CSV, checkpoint)\n"
-    "  4    an output file cannot be written (--out, --dump, --checkpoint)\n"
+    "  4    an output file cannot be written (--out, --dump, --checkpoint; not a regular file; a full disk)\n"
     "  5    the run diverged (NaN, runaway energy, a grain through a wall)\n"
     "  6    a relaxation did not reach rest within protocol.max_relax_steps\n"
     "  7    no display (gui), no OSMesa / OpenGL 3.3 or no ffmpeg for --mp4 (render)\n"

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "exit_codes.hpp"
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/presets.hpp"
 
@@ -104,6 +105,7 @@ std::string shell_quote(const std::string& s) {
 }
 
 std::string output_problem(const std::string& path, bool needs_folder) {
+  if (needs_folder) return atomic_write_problem(path);
   std::error_code ec;
   const fs::path p(path);
   const fs::file_status st = fs::status(p, ec);

@@ -50,7 +50,9 @@ CLI::Option* add_threads_option(CLI::App& sub, int& threads);
 std::string shell_quote(const std::string& s);
 
 // Why `path` cannot be written, or "" when it can. `needs_folder`: the file is
-// replaced by a rename, so its folder must be writable too.
+// written whole by a rename (atomic_file.hpp), so its folder must be writable and
+// the path may name nothing but a regular file; otherwise (the results CSV,
+// streamed) any writable file will do, /dev/stdout included.
 std::string output_problem(const std::string& path, bool needs_folder);
 
 // Runs a subcommand's body: granular::Error becomes its message and exit code, any

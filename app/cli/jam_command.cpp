@@ -75,7 +75,7 @@ int run_jam(const JamArgs& a) {
   }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   const std::string out = a.out.empty() ? settings.name + "_nu_J.csv" : a.out;
-  if (const std::string why = output_problem(out, false); !why.empty()) {
+  if (const std::string why = output_problem(out, true); !why.empty()) {
     print_error("cannot write the state at nu_J to '" + out + "': " + why + ". Choose another path with --out CSV.");
     return static_cast<int>(ErrorKind::Output);
   }

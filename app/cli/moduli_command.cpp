@@ -30,6 +30,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "front_door.hpp"
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/extxyz_reader.hpp"
@@ -38,7 +39,6 @@
 #include "granular/nu_c.hpp"
 #include "granular/observables.hpp"
 #include "granular/rest.hpp"
-#include "granular/trajectory.hpp"
 #include "render/ensemble_plots.hpp"
 #include "render/render_error.hpp"
 

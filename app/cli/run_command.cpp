@@ -274,7 +274,7 @@ int run_sweep(const RunOptions& o) {
       bool needs_folder;
     };
     for (const Target& t : {Target{"the results CSV", "--out CSV (or output.csv in the scene)", output.csv, false},
-                            Target{"the final configuration", "--dump CSV (or output.dump in the scene)", output.dump, false},
+                            Target{"the final configuration", "--dump CSV (or output.dump in the scene)", output.dump, true},
                             Target{"the checkpoint", "--checkpoint PATH", checkpoint_path, true}}) {
       if (t.path.empty()) continue;
       const std::string why = output_problem(t.path, t.needs_folder);

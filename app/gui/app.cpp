@@ -17,7 +17,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_file.hpp"
@@ -455,14 +457,11 @@ void GuiApp::save_scene() {
   std::error_code ec;
   if (std::filesystem::exists(path, ec))
     std::filesystem::copy_file(path, path + ".bak", std::filesystem::copy_options::overwrite_existing, ec);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << scene_to_toml(s);
-    if (!out) return notice("cannot write " + tmp + ": choose a folder you can write to");
+  try {
+    write_file_atomically(path, scene_to_toml(s), "choose a folder you can write to");
+  } catch (const Error& e) {
+    return notice(e.what());
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return notice("cannot rename " + tmp + " to " + path + ": " + ec.message());
   notice("saved " + std::filesystem::absolute(path).lexically_normal().string() +
          " (the previous file, if any, kept as .bak)");
 }
@@ -523,14 +522,18 @@ void GuiApp::run_script() {
       if (frame_times_.count() > 0) {
         const double median = frame_times_.median();
         const double seconds = frame_times_.total_seconds();
-        if (std::FILE* f = std::fopen(a.name.c_str(), "w")) {
-          std::fprintf(f,
-                       "grains,frames,median_frame_ms,fps,canvas_per_second,engine_steps_per_second\n%zu,%llu,%.3f,%.2f,"
-                       "%.2f,%.4g\n",
-                       frame_ ? frame_->snapshot.x.size() : 0, static_cast<unsigned long long>(frame_times_.count()),
-                       1e3 * median, 1.0 / median, seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
-                       frame_ ? frame_->status.steps_per_second : 0.0);
-          std::fclose(f);
+        try {
+          write_file_atomically(
+              a.name,
+              fmt::format("grains,frames,median_frame_ms,fps,canvas_per_second,engine_steps_per_second\n{},{},{:.3f},"
+                          "{:.2f},{:.2f},{:.4g}\n",
+                          frame_ ? frame_->snapshot.x.size() : 0, static_cast<unsigned long long>(frame_times_.count()),
+                          1e3 * median, 1.0 / median,
+                          seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
+                          frame_ ? frame_->status.steps_per_second : 0.0),
+              "give the script's fps a path in a folder you can write to");
+        } catch (const Error& e) {
+          notice(e.what());
         }
       }
     } else if (a.verb == "key") {
@@ -611,13 +614,13 @@ void GuiApp::write_state(const std::string& path) const {
     for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value;
     j["parameters"] = p;
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(1) << "\n";
+  try {
+    write_file_atomically(path, j.dump(1) + "\n", "give GRANULAR_GUI_STATE a path in a folder you can write to", "",
+                          Fsync::No);  // every frame
+  } catch (const Error& e) {
+    static bool said = false;  // once, not every frame; the test reading it waits and says so
+    if (!std::exchange(said, true)) std::fprintf(stderr, "granular: %s\n", e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
 }
 
 }  // namespace granular::gui

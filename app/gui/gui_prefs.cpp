@@ -4,9 +4,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <toml++/toml.h>
 
+#include "granular/atomic_file.hpp"
+#include "granular/error.hpp"
 #include "granular/toml_guard.hpp"
 
 namespace granular::gui {
@@ -46,15 +49,14 @@ void save_preferences(const Preferences& p) {
   const std::string dir = config_dir();
   if (dir.empty()) return;
   toml::table t{{"window_width", p.window_width}, {"window_height", p.window_height}, {"last_scene", p.last_scene}};
-  const std::string path = dir + "/gui.toml", tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) return;
-    out << t << '\n';
-    if (!out) return;
+  std::ostringstream text;
+  text << t << '\n';
+  try {
+    write_file_atomically(dir + "/gui.toml", text.str(), "");
+  } catch (const Error&) {
+    // Preferences that cannot be kept are not worth a message at quit; the next
+    // start uses the defaults.
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
 }
 
 }  // namespace granular::gui

@@ -91,7 +91,12 @@ std::string Recorder::stop() {
 std::optional<std::string> Recorder::poll() {
   if (!encoding_.valid() || encoding_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return std::nullopt;
-  const int rc = encoding_.get();
+  int rc = -1;
+  try {
+    rc = encoding_.get();
+  } catch (const std::exception& e) {
+    return e.what();  // a full disk: no MP4, and the message says where the frames are
+  }
   if (rc == 0) return "recorded " + mp4_ + " (" + std::to_string(frames_.size()) + " frames)";
   return "ffmpeg failed (exit " + std::to_string(rc) + "); the frames are in " + folder_;
 }

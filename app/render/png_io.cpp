@@ -5,31 +5,37 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
+#include <vector>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 
 namespace granular::render {
 
 void write_png(const std::string& path, const Image& image) {
-  // Open the file ourselves: libpng's message for a failed fopen drops errno.
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f)
-    throw Error(ErrorKind::Output, "cannot write " + path + ": " + std::strerror(errno) +
-                                       " (choose an --out folder you may write to)");
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_stdio(&png, f, 0, image.rgb.data(), image.width * 3, nullptr);
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    const std::string why = ok ? std::strerror(errno) : png.message;
-    png_image_free(&png);
-    std::remove(path.c_str());
-    throw Error(ErrorKind::Output, "cannot write " + path + ": " + why + " (is the disk full?)");
+  // Encoded in memory, then written whole or not at all (atomic_file.hpp): Ctrl-C
+  // or a full disk used to leave a truncated picture under its final name.
+  png_alloc_size_t size = 0;
+  std::vector<unsigned char> bytes;
+  bool ok = png_image_write_get_memory_size(png, size, 0, image.rgb.data(), image.width * 3, nullptr) != 0;
+  if (ok) {
+    bytes.resize(size);
+    ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(), image.width * 3, nullptr) != 0;
   }
+  if (!ok) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    throw Error(ErrorKind::Output, "cannot write '" + path + "': " + why);
+  }
+  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), size),
+                        "choose an --out folder you may write to, or free some disk space");
 }
 
 Image read_png(const std::string& path) {

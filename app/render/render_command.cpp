@@ -296,16 +296,13 @@ int Job::make_mp4() {
   job.folder = out_.string();
   job.frames = frames_;
   job.output = (out_ / (settings_.name + ".mp4")).string();
-  int rc = -1;
-  try {
-    rc = render::encode_video(job);
-  } catch (const std::runtime_error& e) {
-    throw Error(ErrorKind::Output, e.what());
-  }
+  // A list or an MP4 that cannot be written whole is an output error (exit 4),
+  // and so is ffmpeg failing on it: there is no MP4.
+  const int rc = render::encode_video(job);
   if (rc != 0) {
     print_error("ffmpeg failed (exit " + std::to_string(rc) + ") making " + job.output + "; the PNGs are still in " +
                 out_.string());
-    return kExitNoGraphics;
+    return static_cast<int>(ErrorKind::Output);
   }
   std::printf("%s\n", job.output.c_str());
   return 0;

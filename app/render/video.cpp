@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "render/process.hpp"
 
@@ -18,11 +21,11 @@ std::vector<std::string> video_command(const VideoJob& job) {
             "-c:v", "libx264", "-pix_fmt", "yuv420p", job.output};
   }
   const std::string list = (std::filesystem::path(job.folder) / "frames.ffconcat").string();
-  std::ofstream f(list);
+  std::ostringstream f;
   f << "ffconcat version 1.0\n";
   for (const auto& name : job.frames) f << "file '" << name << "'\nduration " << job.seconds_per_frame << "\n";
   if (!job.frames.empty()) f << "file '" << job.frames.back() << "'\n";  // concat drops the last duration otherwise
-  if (!f) throw std::runtime_error("cannot write " + list + ": choose a folder you may write to");
+  write_file_atomically(list, f.str(), "choose a folder you may write to, or free some disk space", "the frame list");
   // At least 25 frames a second: a slide show (0.25 s a picture) repeats each
   // picture, a recording at 30 frames a second keeps every frame.
   const long fps = std::max(25L, std::lround(1.0 / job.seconds_per_frame));
@@ -31,8 +34,63 @@ std::vector<std::string> video_command(const VideoJob& job) {
           job.output};
 }
 
-int encode_video(const VideoJob& job) { return run_program(video_command(job)); }
+namespace {
 
-std::future<int> encode_video_async(const VideoJob& job) { return run_program_async(video_command(job)); }
+// "" when `path` is an MP4 whose top-level boxes tile the file exactly and include
+// the index (moov), else what is wrong. On a full disk ffmpeg 5 can exit 0 having
+// written the media data but not the moov box that ffmpeg's readers need.
+std::string mp4_problem(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return "ffmpeg wrote no file";
+  f.seekg(0, std::ios::end);
+  const std::uint64_t size = static_cast<std::uint64_t>(f.tellg());
+  f.seekg(0);
+  std::uint64_t at = 0;
+  bool moov = false;
+  while (at < size) {
+    unsigned char h[16];
+    f.seekg(static_cast<std::streamoff>(at));
+    if (size - at < 8 || !f.read(reinterpret_cast<char*>(h), 8)) return "the file ends inside a box header";
+    std::uint64_t box = 0;
+    for (int k = 0; k < 4; ++k) box = box << 8 | h[k];
+    const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+    if (box == 1) {
+      if (size - at < 16 || !f.read(reinterpret_cast<char*>(h + 8), 8)) return "the file ends inside a box header";
+      box = 0;
+      for (int k = 8; k < 16; ++k) box = box << 8 | h[k];
+    } else if (box == 0) {
+      box = size - at;  // to the end of the file
+    }
+    if (box < 8 || box > size - at) return "its '" + type + "' box runs past the end of the file (it was cut short)";
+    moov = moov || type == "moov";
+    at += box;
+  }
+  return moov ? "" : "it has no index (no moov box): the file was cut short";
+}
+
+}  // namespace
+
+int encode_video(const VideoJob& job) {
+  // ffmpeg writes beside the MP4; only a whole file is renamed into place.
+  VideoJob aside = job;
+  aside.output = temporary_path_beside(job.output);
+  std::vector<std::string> argv = video_command(aside);
+  argv.insert(argv.end() - 1, {"-f", "mp4"});  // the temporary's name does not say the format
+  const int rc = run_program(argv);
+  std::string why = rc == 0 ? mp4_problem(aside.output) : "";
+  if (rc != 0 || !why.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(aside.output, ec);
+    if (rc != 0) return rc;
+    throw Error(ErrorKind::Output, "cannot write the MP4 '" + job.output + "': ffmpeg ended without error, but " + why +
+                                       " (is the disk full?); the frames are still in " + job.folder + ".");
+  }
+  replace_with(aside.output, job.output, "the frames are still in " + job.folder, "the MP4");
+  return 0;
+}
+
+std::future<int> encode_video_async(const VideoJob& job) {
+  return std::async(std::launch::async, [job] { return encode_video(job); });
+}
 
 }  // namespace granular::render

@@ -21,10 +21,13 @@ struct VideoJob {
 };
 
 // Writes folder/frames.ffconcat and the argv that encodes it (H.264, yuv420p, even
-// sizes, at least 25 frames a second). Throws std::runtime_error when the list cannot be written.
+// sizes, at least 25 frames a second). Throws granular::Error(Output) when the list
+// cannot be written.
 std::vector<std::string> video_command(const VideoJob& job);
 
-// Runs the encoding; the exit status (0: the MP4 is there).
+// Runs the encoding beside the MP4 and renames a whole file into place; ffmpeg's
+// exit status (0: the MP4 is there). Throws granular::Error(Output) when ffmpeg
+// ends well but the file is not whole (a full disk), or cannot be put in place.
 int encode_video(const VideoJob& job);
 std::future<int> encode_video_async(const VideoJob& job);
 

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/scene_file.hpp"
 
@@ -521,27 +522,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
-  const std::string bytes = serialize_checkpoint(c);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw Error(ErrorKind::Output, "cannot write checkpoint '" + tmp + "': " + std::strerror(errno) +
-                                         ". Choose a writable path with --checkpoint PATH.");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(ErrorKind::Output, "cannot write checkpoint '" + tmp + "' (disk full?). Free some space or choose "
-                                         "another path with --checkpoint PATH.");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec)
-    throw Error(ErrorKind::Output, "cannot rename checkpoint '" + tmp + "' to '" + path + "': " + ec.message() +
-                                       ". Choose a writable path with --checkpoint PATH.");
+  write_file_atomically(path, serialize_checkpoint(c),
+                        "free some disk space or choose a writable path with --checkpoint PATH; an earlier checkpoint "
+                        "there is left as it was",
+                        "checkpoint");
 }
 
 Checkpoint read_checkpoint(const std::string& path) {

@@ -14,12 +14,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <istream>
 #include <limits>
 #include <ostream>
 #include <string_view>
 #include <vector>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "text.hpp"
 
@@ -270,44 +272,44 @@ ConfigurationFile read_configuration(const std::string& path) {
   return parse_configuration(in, path);
 }
 
+namespace {
+const char* kConfigurationHeader = "x,y,radius,vx,vy,mass,kind\n";
+
+void append_configuration_row(std::string& out, const State& s, int i) {
+  auto at = [](const Eigen::ArrayXd& a, int k) { return k < a.size() ? a[k] : 0.0; };
+  const GrainKind k = static_cast<std::size_t>(i) < s.kind.size() ? s.kind[static_cast<std::size_t>(i)] : GrainKind::Free;
+  const char* kind = k == GrainKind::Bottom ? "bottom" : k == GrainKind::Top ? "top" : "free";
+  fmt::format_to(std::back_inserter(out), "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", at(s.x, i),
+                 at(s.y, i), at(s.radius, i), at(s.vx, i), at(s.vy, i), at(s.mass, i), kind);
+}
+}  // namespace
+
 void write_configuration(std::ostream& out, const State& s) {
-  out << "x,y,radius,vx,vy,mass,kind\n";
-  const int n = s.size();
-  auto at = [](const Eigen::ArrayXd& a, int i) { return i < a.size() ? a[i] : 0.0; };
-  for (int i = 0; i < n; ++i) {
-    const GrainKind k = static_cast<std::size_t>(i) < s.kind.size() ? s.kind[static_cast<std::size_t>(i)] : GrainKind::Free;
-    const char* kind = k == GrainKind::Bottom ? "bottom" : k == GrainKind::Top ? "top" : "free";
-    out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", at(s.x, i), at(s.y, i),
-                       at(s.radius, i), at(s.vx, i), at(s.vy, i), at(s.mass, i), kind);
+  out << kConfigurationHeader;
+  std::string row;
+  for (int i = 0; i < s.size(); ++i) {
+    row.clear();
+    append_configuration_row(row, s, i);
+    out << row;
   }
 }
 
-// Written to PATH.tmp and renamed over PATH, as checkpoints are: a full disk or a
-// crash leaves the previous file whole and no stub of a new one.
+// Whole or absent (atomic_file.hpp): a full disk or a crash leaves the previous
+// file whole and no stub of a new one. Rows go out in pieces, so a state of 10^7
+// grains is never held as text all at once.
 void write_configuration(const std::string& path, const State& s) {
-  const std::string tmp = path + ".tmp";
-  std::string why;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      const int err = errno;
-      throw Error(ErrorKind::Output, "cannot write configuration file '" + path + "': " + std::strerror(err) +
-                                         " (check that the folder exists and is writable)");
+  AtomicFile f(path, "an earlier file there is left as it was (free some disk space, or choose a folder you may write to)",
+               "configuration file");
+  std::string text = kConfigurationHeader;
+  for (int i = 0; i < s.size(); ++i) {
+    append_configuration_row(text, s, i);
+    if (text.size() >= (1u << 20)) {
+      f.write(text);
+      text.clear();
     }
-    write_configuration(out, s);
-    out.close();  // the last buffer's write fails here on a full disk
-    if (!out) why = "write failed (is the disk full?)";
   }
-  std::error_code ec;
-  if (why.empty()) {
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) why = "cannot rename '" + tmp + "' to it: " + ec.message();
-  }
-  if (!why.empty()) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(ErrorKind::Output, "cannot write configuration file '" + path + "': " + why +
-                                       "; an earlier file there is left as it was");
-  }
+  f.write(text);
+  f.commit();
 }
 
 }  // namespace granular

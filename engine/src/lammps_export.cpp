@@ -35,6 +35,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/user_text.hpp"
@@ -475,13 +476,10 @@ void write_lammps_export(const std::string& dir, const LammpsExport& e) {
   if (ec || !fs::is_directory(dir))
     throw Error(ErrorKind::Output, "cannot create the folder '" + dir + "'" + (ec ? ": " + ec.message() : "") +
                                        "; choose a writable DIR.");
+  // Each file whole or absent (atomic_file.hpp): a full disk or Ctrl-C leaves an
+  // earlier export's file as it was, never a truncated one under its name.
   auto write = [&dir](const std::string& name, const std::string& text) {
-    const fs::path path = fs::path(dir) / name;
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (f) f << text;
-    if (!f || !f.flush())
-      throw Error(ErrorKind::Output, "cannot write '" + path.string() + "': " + std::strerror(errno) +
-                                         "; choose a writable DIR or free some disk space.");
+    write_file_atomically((fs::path(dir) / name).string(), text, "choose a writable DIR or free some disk space");
   };
   write("data.granular", e.data);
   write("in.granular", e.input);

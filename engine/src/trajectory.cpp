@@ -11,6 +11,7 @@
 #include <fstream>
 #include <regex>
 
+#include "granular/atomic_file.hpp"
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
 
@@ -52,30 +53,6 @@ std::vector<std::string> trajectory_files(const std::string& dir) {
   }
   std::sort(out.begin(), out.end());
   return out;
-}
-
-void write_file_atomically(const std::string& path, const std::string& content, const std::string& fix) {
-  const std::string tmp = path + ".tmp";
-  std::string why;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      why = std::strerror(errno);
-    } else {
-      out.write(content.data(), static_cast<std::streamsize>(content.size()));
-      out.close();  // the last buffer's write fails here on a full disk
-      if (!out) why = "the write failed (is the disk full?)";
-    }
-  }
-  std::error_code ec;
-  if (why.empty()) {
-    fs::rename(tmp, path, ec);
-    if (ec) why = "cannot rename '" + tmp + "' to it: " + ec.message();
-  }
-  if (!why.empty()) {
-    fs::remove(tmp, ec);
-    throw Error(ErrorKind::Output, "cannot write '" + path + "': " + why + "; " + fix + ".");
-  }
 }
 
 std::vector<std::string> save_frame_files(const TrajectoryFrame& frame, const std::string& base) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "granular/atomic_file.hpp"
 #include "granular/dense_packing.hpp"
 #include "granular/trajectory.hpp"
 

@@ -21,6 +21,7 @@ set(GRANULAR_CLI_CASES
   truncated_initial_configuration
   corrupt_checkpoint
   unwritable_out
+  hostile_outputs
   stop_and_resume_identical
   sigint_writes_checkpoint
   sigint_during_setup

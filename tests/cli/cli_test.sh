@@ -232,6 +232,85 @@ case "$CASE" in
     expect_err "folder" "is a folder"
     ;;
 
+  hostile_outputs)
+    # Outputs that are not regular files (issue 31, item 2): refused with exit 4,
+    # naming them, before anything is written; the device or FIFO stays as it was
+    # (a rename over one made it a regular file; as root, over /dev/null itself).
+    mkfifo fifo
+    devices=(fifo)
+    if [[ $(id -u) -eq 0 ]] && mknod null c 1 3; then
+      devices+=(null)
+    else
+      echo "not root: no character device (mknod), only the FIFO" >&2
+    fi
+    for dev in "${devices[@]}"; do
+      g run seed "${SHORT[@]}" --out r.csv --dump $dev
+      expect_rc 4
+      expect_err "cannot write the final configuration '$dev': '$dev' is a" "not a regular file" "--dump CSV"
+      [[ ! -e r.csv ]] || fail "a run refused for its --dump left a results CSV"
+      g run seed "${SHORT[@]}" --out r.csv --checkpoint $dev
+      expect_rc 4
+      expect_err "cannot write the checkpoint '$dev'" "not a regular file"
+      g jam seed --out $dev
+      expect_rc 4
+      expect_err "cannot write the state at nu_J to '$dev': '$dev' is a"
+      g bench seed --steps 10 --repeat 1 --csv $dev
+      expect_rc 4
+      expect_err "cannot write the bench CSV '$dev'"
+      mkdir -p exp_$dev pics_$dev
+      cp -a $dev exp_$dev/data.granular
+      g export-lammps seed exp_$dev
+      expect_rc 4
+      expect_err "cannot write 'exp_$dev/data.granular': 'exp_$dev/data.granular' is a"
+      cp -a $dev pics_$dev/relaxed_0001_nu_0.760.png
+      g render seed "${SHORT[@]}" --size 64x48 --out pics_$dev
+      expect_rc 4
+      expect_err "pics_$dev/relaxed_0001_nu_0.760.png' is a"
+      for f in $dev exp_$dev/data.granular pics_$dev/relaxed_0001_nu_0.760.png; do
+        if [[ $dev == fifo ]]; then [[ -p $f ]] || fail "$f is no longer a FIFO"; else [[ -c $f ]] || fail "$f is no longer a character device"; fi
+      done
+    done
+    ! compgen -G '*.tmp' >/dev/null && ! compgen -G '*/*.tmp' >/dev/null || fail "temporaries left: $(ls ./*.tmp ./*/*.tmp 2>/dev/null)"
+
+    # Ctrl-C during render: every picture under its name is whole (it ends with
+    # PNG's IEND chunk); a killed write leaves at most a NAME.XXXXXX.tmp.
+    for at in 0.6 1.0 1.4; do
+      timeout -s INT $at "$BIN" render teaching --size 1920x1080 --out sig_$at >/dev/null 2>&1
+      for f in sig_$at/*.png; do
+        [[ -e $f ]] || continue
+        [[ $(tail -c 8 "$f" | od -An -tx1 | tr -d ' \n') == 49454e44ae426082 ]] || fail "$f was cut short by Ctrl-C at $at s"
+      done
+    done
+
+    # A full disk (issue 31, item 4): a 160 KiB tmpfs. An earlier export is kept
+    # whole, and a picture that does not fit is absent, not cut short.
+    mkdir small
+    if [[ $(id -u) -ne 0 ]] || ! mount -t tmpfs -o size=160k tmpfs small 2>/dev/null; then
+      echo "SKIPPED the full-disk part: it mounts a small tmpfs, which needs root (and CAP_SYS_ADMIN)" >&2
+    else
+      trap 'umount "$WORK/small"; rm -rf "$WORK"' EXIT
+      g export-lammps seed small/exp -q
+      expect_rc 0
+      cp small/exp/data.granular seed_data.granular
+      g export-lammps teaching small/exp -q
+      expect_rc 4
+      expect_err "cannot write 'small/exp/data.granular': No space left on device"
+      cmp -s seed_data.granular small/exp/data.granular || fail "the earlier export's data.granular was changed"
+      rm -rf small/exp
+      g render seed "${SHORT[@]}" --size 800x600 --out small/pics
+      expect_rc 4
+      expect_err "cannot write 'small/pics/relaxed_0001_nu_0.760.png': No space left on device"
+      [[ $(ls small/pics) == relaxed_0000_nu_0.750.png ]] || fail "the full disk left: $(ls small/pics)"
+      head -c 8 small/pics/relaxed_0000_nu_0.750.png | od -An -tx1 | tr -d ' ' | grep -q 89504e470d0a1a0a || fail "the first picture is not a PNG"
+      rm -rf small/pics
+      g run seed "${SHORT[@]}" --out small/r.csv --dump small/d.csv --set grains.count=3000 --set box.width=60 --set protocol.nu_end=0.75
+      expect_rc 4
+      expect_err "cannot write configuration file 'small/d.csv': No space left on device"
+      [[ ! -e small/d.csv ]] || fail "a dump cut short was left"
+      ! compgen -G 'small/*.tmp' >/dev/null || fail "temporaries left on the full disk: $(ls small)"
+    fi
+    ;;
+
   # ---- interrupt and resume ----
   stop_and_resume_identical)
     g run seed --set protocol.nu_end=0.8 --out full.csv --quiet
@@ -260,7 +339,7 @@ case "$CASE" in
     sed 's/^/  stderr: /' err.txt >&2
     expect_rc 130
     expect_err "interrupted (Ctrl-C)" "checkpoint written to t.csv.ckpt" "granular run --resume t.csv.ckpt"
-    [[ -f t.csv.ckpt && ! -e t.csv.ckpt.tmp ]] || fail "no checkpoint, or a temporary left behind"
+    [[ -f t.csv.ckpt ]] && ! compgen -G 't.csv.ckpt.*' >/dev/null || fail "no checkpoint, or a temporary left behind"
     g run --resume t.csv.ckpt --stop-after-steps 100 --quiet
     expect_rc 130
     ;;
@@ -306,7 +385,7 @@ case "$CASE" in
     expect_rc 4
     expect_err "cannot write configuration file 'd.csv'" "an earlier file there is left as it was"
     [[ $(cat d.csv) == "an earlier dump" ]] || fail "the earlier dump was changed"
-    [[ ! -e d.csv.tmp ]] || fail "a stub of the dump was left behind"
+    ! compgen -G 'd.csv.*' >/dev/null || fail "a stub of the dump was left behind: $(ls d.csv.*)"
     ;;
 
   messages_name_the_cause)

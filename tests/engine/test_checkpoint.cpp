@@ -174,11 +174,18 @@ TEST(Checkpoint, FileRoundTripLeavesNoTemporary) {
   const fs::path p = temp_path("roundtrip.ckpt");
   write_checkpoint(p.string(), sample());
   EXPECT_TRUE(fs::exists(p));
-  EXPECT_FALSE(fs::exists(p.string() + ".tmp"));
+  auto temporaries = [&p] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(p.parent_path()))
+      n += e.path().filename().string().rfind("roundtrip.ckpt.", 0) == 0;
+    return n;
+  };
+  EXPECT_EQ(temporaries(), 0);
   expect_checkpoint_bits(sample(), read_checkpoint(p.string()));
   // Writing again replaces it whole.
   write_checkpoint(p.string(), sample());
   expect_checkpoint_bits(sample(), read_checkpoint(p.string()));
+  EXPECT_EQ(temporaries(), 0);
   fs::remove(p);
 }
 

@@ -1,5 +1,6 @@
 // `granular render` as a user runs it: the real binary, its files, messages and
-// exit codes (2 bad option, 4 output not writable, 7 no OSMesa / OpenGL 3.3 / ffmpeg).
+// exit codes (2 bad option, 4 output not writable or no MP4 made, 7 no OSMesa /
+// OpenGL 3.3 / ffmpeg).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "render/png_io.hpp"
+#include "render/process.hpp"
 #include "render_test_util.hpp"
 
 namespace granular::render::testing {
@@ -173,12 +175,14 @@ TEST(RenderCli, Mp4WithoutFfmpegSaysToInstallItAndKeepsThePngs) {
 }
 
 TEST(RenderCli, Mp4CallsFfmpegOnTheFramesInOrder) {
-  // A stand-in ffmpeg that notes its arguments and writes its last one.
+  // A stand-in ffmpeg that notes its arguments and writes its last one: the
+  // smallest file that is an MP4's outline (an ftyp and a moov box).
   const fs::path bin = output_dir() / "cli" / "fakebin";
   fs::create_directories(bin);
   {
     std::ofstream f(bin / "ffmpeg");
-    f << "#!/bin/sh\necho \"$@\" > \"$(dirname \"$0\")/args\"\nfor last; do :; done\necho fake > \"$last\"\n";
+    f << "#!/bin/sh\necho \"$@\" > \"$(dirname \"$0\")/args\"\nfor last; do :; done\n"
+         "printf '\\000\\000\\000\\010ftyp\\000\\000\\000\\010moov' > \"$last\"\n";
   }
   fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
   const fs::path d = fresh_dir("mp4_fake");
@@ -190,6 +194,37 @@ TEST(RenderCli, Mp4CallsFfmpegOnTheFramesInOrder) {
   const auto first = list.find("relaxed_0000_nu_0.750.png"), second = list.find("relaxed_0001_nu_0.760.png");
   EXPECT_TRUE(first != std::string::npos && second != std::string::npos && first < second) << list;
   EXPECT_TRUE(has(slurp(bin / "args"), "-f concat")) << slurp(bin / "args");
+}
+
+// An MP4 that ffmpeg did not finish is no MP4 (issue 31, item 4): on a full disk
+// ffmpeg exited 0 and left a file without its index ("moov atom not found")
+// under the final name. A stand-in runs the real ffmpeg and then cuts its output
+// short, as the full disk did; another fails outright.
+TEST(RenderCli, Mp4CutShortOrFailedIsAnOutputErrorAndNoFile) {
+  const std::string real = find_on_path("ffmpeg");
+  const fs::path bin = output_dir() / "cli" / "cutbin";
+  fs::create_directories(bin);
+  for (const bool fails : {false, true}) {
+    if (!fails && real.empty()) continue;  // the cut needs a real encode first
+    {
+      std::ofstream f(bin / "ffmpeg");
+      if (fails) f << "#!/bin/sh\necho 'ffmpeg: No space left on device' >&2\nexit 1\n";
+      else f << "#!/bin/sh\n'" << real << "' \"$@\" || exit $?\nfor last; do :; done\ntruncate -s 1000 \"$last\"\n";
+    }
+    fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
+    const std::string name = fails ? "mp4_failed" : "mp4_cut";
+    const fs::path d = fresh_dir(name);
+    const Result r = render(name, "seed --out '" + d.string() + "' --size 64x48 --set protocol.nu_end=0.76 --mp4",
+                            "PATH='" + bin.string() + ":/usr/bin:/bin'");
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    EXPECT_FALSE(fs::exists(d / "seed.mp4")) << name;
+    EXPECT_TRUE(has(r.err, fails ? "ffmpeg failed (exit 1) making" : "cannot write the MP4 '")) << r.err;
+    if (!fails) {
+      EXPECT_TRUE(has(r.err, "was cut short")) << r.err;
+    }
+    EXPECT_TRUE(fs::exists(d / "relaxed_0000_nu_0.750.png"));
+    for (const auto& e : fs::directory_iterator(d)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ struct Checkpoint {
 // from another folder finds it.
 Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output);
 
-// Writes PATH.tmp, then renames it over PATH: a crash mid-write leaves the previous
+// Whole or absent (atomic_file.hpp): a crash mid-write leaves the previous
 // checkpoint whole. Throws Error(Output) naming the path and the fix.
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 // Validates magic, version, section tags and lengths and the checksum. A missing,

@@ -11,9 +11,9 @@
 // Design note. Formatting a frame of 10^5 grains takes longer than a hundred MD
 // steps of it; the engine only copies the state (make_trajectory_frame) and a
 // writer thread formats and writes, while the run steps on. At most two frames
-// wait; a third write waits for the writer (memory stays bounded). Each file goes
-// to NAME.tmp and is renamed over NAME, so a crash or a full disk never leaves half
-// a frame. An error of the writer (a full disk) is thrown by the next write() or by
+// wait; a third write waits for the writer (memory stays bounded). Each file is
+// written whole or not at all (atomic_file.hpp), so a crash or a full disk never
+// leaves half a frame. An error of the writer (a full disk) is thrown by the next write() or by
 // finish(), naming the file. A run resumed at step S keeps the frames up to S and
 // removes any later ones (left by a run that went on past its checkpoint), so the
 // trajectory continues without a gap or a duplicate.
@@ -34,10 +34,6 @@ namespace granular {
 
 // The files of the trajectory in `dir` (frames and force networks), sorted.
 std::vector<std::string> trajectory_files(const std::string& dir);
-
-// Writes `content` to path.tmp and renames it over path; throws Error(Output)
-// naming the file, the reason and `fix`.
-void write_file_atomically(const std::string& path, const std::string& content, const std::string& fix);
 
 // One frame as BASE.xyz (extended XYZ), BASE.vtp (VTK), BASE.dump (its force
 // network, dump local) and BASE.csv (the configuration, which
