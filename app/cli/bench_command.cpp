@@ -72,6 +72,12 @@ int run_bench(const BenchArgs& a) {
     sets.push_back("engine.threads=" + std::to_string(t));
   }
   const Settings settings = resolve_scene(a.scene, sets, a.has_seed ? std::optional<std::uint64_t>(a.seed) : std::nullopt);
+  std::vector<FileRole> files = scene_inputs(a.scene, settings);
+  files.push_back({"--csv (the bench CSV)", a.csv, true});
+  if (const std::string why = same_file_problem(files); !why.empty()) {
+    print_error(why);
+    return kExitUsage;
+  }
   if (!a.csv.empty())
     if (const std::string why = output_problem(a.csv, true); !why.empty()) {
       print_error("cannot write the bench CSV '" + a.csv + "': " + why + ". Choose another path with --csv FILE.");

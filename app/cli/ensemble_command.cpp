@@ -263,6 +263,13 @@ int run_ensemble(const EnsembleArgs& a) {
   json what = {{"scene", scene_to_toml(scene)}, {"tolerance", opt.tolerance}, {"dnu", opt.dnu},
                {"sizes_scale", "box.width * sqrt(N / grains.count)"}, {"format", 1}};
   const fs::path dir(a.out), index = dir / "ensemble.json", mdir = dir / "members";
+  std::vector<FileRole> files = scene_inputs(a.scene, scene);
+  for (const char* name : {"ensemble.json", "seeds.csv", "summary.csv", "report.md"})
+    files.push_back({std::string("--out's ") + name, (dir / name).string(), true});
+  if (const std::string why = same_file_problem(files); !why.empty()) {
+    print_error(why);
+    return kExitUsage;
+  }
   std::error_code ec;
   if (fs::exists(index)) {
     json old;

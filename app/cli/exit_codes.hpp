@@ -14,7 +14,7 @@ inline constexpr int kExitInterrupted = 130;
 inline constexpr const char* kExitCodeHelp =
     "Exit codes:\n"
     "  0    success\n"
-    "  1    usage error (unknown option, missing argument)\n"
+    "  1    usage error (unknown option, missing argument, an output that is an input or another output)\n"
     "  2    invalid scene (unknown key, wrong type, value out of range, impossible geometry)\n"
     "  3    unreadable or corrupt input file (scene, initial configuration CSV, checkpoint)\n"
     "  4    an output file cannot be written (--out, --dump, --checkpoint; not a regular file; a full disk)\n"

@@ -64,6 +64,13 @@ int run_export(const ExportOptions& o) {
   try {
     const Settings settings =
         resolve_scene(o.scene, o.sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
+    std::vector<FileRole> files = scene_inputs(o.scene, settings);
+    for (const char* name : {"data.granular", "in.granular", "mass.granular"})
+      files.push_back({std::string("DIR's ") + name, (std::filesystem::path(o.dir) / name).string(), true});
+    if (const std::string why = same_file_problem(files); !why.empty()) {
+      print_error(why);
+      return kExitUsage;
+    }
     const LammpsExport e = export_lammps(settings, lo);
     for (const std::string& w : e.warnings) std::cerr << "granular: warning: " << w << "\n";
     write_lammps_export(o.dir, e);

@@ -1,5 +1,6 @@
 #include "front_door.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -120,6 +121,64 @@ std::string output_problem(const std::string& path, bool needs_folder) {
   if (!fs::is_directory(ds)) return "'" + dir.string() + "' is not a folder";
   if (access(dir.c_str(), W_OK | X_OK) != 0)
     return "the folder '" + dir.string() + "' is not writable (" + std::strerror(errno) + ")";
+  return "";
+}
+
+std::vector<FileRole> scene_inputs(const std::string& scene, const Settings& settings) {
+  std::vector<FileRole> in;
+  std::error_code ec;
+  if (!scene.empty() && fs::exists(scene, ec)) in.push_back({"the scene file", scene, false});
+  if (!settings.grains.initial_configuration.empty())
+    in.push_back({"the initial configuration (grains.initial_configuration)", settings.grains.initial_configuration, false});
+  return in;
+}
+
+namespace {
+// What makes two paths one file: device and inode of an existing file (stat
+// follows links), else the absolute path, links in its folders resolved.
+struct Identity {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  std::string path;
+  bool operator==(const Identity& o) const {
+    return exists == o.exists && (exists ? dev == o.dev && ino == o.ino : path == o.path);
+  }
+};
+
+Identity identity_of(const std::string& path) {
+  Identity id;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    id.exists = true;
+    id.dev = st.st_dev;
+    id.ino = st.st_ino;
+    return id;
+  }
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  const fs::path p = fs::weakly_canonical(ec ? fs::path(path) : abs, ec);
+  id.path = (ec ? abs.lexically_normal() : p).string();
+  return id;
+}
+}  // namespace
+
+std::string same_file_problem(const std::vector<FileRole>& files) {
+  std::vector<Identity> ids;
+  for (const FileRole& f : files) ids.push_back(f.path.empty() ? Identity{} : identity_of(f.path));
+  for (std::size_t i = 0; i < files.size(); ++i)
+    for (std::size_t j = i + 1; j < files.size(); ++j) {
+      const FileRole &a = files[i], &b = files[j];
+      if (a.path.empty() || b.path.empty() || !(a.output || b.output) || !(ids[i] == ids[j])) continue;
+      const FileRole& out = b.output ? b : a;
+      const FileRole& other = b.output ? a : b;
+      const std::string shown_a = a.what + " '" + a.path + "'", shown_b = b.what + " '" + b.path + "'";
+      if (!other.output)
+        return shown_a + " and " + shown_b + " are the same file: writing " + out.what +
+               " would destroy " + other.what + ". They must be different files: choose another path for " + out.what + ".";
+      return shown_a + " and " + shown_b + " are the same file: one would overwrite the other. They must be different "
+             "files: choose another path for one of them.";
+    }
   return "";
 }
 

@@ -55,6 +55,24 @@ std::string shell_quote(const std::string& s);
 // streamed) any writable file will do, /dev/stdout included.
 std::string output_problem(const std::string& path, bool needs_folder);
 
+// A file a subcommand reads or writes, as its messages name it.
+struct FileRole {
+  std::string what;  // "the scene file", "--dump (the final configuration)"
+  std::string path;  // empty: none
+  bool output = false;
+};
+
+// The files a scene brings as inputs: SCENE when it is a file (not a preset) and
+// its grains.initial_configuration.
+std::vector<FileRole> scene_inputs(const std::string& scene, const Settings& settings);
+
+// Before anything is written: "" or a message naming two of `files` that are one
+// file, where one of them is an output (an output over an input destroys it, two
+// outputs overwrite each other). Compared by device and inode where the file
+// exists (links and spellings such as ./a.csv resolved), else by the absolute path
+// it would be created at. Every subcommand checks its files with it (exit 1).
+std::string same_file_problem(const std::vector<FileRole>& files);
+
 // Runs a subcommand's body: granular::Error becomes its message and exit code, any
 // other exception one line and exit code 1, never std::terminate.
 int guarded(const std::function<int()>& body);

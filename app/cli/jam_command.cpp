@@ -75,6 +75,12 @@ int run_jam(const JamArgs& a) {
   }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   const std::string out = a.out.empty() ? settings.name + "_nu_J.csv" : a.out;
+  std::vector<FileRole> files = scene_inputs(a.scene, settings);
+  files.push_back({"--out (the state at nu_J)", out, true});
+  if (const std::string why = same_file_problem(files); !why.empty()) {
+    print_error(why);
+    return kExitUsage;
+  }
   if (const std::string why = output_problem(out, true); !why.empty()) {
     print_error("cannot write the state at nu_J to '" + out + "': " + why + ". Choose another path with --out CSV.");
     return static_cast<int>(ErrorKind::Output);

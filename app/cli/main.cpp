@@ -6,7 +6,8 @@
 //   ----  -------------------------------------------------  ---------------------------
 //   0     success (also --help)
 //   1     usage error: unknown option, missing or extra      CLI11 parse errors, mapped
-//         argument, conflicting options (and an unexpected   to 1 here
+//         argument, conflicting options, an output that  to 1 here; same_file_problem
+//         is an input or another output (and an unexpected  (front_door.hpp)
 //         internal error, which names itself)
 //   2     invalid scene: unknown key (with did-you-mean),    ErrorKind::Scene
 //         wrong type, value out of range, geometry that

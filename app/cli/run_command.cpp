@@ -258,16 +258,19 @@ int run_sweep(const RunOptions& o) {
 
   // ---- every output writable before the first step ----
   {
-    std::error_code ec;
-    auto same = [&ec](const std::string& a, const std::string& b) {
-      return !a.empty() && !b.empty() && fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-    };
-    if (same(output.csv, output.dump) || same(output.csv, checkpoint_path) || same(output.dump, checkpoint_path)) {
-      std::cerr << "granular: error: the results CSV ('" << output.csv << "'), the dump ('" << output.dump
-                << "') and the checkpoint ('" << checkpoint_path
-                << "') must be different files; change --out, --dump or --checkpoint.\n";
-      return kExitUsage;
-    }
+    // No output over an input or another output (issue 31, item 3). The checkpoint
+    // resumed from may be written again: it was read whole.
+    std::vector<FileRole> files = scene_inputs(o.scene, settings);
+    files.push_back({"--out (the results CSV)", output.csv, true});
+    files.push_back({"--dump (the final configuration)", output.dump, true});
+    std::vector<FileRole> with_resumed = files;
+    with_resumed.push_back({"the checkpoint resumed from", o.resume, false});
+    files.push_back({"--checkpoint (the checkpoint)", checkpoint_path, true});
+    for (const auto& set : {files, with_resumed})
+      if (const std::string why = same_file_problem(set); !why.empty()) {
+        print_error(why);
+        return kExitUsage;
+      }
     struct Target {
       const char *what, *option;
       std::string path;

@@ -188,6 +188,15 @@ int Job::run() {
 
   out_ = args_.out;
   {
+    std::vector<FileRole> files = scene_inputs(args_.scene, settings_);
+    files.push_back({"--out's frame list", (out_ / "frames.ffconcat").string(), true});
+    if (args_.mp4) files.push_back({"--out's MP4", (out_ / (settings_.name + ".mp4")).string(), true});
+    if (const std::string why = same_file_problem(files); !why.empty()) {
+      print_error(why);
+      return kExitUsage;  // as every subcommand says it
+    }
+  }
+  {
     std::error_code ec;
     fs::create_directories(out_, ec);
     if (ec || !fs::is_directory(out_))

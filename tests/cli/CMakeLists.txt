@@ -22,6 +22,7 @@ set(GRANULAR_CLI_CASES
   corrupt_checkpoint
   unwritable_out
   hostile_outputs
+  outputs_over_inputs
   stop_and_resume_identical
   sigint_writes_checkpoint
   sigint_during_setup

@@ -311,6 +311,56 @@ case "$CASE" in
     fi
     ;;
 
+  outputs_over_inputs)
+    # An output that is an input, or another output, is refused before anything is
+    # written, naming both (issue 31, item 3); each of these exited 0 and
+    # destroyed the file.
+    printf 'name = "mine"\n[protocol]\nnu_end = 0.77\n' >s.toml
+    "$BIN" run seed "${SHORT[@]}" --out first.csv --dump init.csv --quiet >/dev/null 2>&1
+    printf 'name = "from_csv"\n[grains]\ninitial_configuration = "init.csv"\n[protocol]\nnu_end = 0.77\n' >c.toml
+    ln -s s.toml link.csv
+    sums=$(md5sum s.toml c.toml init.csv)
+    while IFS='|' read -r args text; do
+      # shellcheck disable=SC2086
+      g $args
+      expect_rc 1
+      expect_error_prefix
+      expect_err "$text" "are the same file" "must be different files"
+    done <<CASES
+run s.toml --out o.csv --dump o.csv|--out (the results CSV) 'o.csv' and --dump (the final configuration) 'o.csv'
+run s.toml --out o.csv --dump ./o.csv|'./o.csv'
+run s.toml --out o.csv --dump $WORK/o.csv|'$WORK/o.csv'
+run s.toml --out s.toml|the scene file 's.toml' and --out (the results CSV) 's.toml'
+run s.toml --out link.csv|would destroy the scene file
+run s.toml --out o.csv --dump s.toml|writing --dump (the final configuration) would destroy the scene file
+run c.toml --out init.csv|the initial configuration (grains.initial_configuration) 'init.csv' and --out
+run c.toml --out o.csv --dump ./init.csv|would destroy the initial configuration
+run s.toml --out o.csv --checkpoint s.toml|--checkpoint (the checkpoint) 's.toml'
+run s.toml --out o.csv --checkpoint o.csv|one would overwrite the other
+jam s.toml --out s.toml|--out (the state at nu_J) 's.toml'
+jam c.toml --out init.csv|would destroy the initial configuration
+bench s.toml --steps 10 --csv s.toml|--csv (the bench CSV) 's.toml'
+CASES
+    mkdir exp && cp s.toml exp/in.granular
+    g export-lammps exp/in.granular exp
+    expect_rc 1
+    expect_err "DIR's in.granular 'exp/in.granular'" "would destroy the scene file"
+    cmp -s s.toml exp/in.granular || fail "the export overwrote its scene"
+    [[ $(md5sum s.toml c.toml init.csv) == "$sums" ]] || fail "an input was changed"
+    compgen -G 'o.csv*' >/dev/null && fail "a refused run left $(ls o.csv*)"
+    # Resuming: the CSV may not go over the checkpoint it resumes from; the
+    # checkpoint itself is written again, as before.
+    g run s.toml --out r.csv --stop-after-steps 2000 --quiet
+    expect_rc 130
+    g run --resume r.csv.ckpt --out r.csv.ckpt
+    expect_rc 1
+    expect_err "would destroy the checkpoint resumed from"
+    g run --resume r.csv.ckpt --stop-after-steps 100 --quiet
+    expect_rc 130
+    g run --resume r.csv.ckpt --quiet
+    expect_rc 0
+    ;;
+
   # ---- interrupt and resume ----
   stop_and_resume_identical)
     g run seed --set protocol.nu_end=0.8 --out full.csv --quiet
