@@ -14,6 +14,7 @@
 
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
+#include "granular/input_file.hpp"
 #include "granular/scene_file.hpp"
 
 namespace granular {
@@ -533,12 +534,11 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': it is a folder (give the path of the .ckpt "
                                   "file that the interrupted run named)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': " + std::strerror(errno) +
-                                      ". Check the path (granular prints it when a run is interrupted).");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(ErrorKind::Input, "cannot read checkpoint '" + path + "': read error. " + kFix);
+  // 64 GiB: beyond a checkpoint of the largest scene (10^7 grains), a bound for
+  // what is not a file of a known length.
+  const std::string bytes = read_input_file(path, "checkpoint",
+                                            ". Check the path (granular prints it when a run is interrupted).",
+                                            std::uint64_t{1} << 36);
   return parse_checkpoint(bytes, path);
 }
 

@@ -23,6 +23,7 @@
 
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
+#include "granular/input_file.hpp"
 #include "text.hpp"
 
 namespace granular {
@@ -263,13 +264,25 @@ ConfigurationFile read_configuration(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw Error(ErrorKind::Input,
                 "cannot read configuration file '" + path + "': it is a folder (give the path of a .csv file)");
+  const char* fix = " (check the path; it is resolved against the scene file's folder)";
+  check_input_file(path, "configuration file", fix);  // no device, no FIFO
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw Error(ErrorKind::Input, "cannot read configuration file '" + path + "': " + std::strerror(err) +
-                                      " (check the path; it is resolved against the scene file's folder)");
+    throw Error(ErrorKind::Input, "cannot read configuration file '" + path + "': " + std::strerror(err) + fix);
   }
-  return parse_configuration(in, path);
+  // A failed read (EIO) ends the stream early: say so, not what the cut made of the text.
+  const Error read_error(ErrorKind::Input,
+                         "cannot read configuration file '" + path + "': read error (check the file and the disk)");
+  ConfigurationFile c;
+  try {
+    c = parse_configuration(in, path);
+  } catch (const Error&) {
+    if (in.bad()) throw read_error;
+    throw;
+  }
+  if (in.bad()) throw read_error;
+  return c;
 }
 
 namespace {

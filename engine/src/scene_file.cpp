@@ -23,6 +23,7 @@
 #include <toml++/toml.h>
 
 #include "granular/error.hpp"
+#include "granular/input_file.hpp"
 #include "granular/user_text.hpp"
 
 namespace granular {
@@ -636,19 +637,13 @@ Settings load_scene(const std::string& path, const std::vector<std::string>& ove
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': it is a folder (give the path of a .toml file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': " + std::strerror(err) +
-                                      " (check the path; scene files are TOML, e.g. assets/scenes/seed.toml)");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw Error(ErrorKind::Input, "cannot read scene file '" + path + "': read error (check the file and the disk)");
+  // A scene is a few kilobytes; 16 MiB is far more than any, and bounds what a
+  // file that is not one can cost (issue 31, item 7).
+  const std::string text = read_input_file(
+      path, "scene file", " (check the path; scene files are TOML, e.g. assets/scenes/seed.toml)", 16u << 20);
   std::string base = fs::path(path).parent_path().string();
   if (base.empty()) base = ".";
-  return parse_scene(text.str(), path, overrides, base);
+  return parse_scene(text, path, overrides, base);
 }
 
 std::string scene_to_toml(const Settings& settings) {

@@ -20,6 +20,7 @@ set(GRANULAR_CLI_CASES
   missing_scene
   truncated_initial_configuration
   corrupt_checkpoint
+  inputs_that_never_end
   unwritable_out
   hostile_outputs
   outputs_over_inputs

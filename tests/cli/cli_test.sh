@@ -213,6 +213,28 @@ case "$CASE" in
     expect_err "missing.ckpt"
     ;;
 
+  inputs_that_never_end)
+    # A device or a FIFO as an input (issue 31, items 7 and 10): /dev/zero grew
+    # memory until bad_alloc, a FIFO blocked for ever, /proc/self/mem (EIO on
+    # every read) ran the seed as an empty scene. Each is refused at once, exit 3.
+    mkfifo pipe
+    for input in /dev/zero pipe /proc/self/mem; do
+      for args in "run $input --out o.csv" "jam $input --out o.csv" "bench $input --steps 10" "export-lammps $input ex" \
+        "ensemble $input --seeds 1-2 --out ens" "run seed --set grains.initial_configuration=$input --out o.csv" \
+        "run --resume $input"; do
+        # shellcheck disable=SC2086
+        timeout 30 "$BIN" $args >out.txt 2>err.txt
+        RC=$?
+        echo "+ granular $args -> $RC" >&2
+        [[ $RC -ne 124 ]] || fail "granular $args did not end"
+        expect_rc 3
+        expect_err "'$input': "
+        if [[ $input == /proc/self/mem ]]; then expect_err "read error"; else expect_err "not a regular file"; fi
+      done
+    done
+    [[ -p pipe ]] || fail "the FIFO was replaced"
+    ;;
+
   # ---- outputs: exit 4, checked before the run ----
   unwritable_out)
     g run seed --out /nonexistent/folder/r.csv
