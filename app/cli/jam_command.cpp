@@ -42,6 +42,7 @@ struct JamArgs {
   double tolerance = 1e-4;
   std::vector<double> window;
   double from = NAN;
+  bool from_given = false;  // --from nan is refused, not taken as "not given"
   std::string out;
   int threads = 1;
   bool threads_given = false;  // not given: 2 where the machine has 2 cores, else 1
@@ -64,6 +65,9 @@ int run_jam(const JamArgs& a) {
     opt.nu_low = a.window[0];
     opt.nu_high = a.window[1];
   }
+  if (a.from_given && std::isnan(a.from))
+    throw Error(ErrorKind::Scene, "--from nan: must be a packing fraction in the window (e.g. --from 0.82), or "
+                                  "leave --from out to start at the packing's own nu");
   opt.start_nu = a.from;
   opt.step = settings.protocol.step;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -142,7 +146,7 @@ void register_jam_command(CLI::App& app, Selected& selected) {
       ->type_name("LOW,HIGH")
       ->delimiter(',')
       ->expected(2);
-  sub->add_option("--from", a->from, "First probe at this nu (default: the packing's own, the window's low end)")
+  auto* from = sub->add_option("--from", a->from, "First probe at this nu (default: the packing's own, the window's low end)")
       ->type_name("NU");
   sub->add_option("--out", a->out, "Configuration CSV of the state at nu_J (default NAME_nu_J.csv)")->type_name("CSV");
   auto* threads = sub->add_option("--threads", a->threads,
@@ -151,8 +155,9 @@ void register_jam_command(CLI::App& app, Selected& selected) {
       ->type_name("T");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->footer(std::string(kExitCodeHelp));
-  sub->callback([&selected, a, seed, threads] {
+  sub->callback([&selected, a, seed, threads, from] {
     a->has_seed = seed->count() > 0;
+    a->from_given = from->count() > 0;
     a->threads_given = threads->count() > 0;
     selected = [a] { return guarded([a] { return run_jam(*a); }); };
   });

@@ -42,6 +42,8 @@ std::vector<std::string> EnsembleOptions::validate() const {
   std::vector<std::string> p;
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 0.1))
     p.push_back(fmt::format("--tolerance {:.6g}: must be a packing-fraction width in (0, 0.1) (e.g. 1e-4)", tolerance));
+  else if (std::string why = tolerance_resolution_problem(tolerance, 0.95); !why.empty())  // the finder's top
+    p.push_back(why);
   if (dnu.empty()) p.push_back("the compression series above nu_J is empty: give at least two distances");
   else if (std::isfinite(tolerance) && dnu.front() < tolerance)
     p.push_back(fmt::format("the smallest distance above nu_J, {:.6g}, is below the finder's tolerance {:.6g}, "

@@ -13,6 +13,16 @@
 
 namespace granular {
 
+double finest_jam_tolerance(double nu) { return 8.0 * (std::nextafter(nu, 2.0) - nu); }
+
+std::string tolerance_resolution_problem(double tolerance, double nu) {
+  if (!(std::isfinite(tolerance) && std::isfinite(nu)) || tolerance >= finest_jam_tolerance(nu)) return "";
+  return fmt::format("--tolerance {:.6g}: below what a double resolves at nu = {:.6g} (one step of nu there is "
+                     "{:.3g}), so the bisection could never narrow the bracket to it; give at least {:.3g} (e.g. "
+                     "1e-4)",
+                     tolerance, nu, std::nextafter(nu, 2.0) - nu, finest_jam_tolerance(nu));
+}
+
 std::vector<std::string> JamOptions::validate() const {
   std::vector<std::string> p;
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 0.1))
@@ -21,6 +31,8 @@ std::vector<std::string> JamOptions::validate() const {
                             tolerance));
   const bool low_ok = std::isfinite(nu_low) && nu_low > 0.0 && nu_low < 1.0;
   const bool high_ok = std::isfinite(nu_high) && nu_high > 0.0 && nu_high < 1.0;
+  if (tolerance > 0.0 && high_ok)
+    if (std::string why = tolerance_resolution_problem(tolerance, nu_high); !why.empty()) p.push_back(why);
   const std::string window = fmt::format("--window {:.6g},{:.6g}", nu_low, nu_high);
   if (!low_ok) p.push_back(window + ": the low end must be a packing fraction in (0, 1)");
   if (!high_ok) p.push_back(window + ": the high end must be a packing fraction in (0, 1)");
@@ -177,8 +189,9 @@ double JammingFinder::foreseen_after(double nu, std::size_t ahead) const {
   // Descending or bisecting: a jammed trial becomes the start of the next, so only
   // the unjammed branch is known ahead: the bracket [nu, nu_jammed] and its
   // midpoint, from the same state (and so on up, each assumed unjammed).
-  if (nu_jammed_ - nu <= options_.tolerance * (1.0 + 1e-9)) return NAN;
-  return 0.5 * (nu + nu_jammed_);
+  const double mid = 0.5 * (nu + nu_jammed_);
+  if (nu_jammed_ - nu <= options_.tolerance * (1.0 + 1e-9) || !(mid > nu && mid < nu_jammed_)) return NAN;
+  return mid;
 }
 
 JammingFinder::Trial* JammingFinder::speculation() {
@@ -297,7 +310,11 @@ void JammingFinder::finish_trial() {
     nu_unjammed_ = nu;
     phase_ = Phase::Bisect;
   }
-  if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9)) {
+  const double mid = 0.5 * (nu_unjammed_ + nu_jammed_);
+  // The bracket narrower than the tolerance, or as narrow as doubles go (the
+  // midpoint is an end): the search ends either way, never loops on one nu.
+  const bool no_room = std::isfinite(mid) && !(mid > nu_unjammed_ && mid < nu_jammed_);
+  if (nu_jammed_ - nu_unjammed_ <= options_.tolerance * (1.0 + 1e-9) || no_room) {
     done_ = true;
     for (const Trial& t : ahead_) discarded_steps_ += t.steps;
     ahead_.clear();
@@ -305,7 +322,7 @@ void JammingFinder::finish_trial() {
     jammed_ = model_ ? std::make_unique<World>(with_model_inertia(*base_, *model_)) : std::move(base_);
     return;
   }
-  begin_trial(0.5 * (nu_unjammed_ + nu_jammed_));
+  begin_trial(mid);
 }
 
 namespace {

@@ -553,6 +553,18 @@ CASES
     expect_err "box.bulk_margin = 100" "use box.bulk_margin <"
     g run seed --set time.dt=5 --out dt.csv
     expect_rc 2
+    # Tolerances below a double's resolution at nu ran for ever (issue 31, item 8);
+    # --from nan was taken as no --from.
+    g jam seed --tolerance 1e-17 --out j.csv
+    expect_rc 2
+    expect_err "--tolerance 1e-17: below what a double resolves at nu = 0.9" "give at least 8.88e-16"
+    g ensemble seed --seeds 1-2 --tolerance 1e-17 --out ens
+    expect_rc 2
+    expect_err "--tolerance 1e-17: below what a double resolves"
+    [[ ! -e ens ]] || fail "a refused ensemble made its folder"
+    g jam seed --from nan --out j.csv
+    expect_rc 2
+    expect_err "--from nan: must be a packing fraction"
     [[ ! -e dt.csv ]] || fail "a run refused before its sweep left an empty results CSV"
     ;;
 

@@ -155,6 +155,20 @@ TEST(Ensemble, SizesScaleTheBoxAndBadInputIsNamed) {
   o.tolerance = 1e-3;
   ASSERT_FALSE(o.validate().empty());
   EXPECT_NE(o.validate().front().find("below the finder's tolerance"), std::string::npos);
+  // Below a double's resolution the finder's bisection never ended (issue 31, item 8).
+  o.dnu = {1e-4, 1e-3};
+  o.tolerance = 1e-17;
+  ASSERT_FALSE(o.validate().empty());
+  EXPECT_NE(o.validate().front().find("--tolerance 1e-17: below what a double resolves"), std::string::npos)
+      << o.validate().front();
+  JamOptions j;
+  j.nu_low = 0.75;
+  j.nu_high = 0.9;
+  j.tolerance = 1e-17;
+  ASSERT_EQ(j.validate().size(), 1u);
+  EXPECT_NE(j.validate().front().find("give at least 8.88e-16"), std::string::npos) << j.validate().front();
+  j.tolerance = finest_jam_tolerance(0.9);
+  EXPECT_TRUE(j.validate().empty());
 }
 
 }  // namespace

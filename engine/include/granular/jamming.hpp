@@ -82,6 +82,12 @@ void compress_affinely_to(World& w, double nu, double free_area);
 // the finder its start (ensemble.cpp) test their rows with too.
 bool is_jammed(const Measurement& m, bool periodic, double force_floor);
 
+// The narrowest bracket the bisection can reach at nu (8 steps of a double there:
+// the midpoint of two neighbours is one of them), and the refusal of a tolerance
+// below it ("" when it is fine).
+double finest_jam_tolerance(double nu);
+std::string tolerance_resolution_problem(double tolerance, double nu);
+
 struct JamOptions {
   double tolerance = 1e-4;  // stop when nu_jammed - nu_unjammed <= tolerance
   double nu_low = 0.5;      // the search never goes below or above these
