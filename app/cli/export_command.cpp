@@ -101,11 +101,15 @@ void register_export_command(CLI::App& app, Selected& selected) {
       ->required();
   add_set_option(*sub, o->sets);
   auto* seed = add_seed_option(*sub, o->seed);
+  // Checked as text: a count past 2^63 - 1 became 9223372036854775807 without a word.
+  const long long most = std::numeric_limits<long long>::max();
   sub->add_option("--run", o->run_steps, "Instead of the protocol: a plain `run K` from the initial state")
-      ->type_name("K");
+      ->type_name("K")
+      ->check(whole_number_in(0, most, "MD steps", "--run 10000"), "K");
   sub->add_option("--dump-every", o->dump_every,
                   "With --run: dump id type x y vx vy (%.17g) to dump.granular every N steps")
-      ->type_name("N");
+      ->type_name("N")
+      ->check(whole_number_in(0, most, "MD steps", "--dump-every 1000"), "N");
   sub->add_option("--pair", o->pair,
                   "gran/hooke (default: gran/hooke k_n 0 gamma_n 0 0 0) or granular (hooke, damping "
                   "mass_velocity: the same law); limit_damping is added when contact.non_attractive")

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <utility>
 
 #include "granular/atomic_file.hpp"
@@ -54,6 +55,13 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
     settings_ = load_scene_or_preset(scene_name_, options.overrides);
   } catch (const Error& e) {
     load_error_ = e.what();
+    // A scene named on the command line and refused is said where it was typed,
+    // not only in the window that opens on the seed instead.
+    if (!options.scene.empty()) {
+      std::istringstream lines(e.what());
+      for (std::string line; std::getline(lines, line);) std::fprintf(stderr, "granular: error: %s\n", line.c_str());
+      std::fprintf(stderr, "granular: gui: opening the seed's scene instead\n");
+    }
     scene_name_ = "seed";
     settings_ = load_preset("seed");
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "granular/configuration.hpp"
@@ -132,6 +133,35 @@ void check_geometry(const Settings& settings, const State& s, const Box& box, Pr
   }
 }
 
+// A relaxation lasts at least one collision time of the heaviest pair
+// (Experiment's min_relax): a step so small that this outlasts
+// protocol.max_relax_steps leaves no state that could come to rest (time.dt,
+// time.dt_fraction or box.wall_mass at 1e-300 ended in exit 6). Named by the key
+// that made the step small.
+std::string time_step_too_small(const Settings& settings, const State& s, double m_ij_max, double dt,
+                                double t_col_smallest) {
+  const double t_col_heaviest = collision_time(settings.contact.k_n, settings.contact.gamma_n, m_ij_max);
+  const double steps = t_col_heaviest / dt;
+  const auto max_steps = static_cast<double>(settings.protocol.max_relax_steps);
+  if (!(steps > max_steps)) return "";
+  const std::string why = fmt::format(
+      "one collision of the heaviest pair (t_col = {:.6g}) takes {:.3g} steps of dt = {:.6g}, more than "
+      "protocol.max_relax_steps = {} allows a whole relaxation, so no state could come to rest",
+      t_col_heaviest, steps, dt, settings.protocol.max_relax_steps);
+  if (settings.time.dt > 0.0)
+    return fmt::format("time.dt = {:.6g}: {}; use time.dt >= {:.4g} (or 0: time.dt_fraction of the smallest pair's "
+                       "collision time)",
+                       settings.time.dt, why, t_col_heaviest / max_steps);
+  double lightest_grain = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < s.n_free; ++i) lightest_grain = std::min(lightest_grain, s.mass[i]);
+  if (s.size() > s.n_free && settings.box.wall_mass < 1e-3 * lightest_grain)
+    return fmt::format("box.wall_mass = {:.6g} sets the smallest pair's collision time ({:.3g}) and with it dt: {}; "
+                       "use a wall mass near the grains' (the seed uses the mean mass, 1)",
+                       settings.box.wall_mass, t_col_smallest, why);
+  return fmt::format("time.dt_fraction = {:.6g}: {}; use time.dt_fraction >= {:.3g} (the default is 0.02)",
+                     settings.time.dt_fraction, why, settings.time.dt_fraction * steps / max_steps);
+}
+
 // The time step from the smallest pair, never from the mean (physics.md).
 StabilityInfo choose_time_step(const Settings& settings, const State& s, Problems& problems) {
   const ContactSettings& c = settings.contact;
@@ -142,6 +172,8 @@ StabilityInfo choose_time_step(const Settings& settings, const State& s, Problem
   StabilityInfo st = stability_info(m_ij_min, m_ij_max, c.k_n, c.gamma_n, dt, settings.time.damping_velocity);
   if (const std::string why = stability_problem(st, c.gamma_n, settings.time.damping_velocity); !why.empty())
     problems.push_back(why);
+  else if (const std::string slow = time_step_too_small(settings, s, m_ij_max, dt, t_col_smallest); !slow.empty())
+    problems.push_back(slow);
   return st;
 }
 

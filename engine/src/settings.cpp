@@ -154,6 +154,13 @@ std::vector<std::string> FireParameters::validate() const {
   return problems;
 }
 
+namespace {
+// The smallest force the rest certificate may be asked to resolve, in k_n x0: the
+// overlap it stands for is ~100 times a position's round-off (1e-16 of a box of
+// ~10 diameters).
+constexpr double kMinForceFloor = 1e-14;
+}  // namespace
+
 std::vector<std::string> Settings::validate() const {
   std::vector<std::string> problems;
   Checker c(problems);
@@ -331,9 +338,13 @@ std::vector<std::string> Settings::validate() const {
                    "the largest |net force| / mean contact force (and wall-pressure mismatch) a state at rest "
                    "may keep; the default is " + value_text(d.protocol.force_tolerance) +
                        "; protocol.rest = \"kinetic\" drops the force criterion (the seed's literal protocol)");
-  c.in_open_closed("protocol.force_floor", protocol.force_floor, 0.0, 1.0,
-                   "the smallest force scale the rest certificate resolves, in k_n x0 (a contact force of an "
-                   "overlap that many diameters); the default is " + value_text(d.protocol.force_floor));
+  if (c.in_open_closed("protocol.force_floor", protocol.force_floor, 0.0, 1.0,
+                       "the smallest force scale the rest certificate resolves, in k_n x0 (a contact force of an "
+                       "overlap that many diameters); the default is " + value_text(d.protocol.force_floor)) &&
+      protocol.force_floor < kMinForceFloor)
+    c.fail("protocol.force_floor", protocol.force_floor, "at least " + value_text(kMinForceFloor),
+           "a smaller force is that of an overlap below the round-off of a grain's position, which no relaxation "
+           "resolves; the default is " + value_text(d.protocol.force_floor));
   for (auto& p : protocol.fire.validate()) c.add(std::move(p));
   if (box.boundary == Boundary::Periodic && !nu_unit)
     c.add(std::string("protocol.step_unit = \"") + to_string(protocol.step_unit) +
@@ -360,6 +371,14 @@ std::vector<std::string> Settings::validate() const {
   if (walls && width_ok && spacing_ok && box.width < box.wall_spacing)
     c.fail("box.width", box.width, ">= box.wall_spacing = " + value_text(box.wall_spacing) + " for rough walls",
            "set box.width to at least " + value_text(box.wall_spacing) + " or lower box.wall_spacing");
+  // A row far denser than its particles touches a grain with so many of them at
+  // once that the contact stiffness outruns the time step (the seed diverged at
+  // 1e-3; at 1e-300 the particle count overflowed), and it is smooth long before.
+  if (walls && spacing_ok && wall_radius_ok && box.wall_spacing < 0.1 * box.wall_radius)
+    c.fail("box.wall_spacing", box.wall_spacing,
+           ">= box.wall_radius / 10 = " + value_text(0.1 * box.wall_radius) +
+               ": a grain on a denser row touches so many wall particles at once that no time step keeps it stable",
+           "the default is one diameter, " + value_text(d.box.wall_spacing));
   // A grain narrower than the gap between two wall particles falls through the wall.
   if (walls && spacing_ok && wall_radius_ok && min_ok) {
     const double gap = box.wall_spacing - 2.0 * box.wall_radius;

@@ -37,6 +37,7 @@ set(GRANULAR_CLI_CASES
   ensemble
   threads_option
   sweeps_that_could_not_end
+  values_that_name_their_key
   preset_scene
   toml_scene_and_defaults
   seed_option

@@ -540,6 +540,35 @@ CASES
     expect_err "deep.toml:2: a key of more than 16 parts"
     ;;
 
+  values_that_name_their_key)
+    # Tiny values that ran into a divergence (exit 5) or a relaxation that never
+    # ended (exit 6) advising max_relax_steps, or a count that overflowed in
+    # silence: refused, naming the key (issue 31, items 9 and 10).
+    while IFS='|' read -r setting text; do
+      g run seed --set "$setting" --out m.csv
+      expect_rc 2
+      expect_err "$text"
+      [[ ! -e m.csv ]] || fail "a refused scene left a results CSV"
+    done <<'CASES'
+box.wall_spacing=1e-5|box.wall_spacing = 1e-05: must be >= box.wall_radius / 10 = 0.05
+box.wall_spacing=1e-300|box.wall_spacing = 1e-300: must be >= box.wall_radius / 10
+time.dt=1e-300|time.dt = 1e-300: one collision of the heaviest pair
+time.dt_fraction=1e-300|time.dt_fraction = 1e-300: one collision of the heaviest pair
+box.wall_mass=1e-300|box.wall_mass = 1e-300 sets the smallest pair's collision time
+protocol.force_floor=1e-300|protocol.force_floor = 1e-300: must be at least 1e-14
+CASES
+    g export-lammps seed ex --set box.wall_spacing=1e-300
+    expect_rc 2
+    g export-lammps seed ex --run 99999999999999999999
+    expect_rc 1
+    expect_err "--run: '99999999999999999999' must be a whole number of MD steps in [0, 9223372036854775807]"
+    [[ ! -e ex ]] || fail "a refused export made its folder"
+    mkdir folder
+    g jam seed --out folder
+    expect_rc 4
+    expect_err "'folder' is a folder"
+    ;;
+
   sweeps_that_could_not_end)
     # Radii that no draw can fill, and millions of states: refused, not run for ever.
     g run seed --set grains.radii.min=0.5 --set grains.radii.max=0.5 --out r.csv

@@ -904,6 +904,24 @@ TEST(SettingsValidate, WallWithGapsWiderThanTheSmallestGrainIsRefused) {
   EXPECT_TRUE(contains(s.validate(), "box.wall_spacing = 2"));
 }
 
+// Issue 31, items 9 and 10: tiny values that ran and failed later, blaming dt or
+// max_relax_steps, are refused naming their key.
+TEST(SettingsValidate, WallRowsFarDenserThanTheirParticlesAndForceFloorsBelowRoundOffAreRefused) {
+  Settings s;
+  s.box.wall_spacing = 1e-3;  // the seed diverged with it
+  EXPECT_TRUE(contains(s.validate(), "box.wall_spacing = 0.001: must be >= box.wall_radius / 10 = 0.05"));
+  s.box.wall_spacing = 0.05;
+  EXPECT_TRUE(s.validate().empty());
+  s.box.boundary = Boundary::Periodic;  // no walls: the spacing is not used
+  s.box.wall_spacing = 1e-300;
+  EXPECT_FALSE(contains(s.validate(), "box.wall_spacing"));
+  Settings f;
+  f.protocol.force_floor = 1e-300;
+  EXPECT_TRUE(contains(f.validate(), "protocol.force_floor = 1e-300: must be at least 1e-14"));
+  f.protocol.force_floor = 1e-14;
+  EXPECT_TRUE(f.validate().empty());
+}
+
 TEST(SettingsValidate, ReportsEveryProblemNotJustTheFirst) {
   Settings s;
   s.box.width = -1;

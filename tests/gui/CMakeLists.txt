@@ -20,7 +20,8 @@ pkg_check_modules(GRANULAR_TEST_X11 REQUIRED IMPORTED_TARGET x11)
 add_executable(send_wm_close send_wm_close.cpp)
 target_link_libraries(send_wm_close PRIVATE PkgConfig::GRANULAR_TEST_X11)
 set(GRANULAR_GUI_X11_CASES
-  brisk_keys quit_key wm_close window_destroyed typed_values resize messages_do_not_move_controls
+  brisk_keys quit_key wm_close refused_scene_on_stderr window_destroyed typed_values resize
+  messages_do_not_move_controls
   scene_switch_fits_view files finished_sweep results_table picking_across_the_seam poke lesson
   plots_follow_the_boundary export_frame ensemble_folder find_nu_j
   large_scene_stays_responsive)

@@ -233,6 +233,16 @@ def case_quit_key(s):
     check("window_width" in open(prefs).read(), "preferences without the window size")
 
 
+def case_refused_scene_on_stderr(s):
+    """A scene named on the command line and refused is said on stderr too (issue 31,
+    item 10), and the window opens on the seed's scene with the refusal in it."""
+    st = s.wait(lambda st: "JUNK.toml" in st["load_error"], 10, "the refusal in the window")
+    check(st["scene"] == "seed", "opened on " + st["scene"])
+    log = s.logtext()
+    check("granular: error: no such file: 'JUNK.toml'" in log, "no refusal on stderr: " + log)
+    check("opening the seed's scene instead" in log, "stderr does not say what opened: " + log)
+
+
 def case_wm_close(s):
     """The window manager's close request quits with 0 and keeps the preferences."""
     subprocess.run([WM_CLOSE, s.window], env=s.env, check=True)
@@ -630,6 +640,7 @@ CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
     "wm_close": ("seed", ()),
+    "refused_scene_on_stderr": ("JUNK.toml", ()),
     "window_destroyed": ("seed", ()),
     "typed_values": ("seed", ("--paused",)),
     "resize": ("teaching", ()),
