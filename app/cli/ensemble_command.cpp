@@ -302,13 +302,22 @@ int run_ensemble(const EnsembleArgs& a) {
   for (const EnsembleMember& m : members) {
     const fs::path p = mdir / (member_name(m.seed, m.grains) + ".json");
     if (fs::exists(p)) {
+      MemberResult r;
       try {
-        done.push_back(member_from(json::parse(read_text(p))));
-        continue;
+        r = member_from(json::parse(read_text(p)));
       } catch (const std::exception& e) {
         throw Error(ErrorKind::Input, p.string() + " cannot be read (" + e.what() + "): remove it and run again, "
                                                    "and that member runs again");
       }
+      // A result copied into another member's slot was read as that member's, and
+      // the tables counted one seed twice.
+      if (r.member.seed != m.seed || r.grains != m.grains)
+        throw Error(ErrorKind::Input,
+                    fmt::format("{} holds the result of seed {}, N = {}, not of its own slot's seed {}, N = {}: it "
+                                "is not this member's; remove it and run again, and that member runs again",
+                                p.string(), r.member.seed, r.grains, m.seed, m.grains));
+      done.push_back(std::move(r));
+      continue;
     }
     todo.push_back(m);
   }

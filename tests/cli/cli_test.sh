@@ -778,6 +778,12 @@ CASES
     cmp -s full/summary.csv part/summary.csv || fail "summary after resume differs: $(diff full/summary.csv part/summary.csv)"
     cmp -s <(cut -d, -f1-15,17- full/seeds.csv) <(cut -d, -f1-15,17- part/seeds.csv) ||
       fail "seeds.csv after resume differs (beyond the seconds column)"
+    # A member's result copied into another's slot is refused, naming it (issue 31,
+    # item 5): seeds.csv listed seed 1 twice.
+    cp -r full forged && cp forged/members/seed_1_N_100.json forged/members/seed_2_N_100.json
+    g ensemble seed --seeds 1-4 --jobs 2 --out forged
+    expect_rc 3
+    expect_err "forged/members/seed_2_N_100.json holds the result of seed 1, N = 100, not of its own slot's seed 2, N = 100"
     # Bad input: a clear error each, nothing overwritten.
     cp full/ensemble.json before.json
     g ensemble seed --seeds 1-4 --out full --set contact.gamma_n=0.5
