@@ -209,6 +209,30 @@ class ResultsFile {
   long long lines_ = 0;
 };
 
+// The folder an interrupted run was started in, when it differs from this one and
+// can be told: its checkpoint lies where it goes by default, beside the CSV as
+// CSV.ckpt. The checkpoint keeps the paths as given (relative to that folder); a
+// resume from elsewhere wrote a new CSV there and left the interrupted one
+// partial (issue 31, item 6).
+std::optional<fs::path> interrupted_run_folder(const std::string& checkpoint, const std::string& csv) {
+  const fs::path rel = fs::path(csv).lexically_normal();
+  if (csv.empty() || rel.is_absolute()) return std::nullopt;
+  std::error_code ec;
+  const fs::path ckpt = fs::absolute(checkpoint, ec).lexically_normal();
+  if (ec || ckpt.filename().string() != rel.filename().string() + ".ckpt") return std::nullopt;
+  fs::path folder = ckpt.parent_path();
+  // Strip CSV's own folders (out/ of out/r.csv) from the end of the checkpoint's.
+  const fs::path csv_folder = rel.parent_path();
+  std::vector<fs::path> parts(csv_folder.begin(), csv_folder.end());
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    if (*it == "." || it->empty()) continue;
+    if (*it == ".." || folder.filename() != *it) return std::nullopt;
+    folder = folder.parent_path();
+  }
+  if (fs::equivalent(folder, fs::current_path(), ec)) return std::nullopt;
+  return folder;
+}
+
 int run_sweep(const RunOptions& o) {
   g_signal.store(0);
   install_signal_handlers();
@@ -232,6 +256,13 @@ int run_sweep(const RunOptions& o) {
       from = read_checkpoint(o.resume);
       settings = from->settings;
       output = from->output;
+      if (const auto folder = interrupted_run_folder(o.resume, output.csv)) {
+        for (std::string* p : {&output.csv, &output.dump, &output.trajectory})
+          if (!p->empty() && fs::path(*p).is_relative()) *p = (*folder / *p).lexically_normal().string();
+        if (!o.quiet && o.out.empty())
+          std::cerr << "granular: resuming in another folder: the rows go on in " << output.csv
+                    << ", where the interrupted run wrote them\n";
+      }
     } else {
       std::vector<std::string> sets = o.sets;
       if (o.threads > 0) sets.push_back("engine.threads=" + std::to_string(o.threads));

@@ -25,6 +25,7 @@ set(GRANULAR_CLI_CASES
   hostile_outputs
   outputs_over_inputs
   stop_and_resume_identical
+  resume_from_another_folder
   sigint_writes_checkpoint
   sigint_during_setup
   messages_name_the_cause

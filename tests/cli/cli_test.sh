@@ -404,6 +404,25 @@ CASES
     cmp full_nu_c.txt out.txt || fail "nu_c differs after resume"
     [[ $(rows_of part.csv) -eq 6 ]] || fail "expected 6 rows, got $(rows_of part.csv)"
     ;;
+  resume_from_another_folder)
+    # The checkpoint keeps the CSV's path as given; resumed from another folder the
+    # rows went to a new CSV there and the interrupted one stayed partial (issue
+    # 31, item 6). They go on where they were, and the run says where.
+    g run seed --set protocol.nu_end=0.8 --out full.csv --dump full_dump.csv --quiet
+    mkdir -p a/out b
+    cd a || exit 1
+    g run seed --set protocol.nu_end=0.8 --out out/rel.csv --dump dump.csv --stop-after-steps 2000 --quiet
+    expect_rc 130
+    cd ../b || exit 1
+    g run --resume ../a/out/rel.csv.ckpt
+    expect_rc 0
+    expect_err "granular: resuming in another folder: the rows go on in $WORK/a/out/rel.csv"
+    cd .. || exit 1
+    [[ -z $(ls b | grep -v -e out.txt -e err.txt) ]] || fail "the resumed run wrote into the folder it was resumed in: $(ls b)"
+    cmp full.csv a/out/rel.csv || fail "the interrupted CSV was not completed as an uninterrupted run's"
+    cmp full_dump.csv a/dump.csv || fail "the dump did not go to the interrupted run's folder"
+    ;;
+
   sigint_writes_checkpoint)
     # A real Ctrl-C: the teaching scene (2000 grains) runs for several seconds.
     timeout -s INT --preserve-status 1 "$BIN" run teaching --out t.csv >out.txt 2>err.txt
