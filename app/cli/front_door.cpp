@@ -124,6 +124,17 @@ std::string output_problem(const std::string& path, bool needs_folder) {
   return "";
 }
 
+std::string scene_output_problem(const std::string& key, const std::string& path, const std::string& option) {
+  if (path.empty()) return "";
+  const fs::path p(path);
+  bool up = false;
+  for (const fs::path& part : p.lexically_normal()) up = up || part == "..";
+  if (!p.is_absolute() && !up) return "";
+  return key + " = '" + path + "': " + (p.is_absolute() ? "an absolute path" : "a path out of this folder") +
+         "; a scene may only write below the folder it is run in. Name the file on the command line (" + option +
+         ") to write there";
+}
+
 std::vector<FileRole> scene_inputs(const std::string& scene, const Settings& settings) {
   std::vector<FileRole> in;
   std::error_code ec;

@@ -73,6 +73,13 @@ std::vector<FileRole> scene_inputs(const std::string& scene, const Settings& set
 // it would be created at. Every subcommand checks its files with it (exit 1).
 std::string same_file_problem(const std::vector<FileRole>& files);
 
+// An output path that came from the scene file, not the command line: "" when it
+// stays below the folder the command runs in, else why not (an absolute path, or a
+// '..' part), naming `key` and the command-line `option` that may name it
+// instead. A scene shared by someone else must not write outside where it is run
+// (issue 31, item 6b).
+std::string scene_output_problem(const std::string& key, const std::string& path, const std::string& option);
+
 // Runs a subcommand's body: granular::Error becomes its message and exit code, any
 // other exception one line and exit code 1, never std::terminate.
 int guarded(const std::function<int()>& body);

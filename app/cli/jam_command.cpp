@@ -79,6 +79,9 @@ int run_jam(const JamArgs& a) {
   }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   const std::string out = a.out.empty() ? settings.name + "_nu_J.csv" : a.out;
+  if (a.out.empty() && settings.name.find('/') != std::string::npos)  // the default is made of the name
+    throw Error(ErrorKind::Scene, "name = '" + settings.name + "' holds a '/': the state at nu_J would go to '" + out +
+                                      "', which a scene may not choose; give the path on the command line, --out CSV");
   std::vector<FileRole> files = scene_inputs(a.scene, settings);
   files.push_back({"--out (the state at nu_J)", out, true});
   if (const std::string why = same_file_problem(files); !why.empty()) {

@@ -273,6 +273,17 @@ int run_sweep(const RunOptions& o) {
     print_error(e.what());
     return e.exit_code();
   }
+  if (!from) {  // a checkpoint's paths were checked when its run began
+    const std::pair<const char*, std::pair<std::string, std::string>> from_scene[] = {
+        {"output.csv", {o.out.empty() ? output.csv : "", "--out CSV"}},
+        {"output.dump", {o.dump.empty() ? output.dump : "", "--dump CSV"}},
+        {"output.trajectory", {o.trajectory.empty() ? output.trajectory : "", "--trajectory DIR"}}};
+    for (const auto& [key, path_option] : from_scene)
+      if (const std::string why = scene_output_problem(key, path_option.first, path_option.second); !why.empty()) {
+        print_error(why + ".");
+        return static_cast<int>(ErrorKind::Scene);
+      }
+  }
   if (!o.out.empty()) output.csv = o.out;
   if (!o.dump.empty()) output.dump = o.dump;
   if (!o.trajectory.empty()) output.trajectory = o.trajectory;

@@ -191,6 +191,9 @@ int Job::run() {
     std::vector<FileRole> files = scene_inputs(args_.scene, settings_);
     files.push_back({"--out's frame list", (out_ / "frames.ffconcat").string(), true});
     if (args_.mp4) files.push_back({"--out's MP4", (out_ / (settings_.name + ".mp4")).string(), true});
+    if (args_.mp4 && settings_.name.find('/') != std::string::npos)
+      throw Error(ErrorKind::Scene, "name = '" + settings_.name + "' holds a '/': the MP4 is named after the scene "
+                                    "and would go outside --out " + args_.out + "; rename the scene");
     if (const std::string why = same_file_problem(files); !why.empty()) {
       print_error(why);
       return kExitUsage;  // as every subcommand says it

@@ -26,6 +26,7 @@ set(GRANULAR_CLI_CASES
   outputs_over_inputs
   stop_and_resume_identical
   resume_from_another_folder
+  scene_outputs_stay_here
   sigint_writes_checkpoint
   sigint_during_setup
   messages_name_the_cause

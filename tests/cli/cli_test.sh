@@ -404,6 +404,31 @@ CASES
     cmp full_nu_c.txt out.txt || fail "nu_c differs after resume"
     [[ $(rows_of part.csv) -eq 6 ]] || fail "expected 6 rows, got $(rows_of part.csv)"
     ;;
+  scene_outputs_stay_here)
+    # A scene shared by someone else wrote wherever its output keys said (issue
+    # 31, item 6b): a scene's own output paths stay below the folder it is run in;
+    # the command line may name any.
+    echo "keep" >victim.txt
+    mkdir -p here && cd here || exit 1
+    printf '[output]\ncsv = "../victim.txt"\n[protocol]\nnu_end = 0.77\n' >up.toml
+    g run up.toml
+    expect_rc 2
+    expect_err "output.csv = '../victim.txt': a path out of this folder" "(--out CSV)"
+    printf '[output]\ndump = "%s/victim.txt"\n[protocol]\nnu_end = 0.77\n' "$WORK" >abs.toml
+    g run abs.toml --out r.csv
+    expect_rc 2
+    expect_err "output.dump = '$WORK/victim.txt': an absolute path"
+    [[ $(cat ../victim.txt) == keep ]] || fail "a scene's output overwrote a file outside its folder"
+    g run up.toml --out ../mine.csv --quiet
+    expect_rc 0
+    [[ -s ../mine.csv ]] || fail "an output named on the command line was not written"
+    printf 'name = "../x"\n' >slash.toml
+    g jam slash.toml
+    expect_rc 2
+    expect_err "name = '../x' holds a '/'" "--out CSV"
+    cd .. || exit 1
+    ;;
+
   resume_from_another_folder)
     # The checkpoint keeps the CSV's path as given; resumed from another folder the
     # rows went to a new CSV there and the interrupted one stayed partial (issue
