@@ -22,13 +22,12 @@ void write_png(const std::string& path, const Image& image) {
   png.format = PNG_FORMAT_RGB;
   // Encoded in memory, then written whole or not at all (atomic_file.hpp): Ctrl-C
   // or a full disk used to leave a truncated picture under its final name.
-  png_alloc_size_t size = 0;
-  std::vector<unsigned char> bytes;
-  bool ok = png_image_write_get_memory_size(png, size, 0, image.rgb.data(), image.width * 3, nullptr) != 0;
-  if (ok) {
-    bytes.resize(size);
-    ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(), image.width * 3, nullptr) != 0;
-  }
+  // One encode into a buffer of the largest size a PNG of it can have
+  // (png_image_write_get_memory_size would compress it twice).
+  std::vector<unsigned char> bytes(PNG_IMAGE_PNG_SIZE_MAX(png));
+  png_alloc_size_t size = bytes.size();
+  const bool ok =
+      png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(), image.width * 3, nullptr) != 0;
   if (!ok) {
     const std::string why = png.message;
     png_image_free(&png);
