@@ -1,5 +1,6 @@
 # libFuzzer targets (the `fuzz` preset: clang, AddressSanitizer and UBSan): the
-# scene file with --set overrides, the configuration CSV, the checkpoint and the extended XYZ frame. Each
+# scene file with --set overrides, the configuration CSV, the checkpoint, the extended XYZ frame,
+# and the LAMMPS writer's user text (a name or command line must never become a command). Each
 # is a ctest test that fuzzes for GRANULAR_FUZZ_SECONDS from its seed corpus
 # (README, Testing: longer runs).
 set(GRANULAR_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz test runs")
@@ -8,7 +9,8 @@ set(seeds_scene ${corpus}/scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SO
 set(seeds_configuration ${corpus}/configuration ${PROJECT_SOURCE_DIR}/tests/data)
 set(seeds_checkpoint ${corpus}/checkpoint)
 set(seeds_extxyz ${corpus}/extxyz)
-foreach(target scene configuration checkpoint extxyz)
+set(seeds_lammps_export ${corpus}/lammps_export)
+foreach(target scene configuration checkpoint extxyz lammps_export)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE granular_engine)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
