@@ -291,6 +291,10 @@ int run_moduli(const ModuliArgs& a) {
   } else if (out.empty()) {
     out = std::filesystem::path(a.configuration).stem().string() + "_moduli.csv";
   }
+  std::vector<FileRole> files = scene_inputs(a.scene, settings);
+  files.push_back({"--configuration (the frame)", a.configuration, false});
+  files.push_back({"--out (the moduli CSV)", out, true});
+  if (const std::string why = same_file_problem(files); !why.empty()) return usage(why);
   if (const std::string why = output_problem(out, true); !why.empty())
     throw Error(ErrorKind::Output, "cannot write the moduli to '" + out + "': " + why + ". Choose another path with --out CSV.");
   if (!a.spectrum_dir.empty()) {

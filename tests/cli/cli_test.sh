@@ -362,6 +362,7 @@ run s.toml --out o.csv --checkpoint o.csv|one would overwrite the other
 jam s.toml --out s.toml|--out (the state at nu_J) 's.toml'
 jam c.toml --out init.csv|would destroy the initial configuration
 bench s.toml --steps 10 --csv s.toml|--csv (the bench CSV) 's.toml'
+moduli s.toml --out s.toml|--out (the moduli CSV) 's.toml'
 CASES
     mkdir exp && cp s.toml exp/in.granular
     g export-lammps exp/in.granular exp
