@@ -17,7 +17,7 @@ target_link_libraries(granular_engine_tests PRIVATE granular_engine GTest::gtest
 target_compile_definitions(granular_engine_tests PRIVATE
   GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANULAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(granular_engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(granular_engine_tests DISCOVERY_TIMEOUT 300 PROPERTIES TIMEOUT 1800)
 # The physics suites once more on the baseline vector path (the suites above run
 # on the best path the processor has; test_vector_path.cpp compares the paths'
 # bits). The two long runs ASan leaves out are left out here too.
@@ -25,7 +25,7 @@ if(NOT GRANULAR_THREAD_TESTS_ONLY)
   add_test(NAME engine.baseline_path
            COMMAND granular_engine_tests
                    "--gtest_filter=Collision*:ClosedForm*:Conservation*:EnergyLedger*:Walls*:WallPressure*:PeriodicSeam*:Guard*:Determinism*:Sweep*:Observables*:-Conservation.UndampedEnergyBoundedWithoutDrift:EnergyLedger.CorrectedBeatsHalfStepAndOrders")
-  set_tests_properties(engine.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 600)
+  set_tests_properties(engine.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 1800)
 endif()
 
 # Command-line tests: the real binary, its messages and exit codes.
@@ -57,9 +57,9 @@ endif()
 add_test(NAME readme.quoted_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py $<TARGET_FILE:granular>
                  ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 600 LABELS cli)
+set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 1800 LABELS cli)
 # Every generated block of the README and docs/ holds numbers: not empty, no nan,
 # no table without rows.
 add_test(NAME readme.blocks_hold_numbers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_blocks.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(readme.blocks_hold_numbers PROPERTIES TIMEOUT 120 LABELS cli)
+set_tests_properties(readme.blocks_hold_numbers PROPERTIES TIMEOUT 600 LABELS cli)

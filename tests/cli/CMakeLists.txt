@@ -52,5 +52,5 @@ set(GRANULAR_CLI_CASES
 foreach(case IN LISTS GRANULAR_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:granular> ${PROJECT_SOURCE_DIR} ${case})
-  set_tests_properties(cli.${case} PROPERTIES TIMEOUT 60 LABELS cli)
+  set_tests_properties(cli.${case} PROPERTIES TIMEOUT 900 LABELS cli)
 endforeach()

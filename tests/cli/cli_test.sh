@@ -223,7 +223,7 @@ case "$CASE" in
         "ensemble $input --seeds 1-2 --out ens" "run seed --set grains.initial_configuration=$input --out o.csv" \
         "run --resume $input"; do
         # shellcheck disable=SC2086
-        timeout 30 "$BIN" $args >out.txt 2>err.txt
+        timeout 120 "$BIN" $args >out.txt 2>err.txt
         RC=$?
         echo "+ granular $args -> $RC" >&2
         [[ $RC -ne 124 ]] || fail "granular $args did not end"

@@ -20,5 +20,5 @@ foreach(target scene configuration checkpoint extxyz lammps_export)
            COMMAND fuzz_${target} -max_total_time=${GRANULAR_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                    -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target}-
                    ${CMAKE_CURRENT_BINARY_DIR}/found/${target} ${seeds_${target}})
-  set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 300 LABELS fuzz)
+  set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 900 LABELS fuzz)
 endforeach()

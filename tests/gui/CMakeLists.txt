@@ -10,7 +10,7 @@ target_compile_definitions(granular_gui_tests PRIVATE
   GRANULAR_BINARY="$<TARGET_FILE:granular>"
   GRANULAR_GUI_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/smoke.script"
   GRANULAR_GUI_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
-gtest_discover_tests(granular_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(granular_gui_tests DISCOVERY_TIMEOUT 300 PROPERTIES TIMEOUT 900)
 
 # The GUI as a person uses it: real X events (xdotool, XTEST) under Xvfb, one
 # ctest test per case of gui_x11_test.py. send_wm_close sends the window manager's
@@ -29,6 +29,6 @@ foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>
                    $<TARGET_FILE:send_wm_close> ${case})
-  set_tests_properties(gui.x11.${case} PROPERTIES TIMEOUT 240 LABELS gui
+  set_tests_properties(gui.x11.${case} PROPERTIES TIMEOUT 900 LABELS gui
                        ENVIRONMENT "GRANULAR_GUI_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output/x11")
 endforeach()

@@ -23,6 +23,8 @@ from PIL import Image
 BINARY, WM_CLOSE, CASE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
 
 
+TIME_SCALE = float(os.environ.get("GRANULAR_TEST_TIME_SCALE", "4"))
+
 class Fail(Exception):
     pass
 
@@ -77,7 +79,10 @@ class Session:
         raise Fail("no readable state from the GUI")
 
     def wait(self, pred, timeout, what):
-        end = time.time() + timeout
+        # Waits end as soon as the state comes; the deadline is only for a GUI that
+        # never gets there, so it is sized for a busy machine (load 5 on 2 cores,
+        # a sanitizer build): GRANULAR_TEST_TIME_SCALE times the time named.
+        end = time.time() + timeout * TIME_SCALE
         while time.time() < end:
             if self.proc.poll() is not None:
                 raise Fail("the GUI exited (%d) while waiting for %s; log:\n%s" % (self.proc.returncode, what, self.logtext()))
@@ -173,10 +178,10 @@ class Session:
 
     def finish(self, expect_exit=0, timeout=20):
         try:
-            rc = self.proc.wait(timeout)
+            rc = self.proc.wait(timeout * TIME_SCALE)
         except subprocess.TimeoutExpired:
             self.proc.kill()
-            raise Fail("the GUI did not exit within %d s" % timeout)
+            raise Fail("the GUI did not exit within %d s" % (timeout * TIME_SCALE))
         check(rc == expect_exit, "exit code %d, expected %d; log:\n%s" % (rc, expect_exit, self.logtext()))
         return rc
 

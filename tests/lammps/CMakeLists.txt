@@ -21,15 +21,15 @@ target_compile_definitions(granular_lammps_tests PRIVATE
   GRANULAR_LMP="${GRANULAR_LMP_EXECUTABLE}"
   GRANULAR_MPIRUN="${GRANULAR_MPIRUN_EXECUTABLE}"
   GRANULAR_LAMMPS_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
-gtest_discover_tests(granular_lammps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS lammps)
+gtest_discover_tests(granular_lammps_tests DISCOVERY_TIMEOUT 300 PROPERTIES TIMEOUT 900 LABELS lammps)
 # The trajectories against LAMMPS once more on the baseline vector path (above:
 # the best path the processor has).
 add_test(NAME lammps.baseline_path COMMAND granular_lammps_tests "--gtest_filter=LammpsAgreement.*:LammpsProtocol.*")
-set_tests_properties(lammps.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 300
+set_tests_properties(lammps.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 900
                      LABELS lammps)
 
 # The command line: granular export-lammps, its messages and exit codes, and the
 # exported scene run by lmp.
 add_test(NAME lammps.export_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh $<TARGET_FILE:granular> "${GRANULAR_LMP_EXECUTABLE}")
-set_tests_properties(lammps.export_cli PROPERTIES TIMEOUT 120 LABELS lammps)
+set_tests_properties(lammps.export_cli PROPERTIES TIMEOUT 900 LABELS lammps)

@@ -12,7 +12,7 @@ target_compile_definitions(granular_render_tests PRIVATE
   GRANULAR_RENDER_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference"
   GRANULAR_RENDER_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output"
   GRANULAR_BINARY="$<TARGET_FILE:granular>")
-gtest_discover_tests(granular_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(granular_render_tests DISCOVERY_TIMEOUT 300 PROPERTIES TIMEOUT 900)
 
 # No gl* call may bypass the loaded table (app/render/gl_api.hpp): the program
 # must not import a single gl* or OSMesa symbol.

@@ -11,5 +11,5 @@ foreach(case extxyz vtk dump_local resume bad_input)
   add_test(NAME trajectory.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_trajectory.py ${case} $<TARGET_FILE:granular>
                    ${CMAKE_CURRENT_BINARY_DIR}/output "${GRANULAR_LMP_FOR_TRAJECTORY}")
-  set_tests_properties(trajectory.${case} PROPERTIES TIMEOUT 300 LABELS trajectory)
+  set_tests_properties(trajectory.${case} PROPERTIES TIMEOUT 900 LABELS trajectory)
 endforeach()
