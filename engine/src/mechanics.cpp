@@ -27,7 +27,7 @@ Mechanics from_contacts(const State& s, const Box& box, const std::vector<Contac
   if (available <= 0) return m;
   const bool whole = o.spectrum && static_cast<int>(h.grains.size()) <= kFullSpectrumGrains;
   if (whole) {
-    m.modes = full_spectrum(s, box, h, o.mode_vectors);
+    m.modes = full_spectrum(s, box, h, o.mode_vectors, o.participation);
     m.dos = density_of_states(m.modes);
     m.omega_star = omega_star(m.dos);
   } else if (o.modes > 0) {

@@ -13,6 +13,8 @@
 #include "stiffness_solver.hpp"
 #if GRANULAR_HAVE_LAPACKE
 #include <lapacke.h>
+// OpenBLAS's, when it is the BLAS linked; weak, so another BLAS links too.
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 #endif
 
 namespace granular {
@@ -133,7 +135,7 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
   const int n = h.dofs();
   // Lanczos needs nev < ncv <= n; small problems go to the dense solver.
   if (n <= 400 || nev + 2 >= n) {
-    Spectrum all = full_spectrum(s, box, h, vectors);
+    Spectrum all = full_spectrum(s, box, h, vectors, true);
     all.full = false;
     all.eigenvalues.resize(static_cast<std::size_t>(count));
     all.participation.resize(static_cast<std::size_t>(count));
@@ -170,7 +172,7 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
   return sp;
 }
 
-Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors) {
+Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors, bool participation) {
   const auto t0 = std::chrono::steady_clock::now();
   if (static_cast<int>(h.grains.size()) > kFullSpectrumGrains)
     throw Error(ErrorKind::Scene,
@@ -182,8 +184,7 @@ Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool ve
   sp.full = true;
   sp.method = "dense symmetric eigensolver (Eigen)";
   if (h.dofs() == 0) return sp;
-  // The translations are told apart by their vectors, so a periodic box needs them.
-  const bool need_vectors = vectors || box.periodic_y;
+  const bool need_vectors = vectors || participation;
   Eigen::MatrixXd d = Eigen::MatrixXd(dynamical_matrix(s, h));
   Eigen::VectorXd values(d.rows());
 #if GRANULAR_HAVE_LAPACKE
@@ -202,10 +203,36 @@ Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool ve
   if (need_vectors) {
     keep_modes(s, box, h, values, modes, -1, vectors, sp);
   } else {
-    for (Eigen::Index k = 0; k < values.size(); ++k) sp.eigenvalues.push_back(values[k]), sp.participation.push_back(NAN);
+    // Eigenvalues only (dsyevd 'N': 4.9 s against 10.5 s with vectors at
+    // 3900 rows here): the translations are then the two eigenvalues nearest 0. They
+    // are 0 to rounding (~1e-13 of the largest); a non-trivial mode of a state
+    // the moduli call regular is not (a floppy one would tie with them, and the
+    // moduli call that state singular). Where the vectors would remove the same
+    // two: tests/engine/test_spectrum.cpp.
+    std::vector<char> drop(static_cast<std::size_t>(values.size()), 0);
+    for (int t = 0; box.periodic_y && t < 2 && t < values.size(); ++t) {
+      Eigen::Index best = -1;
+      for (Eigen::Index k = 0; k < values.size(); ++k)
+        if (!drop[static_cast<std::size_t>(k)] && (best < 0 || std::fabs(values[k]) < std::fabs(values[best]))) best = k;
+      drop[static_cast<std::size_t>(best)] = 1;
+      ++sp.trivial_removed;
+    }
+    for (Eigen::Index k = 0; k < values.size(); ++k)
+      if (!drop[static_cast<std::size_t>(k)]) sp.eigenvalues.push_back(values[k]), sp.participation.push_back(NAN);
   }
   sp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sp;
+}
+
+bool set_dense_solver_threads(int threads) {
+#if GRANULAR_HAVE_LAPACKE
+  if (openblas_set_num_threads == nullptr) return false;
+  openblas_set_num_threads(std::max(1, threads));
+  return true;
+#else
+  (void)threads;
+  return false;
+#endif
 }
 
 DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade) {

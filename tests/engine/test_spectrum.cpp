@@ -3,6 +3,7 @@
 //   closed form, D(q) = sum over the six neighbours of (1 - cos q.d) K_d / m;
 // - the sparse shift-invert path against the dense one on polydisperse packings
 //   (periodic and walled);
+// - the eigenvalues-only path (no vectors) against the vector path;
 // - participation: extended phonons against a mode localised on a light grain;
 // - D(omega) normalised, omega* found on a packing above jamming, negative modes
 //   counted, too many modes refused by name.
@@ -91,6 +92,39 @@ TEST(Spectrum, ShiftInvertEqualsDense) {
     }
     EXPECT_EQ(lanczos.negative_modes, dense.negative_modes);
     EXPECT_GT(lanczos.eigenvalues[0], 0.0);
+  }
+}
+
+// Eigenvalues only (no vectors, no participation: dsyevd 'N') removes the two
+// eigenvalues nearest 0 where the vector path removes the two modes most like
+// a translation: the same spectrum, periodic (packings and the crystal,
+// stable and over-compressed) and walled (nothing removed).
+TEST(Spectrum, EigenvaluesOnlyEqualTheVectorPath) {
+  std::vector<World> worlds = {test::above_jamming("periodic", 150, 1e-3, 1e-9),
+                               test::above_jamming("periodic", 150, 0.03, 1e-9),
+                               test::above_jamming("seed", 150, 0.01, 1e-9), test::triangular_crystal(8, 8, 0.95),
+                               test::triangular_crystal(8, 8, 0.7)};
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    SCOPED_TRACE(i);
+    const World& w = worlds[i];
+    const Hessian h = hessian_of(w);
+    const Spectrum with = full_spectrum(w.state(), w.box(), h, true, true);
+    const Spectrum values = full_spectrum(w.state(), w.box(), h, false, false);
+    ASSERT_EQ(values.eigenvalues.size(), with.eigenvalues.size());
+    EXPECT_EQ(values.trivial_removed, with.trivial_removed);
+    EXPECT_EQ(values.trivial_removed, w.box().periodic_y ? 2 : 0);
+    EXPECT_EQ(values.negative_modes, with.negative_modes);
+    EXPECT_EQ(values.displacements.size(), 0);
+    const double scale = std::max(1.0, with.eigenvalues.back());
+    for (std::size_t k = 0; k < with.eigenvalues.size(); ++k) {
+      EXPECT_NEAR(values.eigenvalues[k], with.eigenvalues[k], 1e-10 * scale) << k;
+      EXPECT_TRUE(std::isnan(values.participation[k]));
+    }
+    // Participation without the vectors kept: as with them.
+    const Spectrum ratios = full_spectrum(w.state(), w.box(), h, false, true);
+    EXPECT_EQ(ratios.displacements.size(), 0);
+    for (std::size_t k = 0; k < with.participation.size(); ++k)
+      EXPECT_NEAR(ratios.participation[k], with.participation[k], 1e-12) << k;
   }
 }
 

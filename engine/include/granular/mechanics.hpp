@@ -24,6 +24,10 @@ struct MechanicsOptions {
   int modes = 1;          // lowest non-trivial modes to find (0: none, so no lowest_eigenvalue)
   bool spectrum = false;  // the whole spectrum (backbones up to kFullSpectrumGrains), for D(omega) and omega*
   bool mode_vectors = true;
+  // With `spectrum`: each mode's participation ratio, which needs the
+  // eigenvectors; false with mode_vectors false: eigenvalues only (for D(omega)
+  // and omega*), in about half the time.
+  bool participation = true;
   ModuliSolver solver = ModuliSolver::Auto;
   // The force balance the state is relaxed on to first (relative, as
   // protocol.force_tolerance, with its floor of 1e-6); 0: measured as it is.

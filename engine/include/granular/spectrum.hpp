@@ -8,7 +8,8 @@
 // once (the moduli's solver); the whole spectrum from a dense symmetric
 // eigensolver (Eigen), for backbones up to kFullSpectrumGrains. In a periodic box
 // the two translations are zero modes: they are found with the others and
-// removed (the two modes with the most weight on uniform translation), so mode 0
+// removed (the two modes with the most weight on uniform translation; without
+// eigenvectors the two eigenvalues nearest 0), so mode 0
 // is the lowest non-trivial one. A negative omega^2 is an unstable direction,
 // kept and counted (the factorisation's inertia), its omega written as
 // -sqrt(-omega^2). The participation ratio (sum |e_i|^2)^2 / (N' sum |e_i|^4)
@@ -44,7 +45,20 @@ struct Spectrum {
 // backbone's non-trivial degrees of freedom (naming both).
 Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int count, bool vectors = true);
 // Every mode; throws Error(Scene) above kFullSpectrumGrains backbone grains.
-Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors = true);
+// The participation ratios need the eigenvectors; with neither vectors nor
+// participation only the eigenvalues are computed (participation NaN), in about
+// half the time, and in a periodic box the two translations removed are the two
+// eigenvalues nearest 0.
+Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors = true,
+                       bool participation = true);
+
+// Runs the dense eigensolver's BLAS on `threads` threads where that BLAS is
+// OpenBLAS (the one Debian links here); false with another BLAS, which is left
+// as it is. Process-wide: for a caller that already runs one solve per core (an
+// ensemble's members), where OpenBLAS's own threads only contend: on 2 busy
+// cores one 2000-row solve took 3.6 s with its default threads and 0.73 s
+// with one.
+bool set_dense_solver_threads(int threads);
 
 // D(omega) on log-spaced bins: the fraction of modes per unit omega, so that
 // sum D d(omega) = 1 over the stable modes.
@@ -54,6 +68,7 @@ struct DensityOfStates {
   std::vector<long long> count;
 };
 DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade = 8);
+
 
 // The crossover frequency omega*, below which D(omega) falls off the plateau: the
 // lowest omega at which D reaches half its plateau, the plateau being the median
