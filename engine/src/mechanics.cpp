@@ -25,19 +25,25 @@ Mechanics from_contacts(const State& s, const Box& box, const std::vector<Contac
   m.note = m.moduli.note;
   const int available = h.dofs() - (box.periodic_y ? 2 : 0);
   if (available <= 0) return m;
-  const bool whole = o.spectrum && static_cast<int>(h.grains.size()) <= kFullSpectrumGrains;
+  const bool counted = o.spectrum && o.count_modes;
+  const bool whole = o.spectrum && !counted && static_cast<int>(h.grains.size()) <= kFullSpectrumGrains;
   if (whole) {
     m.modes = full_spectrum(s, box, h, o.mode_vectors, o.participation);
     m.dos = density_of_states(m.modes);
+    m.dos_method = m.modes.method;
     m.omega_star = omega_star(m.dos);
   } else if (o.modes > 0) {
     m.modes = lowest_modes(s, box, h, o.modes, o.mode_vectors);
+  }
+  if (counted) {
+    m.dos = density_of_states_by_counting(s, box, h, 8, &m.dos_method);
+    m.omega_star = omega_star(m.dos);
   }
   if (!m.modes.eigenvalues.empty()) {
     m.lowest_eigenvalue = m.modes.eigenvalues.front();
     m.negative_modes = m.modes.negative_modes;
   }
-  if (o.spectrum && !whole)
+  if (o.spectrum && !whole && !counted)
     m.note += std::string(m.note.empty() ? "" : "; ") + "the whole spectrum is computed for backbones up to " +
               std::to_string(kFullSpectrumGrains) + " grains: omega* left out";
   return m;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 #include <Spectra/SymEigsShiftSolver.h>
 #include <algorithm>
 #include <chrono>
@@ -259,6 +260,76 @@ DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade) {
   for (int b = 0; b < bins; ++b)
     d.density.push_back(static_cast<double>(d.count[static_cast<std::size_t>(b)]) /
                         (static_cast<double>(w.size()) * (d.upper[static_cast<std::size_t>(b)] - d.lower[static_cast<std::size_t>(b)])));
+  return d;
+}
+
+DensityOfStates density_of_states_by_counting(const State& s, const Box& box, const Hessian& h, int bins_per_decade,
+                                              std::string* method) {
+  DensityOfStates d;
+  const int n = h.dofs();
+  if (n == 0 || bins_per_decade < 1) return d;
+  const auto dense = [&](const char* why) {
+    if (method) *method = std::string("dense eigenvalues (") + why + ")";
+    if (static_cast<int>(h.grains.size()) > kFullSpectrumGrains) return DensityOfStates{};
+    return density_of_states(full_spectrum(s, box, h, false, false), bins_per_decade);
+  };
+  const Eigen::SparseMatrix<double> dm = dynamical_matrix(s, h);
+  Eigen::SparseMatrix<double> identity(n, n);
+  identity.setIdentity();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  ldlt.analyzePattern(dm);  // D - sigma I has D's pattern: D's diagonal is full
+  bool failed = false;
+  int factorisations = 0;
+  const auto below = [&](double omega) -> long long {
+    ++factorisations;
+    ldlt.factorize(dm - omega * omega * identity);
+    if (ldlt.info() != Eigen::Success) {
+      failed = true;
+      return 0;
+    }
+    const Eigen::VectorXd p = ldlt.vectorD();
+    return static_cast<long long>((p.array() < 0.0).count());
+  };
+  const double step = 1.0 / bins_per_decade;
+  const auto edge = [&](int k) { return std::pow(10.0, k * step); };
+  // The top: every eigenvalue lies under D's largest absolute row sum (Gershgorin).
+  double gershgorin = 0.0;
+  for (int c = 0; c < n; ++c) {
+    double row = 0.0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(dm, c); it; ++it) row += std::fabs(it.value());
+    gershgorin = std::max(gershgorin, row);
+  }
+  const int k_floor = static_cast<int>(std::floor(-5.0 / step));  // omega = 1e-5
+  const int k_top = static_cast<int>(std::ceil(0.5 * std::log10(std::max(gershgorin, 1e-300)) / step)) + 1;
+  const long long soft = below(edge(k_floor));  // negative and trivial modes
+  if (failed) return dense("a zero pivot");
+  if (soft >= n || k_top <= k_floor) {
+    if (method) *method = "inertia counts (no mode above omega = 1e-5)";
+    return d;
+  }
+  // The lowest edge with a mode below it.
+  int lo = k_floor, hi = k_top;  // below(edge(lo)) == soft < below(edge(hi)) == n
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    (below(edge(mid)) > soft ? hi : lo) = mid;
+    if (failed) return dense("a zero pivot");
+  }
+  // The bins from [lo, hi) up, until all are counted.
+  long long last = soft, total = n - soft;
+  for (int k = lo; last < n; ++k) {
+    if (k >= k_top + 2) return dense("the counts did not reach every mode");
+    const long long now = below(edge(k + 1));
+    if (failed) return dense("a zero pivot");
+    if (now < last) return dense("the counts fell: precision lost");
+    d.lower.push_back(edge(k));
+    d.upper.push_back(edge(k + 1));
+    d.centre.push_back(std::sqrt(d.lower.back() * d.upper.back()));
+    d.count.push_back(now - last);
+    last = now;
+  }
+  for (std::size_t b = 0; b < d.count.size(); ++b)
+    d.density.push_back(static_cast<double>(d.count[b]) / (static_cast<double>(total) * (d.upper[b] - d.lower[b])));
+  if (method) *method = fmt::format("inertia counts ({} sparse LDL^T factorisations)", factorisations);
   return d;
 }
 

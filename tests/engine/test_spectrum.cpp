@@ -3,7 +3,8 @@
 //   closed form, D(q) = sum over the six neighbours of (1 - cos q.d) K_d / m;
 // - the sparse shift-invert path against the dense one on polydisperse packings
 //   (periodic and walled);
-// - the eigenvalues-only path (no vectors) against the vector path;
+// - the eigenvalues-only path (no vectors) against the vector path, and D(omega)
+//   by inertia counts against the eigenvalues' histogram;
 // - participation: extended phonons against a mode localised on a light grain;
 // - D(omega) normalised, omega* found on a packing above jamming, negative modes
 //   counted, too many modes refused by name.
@@ -125,6 +126,32 @@ TEST(Spectrum, EigenvaluesOnlyEqualTheVectorPath) {
     EXPECT_EQ(ratios.displacements.size(), 0);
     for (std::size_t k = 0; k < with.participation.size(); ++k)
       EXPECT_NEAR(ratios.participation[k], with.participation[k], 1e-12) << k;
+  }
+}
+
+// D(omega) by inertia counts (one sparse LDL^T per bin edge) has the bins the
+// eigenvalues give, periodic and walled, and from it the same omega*.
+TEST(Spectrum, InertiaCountsAreTheEigenvaluesHistogram) {
+  std::vector<World> worlds = {test::above_jamming("periodic", 300, 1e-3, 1e-9),
+                               test::above_jamming("periodic", 300, 0.03, 1e-9),
+                               test::above_jamming("seed", 200, 0.01, 1e-9), test::triangular_crystal(10, 10, 0.95)};
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    SCOPED_TRACE(i);
+    const World& w = worlds[i];
+    const Hessian h = hessian_of(w);
+    const DensityOfStates dense = density_of_states(full_spectrum(w.state(), w.box(), h, false, false), 8);
+    std::string method;
+    const DensityOfStates counted = density_of_states_by_counting(w.state(), w.box(), h, 8, &method);
+    EXPECT_EQ(method.rfind("inertia counts", 0), 0u) << method;
+    EXPECT_EQ(counted.count, dense.count);
+    ASSERT_EQ(counted.lower.size(), dense.lower.size());
+    for (std::size_t b = 0; b < dense.lower.size(); ++b) {
+      EXPECT_NEAR(counted.lower[b], dense.lower[b], 1e-12 * dense.lower[b]);
+      EXPECT_NEAR(counted.density[b], dense.density[b], 1e-9 * dense.density[b] + 1e-15);
+    }
+    const double a = omega_star(dense), b = omega_star(counted);
+    if (std::isnan(a)) EXPECT_TRUE(std::isnan(b));
+    else EXPECT_NEAR(a, b, 1e-9 * a);
   }
 }
 

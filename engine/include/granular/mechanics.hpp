@@ -28,6 +28,11 @@ struct MechanicsOptions {
   // eigenvectors; false with mode_vectors false: eigenvalues only (for D(omega)
   // and omega*), in about half the time.
   bool participation = true;
+  // With `spectrum`: D(omega) and omega* from inertia counts
+  // (density_of_states_by_counting) instead of the eigenvalues, for any
+  // backbone; the modes are then the lowest `modes` only. The ensemble's choice:
+  // at 2000 grains 0.3 s against 18 s.
+  bool count_modes = false;
   ModuliSolver solver = ModuliSolver::Auto;
   // The force balance the state is relaxed on to first (relative, as
   // protocol.force_tolerance, with its floor of 1e-6); 0: measured as it is.
@@ -41,6 +46,7 @@ struct Mechanics {
   double lowest_eigenvalue = NAN;  // omega^2 of the lowest non-trivial mode
   long long negative_modes = 0;
   DensityOfStates dos;          // with `spectrum`
+  std::string dos_method;       // how D(omega) was made: the eigenvalues or inertia counts
   double omega_star = NAN;      // with `spectrum`
   long long polish_steps = 0;   // FIRE steps of the polish (0: it was at rest_tolerance already)
   double force_balance = NAN;   // max |net force| / <f> on the backbone of the state measured

@@ -69,6 +69,19 @@ struct DensityOfStates {
 };
 DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade = 8);
 
+// The same D(omega) without a single eigenvalue, for any backbone: the modes
+// below a bin edge omega_e are the negative pivots of LDL^T(D - omega_e^2 I)
+// (Sylvester's law of inertia; one sparse factorisation per edge, the ordering
+// analysed once), less those below omega = 1e-5 (the negative and the trivial
+// modes: a mode that soft is not in D). The lowest edge is found by bisection,
+// the rest walked up until every mode is counted. Counts as density_of_states
+// bins the eigenvalues (a mode within rounding of an edge could fall either
+// side); at 2000 grains 0.3 s against 18 s for the dense eigenvalues on this
+// 2-core machine. `method` says which ran: a factorisation that fails (a zero
+// pivot) or counts that fall along the edges (lost precision) hand over to the
+// dense eigenvalues, up to kFullSpectrumGrains (an empty D above).
+DensityOfStates density_of_states_by_counting(const State& s, const Box& box, const Hessian& h,
+                                              int bins_per_decade = 8, std::string* method = nullptr);
 
 // The crossover frequency omega*, below which D(omega) falls off the plateau: the
 // lowest omega at which D reaches half its plateau, the plateau being the median
