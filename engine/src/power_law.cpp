@@ -56,21 +56,42 @@ PowerFit fit_members(const std::vector<PowerSeries>& members, const std::vector<
   return fit_power_law(x, y);
 }
 
+PowerSeries means_of(const std::vector<PowerSeries>& members, const std::vector<std::size_t>& pick) {
+  PowerSeries m;
+  if (members.empty()) return m;
+  m.x = members.front().x;
+  for (std::size_t i = 0; i < m.x.size(); ++i) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k : pick)
+      if (i < members[k].y.size() && std::isfinite(members[k].y[i])) sum += members[k].y[i], ++n;
+    m.y.push_back(n > 0 ? sum / n : NAN);
+  }
+  return m;
+}
+
+PowerFit fit_of_means(const std::vector<PowerSeries>& members, const std::vector<std::size_t>& pick) {
+  const PowerSeries m = means_of(members, pick);
+  return fit_power_law(m.x, m.y);
+}
+
 }  // namespace
 
-PooledFit fit_pooled(const std::vector<PowerSeries>& members, int resamples, std::uint64_t rng_seed) {
+// The fit of every member, and its spread over resamples of the members.
+PooledFit fit_bootstrapped(std::size_t members, const std::function<PowerFit(const std::vector<std::size_t>&)>& fit,
+                           int resamples, std::uint64_t rng_seed) {
   PooledFit p;
-  std::vector<std::size_t> all(members.size());
+  std::vector<std::size_t> all(members);
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
-  p.fit = fit_members(members, all);
-  if (!p.fit.ok || members.size() < 2) return p;
+  p.fit = fit(all);
+  if (!p.fit.ok || members < 2) return p;
   std::mt19937_64 rng(rng_seed);
-  std::uniform_int_distribution<std::size_t> draw(0, members.size() - 1);
+  std::uniform_int_distribution<std::size_t> draw(0, members - 1);
   std::vector<double> e;
-  std::vector<std::size_t> pick(members.size());
+  std::vector<std::size_t> pick(members);
   for (int r = 0; r < resamples; ++r) {
     for (std::size_t& k : pick) k = draw(rng);
-    const PowerFit f = fit_members(members, pick);
+    const PowerFit f = fit(pick);
     if (f.ok) e.push_back(f.exponent);
   }
   p.resamples = static_cast<int>(e.size());
@@ -83,6 +104,24 @@ PooledFit fit_pooled(const std::vector<PowerSeries>& members, int resamples, std
     p.exponent_err = std::sqrt(ss / static_cast<double>(e.size() - 1));
   }
   return p;
+}
+
+PooledFit fit_pooled(const std::vector<PowerSeries>& members, int resamples, std::uint64_t rng_seed) {
+  return fit_bootstrapped(
+      members.size(), [&](const std::vector<std::size_t>& pick) { return fit_members(members, pick); }, resamples,
+      rng_seed);
+}
+
+PooledFit fit_means(const std::vector<PowerSeries>& members, int resamples, std::uint64_t rng_seed) {
+  return fit_bootstrapped(
+      members.size(), [&](const std::vector<std::size_t>& pick) { return fit_of_means(members, pick); }, resamples,
+      rng_seed);
+}
+
+PowerSeries member_means(const std::vector<PowerSeries>& members) {
+  std::vector<std::size_t> all(members.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  return means_of(members, all);
 }
 
 }  // namespace granular

@@ -1,6 +1,7 @@
 // Ensembles (ensemble.hpp, power_law.hpp): the fits recover known exponents from
 // synthetic data, exact and noisy; a member of a small scene is measured from
-// its own nu_J, its pressure rising as the harmonic law says, and stops when told.
+// its own nu_J, its pressure rising as the harmonic law says, and stops when told;
+// the fit of the members' means keeps values below zero.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,6 +76,29 @@ TEST(PowerLaw, ANoisyEnsembleGivesTheExponentsWithinTheirBootstrapErrors) {
     // The same generator seed, the same error: a report made twice agrees.
     EXPECT_EQ(fit_pooled(members, 400, 3).exponent_err, p.exponent_err);
   }
+}
+
+// A member below zero at some x (a negative shear modulus) keeps its place in
+// the mean: the fit of the means recovers the law the means follow.
+TEST(PowerLaw, TheFitOfTheMeansKeepsValuesBelowZero) {
+  const std::vector<double> x = log_spaced(1e-4, 3e-2, 6);
+  std::vector<PowerSeries> members(3);
+  for (std::size_t m = 0; m < 3; ++m) {
+    members[m].x = x;
+    for (double v : x) members[m].y.push_back(std::sqrt(v) * (m == 0 ? -1.0 : m == 1 ? 2.0 : 2.0));
+  }
+  members[2].y[3] = NAN;  // no value: the mean there is of the other two
+  const PowerSeries means = member_means(members);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_NEAR(means.y[i], (i == 3 ? 0.5 : 1.0) * std::sqrt(x[i]), 1e-15) << i;
+  const PooledFit f = fit_means(members, 200, 4);
+  ASSERT_TRUE(f.fit.ok) << f.fit.reason;
+  EXPECT_EQ(f.fit.points, 6);
+  const PowerFit direct = fit_power_law(means.x, means.y);
+  EXPECT_EQ(f.fit.exponent, direct.exponent);
+  EXPECT_GT(f.resamples, 0);
+  // A pooled fit of the logarithms would have dropped the negative member.
+  EXPECT_EQ(fit_pooled(members, 10, 4).fit.left_out, 6 + 1);
 }
 
 TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,19 @@ struct PooledFit {
 // The pooled fit and its bootstrap error over `resamples` resamples of the
 // members, drawn with the generator seeded by `rng_seed`.
 PooledFit fit_pooled(const std::vector<PowerSeries>& members, int resamples = 1000, std::uint64_t rng_seed = 1);
+
+// The fit of the members' means: at each x of the first member's series (the
+// members share it), the mean of the members' finite y there; a mean <= 0 is
+// left out (PowerFit::left_out). For a quantity a single member may have <= 0
+// (a shear modulus near nu_J), which a pooled fit would drop and so bias. The
+// error as fit_pooled's: the members resampled with replacement.
+PooledFit fit_means(const std::vector<PowerSeries>& members, int resamples = 1000, std::uint64_t rng_seed = 1);
+// The means fit_means fits (NaN at an x where no member has a finite y).
+PowerSeries member_means(const std::vector<PowerSeries>& members);
+
+// Any fit of `members` members, given the members it is made of (with
+// repeats), and its bootstrap error as fit_pooled's.
+PooledFit fit_bootstrapped(std::size_t members, const std::function<PowerFit(const std::vector<std::size_t>&)>& fit,
+                           int resamples = 1000, std::uint64_t rng_seed = 1);
 
 }  // namespace granular
