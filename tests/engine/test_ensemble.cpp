@@ -1,7 +1,8 @@
 // Ensembles (ensemble.hpp, power_law.hpp): the fits recover known exponents from
 // synthetic data, exact and noisy; a member of a small scene is measured from
-// its own nu_J, its pressure rising as the harmonic law says, and stops when told;
-// the fit of the members' means keeps values below zero.
+// its own nu_J, its pressure rising as the harmonic law says, its states' mechanics
+// are measure_mechanics of those states, the summary's moduli and omega* are
+// fits of the members' means, and a member stops when told.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 
 #include "granular/ensemble.hpp"
 #include "granular/error.hpp"
+#include "granular/mechanics.hpp"
 #include "granular/observables.hpp"
 #include "granular/presets.hpp"
 
@@ -146,6 +148,166 @@ TEST(Ensemble, AMemberIsMeasuredFromItsOwnJammingPoint) {
   for (std::size_t k = 0; k < e.y.size(); ++k) EXPECT_EQ(e.y[k], r.above[k].isostatic_excess);
   EXPECT_FALSE(r.rows.empty());
   EXPECT_GT(r.steps, 0);
+}
+
+// Each state above nu_J carries measure_mechanics of that state (the scene's
+// masses, D(omega) by inertia counts), periodic and between walls.
+TEST(Ensemble, AMembersMechanicsAreThoseOfItsStates) {
+  for (const auto& [preset, grains] : {std::pair{"periodic", 120}, std::pair{"seed", 0}}) {
+    SCOPED_TRACE(preset);
+    const Settings scene = load_preset(preset);
+    EnsembleOptions o;
+    o.tolerance = 1e-3;
+    o.dnu = {1e-3, 1e-2, 3e-2};
+    std::vector<std::pair<AbovePoint, World>> seen;
+    const MemberResult r = run_member(scene, EnsembleMember{2, grains}, o, nullptr,
+                                      [&](const AbovePoint& a, const World& w) { seen.emplace_back(a, w); });
+    const bool periodic = scene.box.boundary == Boundary::Periodic;
+    EXPECT_EQ(r.periodic, periodic);
+    ASSERT_EQ(seen.size(), o.dnu.size());
+    ASSERT_EQ(r.above.size(), o.dnu.size());
+    double mechanics = 0.0;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      SCOPED_TRACE(k);
+      const AbovePoint& a = r.above[k];
+      const World& w = seen[k].second;
+      // The scene's masses (the area rule), not the minimiser's one inertia.
+      const State& st = w.state();
+      for (int i = 1; i < st.n_free; ++i)
+        EXPECT_NEAR(st.mass[i] / (st.radius[i] * st.radius[i]), st.mass[0] / (st.radius[0] * st.radius[0]), 1e-12);
+      MechanicsOptions mo;
+      mo.spectrum = true;
+      mo.count_modes = true;
+      mo.mode_vectors = false;
+      mo.participation = false;
+      const Mechanics m = measure_mechanics(w, mo);
+      EXPECT_EQ(a.backbone, m.moduli.backbone);
+      EXPECT_GT(a.backbone, 0);
+      if (periodic) {
+        EXPECT_EQ(a.bulk, m.moduli.bulk);
+        EXPECT_EQ(a.shear_simple, m.moduli.shear_simple);
+        EXPECT_EQ(a.shear_pure, m.moduli.shear_pure);
+        EXPECT_EQ(a.shear(true), 0.5 * (m.moduli.shear_simple + m.moduli.shear_pure));
+        EXPECT_EQ(a.compression(true), m.moduli.bulk);
+        EXPECT_TRUE(std::isnan(a.wall_normal_stiffness));
+      } else {
+        EXPECT_EQ(a.wall_normal_stiffness, m.moduli.wall_normal_stiffness);
+        EXPECT_EQ(a.wall_shear_stiffness, m.moduli.wall_shear_stiffness);
+        EXPECT_EQ(a.shear(false), m.moduli.wall_shear_stiffness);
+        EXPECT_TRUE(std::isnan(a.bulk));
+      }
+      EXPECT_EQ(a.lowest_eigenvalue, m.lowest_eigenvalue);
+      EXPECT_EQ(a.negative_modes, m.negative_modes);
+      EXPECT_EQ(a.polish_steps, m.polish_steps);
+      if (std::isnan(m.omega_star)) EXPECT_TRUE(std::isnan(a.omega_star));
+      else EXPECT_EQ(a.omega_star, m.omega_star);
+      const ModeCounts c = mode_counts(m.dos);
+      EXPECT_EQ(a.modes.first_bin, c.first_bin);
+      EXPECT_EQ(a.modes.count, c.count);
+      long long modes = 0;
+      for (long long n : a.modes.count) modes += n;
+      EXPECT_EQ(modes, 2LL * a.backbone - (periodic ? 2 : 0) - m.negative_modes);
+      EXPECT_EQ(m.dos_method.rfind("inertia counts", 0), 0u) << m.dos_method;
+      EXPECT_EQ(seen[k].first.shear(periodic), a.shear(periodic));  // the observer saw the point as kept
+      mechanics += a.mechanics_seconds;
+    }
+    EXPECT_NEAR(r.mechanics_seconds, mechanics, 1e-9);
+    EXPECT_LE(r.mechanics_seconds, r.seconds);
+  }
+}
+
+// A synthetic state: G_simple, G_pure and B as given, and D(omega) with a
+// plateau from w_star to 1, falling linearly below it (so half the plateau at
+// w_star / 2) from three bins below w_star (or from 10^(first_bin / 8)), and a
+// peak of three times the plateau from 1 to 3 (counts on the shared grid).
+AbovePoint synthetic_point(double dnu, double g_simple, double g_pure, double bulk, double w_star,
+                           int first_bin = 1000) {
+  AbovePoint a;
+  a.dnu = dnu, a.backbone = 100;
+  a.shear_simple = g_simple, a.shear_pure = g_pure, a.bulk = bulk;
+  a.modes.first_bin = first_bin != 1000 ? first_bin : static_cast<int>(std::floor(8 * std::log10(w_star))) - 3;
+  for (int k = a.modes.first_bin; k < 4; ++k) {
+    const double lo = std::pow(10.0, k / 8.0), hi = std::pow(10.0, (k + 1) / 8.0), w = std::sqrt(lo * hi);
+    const double d = w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0;
+    a.modes.count.push_back(std::llround(2000.0 * d * (hi - lo)));
+  }
+  a.omega_star = omega_star(pooled_density_of_states({&a.modes}));
+  return a;
+}
+
+// The summary's G, B and omega* exponents are the fits of the members' means
+// (of the pooled D(omega) for omega*), negatives kept and counted.
+TEST(Ensemble, TheSummarysMechanicsAreFitsOfTheMembersMeans) {
+  const std::vector<double> dnu = {1e-3, 3.162e-3, 1e-2, 3.162e-2};
+  std::vector<MemberResult> m(3);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    m[i].grains = 100, m[i].member = {i + 1, 100}, m[i].periodic = true;
+    for (double d : dnu) {
+      const double g = (1.0 + 0.2 * i) * std::sqrt(d);
+      // Member 0 resists simple shear not at all at the smallest dnu.
+      const double gs = i == 0 && d == dnu.front() ? -0.5 * g : 1.1 * g;
+      m[i].above.push_back(synthetic_point(d, gs, 2.0 * g - gs, 0.4 + 0.1 * i + d, 0.3 * std::sqrt(d)));
+    }
+  }
+  const EnsembleSummary e = summarise(m, 100);
+  std::vector<PowerSeries> g;
+  for (const MemberResult& r : m) g.push_back(shear_series(r));
+  const PowerSeries means = member_means(g);
+  for (std::size_t k = 0; k < dnu.size(); ++k) EXPECT_NEAR(means.y[k], 1.2 * std::sqrt(dnu[k]), 1e-12);
+  ASSERT_TRUE(e.shear.fit.ok) << e.shear.fit.reason;
+  EXPECT_EQ(e.shear.fit.exponent, fit_power_law(means.x, means.y).exponent);
+  EXPECT_NEAR(e.shear.fit.exponent, 0.5, 1e-9);
+  EXPECT_GT(e.shear.exponent_err, 0.0);
+  EXPECT_EQ(e.states, 12);
+  EXPECT_EQ(e.shear_simple_negative, 1);
+  EXPECT_EQ(e.shear_pure_negative, 0);
+  EXPECT_EQ(e.shear_negative, 0);
+  // B over every state; its means at each dnu from 0.5 + 1e-3 to 0.5 + 0.03162.
+  EXPECT_NEAR(e.bulk_mean, 0.5 + (1e-3 + 3.162e-3 + 1e-2 + 3.162e-2) / 4, 1e-12);
+  EXPECT_NEAR(e.bulk_ratio, (0.5 + 3.162e-2) / (0.5 + 1e-3), 1e-12);
+  EXPECT_GT(e.bulk_sd, 0.05);
+  EXPECT_LT(std::fabs(e.compression.fit.exponent), 0.05);
+  // omega*: every state's is resolved here, and the pooled D's is half the
+  // synthetic w_star = 0.3 dnu^(1/2).
+  std::vector<const MemberResult*> all;
+  for (const MemberResult& r : m) all.push_back(&r);
+  std::vector<double> pooled;
+  for (std::size_t k = 0; k < dnu.size(); ++k) {
+    pooled.push_back(pooled_omega_star(all, k));
+    EXPECT_NEAR(std::log(pooled.back() / (0.15 * std::sqrt(dnu[k]))), 0.0, 0.15) << k;
+    EXPECT_EQ(pooled.back(), e.omega_star_pooled.y[k]);
+  }
+  ASSERT_TRUE(e.omega_star.fit.ok) << e.omega_star.fit.reason;
+  EXPECT_EQ(e.omega_star.fit.exponent, fit_power_law(dnu, pooled).exponent);
+  EXPECT_NEAR(e.omega_star.fit.exponent, 0.5, 0.1);
+  EXPECT_EQ(e.omega_star_unresolved, 0);
+  std::vector<PowerSeries> w;
+  for (const MemberResult& r : m) w.push_back(omega_star_series(r));
+  EXPECT_EQ(e.omega_star_seeds.fit.exponent, fit_means(w, 1).fit.exponent);
+  // A state whose D is on its plateau from the lowest bin: omega* is that bin's
+  // centre, a bound, and is left out.
+  const AbovePoint flat = synthetic_point(1e-4, 1, 1, 1, 1e-4, -24);
+  EXPECT_FALSE(flat.omega_star_resolved());
+  EXPECT_NEAR(flat.omega_star, std::pow(10.0, -23.5 / 8), 1e-15);
+  MemberResult one;
+  one.above = {flat};
+  EXPECT_TRUE(std::isnan(omega_star_series(one).y[0]));
+  EXPECT_TRUE(m[0].above[0].omega_star_resolved());
+}
+
+TEST(Ensemble, PooledCountsAddUpBinByBin) {
+  ModeCounts a{-3, {1, 2, 3}}, b{-1, {4, 0, 5}};
+  const DensityOfStates d = pooled_density_of_states({&a, &b});
+  ASSERT_EQ(d.count, (std::vector<long long>{1, 2, 7, 0, 5}));
+  EXPECT_NEAR(d.lower.front(), std::pow(10.0, -3.0 / 8), 1e-15);
+  EXPECT_NEAR(d.upper.back(), std::pow(10.0, 2.0 / 8), 1e-14);
+  double integral = 0;
+  for (std::size_t k = 0; k < d.density.size(); ++k) integral += d.density[k] * (d.upper[k] - d.lower[k]);
+  EXPECT_NEAR(integral, 1.0, 1e-12);
+  const ModeCounts back = mode_counts(d);
+  EXPECT_EQ(back.first_bin, -3);
+  EXPECT_EQ(back.count, d.count);
+  EXPECT_TRUE(pooled_density_of_states({}).density.empty());
 }
 
 TEST(Ensemble, AMemberStopsWhenTold) {

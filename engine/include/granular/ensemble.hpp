@@ -21,6 +21,24 @@
 // by the pressure fit (nu_c.hpp), the quantities the program shows live.
 // A size N scales the box width by sqrt(N / N_scene) and the grain count to N,
 // so a periodic box keeps its aspect and a walled one its height at a given nu.
+//   The mechanics (mechanics.hpp). Each state above nu_J is also measured as
+// `granular moduli --above-jam` measures it: with the scene's masses, polished on
+// to a force balance of 1e-7, B, G_simple and G_pure (periodic) or the wall
+// stiffnesses (walls), the lowest mode, and D(omega) with omega* from inertia
+// counts (density_of_states_by_counting: the bins the eigenvalues give, for a
+// sparse factorisation per bin edge). The summary's G is the shear modulus
+// averaged over the directions of shear, (G_simple + G_pure) / 2 (the two
+// diagonal elements of the deviatoric stiffness, equal in an isotropic medium);
+// between walls it is the wall's shear stiffness and B its normal stiffness. A
+// finite packing in a fixed box can have G < 0 (Dagois-Bohy et al., PRL 109,
+// 095703, 2012): kept and counted, never clipped, so the exponents of G, B and
+// omega* are fitted to the members' means at each dnu (fit_means, power_law.hpp),
+// whose bootstrap over the members gives the error as for beta and psi. omega*
+// (spectrum.hpp: where D(omega) falls to half its plateau) of one state of a
+// few hundred grains is often not resolved: D is on its plateau from the
+// lowest mode up. So the summary's omega* is that of D(omega) added up over the
+// members at each dnu, bootstrapped over the members as well, and beside it
+// the fit of the members' own resolved values.
 #pragma once
 
 #include <atomic>
@@ -29,11 +47,14 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include "granular/jamming.hpp"
 #include "granular/measurement.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/power_law.hpp"
 #include "granular/settings.hpp"
+#include "granular/spectrum.hpp"
 
 namespace granular {
 
@@ -51,16 +72,48 @@ struct EnsembleOptions {
   std::vector<std::string> validate() const;
 };
 
+// The bins of D(omega) (density_of_states at kDosBinsPerDecade) on the grid
+// omega = 10^(k / kDosBinsPerDecade) that every state shares, so members' counts
+// add up bin by bin.
+inline constexpr int kDosBinsPerDecade = 8;
+struct ModeCounts {
+  int first_bin = 0;             // k of the lowest bin's lower edge
+  std::vector<long long> count;  // stable modes per bin from there up
+};
+ModeCounts mode_counts(const DensityOfStates& d);
+// D(omega) of the counts added up (each state's modes weighted alike).
+DensityOfStates pooled_density_of_states(const std::vector<const ModeCounts*>& counts);
+
 // One state of the compression series above nu_J.
 struct AbovePoint {
   double dnu = 0.0, nu = 0.0;
   double z_rattler_free = 0.0, pressure = 0.0, isostatic_excess = NAN;
   long long relax_steps = 0;
+  // Its mechanics (measure_mechanics of the state with the scene's masses).
+  int backbone = 0;
+  double bulk = NAN, shear_simple = NAN, shear_pure = NAN;         // periodic (NaN between walls)
+  double wall_normal_stiffness = NAN, wall_shear_stiffness = NAN;  // walls, per unit length (NaN periodic)
+  double lowest_eigenvalue = NAN;  // omega^2 of the lowest non-trivial mode
+  long long negative_modes = 0;    // unstable directions (a saddle), counted
+  double omega_star = NAN;         // NaN with too few bins below D's peak
+  ModeCounts modes;                // D(omega)'s counts
+  long long polish_steps = 0;
+  double mechanics_seconds = 0.0;  // polish, moduli and spectrum
+  std::string mechanics_note;      // measure_mechanics' note ("" when nothing is odd)
+  // The summary's moduli: periodic (G_simple + G_pure) / 2 and B, walls the
+  // wall's shear and normal stiffness.
+  double shear(bool periodic) const;
+  double compression(bool periodic) const;
+  // Whether omega* is resolved: omega_star() gives the lowest bin's centre when
+  // D(omega) is on its plateau from the lowest mode on, so omega* lies at or
+  // below that mode (a finite box's lowest frequency), a bound and not a value.
+  bool omega_star_resolved() const;
 };
 
 struct MemberResult {
   EnsembleMember member;
   int grains = 0;  // the count it ran with
+  bool periodic = true;  // which moduli the states have (AbovePoint)
   double nu_j = NAN, nu_unjammed = NAN;
   double z_c = NAN, excess_at_j = NAN, pressure_at_j = NAN;
   NuCEstimate sweep;                // nu_c by onset and by the pressure fit
@@ -68,8 +121,9 @@ struct MemberResult {
   std::vector<AbovePoint> above;    // the compression series
   PowerFit beta, psi;               // this member's fits
   PowerFit beta_iso;                // isostatic_excess ~ dnu^beta_iso (excess_series)
-  long long steps = 0;              // MD steps of all three parts
+  long long steps = 0;              // MD steps of all three parts (the mechanics' polish too)
   double seconds = 0.0;
+  double mechanics_seconds = 0.0;   // of those, the mechanics of the states above nu_J
   std::string commit;               // the build that computed it (build_info.hpp)
 };
 
@@ -83,10 +137,13 @@ struct MemberInterrupted : std::exception {
 };
 
 // Runs one member to the end. `stop`, when set, is polled between slices (a
-// few milliseconds apart): true ends the run with MemberInterrupted. Throws Error
-// as the sweep, the finder and the relaxations do.
+// few milliseconds apart) and between the mechanics of two states: true ends the
+// run with MemberInterrupted. `measured`, when given, sees each state above nu_J
+// that the mechanics measured (the scene's masses) with its point. Throws Error
+// as the sweep, the finder, the relaxations and the mechanics' polish do.
+using AboveObserver = std::function<void(const AbovePoint&, const World&)>;
 MemberResult run_member(const Settings& scene, const EnsembleMember& m, const EnsembleOptions& o,
-                        const std::atomic<bool>* stop = nullptr);
+                        const std::atomic<bool>* stop = nullptr, const AboveObserver& measured = {});
 
 // The Z_rf - Z_c and P - P_J series of a member against dnu, for the fits.
 PowerSeries beta_series(const MemberResult& r);
@@ -102,6 +159,16 @@ PowerSeries psi_series(const MemberResult& r);
 // dnu^(1/2) is this one. A point with no excess (0 contacts above) has no
 // logarithm and is left out of the fit (PowerFit::left_out counts it).
 PowerSeries excess_series(const MemberResult& r);
+// The moduli against dnu (AbovePoint::shear, compression), their ratio, and
+// omega*; NaN where a state has none (fit_means leaves it out).
+PowerSeries shear_series(const MemberResult& r);
+PowerSeries compression_series(const MemberResult& r);
+PowerSeries shear_ratio_series(const MemberResult& r);
+PowerSeries omega_star_series(const MemberResult& r);  // the resolved omega* only
+// omega* of D(omega) added up over the members' states at the k-th dnu (as
+// Silbert et al. read omega* off D averaged over packings); NaN when not
+// resolved (as AbovePoint::omega_star_resolved) or no member has modes there.
+double pooled_omega_star(const std::vector<const MemberResult*>& members, std::size_t k);
 
 // One size's summary.
 struct EnsembleSummary {
@@ -111,6 +178,22 @@ struct EnsembleSummary {
   int nu_c_members = 0;
   double z_c_mean = NAN, z_c_sd = NAN;
   PooledFit beta, psi, beta_iso;
+  // The mechanics (AbovePoint): fits of the members' means at each dnu.
+  bool periodic = true;               // B and G, or the wall stiffnesses
+  PooledFit shear, compression;       // G ~ dnu^gamma, B ~ dnu^(~0): the members' means
+  // omega* ~ dnu^x: of the pooled D(omega) at each dnu (pooled_omega_star), and
+  // of the members' means of their own resolved omega*.
+  PooledFit omega_star, omega_star_seeds;
+  PowerSeries omega_star_pooled;      // the pooled omega* at each dnu (NaN: unresolved)
+  long long omega_star_unresolved = 0;  // states whose own omega* is not resolved (or NaN)
+  long long floppy = 0;               // states with no backbone (every modulus 0 by definition)
+  double bulk_mean = NAN, bulk_sd = NAN;  // B over every state above nu_J
+  double bulk_ratio = NAN;            // the largest over the smallest of B's means at each dnu
+  long long states = 0;               // states above nu_J, all members
+  long long shear_negative = 0;       // with the summary's G < 0
+  long long shear_simple_negative = 0, shear_pure_negative = 0;  // periodic
+  long long unstable = 0;             // with a negative eigenvalue (a saddle)
+  double mechanics_seconds = 0.0;     // summed over the members
 };
 EnsembleSummary summarise(const std::vector<MemberResult>& same_size, int resamples = 1000);
 
