@@ -40,7 +40,8 @@ std::vector<const MemberResult*> of_size(const std::vector<MemberResult>& member
 EnsemblePlot excess_plot(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes,
                          const std::function<PowerSeries(const MemberResult&)>& series,
                          const std::function<const PooledFit&(const EnsembleSummary&)>& fit, const char* file,
-                         const char* quantity, const char* exponent, const char* caption) {
+                         const char* quantity, const char* exponent, const char* caption,
+                         const char* none = "at or below 0 (nothing added yet)") {
   EnsemblePlot p;
   p.file = file;
   p.caption = caption;
@@ -102,8 +103,7 @@ EnsemblePlot excess_plot(const std::vector<MemberResult>& members, const std::ve
     }
   }
   if (left_out > 0)
-    p.spec.notes.push_back(fmt::format("{} mean(s) at or below 0 (nothing added yet) have no logarithm and are not drawn",
-                                       left_out));
+    p.spec.notes.push_back(fmt::format("{} mean(s) {} have no logarithm and are not drawn", left_out, none));
   return p;
 }
 
@@ -151,6 +151,243 @@ EnsemblePlot histogram(const std::vector<MemberResult>& members, const std::vect
   return p;
 }
 
+// Quantity q's colour for size i of n: a hue per quantity, lighter as N grows.
+Rgb8 shade(int q, std::size_t i, std::size_t n) {
+  static constexpr Rgb8 dark[3] = {{60, 150, 90}, {200, 110, 40}, {120, 90, 190}};
+  static constexpr Rgb8 light[3] = {{150, 235, 150}, {255, 200, 120}, {205, 175, 255}};
+  const double t = n < 2 ? 0.6 : static_cast<double>(i) / static_cast<double>(n - 1);
+  const auto mix = [t](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround(a + t * (static_cast<double>(b) - a)));
+  };
+  const Rgb8 d = dark[q], l = light[q];
+  return {mix(d.r, l.r), mix(d.g, l.g), mix(d.b, l.b)};
+}
+
+// The members' mean at each dnu with the 16-84 % whisker; a mean <= 0 has no
+// logarithm and is counted instead.
+PlotSeries mean_markers(const std::vector<PowerSeries>& each, int& left_out) {
+  PlotSeries m;
+  m.kind = PlotSeries::Kind::Markers;
+  if (each.empty()) return m;
+  for (std::size_t i = 0; i < each.front().x.size(); ++i) {
+    std::vector<double> ys;
+    for (const PowerSeries& s : each)
+      if (i < s.y.size() && std::isfinite(s.y[i])) ys.push_back(s.y[i]);
+    const double mu = mean(ys);
+    if (!(mu > 0)) {
+      ++left_out;
+      continue;
+    }
+    m.x.push_back(each.front().x[i]);
+    m.y.push_back(mu);
+    m.low.push_back(percentile(ys, 16));
+    m.high.push_back(percentile(ys, 84));
+  }
+  return m;
+}
+
+// G, B and G / B against dnu (walls: the wall's shear and normal stiffness).
+EnsemblePlot moduli_plot(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes) {
+  EnsemblePlot p;
+  p.file = "moduli.png";
+  const bool periodic = sizes.empty() || sizes.front().periodic;
+  const char* g_name = periodic ? "G" : "k_shear";
+  const char* b_name = periodic ? "B" : "k_normal";
+  p.caption = periodic ? "The shear modulus G (averaged over the directions of shear), the bulk modulus B and G/B "
+                         "against ν - ν_J (O'Hern et al. 2003: G ~ (ν - ν_J)^(1/2), B ~ const)"
+                       : "The wall's shear and normal stiffness per unit length (k_shear, k_normal) and their ratio "
+                         "against ν - ν_J";
+  p.spec.title = periodic ? "G, B and G/B against ν - ν_J, each seed from its own ν_J"
+                          : "wall stiffnesses against ν - ν_J, each seed from its own ν_J";
+  p.spec.x = {"ν - ν_J", true};
+  p.spec.y = {periodic ? "modulus (k_n / area)" : "stiffness per unit length (k_n / d)", true};
+  int left_out = 0;
+  double x_min = NAN, x_max = NAN, g_anchor_x = NAN, g_anchor_y = NAN, b_anchor = NAN;
+  std::vector<std::string> fits;
+  for (std::size_t si = 0; si < sizes.size(); ++si) {
+    const EnsembleSummary& e = sizes[si];
+    const auto same = of_size(members, e.grains);
+    if (same.empty()) continue;
+    const std::function<PowerSeries(const MemberResult&)> quantities[3] = {shear_series, compression_series,
+                                                                           shear_ratio_series};
+    const char* names[3] = {g_name, b_name, periodic ? "G/B" : "k_shear/k_normal"};
+    for (int q = 0; q < 3; ++q) {
+      std::vector<PowerSeries> each;
+      for (const MemberResult* r : same) each.push_back(quantities[q](*r));
+      PlotSeries m = mean_markers(each, left_out);
+      m.colour = shade(q, si, sizes.size());
+      m.label = fmt::format("{}, N = {}", names[q], e.grains);
+      if (!m.x.empty()) {
+        x_min = std::isnan(x_min) ? m.x.front() : std::min(x_min, m.x.front());
+        x_max = std::isnan(x_max) ? m.x.back() : std::max(x_max, m.x.back());
+        if (q == 0 && std::isnan(g_anchor_x)) g_anchor_x = m.x[m.x.size() / 2], g_anchor_y = m.y[m.y.size() / 2];
+        if (q == 1 && std::isnan(b_anchor)) b_anchor = m.y[m.y.size() / 2];
+      }
+      if (q == 0 && e.shear.fit.ok && !m.x.empty()) {
+        PlotSeries l;
+        l.kind = PlotSeries::Kind::Line;
+        l.colour = m.colour;
+        for (double x : {m.x.front(), m.x.back()})
+          l.x.push_back(x), l.y.push_back(e.shear.fit.prefactor * std::pow(x, e.shear.fit.exponent));
+        p.spec.series.push_back(std::move(m));
+        p.spec.series.push_back(std::move(l));
+        fits.push_back(fmt::format("{:.3f} +- {:.3f} (N = {})", e.shear.fit.exponent, e.shear.exponent_err, e.grains));
+      } else {
+        p.spec.series.push_back(std::move(m));
+      }
+    }
+  }
+  if (std::isfinite(g_anchor_x)) {
+    PlotSeries half;
+    half.kind = PlotSeries::Kind::Dashed;
+    half.colour = kGuideHalf;
+    half.label = "slope 1/2";
+    for (double x : {x_min, x_max}) half.x.push_back(x), half.y.push_back(g_anchor_y * std::sqrt(x / g_anchor_x));
+    p.spec.series.push_back(std::move(half));
+  }
+  if (std::isfinite(b_anchor)) {
+    PlotSeries flat;
+    flat.kind = PlotSeries::Kind::Dashed;
+    flat.colour = kGuideOne;
+    flat.label = "slope 0";
+    flat.x = {x_min, x_max};
+    flat.y = {b_anchor, b_anchor};
+    p.spec.series.push_back(std::move(flat));
+  }
+  p.spec.notes.push_back("markers: the mean over the seeds, whiskers over the middle 68 % (16th to 84th percentile)");
+  std::string fit_note = fmt::format("lines: {} ~ (ν - ν_J)^gamma fitted to the means, gamma", g_name);
+  for (std::size_t k = 0; k < fits.size(); ++k) fit_note += (k ? ", " : " ") + fits[k];
+  p.spec.notes.push_back(fit_note);
+  long long negative = 0, states = 0;
+  for (const EnsembleSummary& e : sizes) negative += e.shear_negative, states += e.states;
+  if (negative > 0)
+    p.spec.notes.push_back(fmt::format("{} of {} states have {} < 0 (kept in the means, never clipped)", negative,
+                                       states, g_name));
+  if (left_out > 0)
+    p.spec.notes.push_back(fmt::format("{} mean(s) at or below 0 have no logarithm and are not drawn", left_out));
+  return p;
+}
+
+// omega* against dnu: of the pooled D(omega) (the summary's, with its fit), and
+// the mean of the seeds' own where resolved (smaller, with their spread).
+EnsemblePlot omega_star_plot(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes) {
+  EnsemblePlot p;
+  p.file = "omega_star.png";
+  p.caption = "The crossover frequency omega* against ν - ν_J: of D(omega) added up over the seeds (large markers, "
+              "fitted) and the mean of the seeds' own where resolved (small; Silbert, Liu & Nagel 2005: omega* ~ "
+              "(ν - ν_J)^(1/2))";
+  p.spec.title = "omega* against ν - ν_J, each seed from its own ν_J";
+  p.spec.x = {"ν - ν_J", true};
+  p.spec.y = {"omega* (1 / t0)", true};
+  double anchor_x = NAN, anchor_y = NAN, x_min = NAN, x_max = NAN;
+  int left_out = 0, unresolved = 0;
+  for (std::size_t si = 0; si < sizes.size(); ++si) {
+    const EnsembleSummary& e = sizes[si];
+    PlotSeries pooled;
+    pooled.kind = PlotSeries::Kind::Markers;
+    pooled.colour = size_colour(si, sizes.size());
+    pooled.label = fmt::format("N = {}: of the pooled D(omega)", e.grains);
+    pooled.radius = 5.0;
+    for (std::size_t k = 0; k < e.omega_star_pooled.x.size(); ++k) {
+      if (!(e.omega_star_pooled.y[k] > 0)) {
+        ++unresolved;
+        continue;
+      }
+      pooled.x.push_back(e.omega_star_pooled.x[k]), pooled.y.push_back(e.omega_star_pooled.y[k]);
+    }
+    std::vector<PowerSeries> each;
+    for (const MemberResult* r : of_size(members, e.grains)) each.push_back(omega_star_series(*r));
+    PlotSeries seeds = mean_markers(each, left_out);
+    seeds.colour = pooled.colour;
+    seeds.radius = 2.5;
+    seeds.label = fmt::format("N = {}: seeds' mean", e.grains);
+    for (const PlotSeries* m : {&pooled, &seeds})
+      if (!m->x.empty()) {
+        x_min = std::isnan(x_min) ? m->x.front() : std::min(x_min, m->x.front());
+        x_max = std::isnan(x_max) ? m->x.back() : std::max(x_max, m->x.back());
+      }
+    if (std::isnan(anchor_x) && !pooled.x.empty())
+      anchor_x = pooled.x[pooled.x.size() / 2], anchor_y = pooled.y[pooled.y.size() / 2];
+    PlotSeries line;
+    if (e.omega_star.fit.ok && !pooled.x.empty()) {
+      line.kind = PlotSeries::Kind::Line;
+      line.colour = pooled.colour;
+      line.label = fmt::format("fit: x = {:.3f} +- {:.3f}", e.omega_star.fit.exponent, e.omega_star.exponent_err);
+      for (double x : {pooled.x.front(), pooled.x.back()})
+        line.x.push_back(x), line.y.push_back(e.omega_star.fit.prefactor * std::pow(x, e.omega_star.fit.exponent));
+    }
+    p.spec.series.push_back(std::move(pooled));
+    if (!line.x.empty()) p.spec.series.push_back(std::move(line));
+    p.spec.series.push_back(std::move(seeds));
+  }
+  if (std::isfinite(anchor_x)) {
+    PlotSeries g;
+    g.kind = PlotSeries::Kind::Dashed;
+    g.colour = kGuideHalf;
+    g.label = "slope 1/2";
+    for (double x : {x_min, x_max}) g.x.push_back(x), g.y.push_back(anchor_y * std::sqrt(x / anchor_x));
+    p.spec.series.push_back(std::move(g));
+  }
+  p.spec.notes.push_back("omega* is unresolved where D(omega) is on its plateau from the lowest mode up (omega* at or "
+                         "below that mode): left out");
+  if (unresolved + left_out > 0)
+    p.spec.notes.push_back(fmt::format("not drawn: {} pooled value(s) and {} seeds' mean(s) unresolved", unresolved,
+                                       left_out));
+  return p;
+}
+
+// D(omega) of the largest size, the seeds' modes added up at each dnu, with
+// each dnu's omega* of that D (dashed).
+EnsemblePlot dos_plot(const std::vector<MemberResult>& members, const std::vector<EnsembleSummary>& sizes) {
+  EnsemblePlot p;
+  p.file = "dos.png";
+  p.caption = "The vibrational density of states D(omega) of the largest size at each ν - ν_J, the seeds' modes "
+              "added up, and its omega* (dashed; Silbert, Liu & Nagel 2005: the plateau ends at omega* ~ "
+              "(ν - ν_J)^(1/2))";
+  p.spec.x = {"omega (1 / t0)", true};
+  p.spec.y = {"D(omega)", true};
+  if (sizes.empty()) return p;
+  const EnsembleSummary& e = sizes.back();
+  const auto same = of_size(members, e.grains);
+  p.spec.title = fmt::format("D(omega) of N = {}, {} seeds pooled, at each ν - ν_J", e.grains, same.size());
+  if (same.empty()) return p;
+  const std::size_t points = same.front()->above.size();
+  double d_lo = INFINITY, d_hi = 0.0;
+  std::vector<std::pair<double, Rgb8>> stars;
+  for (std::size_t k = 0; k < points; ++k) {
+    std::vector<const ModeCounts*> counts;
+    for (const MemberResult* r : same)
+      if (k < r->above.size()) counts.push_back(&r->above[k].modes);
+    const DensityOfStates d = pooled_density_of_states(counts);
+    PlotSeries l;
+    l.kind = PlotSeries::Kind::Line;
+    l.colour = colormap("viridis").at(points < 2 ? 0.6 : 0.25 + 0.7 * static_cast<double>(k) / (points - 1));
+    l.label = fmt::format("{:.3g}", same.front()->above[k].dnu);
+    for (std::size_t b = 0; b < d.density.size(); ++b)
+      if (d.count[b] > 0) {
+        l.x.push_back(d.centre[b]), l.y.push_back(d.density[b]);
+        d_lo = std::min(d_lo, d.density[b]), d_hi = std::max(d_hi, d.density[b]);
+      }
+    if (k < e.omega_star_pooled.y.size() && e.omega_star_pooled.y[k] > 0)
+      stars.emplace_back(e.omega_star_pooled.y[k], l.colour);
+    p.spec.series.push_back(std::move(l));
+  }
+  for (const auto& [w, colour] : stars) {
+    if (!(d_hi > 0)) break;
+    PlotSeries v;
+    v.kind = PlotSeries::Kind::Dashed;
+    v.colour = colour;
+    v.x = {w, w};
+    v.y = {d_lo, d_hi};
+    p.spec.series.push_back(std::move(v));
+  }
+  p.spec.notes.push_back("legend: ν - ν_J; the fraction of the modes per unit omega on log-spaced bins (8 a decade)");
+  if (e.omega_star.fit.ok)
+    p.spec.notes.push_back(fmt::format("omega* ~ (ν - ν_J)^{:.3f} +- {:.3f} (dashed: omega* of each curve, where resolved)",
+                                       e.omega_star.fit.exponent, e.omega_star.exponent_err));
+  return p;
+}
+
 std::vector<EnsemblePlot> size_plots(const std::vector<EnsembleSummary>& sizes) {
   EnsemblePlot mean_plot, width_plot;
   mean_plot.file = "nu_j_vs_n.png";
@@ -190,7 +427,8 @@ std::vector<EnsemblePlot> size_plots(const std::vector<EnsembleSummary>& sizes) 
 
 std::vector<std::string> ensemble_plot_files() {
   return {"z_excess.png",   "isostatic_excess.png", "pressure.png", "nu_j_histogram.png",
-          "nu_j_vs_n.png", "nu_j_width_vs_n.png"};
+          "nu_j_vs_n.png", "nu_j_width_vs_n.png", "moduli.png",  "omega_star.png",
+          "dos.png"};
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -219,6 +457,9 @@ std::vector<EnsemblePlot> ensemble_plots(const std::vector<MemberResult>& member
   plots.push_back(histogram(members, sizes));
   if (sizes.size() > 1)
     for (EnsemblePlot& p : size_plots(sizes)) plots.push_back(std::move(p));
+  plots.push_back(moduli_plot(members, sizes));
+  plots.push_back(omega_star_plot(members, sizes));
+  plots.push_back(dos_plot(members, sizes));
   return plots;
 }
 

@@ -1,7 +1,9 @@
 // The plots of an ensemble (granular ensemble, ensemble.hpp): what compression
 // above nu_J adds to Z_rf, the contacts above the isostatic count, and P on
-// log-log axes, the histogram of nu_J, and
-// with several sizes nu_J's mean and width against N.
+// log-log axes, the histogram of nu_J, with several sizes nu_J's mean and width
+// against N, and the mechanics: G, B and G/B (moduli.png, a hue per quantity,
+// lighter as N grows; guides of slope 1/2 and 0), omega* against dnu, and the
+// largest size's D(omega) at each dnu, the seeds' modes added up (dos.png).
 //
 // Design note. Every member shares the ensemble's dnu series, so at each dnu the
 // plot shows the mean over the seeds (a marker) and their spread (a whisker over

@@ -150,7 +150,21 @@ TEST(RenderPixels, PlotMarkersLinesAndBarsLandWhereTheFrameSays) {
   EXPECT_FALSE(close(at(bi, above[0], above[1]), rgb(blue), 30)) << "above the short bar";
 }
 
-// A member with the ensemble's dnu series and Z_rf - Z_c = a dnu^b, P - P_J = c dnu.
+// D(omega)'s counts on the shared grid: linear below w_star (half the plateau
+// at w_star / 2), a plateau to 1, a peak of three times it to 3.
+ModeCounts plateau_counts(double w_star) {
+  ModeCounts c;
+  c.first_bin = static_cast<int>(std::floor(kDosBinsPerDecade * std::log10(w_star))) - 3;
+  for (int k = c.first_bin; k < 4; ++k) {
+    const double lo = std::pow(10.0, k / 8.0), hi = std::pow(10.0, (k + 1) / 8.0), w = std::sqrt(lo * hi);
+    c.count.push_back(std::llround(2000.0 * (w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0) * (hi - lo)));
+  }
+  return c;
+}
+
+// A member with the ensemble's dnu series and Z_rf - Z_c = a dnu^b, P - P_J = c dnu;
+// G = a dnu^(1/2) (G_simple and G_pure a +- 10 % apart), B = 0.4 + c, and
+// D(omega) whose omega* is 0.15 dnu^(1/2).
 MemberResult synthetic_member(std::uint64_t seed, int n, double nu_j, double a, double b, double c) {
   MemberResult r;
   r.member = {seed, n};
@@ -163,6 +177,11 @@ MemberResult synthetic_member(std::uint64_t seed, int n, double nu_j, double a, 
     p.z_rattler_free = r.z_c + a * std::pow(d, b);
     p.pressure = r.pressure_at_j + c * d;
     p.isostatic_excess = 100.0 * a * std::pow(d, 0.45);  // contacts above isostatic: another exponent than Z's
+    p.backbone = n;
+    p.shear_simple = 1.1 * a * std::sqrt(d), p.shear_pure = 0.9 * a * std::sqrt(d);
+    p.bulk = 0.4 + c;
+    p.modes = plateau_counts(0.3 * std::sqrt(d));
+    p.omega_star = omega_star(pooled_density_of_states({&p.modes}));
     r.above.push_back(p);
   }
   return r;
@@ -174,7 +193,7 @@ TEST(EnsemblePlots, MarkersAreTheSeedMeansAndWhiskersTheirSpread) {
                                  synthetic_member(3, 100, 0.82, 3.0, 0.5, 0.4)};
   const std::vector<EnsembleSummary> sizes = {summarise(m, 50)};
   const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
-  ASSERT_EQ(plots.size(), 4u);  // one size: no plots against N
+  ASSERT_EQ(plots.size(), 7u);  // one size: no plots against N
   EXPECT_EQ(plots[0].file, "z_excess.png");
   const PlotSeries& z = plots[0].spec.series[0];
   ASSERT_EQ(z.x.size(), 3u);
@@ -228,7 +247,7 @@ TEST(EnsemblePlots, SeveralSizesAddTheJammingPointAgainstN) {
   std::vector<MemberResult> small(m.begin(), m.begin() + 2), large(m.begin() + 2, m.end());
   const std::vector<EnsembleSummary> sizes = {summarise(small, 20), summarise(large, 20)};
   const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
-  ASSERT_EQ(plots.size(), 6u);
+  ASSERT_EQ(plots.size(), 9u);
   for (std::size_t i = 0; i < plots.size(); ++i) EXPECT_EQ(plots[i].file, ensemble_plot_files()[i]);
   const PlotSeries& mean = plots[4].spec.series[0];
   EXPECT_EQ(mean.x, (std::vector<double>{100, 400}));
@@ -238,6 +257,81 @@ TEST(EnsemblePlots, SeveralSizesAddTheJammingPointAgainstN) {
   EXPECT_NEAR(width.y[1], sizes[1].nu_j_sd, 1e-15);
   EXPECT_NEAR(percentile({1, 2, 3, 4}, 50), 2.5, 1e-15);
   EXPECT_TRUE(std::isnan(percentile({}, 50)));
+}
+
+// moduli.png: G, B and G / B, each the mean over the seeds at each dnu; the
+// summary's G fit; guides of slope 1/2 (through G) and 0 (through B).
+TEST(EnsemblePlots, TheModuliAreTheSeedMeansWithGuidesOfHalfAndZero) {
+  std::vector<MemberResult> m = {synthetic_member(1, 100, 0.83, 2.0, 0.5, 0.3),
+                                 synthetic_member(2, 100, 0.84, 4.0, 0.5, 0.5)};
+  m[0].above[0].shear_simple = -0.03;  // a negative G: kept in the mean, counted in the note
+  const std::vector<EnsembleSummary> sizes = {summarise(m, 20)};
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
+  const auto it = std::find_if(plots.begin(), plots.end(), [](const EnsemblePlot& p) { return p.file == "moduli.png"; });
+  ASSERT_NE(it, plots.end());
+  const PlotSpec& spec = it->spec;
+  ASSERT_GE(spec.series.size(), 6u);
+  const PlotSeries& g = spec.series[0];
+  EXPECT_EQ(g.kind, PlotSeries::Kind::Markers);
+  EXPECT_NE(g.label.find("G, N = 100"), std::string::npos) << g.label;
+  ASSERT_EQ(g.x.size(), 3u);
+  const double g0 = 0.5 * (0.5 * (-0.03 + 0.9 * 2.0 * 1e-2) + 4.0 * 1e-2);  // the seeds' mean G at 1e-4
+  EXPECT_NEAR(g.y[0], g0, 1e-12);
+  EXPECT_NEAR(g.y[2], 3.0 * 0.1, 1e-12);
+  // The fit line is the summary's fit of the means.
+  const PlotSeries& fit = spec.series[1];
+  EXPECT_EQ(fit.kind, PlotSeries::Kind::Line);
+  EXPECT_NEAR(std::log(fit.y[1] / fit.y[0]) / std::log(fit.x[1] / fit.x[0]), sizes[0].shear.fit.exponent, 1e-9);
+  const PlotSeries& b = spec.series[2];
+  EXPECT_NE(b.label.find("B, N = 100"), std::string::npos) << b.label;
+  for (double y : b.y) EXPECT_NEAR(y, 0.8, 1e-12);  // 0.4 + (0.3 + 0.5) / 2
+  const PlotSeries& ratio = spec.series[3];
+  EXPECT_NEAR(ratio.y[2], 0.5 * (0.2 / 0.7 + 0.4 / 0.9), 1e-12);
+  const PlotSeries& half = spec.series[spec.series.size() - 2];
+  const PlotSeries& flat = spec.series.back();
+  EXPECT_EQ(half.kind, PlotSeries::Kind::Dashed);
+  EXPECT_NEAR(std::log(half.y[1] / half.y[0]) / std::log(half.x[1] / half.x[0]), 0.5, 1e-9);
+  EXPECT_EQ(flat.y[0], flat.y[1]);
+  EXPECT_NEAR(flat.y[0], 0.8, 1e-12);
+  bool counted = false;
+  for (const std::string& n : spec.notes) counted |= n.find("1 of 6 states have G < 0") != std::string::npos;
+  EXPECT_TRUE(counted);
+}
+
+// dos.png: the largest size's D(omega) at each dnu is the members' counts added
+// up; omega_star.png: the pooled omega* with the summary's fit.
+TEST(EnsemblePlots, TheDensityOfStatesIsPooledOverTheSeeds) {
+  std::vector<MemberResult> small = {synthetic_member(1, 100, 0.83, 2.0, 0.5, 0.3)};
+  std::vector<MemberResult> large = {synthetic_member(1, 400, 0.84, 2.0, 0.5, 0.3),
+                                     synthetic_member(2, 400, 0.84, 3.0, 0.5, 0.3)};
+  large[1].above[1].modes.count[1] += 1;  // the seeds differ
+  std::vector<MemberResult> m = small;
+  m.insert(m.end(), large.begin(), large.end());
+  const std::vector<EnsembleSummary> sizes = {summarise(small, 20), summarise(large, 20)};
+  const std::vector<EnsemblePlot> plots = ensemble_plots(m, sizes);
+  EXPECT_EQ(plots.back().file, "dos.png");
+  const PlotSpec& dos = plots.back().spec;
+  EXPECT_NE(dos.title.find("N = 400, 2 seeds"), std::string::npos) << dos.title;
+  const DensityOfStates d = pooled_density_of_states({&large[0].above[1].modes, &large[1].above[1].modes});
+  const PlotSeries& at = dos.series[1];
+  EXPECT_EQ(at.kind, PlotSeries::Kind::Line);
+  std::vector<double> y;
+  for (std::size_t k = 0; k < d.density.size(); ++k)
+    if (d.count[k] > 0) y.push_back(d.density[k]);
+  EXPECT_EQ(at.y, y);
+  // A dashed line at each dnu's pooled omega*.
+  const PlotSeries& star = dos.series[3 + 1];
+  EXPECT_EQ(star.kind, PlotSeries::Kind::Dashed);
+  EXPECT_EQ(star.x[0], sizes[1].omega_star_pooled.y[1]);
+  const auto w = std::find_if(plots.begin(), plots.end(), [](const EnsemblePlot& p) { return p.file == "omega_star.png"; });
+  ASSERT_NE(w, plots.end());
+  const PlotSeries& pooled = w->spec.series[0];
+  ASSERT_EQ(pooled.y.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(pooled.y[k], sizes[0].omega_star_pooled.y[k]);
+    EXPECT_NEAR(std::log(pooled.y[k] / (0.15 * std::sqrt(pooled.x[k]))), 0.0, 0.29);  // within a bin
+  }
+  EXPECT_NEAR(sizes[0].omega_star.fit.exponent, 0.5, 0.1);
 }
 
 // The PNGs as written: not blank, the markers' colour where the frame puts them.
