@@ -7,10 +7,12 @@
 // DIR holds ensemble.json (what the ensemble is: the scene as TOML, the sizes'
 // rule, the finder's tolerance and the distances above nu_J), one folder
 // members/ with, per member, its sweep's results CSV, its compressions above nu_J
-// (_above.csv) and its result (.json, written last and atomically: a member is
-// done when its .json is there), and the tables seeds.csv and summary.csv, the
-// plots (*.png, ensemble_plots.hpp) and report.md (ensemble_report.hpp),
-// rewritten from the members' .json files whenever the ensemble is complete.
+// (_above.csv, with each state's mechanics) and its result (.json, written last
+// and atomically: a member is done when its .json is there and holds the
+// mechanics; one from before them is run again), and the tables seeds.csv and
+// summary.csv, the plots (*.png, ensemble_plots.hpp) and report.md
+// (ensemble_report.hpp), rewritten from the members' .json files whenever the
+// ensemble is complete.
 //
 // Design note. Members run in parallel, one per job (each on one engine thread:
 // a 10^3-grain member does not gain from a second thread, a second member does).
@@ -26,6 +28,7 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -51,6 +54,7 @@
 #include "granular/error.hpp"
 #include "granular/results_csv.hpp"
 #include "granular/scene_file.hpp"
+#include "granular/spectrum.hpp"
 #include "granular/trajectory.hpp"
 #include "render/ensemble_plots.hpp"
 #include "render/headless.hpp"
@@ -124,14 +128,59 @@ PowerFit fit_from(const json& j) {
   return f;
 }
 
+json mechanics_json(const AbovePoint& a) {
+  return {{"backbone", a.backbone},
+          {"B", num(a.bulk)},
+          {"G_simple", num(a.shear_simple)},
+          {"G_pure", num(a.shear_pure)},
+          {"wall_normal_stiffness", num(a.wall_normal_stiffness)},
+          {"wall_shear_stiffness", num(a.wall_shear_stiffness)},
+          {"lowest_eigenvalue", num(a.lowest_eigenvalue)},
+          {"negative_modes", a.negative_modes},
+          {"omega_star", num(a.omega_star)},
+          {"dos_first_bin", a.modes.first_bin},
+          {"dos_count", a.modes.count},
+          {"polish_steps", a.polish_steps},
+          {"seconds", a.mechanics_seconds},
+          {"note", a.mechanics_note}};
+}
+void mechanics_from(const json& j, AbovePoint& a) {
+  a.backbone = j.at("backbone").get<int>();
+  a.bulk = or_nan(j.at("B"));
+  a.shear_simple = or_nan(j.at("G_simple"));
+  a.shear_pure = or_nan(j.at("G_pure"));
+  a.wall_normal_stiffness = or_nan(j.at("wall_normal_stiffness"));
+  a.wall_shear_stiffness = or_nan(j.at("wall_shear_stiffness"));
+  a.lowest_eigenvalue = or_nan(j.at("lowest_eigenvalue"));
+  a.negative_modes = j.at("negative_modes").get<long long>();
+  a.omega_star = or_nan(j.at("omega_star"));
+  a.modes.first_bin = j.at("dos_first_bin").get<int>();
+  a.modes.count = j.at("dos_count").get<std::vector<long long>>();
+  a.polish_steps = j.at("polish_steps").get<long long>();
+  a.mechanics_seconds = j.at("seconds").get<double>();
+  a.mechanics_note = j.at("note").get<std::string>();
+}
+
+// Whether a member's .json has the mechanics of its states above nu_J: one
+// written before the ensemble measured them has not, and is run again (its
+// states are not kept, so they cannot be measured afterwards).
+bool has_mechanics(const json& j) {
+  if (!j.contains("above") || !j.at("above").is_array()) return true;  // not ours to judge: member_from says why
+  for (const json& a : j.at("above"))
+    if (!a.contains("mechanics")) return false;
+  return true;
+}
+
 // A member's result without its sweep rows (those are in its results CSV).
 json member_json(const MemberResult& r) {
   json above = json::array();
   for (const AbovePoint& a : r.above)
     above.push_back({{"dnu", a.dnu}, {"nu", a.nu}, {"z_rattler_free", a.z_rattler_free}, {"pressure", a.pressure},
-                     {"isostatic_excess", num(a.isostatic_excess)}, {"relax_steps", a.relax_steps}});
+                     {"isostatic_excess", num(a.isostatic_excess)}, {"relax_steps", a.relax_steps},
+                     {"mechanics", mechanics_json(a)}});
   return {{"seed", r.member.seed},
           {"grains", r.grains},
+          {"periodic", r.periodic},
           {"nu_J", r.nu_j},
           {"nu_unjammed", r.nu_unjammed},
           {"Z_c", r.z_c},
@@ -147,6 +196,7 @@ json member_json(const MemberResult& r) {
           {"psi", fit_json(r.psi)},
           {"steps", r.steps},
           {"seconds", r.seconds},
+          {"mechanics_seconds", r.mechanics_seconds},
           {"commit", r.commit}};
 }
 
@@ -154,6 +204,7 @@ MemberResult member_from(const json& j) {
   MemberResult r;
   r.member.seed = j.at("seed").get<std::uint64_t>();
   r.grains = r.member.grains = j.at("grains").get<int>();
+  r.periodic = j.at("periodic").get<bool>();
   r.nu_j = j.at("nu_J").get<double>();
   r.nu_unjammed = j.at("nu_unjammed").get<double>();
   r.z_c = j.at("Z_c").get<double>();
@@ -166,10 +217,15 @@ MemberResult member_from(const json& j) {
   r.sweep.found = !j.at("nu_c").is_null();
   r.sweep.nu_c = or_nan(j.at("nu_c"));
   r.sweep.summary = j.at("sweep").get<std::string>();
-  for (const json& a : j.at("above"))
-    r.above.push_back({a.at("dnu").get<double>(), a.at("nu").get<double>(), a.at("z_rattler_free").get<double>(),
-                       a.at("pressure").get<double>(), or_nan(a.at("isostatic_excess")),
-                       a.at("relax_steps").get<long long>()});
+  for (const json& a : j.at("above")) {
+    AbovePoint p;
+    p.dnu = a.at("dnu").get<double>(), p.nu = a.at("nu").get<double>();
+    p.z_rattler_free = a.at("z_rattler_free").get<double>(), p.pressure = a.at("pressure").get<double>();
+    p.isostatic_excess = or_nan(a.at("isostatic_excess"));
+    p.relax_steps = a.at("relax_steps").get<long long>();
+    mechanics_from(a.at("mechanics"), p);
+    r.above.push_back(std::move(p));
+  }
   r.beta = fit_from(j.at("beta"));
   if (j.contains("beta_iso")) {
     r.beta_iso = fit_from(j.at("beta_iso"));
@@ -180,6 +236,7 @@ MemberResult member_from(const json& j) {
   r.psi = fit_from(j.at("psi"));
   r.steps = j.at("steps").get<long long>();
   r.seconds = j.at("seconds").get<double>();
+  r.mechanics_seconds = j.at("mechanics_seconds").get<double>();
   r.commit = j.value("commit", std::string("unrecorded"));  // members from before the field
   return r;
 }
@@ -200,24 +257,50 @@ std::string seeds_csv(const std::vector<MemberResult>& members) {
   return s;
 }
 
+// The mechanics' columns: G and B are the summary's (ensemble.hpp: with
+// periodic = 1 the shear modulus averaged over directions and the bulk modulus;
+// 0, between walls, the wall's shear and normal stiffness), their exponents
+// fitted to the members' means at each dnu.
 std::string summary_csv(const std::vector<EnsembleSummary>& sizes) {
   std::string s =
       "N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,beta_points,psi,"
-      "psi_err,psi_points,beta_iso,beta_iso_err,beta_iso_points\n";
-  for (const EnsembleSummary& e : sizes)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.grains, e.members, g17(e.nu_j_mean),
+      "psi_err,psi_points,beta_iso,beta_iso_err,beta_iso_points,periodic,G_exponent,G_exponent_err,G_points,"
+      "B_mean,B_sd,B_ratio,B_exponent,B_exponent_err,omega_star_exponent,omega_star_exponent_err,"
+      "omega_star_points,omega_star_seeds_exponent,omega_star_seeds_exponent_err,omega_star_unresolved,states,"
+      "G_negative,G_simple_negative,G_pure_negative,unstable_states,floppy_states\n";
+  for (const EnsembleSummary& e : sizes) {
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", e.grains, e.members, g17(e.nu_j_mean),
                      g17(e.nu_j_sd), g17(e.nu_c_mean), g17(e.nu_c_sd), e.nu_c_members, g17(e.z_c_mean), g17(e.z_c_sd),
                      g17(e.beta.fit.exponent), g17(e.beta.exponent_err), e.beta.fit.points, g17(e.psi.fit.exponent),
                      g17(e.psi.exponent_err), e.psi.fit.points, g17(e.beta_iso.fit.exponent),
                      g17(e.beta_iso.exponent_err), e.beta_iso.fit.points);
+    s += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                     e.periodic ? 1 : 0, g17(e.shear.fit.exponent),
+                     g17(e.shear.exponent_err), e.shear.fit.points, g17(e.bulk_mean), g17(e.bulk_sd),
+                     g17(e.bulk_ratio), g17(e.compression.fit.exponent), g17(e.compression.exponent_err),
+                     g17(e.omega_star.fit.exponent), g17(e.omega_star.exponent_err), e.omega_star.fit.points,
+                     g17(e.omega_star_seeds.fit.exponent), g17(e.omega_star_seeds.exponent_err),
+                     e.omega_star_unresolved, e.states, e.shear_negative,
+                     e.periodic ? std::to_string(e.shear_simple_negative) : "",
+                     e.periodic ? std::to_string(e.shear_pure_negative) : "", e.unstable, e.floppy);
+  }
   return s;
 }
 
 std::string above_csv(const MemberResult& r) {
-  std::string s = "dnu,nu,z_rattler_free,pressure,isostatic_excess,relax_steps\n";
-  for (const AbovePoint& a : r.above)
-    s += fmt::format("{},{},{},{},{},{}\n", g17(a.dnu), g17(a.nu), g17(a.z_rattler_free), g17(a.pressure),
-                     g17(a.isostatic_excess), a.relax_steps);
+  std::string s =
+      "dnu,nu,z_rattler_free,pressure,isostatic_excess,relax_steps,backbone,B,G_simple,G_pure,G,"
+      "wall_normal_stiffness,wall_shear_stiffness,lowest_eigenvalue,negative_modes,omega_star,polish_steps,"
+      "mechanics_seconds,note\n";
+  for (const AbovePoint& a : r.above) {
+    std::string note = a.mechanics_note;
+    std::replace(note.begin(), note.end(), ',', ';');
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{}\n", g17(a.dnu), g17(a.nu),
+                     g17(a.z_rattler_free), g17(a.pressure), g17(a.isostatic_excess), a.relax_steps, a.backbone,
+                     g17(a.bulk), g17(a.shear_simple), g17(a.shear_pure), r.periodic ? g17(a.shear(true)) : "",
+                     g17(a.wall_normal_stiffness), g17(a.wall_shear_stiffness), g17(a.lowest_eigenvalue),
+                     a.negative_modes, g17(a.omega_star), a.polish_steps, a.mechanics_seconds, note);
+  }
   return s;
 }
 
@@ -299,12 +382,19 @@ int run_ensemble(const EnsembleArgs& a) {
   // Done members are read back; the rest run.
   std::vector<MemberResult> done;
   std::vector<EnsembleMember> todo;
+  int stale = 0;  // done before the mechanics were measured: run again
   for (const EnsembleMember& m : members) {
     const fs::path p = mdir / (member_name(m.seed, m.grains) + ".json");
     if (fs::exists(p)) {
       MemberResult r;
       try {
-        r = member_from(json::parse(read_text(p)));
+        const json j = json::parse(read_text(p));
+        if (!has_mechanics(j)) {
+          ++stale;
+          todo.push_back(m);
+          continue;
+        }
+        r = member_from(j);
       } catch (const std::exception& e) {
         throw Error(ErrorKind::Input, p.string() + " cannot be read (" + e.what() + "): remove it and run again, "
                                                    "and that member runs again");
@@ -321,11 +411,18 @@ int run_ensemble(const EnsembleArgs& a) {
     }
     todo.push_back(m);
   }
+  // One member per core, the spectrum's dense solve included (spectrum.hpp).
+  set_dense_solver_threads(1);
   const int jobs = std::max(1, std::min<int>(a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
                                              static_cast<int>(std::max<std::size_t>(1, todo.size()))));
   if (!a.quiet)
     std::cerr << fmt::format("granular: ensemble: {} members ({} seeds x {} sizes), {} done, {} to run on {} jobs\n",
                              members.size(), seeds.size(), sizes.size(), done.size(), todo.size(), jobs);
+  if (!a.quiet && stale > 0)
+    std::cerr << fmt::format("granular: ensemble: {} of them {} done before the ensemble measured mechanics (no "
+                             "moduli in {} .json): {} again\n",
+                             stale, stale == 1 ? "was" : "were", stale == 1 ? "its" : "their",
+                             stale == 1 ? "it runs" : "they run");
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -486,13 +583,27 @@ int run_ensemble(const EnsembleArgs& a) {
   }
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomically((dir / "report.md").string(), ensemble_report(report), "choose another --out");
-  for (const EnsembleSummary& e : summaries)
+  for (const EnsembleSummary& e : summaries) {
     std::cout << fmt::format("N = {}: {} seeds: nu_J = {:.4f} +- {:.4f}, Z_c = {:.3f} +- {:.3f}; contacts above "
                              "isostatic ~ dnu^{:.3f} +- {:.3f}, Z_rf - Z_c ~ dnu^{:.3f} +- {:.3f}, P - P_J ~ dnu^{:.3f} "
                              "+- {:.3f}\n",
                              e.grains, e.members, e.nu_j_mean, e.nu_j_sd, e.z_c_mean, e.z_c_sd,
                              e.beta_iso.fit.exponent, e.beta_iso.exponent_err, e.beta.fit.exponent,
                              e.beta.exponent_err, e.psi.fit.exponent, e.psi.exponent_err);
+    // A law that could not be fitted says so (omega* of a small packing is
+    // often not resolved at two dnu).
+    const auto law = [](const PooledFit& f) {
+      if (!f.fit.ok) return std::string(": no fit (") + f.fit.reason + ")";
+      return fmt::format(" ~ dnu^{:.3f}", f.fit.exponent) +
+             (std::isfinite(f.exponent_err) ? fmt::format(" +- {:.3f}", f.exponent_err) : "");
+    };
+    std::cout << fmt::format("N = {}: {}{} ({} < 0 in {} of {} states), {} = {:.4g} +- {:.2g} (its means over dnu "
+                             "within a factor {:.3f}), omega*{}\n",
+                             e.grains, e.periodic ? "G" : "wall shear stiffness", law(e.shear),
+                             e.periodic ? "G" : "it", e.shear_negative, e.states,
+                             e.periodic ? "B" : "wall normal stiffness", e.bulk_mean, e.bulk_sd, e.bulk_ratio,
+                             law(e.omega_star));
+  }
   std::cout << "the tables are in " << (dir / "seeds.csv").string() << " and " << (dir / "summary.csv").string()
             << ", the report in " << (dir / "report.md").string() << "\n";
   if (!a.quiet)

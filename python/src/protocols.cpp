@@ -215,6 +215,32 @@ py::dict summary_table(const std::vector<EnsembleSummary>& es) {
   d["beta_iso"] = col([](const EnsembleSummary& e) { return e.beta_iso.fit.exponent; });
   d["beta_iso_err"] = col([](const EnsembleSummary& e) { return e.beta_iso.exponent_err; });
   d["beta_iso_points"] = icol([](const EnsembleSummary& e) { return e.beta_iso.fit.points; });
+  // The mechanics (ensemble.hpp): periodic 1, B and G; 0, the wall's stiffnesses.
+  d["periodic"] = icol([](const EnsembleSummary& e) { return e.periodic ? 1 : 0; });
+  d["G_exponent"] = col([](const EnsembleSummary& e) { return e.shear.fit.exponent; });
+  d["G_exponent_err"] = col([](const EnsembleSummary& e) { return e.shear.exponent_err; });
+  d["G_points"] = icol([](const EnsembleSummary& e) { return e.shear.fit.points; });
+  d["B_mean"] = col([](const EnsembleSummary& e) { return e.bulk_mean; });
+  d["B_sd"] = col([](const EnsembleSummary& e) { return e.bulk_sd; });
+  d["B_ratio"] = col([](const EnsembleSummary& e) { return e.bulk_ratio; });
+  d["B_exponent"] = col([](const EnsembleSummary& e) { return e.compression.fit.exponent; });
+  d["B_exponent_err"] = col([](const EnsembleSummary& e) { return e.compression.exponent_err; });
+  d["omega_star_exponent"] = col([](const EnsembleSummary& e) { return e.omega_star.fit.exponent; });
+  d["omega_star_exponent_err"] = col([](const EnsembleSummary& e) { return e.omega_star.exponent_err; });
+  d["omega_star_points"] = icol([](const EnsembleSummary& e) { return e.omega_star.fit.points; });
+  d["omega_star_seeds_exponent"] = col([](const EnsembleSummary& e) { return e.omega_star_seeds.fit.exponent; });
+  d["omega_star_seeds_exponent_err"] = col([](const EnsembleSummary& e) { return e.omega_star_seeds.exponent_err; });
+  d["omega_star_unresolved"] = icol([](const EnsembleSummary& e) { return e.omega_star_unresolved; });
+  d["states"] = icol([](const EnsembleSummary& e) { return e.states; });
+  d["G_negative"] = icol([](const EnsembleSummary& e) { return e.shear_negative; });
+  d["G_simple_negative"] = col([](const EnsembleSummary& e) {  // NaN between walls, as the CSV's empty cell
+    return e.periodic ? static_cast<double>(e.shear_simple_negative) : NAN;
+  });
+  d["G_pure_negative"] = col([](const EnsembleSummary& e) {
+    return e.periodic ? static_cast<double>(e.shear_pure_negative) : NAN;
+  });
+  d["unstable_states"] = icol([](const EnsembleSummary& e) { return e.unstable; });
+  d["floppy_states"] = icol([](const EnsembleSummary& e) { return e.floppy; });
   return d;
 }
 

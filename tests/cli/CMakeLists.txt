@@ -37,6 +37,7 @@ set(GRANULAR_CLI_CASES
   bench_command
   jam_threads
   ensemble
+  ensemble_mechanics
   threads_option
   sweeps_that_could_not_end
   values_that_name_their_key

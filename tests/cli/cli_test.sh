@@ -54,6 +54,19 @@ expect_error_prefix() {
 rows_of() {  # data rows of a results CSV
   echo $(($(wc -l <"$1") - 1))
 }
+# numbers_in CSV COLUMN...: every row has a finite number in each COLUMN.
+numbers_in() {
+  /usr/bin/python3 - "$@" <<'PY' || fail "$1: not every row has numbers in: ${*:2}"
+import csv, math, sys
+path, cols = sys.argv[1], sys.argv[2:]
+rows = list(csv.DictReader(open(path)))
+bad = [(i, c, r.get(c)) for i, r in enumerate(rows) for c in cols
+       if c not in r or not r[c] or not math.isfinite(float(r[c]))]
+if not rows or bad:
+    print("%s: %s" % (path, bad[:5] or "no rows"), file=sys.stderr)
+    sys.exit(1)
+PY
+}
 
 case "$CASE" in
 
@@ -767,7 +780,7 @@ CASES
     head -n 1 full/summary.csv | grep -q '^N,seeds,nu_J_mean,nu_J_sd,nu_c_mean,nu_c_sd,nu_c_seeds,Z_c_mean,Z_c_sd,beta,beta_err,' ||
       fail "summary.csv header: $(head -n 1 full/summary.csv)"
     grep -q ',psi,psi_err,' full/summary.csv || fail "summary.csv lacks psi, psi_err"
-    grep -q ',beta_iso,beta_iso_err,beta_iso_points$' full/summary.csv || fail "summary.csv lacks beta_iso"
+    grep -q ',beta_iso,beta_iso_err,beta_iso_points,periodic,' full/summary.csv || fail "summary.csv lacks beta_iso"
     [[ $(rows_of full/seeds.csv) -eq 4 ]] || fail "seeds.csv has $(rows_of full/seeds.csv) rows, expected 4"
     for s in 1 2 3 4; do
       [[ -s full/members/seed_${s}_N_100.csv && -s full/members/seed_${s}_N_100_above.csv ]] || fail "member $s files"
@@ -775,10 +788,18 @@ CASES
     # The plots (their pixels: tests/render/test_plot.cpp) and report.md, which
     # states the command, the commit and the machine and embeds every plot.
     expect_out "the report in full/report.md"
-    for p in z_excess isostatic_excess pressure nu_j_histogram; do
+    for p in z_excess isostatic_excess pressure nu_j_histogram moduli omega_star dos; do
       [[ $(head -c 8 full/$p.png | od -An -tx1 | tr -d ' ') == 89504e470d0a1a0a ]] || fail "full/$p.png is not a PNG"
       grep -qF "]($p.png)" full/report.md || fail "report.md does not embed $p.png"
     done
+    # Between walls the mechanics are the wall's stiffnesses (100 grains: omega*
+    # is not resolved; the periodic case ensemble_mechanics checks it).
+    grep -q '^N,.*,periodic,G_exponent,G_exponent_err,G_points,B_mean,B_sd,' full/summary.csv ||
+      fail "summary.csv lacks the mechanics: $(head -n 1 full/summary.csv)"
+    [[ $(cut -d, -f19 full/summary.csv | tail -n 1) == 0 ]] || fail "summary.csv does not say periodic = 0 between walls"
+    numbers_in full/summary.csv G_exponent G_exponent_err B_mean B_sd B_ratio states G_negative
+    numbers_in full/members/seed_1_N_100_above.csv wall_normal_stiffness wall_shear_stiffness lowest_eigenvalue
+    expect_out "N = 100: wall shear stiffness ~ dnu^"
     [[ ! -e full/nu_j_vs_n.png ]] || fail "a plot against N with one size"
     # The plots' context is made by the worker left idle first; with no OSMesa
     # that worker's error reaches the plots as a message, and the tables and
@@ -861,6 +882,42 @@ CASES
     [[ $(cat notmine/file.txt) == keep ]] || fail "a file in a foreign folder changed"
     g ensemble seed --seeds 1-2 --out /proc/nope
     expect_rc 4
+    ;;
+
+  ensemble_mechanics)
+    # The periodic box's B and G per state, the summary's exponents, the plots;
+    # a member file from before the mechanics is run again.
+    g ensemble periodic --sizes 300 --seeds 1-2 --jobs 2 --out mech
+    expect_rc 0
+    expect_out "N = 300: G ~ dnu^" "B = " "omega* ~ dnu^"
+    numbers_in mech/summary.csv G_exponent G_exponent_err G_points B_mean B_sd B_ratio B_exponent B_exponent_err \
+      omega_star_exponent omega_star_exponent_err omega_star_points states G_negative G_simple_negative \
+      G_pure_negative unstable_states floppy_states
+    [[ $(cut -d, -f19 mech/summary.csv | tail -n 1) == 1 ]] || fail "summary.csv does not say periodic = 1"
+    for s in 1 2; do
+      numbers_in mech/members/seed_${s}_N_300_above.csv B G_simple G_pure G lowest_eigenvalue negative_modes backbone
+    done
+    for p in moduli dos omega_star; do
+      [[ $(head -c 8 mech/$p.png | od -An -tx1 | tr -d ' ') == 89504e470d0a1a0a ]] || fail "mech/$p.png is not a PNG"
+    done
+    grep -qF "## Mechanics" mech/report.md || fail "report.md has no Mechanics section"
+    grep -qF "O'Hern et al." mech/report.md || fail "report.md does not discuss the moduli against the literature"
+    grep -qF "Dagois-Bohy" mech/report.md || fail "report.md does not discuss negative G"
+    # An old member (no mechanics in its .json) is not done: it runs again, and
+    # the tables come out as before.
+    cp -r mech old
+    /usr/bin/python3 -c "
+import json, sys
+p = 'old/members/seed_1_N_300.json'
+j = json.load(open(p))
+for a in j['above']: del a['mechanics']
+json.dump(j, open(p, 'w'))"
+    g ensemble periodic --sizes 300 --seeds 1-2 --jobs 2 --out old
+    expect_rc 0
+    expect_err "2 members (2 seeds x 1 sizes), 1 done, 1 to run" \
+      "1 of them was done before the ensemble measured mechanics (no moduli in its .json): it runs again"
+    grep -q '"mechanics"' old/members/seed_1_N_300.json || fail "the old member was not measured again"
+    cmp -s mech/summary.csv old/summary.csv || fail "summary after rerunning the old member differs"
     ;;
 
   jam_threads)
