@@ -397,6 +397,53 @@ def block_ensemble_sizes(c):
             ENSEMBLE_SIZES, os.path.relpath(c.out, ROOT), ", ".join("`%s`" % x for x in sorted(commits)), machine()))
 
 
+# The mechanics over the ensemble: its folder is kept in build/readme/ and
+# continued, as the sizes' (above).
+MECHANICS_SIZES = "500,1000,2000"
+
+
+def block_ensemble_mechanics(c):
+    d = os.path.join(c.out, "periodic_mechanics")
+    sh([c.bin, "ensemble", "periodic", "--seeds", "1-16", "--sizes", MECHANICS_SIZES, "--jobs", "2", "--out", d,
+        "--quiet"])
+    summary = rows(os.path.join(d, "summary.csv"))
+    f = lambda r, k, digits: ("%." + str(digits) + "f") % float(r[k]) if r[k] else "-"
+    lines = ["| N | seeds | γ (G ∝ Δν^γ) | B (mean ± sd) | B's means, max/min | x (ω* ∝ Δν^x, pooled D) "
+             "| x (the seeds' own ω*) | G < 0 |", "|---|---|---|---|---|---|---|---|"]
+    for r in summary:
+        lines.append("| %s | %s | %s ± %s | %s ± %s | %s | %s ± %s | %s ± %s | %s of %s |" % (
+            r["N"], r["seeds"], f(r, "G_exponent", 3), f(r, "G_exponent_err", 3), f(r, "B_mean", 3), f(r, "B_sd", 3),
+            f(r, "B_ratio", 2), f(r, "omega_star_exponent", 3), f(r, "omega_star_exponent_err", 3),
+            f(r, "omega_star_seeds_exponent", 3), f(r, "omega_star_seeds_exponent_err", 3), r["G_negative"],
+            r["states"]))
+    commits, seconds, mechanics = set(), 0.0, 0.0
+    for m in os.listdir(os.path.join(d, "members")):
+        if m.endswith(".json"):
+            with open(os.path.join(d, "members", m)) as fh:
+                j = json.load(fh)
+            commits.add(j.get("commit", "unrecorded"))
+            seconds += j["seconds"]
+            mechanics += j["mechanics_seconds"]
+    rng = lambda k: (min(float(r[k]) for r in summary), max(float(r[k]) for r in summary))
+    g_lo, g_hi = rng("G_exponent")
+    w_lo, w_hi = rng("omega_star_exponent")
+    b_lo, b_hi = rng("B_ratio")
+    # How far from ½, in errors, each size's exponent lies.
+    off = lambda k: sorted(abs(float(r[k]) - 0.5) / float(r[k + "_err"]) for r in summary)
+    say = lambda k: ("within %.1f errors of ½ at every size" % off(k)[-1] if off(k)[-1] <= 2 else
+                     "%.1f–%.1f errors from ½" % (off(k)[0], off(k)[-1]))
+    lines.append("")
+    lines.append("γ %.2f–%.2f over the sizes, %s; B's means over Δν within a factor %.2f–%.2f (B ∝ Δν^%.3f–%.3f); "
+                 "ω* ∝ Δν^x with x %.2f–%.2f, %s. The mechanics took %.0f s of the members' %.0f s (one core each, "
+                 "summed)." % (g_lo, g_hi, say("G_exponent"), b_lo, b_hi, *rng("B_exponent"), w_lo, w_hi,
+                               say("omega_star_exponent"), mechanics, seconds))
+    return "\n".join(lines) + (
+        "\n\nG, B: the seeds' means fitted ± bootstrap error over the seeds; `granular ensemble periodic --seeds 1-16 "
+        "--sizes %s` (its folder, with report.md and moduli.png, omega_star.png, dos.png, in %s; members computed at "
+        "%s; %s).\n" % (MECHANICS_SIZES, os.path.relpath(d, ROOT), ", ".join("`%s`" % x for x in sorted(commits)),
+                         machine()))
+
+
 def block_ensemble_speed(c):
     path = os.path.join(c.out, "ensemble_speed.csv")
     text = sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_ensemble.py"), c.build, path, "5"])
@@ -515,7 +562,7 @@ def block_moduli_accuracy(c):
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
-    "ensemble_speed": block_ensemble_speed,
+    "ensemble_speed": block_ensemble_speed, "ensemble_mechanics": block_ensemble_mechanics,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
     "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
