@@ -613,7 +613,8 @@ def case_ensemble_folder(s):
           st["ensemble"]["error"] and not st["ensemble"]["open"], "an unfinished ensemble: %s" % st["ensemble"])
     st = open_folder(good)
     e = st["ensemble"]
-    check(e["open"] and e["dir"] == good and e["plots"] == 6 and e["rows"] == 2 and e["error"] == "",
+    # Nine: the three laws, the histogram, two against N, moduli, omega* and D(omega).
+    check(e["open"] and e["dir"] == good and e["plots"] == 9 and e["rows"] == 2 and e["error"] == "",
           "the finished ensemble: %s" % e)
     check("opened the ensemble" in st["notice"], "notice: " + st["notice"])
     # The plots are on screen: the plot area's colour (Style::cell, 34 35 41) fills much of the window.
