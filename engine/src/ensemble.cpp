@@ -75,8 +75,8 @@ double AbovePoint::shear(bool periodic) const {
 double AbovePoint::compression(bool periodic) const { return periodic ? bulk : wall_normal_stiffness; }
 
 namespace {
-// The centre of the lowest bin of D(omega), which omega_star() returns when D is
-// at half its plateau there already.
+// The centre of the lowest bin of D(omega): an omega* there or below is the
+// finite packing's lowest mode, not a crossover (omega_star() gives NaN below it).
 double lowest_centre(const ModeCounts& c) {
   return std::pow(10.0, (c.first_bin + 0.5) / kDosBinsPerDecade);
 }

@@ -41,7 +41,9 @@ Mechanics from_contacts(const State& s, const Box& box, const std::vector<Contac
   }
   if (!m.modes.eigenvalues.empty()) {
     m.lowest_eigenvalue = m.modes.eigenvalues.front();
-    m.negative_modes = m.modes.negative_modes;
+    // The Hessian's own inertia counts the negative modes (independent of the
+    // masses' scale); the spectrum's count stands in only where H is singular.
+    if (m.moduli.singular) m.negative_modes = m.modes.negative_modes;
   }
   if (o.spectrum && !whole && !counted)
     m.note += std::string(m.note.empty() ? "" : "; ") + "the whole spectrum is computed for backbones up to " +

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <tuple>
+#include <utility>
 
 #include "granular/error.hpp"
 #include "stiffness_solver.hpp"
@@ -29,6 +31,27 @@ Eigen::SparseMatrix<double> dynamical_matrix(const State& s, const Hessian& h) {
     inv_sqrt_m[2 * static_cast<Eigen::Index>(k)] = inv_sqrt_m[2 * static_cast<Eigen::Index>(k) + 1] = v;
   }
   return inv_sqrt_m.asDiagonal() * h.matrix * inv_sqrt_m.asDiagonal();
+}
+
+// The spectrum's scale, max D_ii (an upper bound on its largest eigenvalue
+// over the degree of a grain): what "near 0" and "negative" are measured against,
+// so that a scene's masses or k_n do not change which modes count.
+double spectrum_scale(const Eigen::SparseMatrix<double>& d) {
+  double m = 0.0;
+  for (Eigen::Index k = 0; k < d.outerSize(); ++k) m = std::max(m, std::fabs(d.coeff(k, k)));
+  return m > 0.0 ? m : 1.0;
+}
+constexpr double kZeroOfScale = 1e-9;
+
+// Below every eigenvalue of d (Gershgorin): a shift that makes d - sigma I
+// positive definite, so shift-invert about it finds the lowest algebraic modes.
+double gershgorin_lower(const Eigen::SparseMatrix<double>& d) {
+  Eigen::VectorXd off = Eigen::VectorXd::Zero(d.rows());
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(d.rows());
+  for (Eigen::Index c = 0; c < d.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d, c); it; ++it)
+      (it.row() == it.col() ? diag[it.row()] : off[it.row()]) += it.row() == it.col() ? it.value() : std::fabs(it.value());
+  return (diag - off).minCoeff();
 }
 
 // (D - sigma I)^-1 x for Spectra's shift-invert mode, factorised once per shift.
@@ -87,11 +110,14 @@ void keep_modes(const State& s, const Box& box, const Hessian& h, const Eigen::V
   if (box.periodic_y) {
     std::vector<double> w(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) w[k] = translation_weight(vectors.col(static_cast<Eigen::Index>(k)), sqrt_m);
+    // The two with the most weight on translation, if they are translations
+    // (a list of the lowest algebraic modes of an unstable state can lack them).
     for (int t = 0; t < 2 && t < static_cast<int>(order.size()); ++t) {
       std::size_t best = 0;
       double wmax = -1.0;
       for (std::size_t k = 0; k < order.size(); ++k)
         if (!drop[k] && w[k] > wmax) wmax = w[k], best = k;
+      if (wmax < 0.5) break;
       drop[best] = 1;
       ++sp.trivial_removed;
     }
@@ -145,18 +171,24 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
     return all;
   }
   const Eigen::SparseMatrix<double> d = dynamical_matrix(s, h);
+  const double scale = spectrum_scale(d);
   ShiftInvert op(d);
-  // Just below 0: the translations (0) and any unstable mode lie nearest.
-  const double sigma = -1e-9;
   const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
-  Spectra::SymEigsShiftSolver<ShiftInvert> eigs(op, nev, ncv, sigma);
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
-  if (eigs.info() != Spectra::CompInfo::Successful)
-    throw Error(ErrorKind::Relaxation,
-                fmt::format("the lowest {} modes did not converge (Lanczos with {} vectors)", nev, ncv));
-  const Eigen::VectorXd found = eigs.eigenvalues();
-  const Eigen::MatrixXd found_vecs = eigs.eigenvectors();
+  // Just below 0 first: the translations (0) lie nearest, and the factorisation's
+  // inertia counts the modes below. With none, the nearest are the lowest; with
+  // some, the lowest algebraic modes are found about a shift below them all.
+  auto solve = [&](double sigma) {
+    Spectra::SymEigsShiftSolver<ShiftInvert> eigs(op, nev, ncv, sigma);
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
+    if (eigs.info() != Spectra::CompInfo::Successful)
+      throw Error(ErrorKind::Relaxation,
+                  fmt::format("the lowest {} modes did not converge (Lanczos with {} vectors)", nev, ncv));
+    return std::pair<Eigen::VectorXd, Eigen::MatrixXd>(eigs.eigenvalues(), eigs.eigenvectors());
+  };
+  auto [found, found_vecs] = solve(-kZeroOfScale * scale);
+  sp.negative_modes = op.below_shift();
+  if (sp.negative_modes > 0) std::tie(found, found_vecs) = solve(gershgorin_lower(d) - kZeroOfScale * scale);
   std::vector<Eigen::Index> by_value(static_cast<std::size_t>(found.size()));
   std::iota(by_value.begin(), by_value.end(), 0);
   std::sort(by_value.begin(), by_value.end(), [&](Eigen::Index a, Eigen::Index b) { return found[a] < found[b]; });
@@ -166,7 +198,6 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
     values[static_cast<Eigen::Index>(k)] = found[by_value[k]];
     vecs.col(static_cast<Eigen::Index>(k)) = found_vecs.col(by_value[k]);
   }
-  sp.negative_modes = op.below_shift();
   sp.method = "shift-invert Lanczos (Spectra), " + op.solver();
   keep_modes(s, box, h, values, vecs, count, vectors, sp);
   sp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -200,7 +231,8 @@ Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool ve
   values = es.eigenvalues();
   const Eigen::MatrixXd& modes = need_vectors ? es.eigenvectors() : d;
 #endif
-  for (Eigen::Index k = 0; k < values.size(); ++k) sp.negative_modes += values[k] < -1e-9;
+  const double zero = kZeroOfScale * std::max(1.0, values.cwiseAbs().maxCoeff());
+  for (Eigen::Index k = 0; k < values.size(); ++k) sp.negative_modes += values[k] < -zero;
   if (need_vectors) {
     keep_modes(s, box, h, values, modes, -1, vectors, sp);
   } else {
@@ -334,24 +366,38 @@ DensityOfStates density_of_states_by_counting(const State& s, const Box& box, co
 }
 
 double omega_star(const DensityOfStates& d) {
-  const std::size_t n = d.density.size();
-  if (n < 4) return NAN;
-  const std::size_t peak = static_cast<std::size_t>(std::max_element(d.density.begin(), d.density.end()) - d.density.begin());
-  std::vector<double> plateau;
-  for (std::size_t b = 0; b < n; ++b)
-    if (d.centre[b] <= 0.5 * d.centre[peak] && d.count[b] > 0) plateau.push_back(d.density[b]);
-  if (plateau.size() < 3) return NAN;
-  std::nth_element(plateau.begin(), plateau.begin() + static_cast<std::ptrdiff_t>(plateau.size() / 2), plateau.end());
-  const double half = 0.5 * plateau[plateau.size() / 2];
-  // The first bin from below at or above half the plateau, interpolated in log omega.
+  const std::size_t n = d.count.size();
+  long long total = 0;
+  for (long long c : d.count) total += c;
+  if (n < 4 || total < 20) return NAN;
+  // The cumulative fraction F at each bin's upper edge, and the median omega.
+  std::vector<double> f(n);
+  long long run = 0;
+  for (std::size_t b = 0; b < n; ++b) run += d.count[b], f[b] = static_cast<double>(run) / static_cast<double>(total);
+  std::size_t m = 0;
+  while (m < n && f[m] < 0.5) ++m;
+  const double f_below = m == 0 ? 0.0 : f[m - 1];
+  const double e_below = d.lower[m];  // the bin's lower edge, where F = f_below
+  const double median = std::exp(std::log(e_below) + (0.5 - f_below) / (f[m] - f_below) *
+                                                         (std::log(d.upper[m]) - std::log(e_below)));
+  // A line F = a + b omega through the edges on the plateau, least squares.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int points = 0;
   for (std::size_t b = 0; b < n; ++b) {
-    if (d.density[b] < half) continue;
-    if (b == 0) return d.centre[0];
-    const double x0 = std::log(d.centre[b - 1]), x1 = std::log(d.centre[b]);
-    const double y0 = d.density[b - 1], y1 = d.density[b];
-    return std::exp(x0 + (half - y0) / (y1 - y0) * (x1 - x0));
+    const double e = d.upper[b];
+    if (e < kOmegaStarWindow[0] * median || e > kOmegaStarWindow[1] * median) continue;
+    sx += e, sy += f[b], sxx += e * e, sxy += e * f[b];
+    ++points;
   }
-  return NAN;
+  if (points < 3) return NAN;
+  const double slope = (points * sxy - sx * sy) / (points * sxx - sx * sx);
+  const double intercept = (sy - slope * sx) / points;
+  if (!(slope > 0.0)) return NAN;
+  const double w = -intercept / slope;
+  // Not resolved when the plateau reaches down into the lowest occupied bin.
+  std::size_t first = 0;
+  while (first < n && d.count[first] == 0) ++first;
+  return w > d.upper[first] ? w : NAN;
 }
 
 }  // namespace granular

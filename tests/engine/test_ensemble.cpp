@@ -225,11 +225,11 @@ AbovePoint synthetic_point(double dnu, double g_simple, double g_pure, double bu
   AbovePoint a;
   a.dnu = dnu, a.backbone = 100;
   a.shear_simple = g_simple, a.shear_pure = g_pure, a.bulk = bulk;
-  a.modes.first_bin = first_bin != 1000 ? first_bin : static_cast<int>(std::floor(8 * std::log10(w_star))) - 3;
+  a.modes.first_bin = first_bin != 1000 ? first_bin : static_cast<int>(std::floor(8 * std::log10(w_star))) - 6;
   for (int k = a.modes.first_bin; k < 4; ++k) {
     const double lo = std::pow(10.0, k / 8.0), hi = std::pow(10.0, (k + 1) / 8.0), w = std::sqrt(lo * hi);
     const double d = w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0;
-    a.modes.count.push_back(std::llround(2000.0 * d * (hi - lo)));
+    a.modes.count.push_back(std::llround(200000.0 * d * (hi - lo)));  // a pooled D's worth of modes
   }
   a.omega_star = omega_star(pooled_density_of_states({&a.modes}));
   return a;
@@ -284,11 +284,11 @@ TEST(Ensemble, TheSummarysMechanicsAreFitsOfTheMembersMeans) {
   std::vector<PowerSeries> w;
   for (const MemberResult& r : m) w.push_back(omega_star_series(r));
   EXPECT_EQ(e.omega_star_seeds.fit.exponent, fit_means(w, 1).fit.exponent);
-  // A state whose D is on its plateau from the lowest bin: omega* is that bin's
-  // centre, a bound, and is left out.
+  // A state whose D is on its plateau from the lowest bin: omega* is not
+  // resolved (NaN) and is left out.
   const AbovePoint flat = synthetic_point(1e-4, 1, 1, 1, 1e-4, -24);
   EXPECT_FALSE(flat.omega_star_resolved());
-  EXPECT_NEAR(flat.omega_star, std::pow(10.0, -23.5 / 8), 1e-15);
+  EXPECT_TRUE(std::isnan(flat.omega_star));
   MemberResult one;
   one.above = {flat};
   EXPECT_TRUE(std::isnan(omega_star_series(one).y[0]));

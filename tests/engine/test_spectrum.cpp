@@ -202,3 +202,57 @@ TEST(Spectrum, TooManyModesAreRefusedByName) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace granular;
+
+// A D(omega) on the program's bins: `d(omega)` modes per unit omega.
+template <class F>
+DensityOfStates synthetic_dos(F&& d, double scale) {
+  DensityOfStates out;
+  for (int k = -32; k < 4; ++k) {
+    const double lo = std::pow(10.0, k / 8.0), hi = std::pow(10.0, (k + 1) / 8.0);
+    const long long c = std::llround(scale * d(std::sqrt(lo * hi)) * (hi - lo));
+    out.lower.push_back(lo), out.upper.push_back(hi), out.centre.push_back(std::sqrt(lo * hi));
+    out.count.push_back(c), out.density.push_back(0.0);
+  }
+  return out;
+}
+
+TEST(Spectrum, OmegaStarIsWhereThePlateauBegins) {
+  for (double w_star : {0.01, 0.03, 0.1}) {
+    SCOPED_TRACE(w_star);
+    // A plateau up to 1, a peak above, and below omega* a tail of sparser
+    // modes: D ~ omega (Debye-like in 2D) gives half of omega*, D ~ omega^2 two
+    // thirds; either way omega* itself to a constant factor.
+    const auto tail = [&](double w) { return w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0; };
+    EXPECT_NEAR(omega_star(synthetic_dos(tail, 1e6)) / w_star, 0.5, 0.03);
+    const auto steep = [&](double w) { return w < w_star ? (w / w_star) * (w / w_star) : w < 1.0 ? 1.0 : 3.0; };
+    EXPECT_NEAR(omega_star(synthetic_dos(steep, 1e6)) / w_star, 2.0 / 3.0, 0.03);
+  }
+  // On the plateau down to the lowest mode (a finite packing at jamming): no
+  // mode lies below the plateau's start, so there is no crossover to resolve.
+  const auto flat = [](double w) { return w < 1.2e-3 ? 0.0 : w < 1.0 ? 1.0 : 3.0; };
+  EXPECT_TRUE(std::isnan(omega_star(synthetic_dos(flat, 1e4))));
+  // Too few modes to tell.
+  EXPECT_TRUE(std::isnan(omega_star(synthetic_dos(flat, 1.0))));
+}
+
+TEST(Spectrum, UnstableStatesListTheirLowestModesOnTheSparsePathToo) {
+  // 16 x 16 over-compressed crystal: 512 rows, the shift-invert path; its most
+  // negative omega^2 and its count of negative modes are the dense solver's.
+  const World w = test::triangular_crystal(16, 16, 0.70);
+  const std::vector<Contact> c = w.contacts();
+  const Hessian h = build_hessian(w.state(), c, find_rattlers(w.state(), c), 1.0);
+  const Spectrum dense = full_spectrum(w.state(), w.box(), h);
+  const Spectrum sparse = lowest_modes(w.state(), w.box(), h, 6);
+  ASSERT_GT(dense.negative_modes, 0);
+  EXPECT_NE(sparse.method.find("Lanczos"), std::string::npos);
+  EXPECT_EQ(sparse.negative_modes, dense.negative_modes);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(sparse.eigenvalues[k], dense.eigenvalues[k], 1e-8) << k;
+  EXPECT_LT(sparse.eigenvalues[0], -0.1);
+  EXPECT_EQ(elastic_moduli(w).negative_modes, dense.negative_modes);
+}
+
+}  // namespace

@@ -83,11 +83,16 @@ DensityOfStates density_of_states(const Spectrum& sp, int bins_per_decade = 8);
 DensityOfStates density_of_states_by_counting(const State& s, const Box& box, const Hessian& h,
                                               int bins_per_decade = 8, std::string* method = nullptr);
 
-// The crossover frequency omega*, below which D(omega) falls off the plateau: the
-// lowest omega at which D reaches half its plateau, the plateau being the median
-// of D over the bins between the lowest mode and omega_peak / 2 (omega_peak where
-// D is largest), with the crossing interpolated in log omega. NaN when the
-// spectrum has too few bins below the peak to tell.
+// The crossover frequency omega*, below which D(omega) falls off its plateau
+// (Silbert, Liu & Nagel 2005). On the plateau the cumulative fraction of modes
+// grows linearly, F(omega) = D_p (omega - omega*): a line fitted to F at the
+// bins' upper edges between kOmegaStarWindow times the median frequency,
+// extended down to F = 0, gives omega* (exactly, for a D that is 0 below omega*
+// and flat above; half of it where a Debye-like tail D ~ omega lies below).
+// NaN when it is not resolved: fewer than 20 modes, fewer than 3 edges in the
+// window, or an omega* inside the lowest occupied bin (the plateau reaches the
+// lowest mode, as at the jamming point of a finite packing).
+inline constexpr double kOmegaStarWindow[2] = {0.125, 0.5};
 double omega_star(const DensityOfStates& d);
 
 }  // namespace granular
