@@ -8,6 +8,8 @@
 
 #include "granular/error.hpp"
 #include "granular/nu_c.hpp"
+#include "granular/relaxation.hpp"
+#include "granular/rest.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/trajectory.hpp"
 
@@ -17,6 +19,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kSliceSeconds = 0.005;   // engine work between looks at the queue
 constexpr std::size_t kHistoryCap = 4000;  // kinetic-energy samples kept for the plot
+// The largest packing the Mechanics measure by themselves: 2000 grains take
+// 0.1-0.25 s (live_mechanics.hpp), 10^4 about 2 s; 10^5 would hold the worker
+// (and a quit, which waits for it) for a minute. Beyond it: granular moduli.
+constexpr int kMechanicsGrains = 20000;
 
 template <class... Ts>
 struct Overloaded : Ts... {
@@ -101,6 +107,11 @@ void SimulationThread::apply(const Command& c) {
               status_.message.clear();
               status_.kinetic_history.clear();
               kinetic_sample_time_ = 0;
+              worker_.cancel();  // a result of the old scene would describe nothing on screen
+              const bool on = status_.mechanics.on;
+              const int modes = status_.mechanics.modes;
+              status_.mechanics = MechanicsStatus{};
+              status_.mechanics.on = on, status_.mechanics.modes = modes;
             } catch (const Error& e) {
               fail(e.what());  // the old experiment stays, paused
             }
@@ -170,6 +181,13 @@ void SimulationThread::apply(const Command& c) {
             status_.jam.running = false;
           },
           [&](const command::SetSpeed& s) { status_.target_real_time_factor = s.real_time_factor; },
+          [&](const command::MeasureAtRest& m) {
+            const bool was_on = status_.mechanics.on;
+            status_.mechanics.on = m.on;
+            status_.mechanics.modes = std::max(1, m.modes);
+            if (m.on && !was_on) measure_now(false);  // the state now, if at rest
+          },
+          [&](const command::MeasureNow&) { measure_now(true); },
           [&](const command::SaveFrame& s) {
             ++status_.saved_serial;
             if (!experiment_) return void(status_.saved = "no scene to save");
@@ -186,6 +204,83 @@ void SimulationThread::apply(const Command& c) {
           },
       },
       c);
+}
+
+void SimulationThread::request_mechanics(const World& w, long long row, double nu, int direction) {
+  MechanicsStatus& ms = status_.mechanics;
+  if (w.state().n_free > kMechanicsGrains) {
+    ms.refused = fmt::format("{} grains: the Mechanics measure packings of up to {} grains here (about 2 s at 10^4); "
+                             "granular moduli measures larger ones from the command line",
+                             w.state().n_free, kMechanicsGrains);
+    ++ms.refused_serial;
+    return;
+  }
+  MechanicsRequest r;
+  r.serial = ++mechanics_serial_;
+  r.step = w.steps();
+  r.nu = nu;
+  r.direction = direction;
+  r.row = row;
+  r.rest_clock = steady_seconds();
+  MechanicsOptions o;
+  o.modes = ms.modes;
+  o.mode_vectors = true;
+  worker_.submit(r, w, o);
+  ms.measuring = true;
+  ms.waiting = worker_.backlog();
+  ms.pending = r;
+}
+
+// The state now, when it is one at rest: the recorded one the world is still in
+// (a finished sweep, the lesson's hold, a pause right after a record), or a
+// paused state that certifies at rest. `asked`: the user's Measure, which says
+// why not; enabling the Mechanics only measures what is there to measure.
+void SimulationThread::measure_now(bool asked) {
+  MechanicsStatus& ms = status_.mechanics;
+  auto refuse = [&](std::string why) {
+    if (!asked) return;
+    ms.refused = std::move(why);
+    ++ms.refused_serial;
+  };
+  if (!experiment_) return refuse("no scene");
+  const World& w = experiment_->world();
+  if (w.poke().active()) return refuse("a grain is held: let go of it, and measure when the packing is at rest again");
+  const auto& rows = experiment_->rows();
+  if (!rows.empty() && rows.back().step == w.steps()) {
+    const Measurement& m = rows.back();
+    const bool have = (ms.latest && ms.latest->of.step == w.steps()) || (ms.measuring && ms.pending.step == w.steps());
+    if (!have) request_mechanics(w, m.index, m.nu, static_cast<int>(m.direction));
+    return;
+  }
+  if (status_.running) return refuse("running: each state is measured as it comes to rest");
+  const RestCertificate c = Relaxer::certify(w, experiment_->settings().protocol);
+  if (!c.at_rest)
+    return refuse("the state now is not at rest (" + describe_residual(c, rest_tolerance(experiment_->settings().protocol)) +
+                  "): moduli describe a state at mechanical equilibrium. Press Play: each state is measured as it "
+                  "comes to rest");
+  request_mechanics(w, -1, experiment_->nu(), experiment_->direction());
+}
+
+void SimulationThread::collect_mechanics() {
+  MechanicsStatus& ms = status_.mechanics;
+  for (std::shared_ptr<const LiveMechanics>& r : worker_.take()) {
+    if (r->ok && r->of.row >= 0) {
+      const Mechanics& m = r->mechanics;
+      MechanicsPoint p;
+      p.nu = r->of.nu;
+      p.direction = r->of.direction;
+      p.backbone = m.moduli.backbone;
+      p.bulk = m.moduli.bulk, p.shear_simple = m.moduli.shear_simple, p.shear_pure = m.moduli.shear_pure;
+      p.wall_normal = m.moduli.wall_normal_stiffness, p.wall_shear = m.moduli.wall_shear_stiffness;
+      p.lowest_eigenvalue = m.lowest_eigenvalue;
+      p.participation = m.modes.participation.empty() ? NAN : m.modes.participation.front();
+      p.negative_modes = m.negative_modes;
+      ms.history.push_back(p);
+    }
+    ms.latest = std::move(r);
+  }
+  ms.waiting = worker_.backlog();
+  ms.measuring = ms.waiting > 0;
 }
 
 void SimulationThread::publish() {
@@ -263,6 +358,10 @@ void SimulationThread::loop() {
     }
     for (const Command& c : commands) apply(c);
     dirty = dirty || !commands.empty();
+    if (mechanics_ready_.exchange(false, std::memory_order_acq_rel)) {
+      collect_mechanics();
+      dirty = true;
+    }
 
     const bool run = status_.running && experiment_ && !experiment_->done();
     const bool poke_only = experiment_ && experiment_->world().poke().active() && !run && !jam_;
@@ -293,8 +392,18 @@ void SimulationThread::loop() {
         n = std::min(n, std::max<long long>(1, std::llround(status_.target_real_time_factor / 60.0 / w.settings().dt)));
       const double t_sim0 = w.time();
       const auto t0 = Clock::now();
+      // Each state at rest, copied for the worker while the world is still in it.
+      const auto at_rest = [this](const Measurement& m, const World& world) {
+        if (!status_.mechanics.on) return;
+        if (!m.at_rest) {
+          status_.mechanics.refused = fmt::format("the state at nu = {:.4f} did not meet the rest tolerances: not measured", m.nu);
+          ++status_.mechanics.refused_serial;
+          return;
+        }
+        request_mechanics(world, m.index, m.nu, static_cast<int>(m.direction));
+      };
       try {
-        experiment_->advance(n);
+        experiment_->advance(n, at_rest);
         if (experiment_->holding()) status_.running = false, status_.paused_at_rigidity = true;
         if (experiment_->done()) status_.running = false;  // finished: Play says so (the GUI offers more)
       } catch (const Error& e) {
@@ -312,7 +421,7 @@ void SimulationThread::loop() {
         if (ahead > 0) {
           std::unique_lock<std::mutex> lock(mutex_);
           wake_.wait_for(lock, std::chrono::duration<double>(std::min(ahead, 0.05)),
-                         [&] { return !queue_.empty() || stop_.load(); });
+                         [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
         if (elapsed > 0) measured_rtf = 0.8 * measured_rtf + 0.2 * (sim / elapsed);
@@ -335,7 +444,8 @@ void SimulationThread::loop() {
       status_.steps_per_second = 0;
       status_.real_time_factor = 0;
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(10), [&] { return !queue_.empty() || stop_.load(); });
+      wake_.wait_for(lock, std::chrono::milliseconds(10),
+                     [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });
     }
     if (dirty && wanted_.exchange(false, std::memory_order_acq_rel)) {
       publish();

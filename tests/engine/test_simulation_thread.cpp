@@ -10,6 +10,8 @@
 #include <tuple>
 #include <vector>
 
+#include "granular/experiment.hpp"
+#include "granular/mechanics.hpp"
 #include "granular/presets.hpp"
 #include "granular/simulation_thread.hpp"
 
@@ -171,6 +173,97 @@ TEST(SimulationThread, FindsTheJammingPointOfAFreshScene) {
   EXPECT_GT(f->status.jam.nu_j, 0.78);
   EXPECT_LT(f->status.jam.nu_j, 0.88);
   EXPECT_EQ(f->status.jam.at_jamming.at_rest, 1);
+}
+
+// The Mechanics: each state at rest measured on the worker, the numbers those of
+// measure_mechanics on the same state (the CLI's), and the sweep itself the same
+// bit for bit as without them (the worker measures a copy).
+TEST(SimulationThread, MeasuresEachStateAtRestOffTheEngineThread) {
+  Settings s = load_preset("periodic");
+  s.protocol.nu_start = 0.86, s.protocol.nu_end = 0.88;
+  SimulationThread sim(s, /*start_running=*/false);
+  sim.post(command::MeasureAtRest{true, 4});
+  sim.post(command::Play{});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) {
+    return fr.status.done && !fr.status.mechanics.measuring && fr.status.mechanics.history.size() == 3;
+  }, 60000ms);
+  ASSERT_NE(f, nullptr);
+  const MechanicsStatus& ms = f->status.mechanics;
+  ASSERT_TRUE(ms.latest);
+  ASSERT_TRUE(ms.latest->ok) << ms.latest->error;
+  // The last one is of the state the world is still in: the snapshot's step.
+  EXPECT_EQ(ms.latest->of.step, f->snapshot.step);
+  EXPECT_EQ(ms.latest->of.row, 2);
+  EXPECT_EQ(ms.latest->mechanics.modes.eigenvalues.size(), 4u);
+  EXPECT_EQ(ms.latest->mechanics.modes.displacements.cols(), 4);
+  for (const MechanicsPoint& p : ms.history) {
+    EXPECT_GT(p.backbone, 0);
+    EXPECT_GT(p.bulk, 0.0);
+    EXPECT_TRUE(std::isnan(p.wall_shear));
+  }
+  EXPECT_LT(ms.history[0].nu, ms.history[2].nu);
+
+  // The same sweep with nothing measured, and measure_mechanics on its states.
+  Experiment e(s);
+  std::vector<Mechanics> direct;
+  MechanicsOptions o;
+  o.modes = 4;
+  while (!e.done()) e.advance(1 << 14, [&](const Measurement&, const World& w) { direct.push_back(measure_mechanics(w, o)); });
+  ASSERT_EQ(e.rows().size(), f->status.rows.size());
+  for (std::size_t k = 0; k < e.rows().size(); ++k) {
+    EXPECT_EQ(e.rows()[k].step, f->status.rows[k].step);
+    EXPECT_EQ(e.rows()[k].potential, f->status.rows[k].potential);
+    EXPECT_EQ(direct[k].moduli.bulk, ms.history[k].bulk);
+    EXPECT_EQ(direct[k].moduli.shear_pure, ms.history[k].shear_pure);
+    EXPECT_EQ(direct[k].lowest_eigenvalue, ms.history[k].lowest_eigenvalue);
+  }
+}
+
+// Asked for by hand: a finished sweep's state is measured when the Mechanics are
+// turned on; a state moved off rest is refused with the reason; walls give the
+// wall stiffnesses.
+TEST(SimulationThread, MeasuresTheStateNowOnlyAtRest) {
+  Settings s = load_preset("seed");
+  s.protocol.nu_start = 0.86, s.protocol.nu_end = 0.87;
+  SimulationThread sim(s);
+  ASSERT_NE(wait_for_frame(sim, [](const Frame& fr) { return fr.status.done; }, 60000ms), nullptr);
+  sim.post(command::MeasureAtRest{true, 2});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) {
+    return fr.status.mechanics.latest != nullptr && !fr.status.mechanics.measuring;
+  });
+  ASSERT_NE(f, nullptr);
+  const LiveMechanics& m = *f->status.mechanics.latest;
+  ASSERT_TRUE(m.ok) << m.error;
+  EXPECT_EQ(m.of.step, f->snapshot.step);
+  EXPECT_GT(m.mechanics.moduli.wall_normal_stiffness, 0.0);
+  EXPECT_TRUE(std::isnan(m.mechanics.moduli.bulk));
+  EXPECT_EQ(f->status.mechanics.history.size(), 1u);
+  // A kick off rest (a poke held for a while), then released: not at rest now.
+  sim.post(command::Poke{Poke{0, f->snapshot.x[0] + 1.0, f->snapshot.y[0], 0.5}});
+  std::this_thread::sleep_for(50ms);
+  sim.post(command::Poke{});
+  const long long refusals = f->status.mechanics.refused_serial;
+  sim.post(command::MeasureNow{});
+  f = wait_for_frame(sim, [&](const Frame& fr) { return fr.status.mechanics.refused_serial > refusals; });
+  ASSERT_NE(f, nullptr);
+  EXPECT_NE(f->status.mechanics.refused.find("not at rest"), std::string::npos) << f->status.mechanics.refused;
+}
+
+// A reset drops what the worker was measuring of the old scene.
+TEST(SimulationThread, ResetDropsTheOldScenesMechanics) {
+  Settings s = load_preset("periodic");
+  s.protocol.nu_start = 0.86, s.protocol.nu_end = 0.86;
+  SimulationThread sim(s);
+  sim.post(command::MeasureAtRest{true, 2});
+  ASSERT_NE(wait_for_frame(sim, [](const Frame& fr) { return fr.status.mechanics.latest != nullptr; }, 60000ms), nullptr);
+  sim.post(command::Reset{load_preset("seed")});
+  const Frame* f = wait_for_frame(sim, [](const Frame& fr) {
+    return fr.status.settings.name == "seed" && fr.status.rows.empty();
+  });
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->status.mechanics.latest, nullptr);
+  EXPECT_TRUE(f->status.mechanics.history.empty());
+  EXPECT_TRUE(f->status.mechanics.on);
 }
 
 TEST(SimulationThread, DestroyedMidRunWithoutReading) {

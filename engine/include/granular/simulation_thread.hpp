@@ -7,7 +7,9 @@
 // (request_snapshot), so a minimised window costs the engine nothing. Any engine
 // error (divergence, relaxation failure, an invalid setting) pauses the thread
 // and is reported in Status::message; the thread never dies of it. The stop flag
-// is the only atomic besides the "wanted" flag.
+// is the only atomic besides the "wanted" and "mechanics ready" flags. The
+// mechanics of states at rest (MeasureAtRest) are measured on a worker beside the
+// engine (live_mechanics.hpp says why), and reach the frame as a shared result.
 #pragma once
 
 #include <atomic>
@@ -24,6 +26,7 @@
 
 #include "granular/experiment.hpp"
 #include "granular/jamming.hpp"
+#include "granular/live_mechanics.hpp"
 #include "granular/live_parameters.hpp"
 #include "granular/settings.hpp"
 #include "granular/snapshot.hpp"
@@ -52,12 +55,23 @@ struct PauseAtRigidity { bool on; };
 // The state now as files other tools read (save_frame_files): BASE.xyz, .vtp,
 // .dump and the configuration BASE.csv; LiveStatus::saved says where, or why not.
 struct SaveFrame { std::string base; };
+// Measure the mechanics (moduli, the lowest `modes` modes) of each state at rest
+// the sweep records from now on, and of the state now if it is one; off: none.
+struct MeasureAtRest {
+  bool on = true;
+  int modes = 8;
+};
+// Measure the state now: the last recorded one if the world is still in it, or
+// a paused state that certifies at rest; refused with the reason otherwise
+// (MechanicsStatus::refused).
+struct MeasureNow {};
 }  // namespace command
 
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
                              command::SetParameter, command::SetSpeed, command::FindJamming,
                              command::CancelJamming, command::Reverse, command::Extend, command::Poke,
-                             command::PauseAtRigidity, command::SaveFrame>;
+                             command::PauseAtRigidity, command::SaveFrame, command::MeasureAtRest,
+                             command::MeasureNow>;
 
 // The jamming finder running on a copy of the packing, while the sweep waits.
 struct JamStatus {
@@ -67,6 +81,30 @@ struct JamStatus {
   double nu_j = NAN;     // the last result (NaN: none yet)
   Measurement at_jamming;  // the certified state there
   std::string result;    // one line, or why it stopped
+};
+
+// One measured state at rest, for the plots of G and B against nu.
+struct MechanicsPoint {
+  double nu = 0.0;
+  int direction = 1;
+  long long backbone = 0;
+  double bulk = NAN, shear_simple = NAN, shear_pure = NAN;        // periodic
+  double wall_normal = NAN, wall_shear = NAN;                     // walls
+  double lowest_eigenvalue = NAN, participation = NAN;            // of mode 0
+  long long negative_modes = 0;
+};
+
+// The Mechanics as the frame carries them.
+struct MechanicsStatus {
+  bool on = false;        // each state at rest is measured
+  int modes = 8;
+  bool measuring = false; // a request waits or is in flight
+  std::size_t waiting = 0;   // requests waiting or in flight
+  MechanicsRequest pending;  // the newest request (while measuring)
+  std::shared_ptr<const LiveMechanics> latest;  // the newest result, shared with the worker
+  std::vector<MechanicsPoint> history;  // one per recorded state measured, in order
+  std::string refused;       // why the last request was not measured
+  long long refused_serial = 0;  // counts refusals
 };
 
 // What the GUI shows besides the picture: copied with each snapshot.
@@ -94,6 +132,7 @@ struct LiveStatus {
   bool paused_at_rigidity = false;  // the pause of PauseAtRigidity is on now
   std::string saved;                // what the last SaveFrame wrote, or why it could not
   long long saved_serial = 0;       // counts SaveFrame commands answered
+  MechanicsStatus mechanics;
 
   // The value of a live parameter by key (NaN when there is none).
   double parameter(std::string_view key) const;
@@ -126,6 +165,10 @@ class SimulationThread {
   void fail(const std::string& message);
   void advance_jamming(long long steps);
   void arm_rigidity_pause();
+  // The mechanics of the world's state now, on the worker (row: its recorded row, or -1).
+  void request_mechanics(const World& w, long long row, double nu, int direction);
+  void measure_now(bool asked);
+  void collect_mechanics();
 
   // Engine-thread state.
   std::unique_ptr<Experiment> experiment_;
@@ -144,6 +187,16 @@ class SimulationThread {
   long long serial_ = 0;
   std::atomic<bool> wanted_{true};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> mechanics_ready_{false};  // the worker has a result: the engine wakes
+  long long mechanics_serial_ = 0;
+  // After the exchange it signals through, before the engine thread that feeds it.
+  MechanicsWorker worker_{[this] {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      mechanics_ready_.store(true, std::memory_order_release);
+    }
+    wake_.notify_all();
+  }};
   std::thread thread_;
 };
 
