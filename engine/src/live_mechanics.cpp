@@ -60,8 +60,8 @@ void MechanicsWorker::loop() {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || !waiting_.empty(); });
       if (stop_) return;
-      job = std::move(waiting_.front());
-      waiting_.pop_front();
+      job = std::move(waiting_.back());  // the newest first (live_mechanics.hpp)
+      waiting_.pop_back();
       measuring_ = true;
       generation = generation_;
     }

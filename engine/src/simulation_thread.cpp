@@ -234,7 +234,7 @@ void SimulationThread::request_mechanics(const World& w, long long row, double n
 // The state now, when it is one at rest: the recorded one the world is still in
 // (a finished sweep, the lesson's hold, a pause right after a record), or a
 // paused state that certifies at rest. `asked`: the user's Measure, which says
-// why not; enabling the Mechanics only measures what is there to measure.
+// why not; turning the Mechanics on measures only a recorded state.
 void SimulationThread::measure_now(bool asked) {
   MechanicsStatus& ms = status_.mechanics;
   auto refuse = [&](std::string why) {
@@ -252,6 +252,7 @@ void SimulationThread::measure_now(bool asked) {
     if (!have) request_mechanics(w, m.index, m.nu, static_cast<int>(m.direction));
     return;
   }
+  if (!asked) return;  // turned on: only a recorded state is measured unasked
   if (status_.running) return refuse("running: each state is measured as it comes to rest");
   const RestCertificate c = Relaxer::certify(w, experiment_->settings().protocol);
   if (!c.at_rest)
@@ -267,6 +268,7 @@ void SimulationThread::collect_mechanics() {
     if (r->ok && r->of.row >= 0) {
       const Mechanics& m = r->mechanics;
       MechanicsPoint p;
+      p.row = r->of.row;
       p.nu = r->of.nu;
       p.direction = r->of.direction;
       p.backbone = m.moduli.backbone;
@@ -275,9 +277,12 @@ void SimulationThread::collect_mechanics() {
       p.lowest_eigenvalue = m.lowest_eigenvalue;
       p.participation = m.modes.participation.empty() ? NAN : m.modes.participation.front();
       p.negative_modes = m.negative_modes;
-      ms.history.push_back(p);
+      // Newest first on the worker: an older row may finish after a newer one.
+      const auto at = std::upper_bound(ms.history.begin(), ms.history.end(), p.row,
+                                       [](long long row, const MechanicsPoint& q) { return row < q.row; });
+      ms.history.insert(at, p);
     }
-    ms.latest = std::move(r);
+    if (!ms.latest || r->of.serial > ms.latest->of.serial) ms.latest = std::move(r);
   }
   ms.waiting = worker_.backlog();
   ms.measuring = ms.waiting > 0;

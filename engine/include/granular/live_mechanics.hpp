@@ -9,10 +9,12 @@
 // and a Pause for up to fifty slices, and it cannot be cut into slices (one
 // factorisation, one Lanczos run). So the engine thread copies the state at rest
 // (its arrays, microseconds) into a job, and this worker measures it on a world
-// of its own, in the order they came: every state of a sweep gets its numbers
-// (the plots of G against nu need each), and when states come faster than it
-// measures (a small packing, relaxed in milliseconds) they wait, up to
-// kMechanicsBacklog of them, the oldest dropped beyond. A result is immutable and shared (shared_ptr<const>): a frame
+// of its own. Every state of a sweep gets its numbers (the plots of G against nu
+// need each), but the newest first: when states come faster than it measures (a
+// small packing relaxes in milliseconds, a measurement takes 0.1 s with the
+// engine beside it) the older ones wait, up to kMechanicsBacklog, and are
+// measured when the worker catches up, so the numbers on screen are never
+// those of a state the sweep left long ago. A result is immutable and shared (shared_ptr<const>): a frame
 // copies a pointer, not 2N' x K mode vectors, and no thread waits on another for
 // longer than a swap. Nothing here touches the engine's world, so the sweep's
 // numbers are the same with the Mechanics on or off.
@@ -70,11 +72,11 @@ class MechanicsWorker {
   MechanicsWorker& operator=(const MechanicsWorker&) = delete;
 
   // Measure the world's state as it is now (copied here; the world is not kept),
-  // with its masses, its contact law, and no poke. It waits behind those before it.
+  // with its masses, its contact law, and no poke. It is measured before those waiting.
   void submit(const MechanicsRequest& request, const World& world, const MechanicsOptions& options);
   // Drop what waits, and the result of what is in flight (a new scene).
   void cancel();
-  // The results finished since the last call, oldest first.
+  // The results finished since the last call, in the order they finished.
   std::vector<std::shared_ptr<const LiveMechanics>> take();
   // Jobs waiting or being measured.
   std::size_t backlog() const;

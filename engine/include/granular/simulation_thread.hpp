@@ -85,6 +85,7 @@ struct JamStatus {
 
 // One measured state at rest, for the plots of G and B against nu.
 struct MechanicsPoint {
+  long long row = 0;  // in LiveStatus::rows
   double nu = 0.0;
   int direction = 1;
   long long backbone = 0;
@@ -101,8 +102,8 @@ struct MechanicsStatus {
   bool measuring = false; // a request waits or is in flight
   std::size_t waiting = 0;   // requests waiting or in flight
   MechanicsRequest pending;  // the newest request (while measuring)
-  std::shared_ptr<const LiveMechanics> latest;  // the newest result, shared with the worker
-  std::vector<MechanicsPoint> history;  // one per recorded state measured, in order
+  std::shared_ptr<const LiveMechanics> latest;  // of the newest state measured, shared with the worker
+  std::vector<MechanicsPoint> history;  // one per recorded state measured, in the rows' order
   std::string refused;       // why the last request was not measured
   long long refused_serial = 0;  // counts refusals
 };
