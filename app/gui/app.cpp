@@ -91,6 +91,7 @@ int GuiApp::run() {
     frame();
     if (window_lost()) break;
     glfwSwapBuffers(window_);
+    after_swap();
     ++frames_;
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last_frame_).count();
@@ -144,6 +145,7 @@ void GuiApp::frame() {
   plot_titles_.clear();
   process_keys();
   draw_drawing();
+  draw_mode_arrows();
   handle_mouse();
   draw_annotation();
   draw_panel();
@@ -222,7 +224,8 @@ void GuiApp::draw_drawing() {
   const int y0 = fb_h - static_cast<int>((regions_.drawing.y + regions_.drawing.h) * k);  // GL's y is up
   render::RenderOptions o = render_options_;
   o.title = settings_.name;
-  o.dim_rattlers = backbone_;
+  const bool moving = animate_ && mode_shown();
+  o.dim_rattlers = backbone_ || (mode_arrows_ && mode_shown());  // rattlers have no arrows: faint
   o.highlight_grain = hover_;
   if (selected_) o.highlight_contact = std::make_pair(selected_->i, selected_->j);
   try {
@@ -232,7 +235,8 @@ void GuiApp::draw_drawing() {
                     view.origin_x, view.origin_y, view.scale, o.colormap, static_cast<int>(o.force_scale.mode),
                     o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
                     o.highlight_contact ? o.highlight_contact->first : -1,
-                    o.highlight_contact ? o.highlight_contact->second : -1, show_contacts_, show_walls_, o.title);
+                    o.highlight_contact ? o.highlight_contact->second : -1, show_contacts_, show_walls_, o.title) +
+        (moving ? fmt::format(" mode {} {:.3f}", mode_, animation_phase()) : std::string());
     // A slow canvas is drawn into the cache (and copied every frame); a fast one
     // straight into the window every frame, which costs less than the copy.
     const bool cached = canvas_interval_ > 0;
@@ -243,8 +247,9 @@ void GuiApp::draw_drawing() {
     if (key != list_key_) {
       Snapshot filtered;
       const Snapshot* s = &frame_->snapshot;
-      if (!show_contacts_ || !show_walls_) {  // a copy only when something is hidden
-        filtered = frame_->snapshot;
+      if (!show_contacts_ || !show_walls_ || moving) {  // a copy only when something is hidden or moves
+        if (moving) animate_snapshot(frame_->snapshot, filtered);  // drawing only: the engine's state is untouched
+        else filtered = frame_->snapshot;
         if (!show_contacts_) filtered.contacts.clear();
         if (!show_walls_)
           for (int i = filtered.n_free; i < static_cast<int>(filtered.radius.size()); ++i) filtered.radius[i] = 0;
@@ -593,6 +598,7 @@ void GuiApp::write_state(const std::string& path) const {
                    {"rows", ensemble_.rows()}, {"error", ensemble_error_}};
   j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;
   j["annotation"] = lesson_.annotation();
+  j["lesson_now"] = lesson_on_ ? lesson_.chapter().now : std::string();
   j["recording"] = recorder_.recording();
   nlohmann::json w;
   for (const auto& [name, r] : widgets_) w[name] = rect(r);
@@ -621,6 +627,35 @@ void GuiApp::write_state(const std::string& path) const {
     nlohmann::json p;
     for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value;
     j["parameters"] = p;
+    // The Mechanics section as shown (NaN becomes null).
+    const MechanicsStatus& ms = st->mechanics;
+    nlohmann::json mj = {{"on", ms.on}, {"open", mechanics_open_}, {"measuring", ms.measuring},
+                         {"waiting", ms.waiting}, {"refused", ms.refused}, {"mode", mode_},
+                         {"arrows_on", mode_arrows_}, {"animate", animate_}, {"arrows", arrows_drawn_},
+                         {"arrow_max_px", arrow_max_px_}, {"latencies", mechanics_latencies_},
+                         {"phase", animate_ && mode_shown() ? animation_phase() : 0.0}};
+    if (const LiveMechanics* m = mechanics()) {
+      const Mechanics& me = m->mechanics;
+      const ElasticModuli& e = me.moduli;
+      mj.update({{"has", true}, {"ok", m->ok}, {"error", m->error}, {"stale", mechanics_stale()},
+                 {"serial", m->of.serial}, {"step", m->of.step}, {"nu", m->of.nu}, {"row", m->of.row},
+                 {"seconds", m->seconds}, {"periodic", e.periodic}, {"grains", e.grains}, {"backbone", e.backbone},
+                 {"B", e.bulk}, {"G_simple", e.shear_simple}, {"G_pure", e.shear_pure},
+                 {"wall_normal", e.wall_normal_stiffness}, {"wall_shear", e.wall_shear_stiffness},
+                 {"lowest_eigenvalue", me.lowest_eigenvalue}, {"negative_modes", me.negative_modes},
+                 {"note", me.note}, {"eigenvalues", me.modes.eigenvalues}, {"participation", me.modes.participation},
+                 {"mode_shown", mode_shown()}});
+    } else {
+      mj["has"] = false;
+    }
+    nlohmann::json history = nlohmann::json::array();
+    for (const MechanicsPoint& q : ms.history)
+      history.push_back({{"nu", q.nu}, {"direction", q.direction}, {"backbone", q.backbone}, {"B", q.bulk},
+                         {"G_simple", q.shear_simple}, {"G_pure", q.shear_pure}, {"wall_normal", q.wall_normal},
+                         {"wall_shear", q.wall_shear}, {"lowest_eigenvalue", q.lowest_eigenvalue},
+                         {"participation", q.participation}});
+    mj["history"] = history;
+    j["mechanics"] = mj;
   }
   try {
     write_file_atomically(path, j.dump(1) + "\n", "give GRANULAR_GUI_STATE a path in a folder you can write to", "",

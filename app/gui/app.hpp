@@ -12,7 +12,8 @@
 // in the frame's status: the engine is paused, the reason is shown, the GUI runs on.
 //
 // app.cpp has the frame loop, the drawing, the mouse and the keys; panel.cpp the
-// panel's sections and the status bar.
+// panel's sections and the status bar; mechanics_view.cpp the Mechanics section
+// and the modes drawn on the grains.
 #pragma once
 
 #include <chrono>
@@ -74,6 +75,21 @@ class GuiApp {
   void section_plots();
   void section_results();
   void section_ensemble();
+
+  // mechanics_view.cpp
+  void section_mechanics();
+  void shear_plot(const char* id, float height);  // G against nu, the states measured
+  void mechanics_wanted(bool on);  // tells the engine when it changes
+  // The newest measurement with numbers, or null; stale when the state on screen is another.
+  const LiveMechanics* mechanics() const;
+  bool mechanics_stale() const;
+  // A mode is drawn now (arrows or animation): a result with modes, of the state on screen.
+  bool mode_shown() const;
+  // The snapshot with the grains moved along the mode (the animation), into `out`.
+  void animate_snapshot(const Snapshot& in, Snapshot& out) const;
+  double animation_phase() const;  // radians
+  void draw_mode_arrows();
+  void after_swap();  // the Mechanics' latency: numbers drawn in the frame just shown
 
   // actions
   void toggle_play();
@@ -169,6 +185,19 @@ class GuiApp {
   bool quit_ = false;
   std::map<std::string, Rect> widgets_;
   std::vector<std::string> plot_titles_;
+
+  // Mechanics (mechanics_view.cpp).
+  static constexpr int kModes = 8;  // lowest non-trivial modes asked for
+  bool mechanics_open_ = false;     // the section was open in the last frame
+  bool lesson_opened_mechanics_ = false;  // in chapter 4, which opened the section as it began
+  std::optional<bool> mechanics_sent_;  // what the engine was last told
+  bool mode_arrows_ = true, animate_ = false;
+  int mode_ = 0;
+  std::chrono::steady_clock::time_point animate_since_;
+  int arrows_drawn_ = 0;
+  double arrow_max_px_ = 0;
+  long long mechanics_drawn_serial_ = 0, mechanics_shown_serial_ = 0;  // numbers drawn / on screen
+  std::vector<double> mechanics_latencies_;  // seconds from rest to numbers on screen, per state
 };
 
 }  // namespace granular::gui

@@ -70,6 +70,7 @@ void GuiApp::draw_panel() {
   section_run();
   if (lesson_on_) section_lesson();
   section_live();
+  section_mechanics();
   section_scene();
   section_ensemble();
   section_drawing();
@@ -199,6 +200,13 @@ void GuiApp::section_lesson() {
   ImGui::Separator();
   ImGui::TextColored(kWatch, "%s", c.title);
   ImGui::TextWrapped("%s", c.text);
+  if (!c.now.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kWatch);
+    ImGui::TextWrapped("%s", c.now.c_str());
+    ImGui::PopStyleColor();
+    note("lesson_now");
+  }
+  if (c.number == 4) shear_plot("lesson_shear_plot", 60);  // in view with the text, whatever the window
   ImGui::Separator();
 }
 
@@ -439,6 +447,13 @@ void GuiApp::draw_status_bar() {
   item(watch == Watch::Z, fmt::format("Z {:.3f}", s.z).c_str());
   item(watch == Watch::ZRattlerFree, fmt::format("Z rattler-free {:.3f}", s.z_rattler_free).c_str());
   item(watch == Watch::Pressure, fmt::format("P {:.3g}", s.pressure).c_str());
+  if (const LiveMechanics* m = mechanics(); m && m->ok) {  // the shear stiffness of the last state measured
+    const ElasticModuli& e = m->mechanics.moduli;
+    const bool periodic = e.periodic;
+    const double g = e.backbone == 0 ? 0.0 : periodic ? e.shear_simple : e.wall_shear_stiffness;
+    item(watch == Watch::Shear, fmt::format("{} {:.3g}{}", periodic ? "G" : "wall shear", g,
+                                            mechanics_stale() ? " (stale)" : "").c_str());
+  }
   item(false, (st->phase + (st->direction < 0 ? " (decompressing)" : "")).c_str());
   item(false, fmt::format("{:.0f} fps", fps_).c_str());
   item(false, fmt::format("{:.3g} steps/s", st->steps_per_second).c_str());

@@ -71,7 +71,16 @@ Frame axes(const PlotSpec& spec, double x0, double x1, double y0, double y1, con
     const std::string s = tick_text(t, spec.log_y);
     dl->AddText({f.p0.x - 6 - ImGui::CalcTextSize(s.c_str()).x, y - 0.5f * line}, kText, s.c_str());
   }
-  for (double t : nice_ticks(x0, x1, spec.log_x)) {
+  // As many x ticks as fit with room between their labels (a narrow panel at
+  // 800 x 600 ran "0.760.780.8" together).
+  std::vector<double> xticks = nice_ticks(x0, x1, spec.log_x);
+  for (int target = 4; target >= 2; --target) {
+    float widest = 0;
+    for (double t : xticks) widest = std::max(widest, ImGui::CalcTextSize(tick_text(t, spec.log_x).c_str()).x);
+    if (static_cast<float>(xticks.size()) * (widest + ImGui::CalcTextSize("  ").x) <= f.p1.x - f.p0.x) break;
+    xticks = nice_ticks(x0, x1, spec.log_x, target);
+  }
+  for (double t : xticks) {
     const float x = f.p0.x + static_cast<float>((t - x0) / (x1 - x0)) * (f.p1.x - f.p0.x);
     dl->AddLine({x, f.p0.y}, {x, f.p1.y}, kGrid);
     dl->AddLine({x, f.p1.y}, {x, f.p1.y + 4}, kAxis);
@@ -137,6 +146,8 @@ void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
   if (spec.h_line && (!spec.log_y || *spec.h_line > 0)) y0 = std::min(y0, ty(*spec.h_line)), y1 = std::max(y1, ty(*spec.h_line));
   for (const Marker& m : spec.markers)
     if (std::isfinite(x0) && (!spec.log_x || m.x > 0)) x0 = std::min(x0, tx(m.x)), x1 = std::max(x1, tx(m.x));
+  if (spec.x_span && std::isfinite(x0) && (!spec.log_x || spec.x_span->first > 0))
+    x0 = std::min(x0, tx(spec.x_span->first)), x1 = std::max(x1, tx(spec.x_span->second));
   if (!std::isfinite(x0) || !std::isfinite(y0)) {
     const Frame f = axes(spec, 0, 1, 0, 1, &series);
     ImGui::GetWindowDrawList()->AddText({f.p0.x + 6, f.p0.y + 6}, kText, "no data yet");
@@ -150,7 +161,12 @@ void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
   if (spec.h_line && (!spec.log_y || *spec.h_line > 0)) {
     const float y = f.py(*spec.h_line);
     dl->AddLine({f.p0.x, y}, {f.p1.x, y}, IM_COL32(220, 80, 80, 200));
-    if (!spec.h_line_label.empty()) dl->AddText({f.p0.x + 4, y - ImGui::GetTextLineHeight()}, IM_COL32(220, 80, 80, 230), spec.h_line_label.c_str());
+    // A label wider than a quarter of the plot would cover its data: the line alone then.
+    const float label_w = ImGui::CalcTextSize(spec.h_line_label.c_str()).x;
+    if (!spec.h_line_label.empty() && (!spec.h_line_label_right || 4 * label_w < f.p1.x - f.p0.x)) {
+      const float lx = spec.h_line_label_right ? f.p1.x - 4 - label_w : f.p0.x + 4;
+      dl->AddText({lx, y - ImGui::GetTextLineHeight()}, IM_COL32(220, 80, 80, 230), spec.h_line_label.c_str());
+    }
   }
   // The point nearest the mouse, for the read-out.
   const ImVec2 mouse = ImGui::GetIO().MousePos;

@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granular::gui {
@@ -32,7 +33,9 @@ struct PlotSpec {
   std::string x_title, y_title;        // with units, e.g. "nu (packing fraction)"
   std::vector<Marker> markers;         // vertical
   std::optional<double> h_line;        // horizontal, e.g. the relaxation threshold
+  std::optional<std::pair<double, double>> x_span;  // always shown (the sweep's nu range), data beyond it too
   std::string h_line_label;
+  bool h_line_label_right = false;     // at the right end of the line (default: the left)
 };
 
 void line_plot(const PlotSpec& spec, const std::vector<Series>& series);

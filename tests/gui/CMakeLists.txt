@@ -24,7 +24,7 @@ set(GRANULAR_GUI_X11_CASES
   messages_do_not_move_controls
   scene_switch_fits_view files finished_sweep results_table picking_across_the_seam poke lesson
   plots_follow_the_boundary export_frame ensemble_folder find_nu_j
-  large_scene_stays_responsive)
+  large_scene_stays_responsive mechanics_walls mechanics_periodic lesson_rigid_means_g)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>
@@ -32,3 +32,7 @@ foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   set_tests_properties(gui.x11.${case} PROPERTIES TIMEOUT 900 LABELS gui
                        ENVIRONMENT "GRANULAR_GUI_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output/x11")
 endforeach()
+# Whole sweeps with the Mechanics measured at each state (the teaching scene's
+# 2000 grains, the lesson's compression and decompression): minutes on a loaded
+# 2-core machine, so the generous limit a busy neighbour cannot reach.
+set_tests_properties(gui.x11.mechanics_walls gui.x11.lesson_rigid_means_g PROPERTIES TIMEOUT 900)

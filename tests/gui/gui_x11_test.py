@@ -642,6 +642,231 @@ def case_ensemble_folder(s):
           (st.get("render_error"), st["message"]))
 
 
+# ---------------------------------------------------------------- the Mechanics
+
+ARROW = (255, 90, 200)  # the mode arrows' colour (mechanics_view.cpp), magenta
+
+
+def arrow_pixels(img, d):
+    """Pixels of the drawing region d in the arrows' colour (blended over the grains)."""
+    px = img.load()
+    n = 0
+    for x in range(int(d[0]), int(d[0] + d[2]), 2):
+        for y in range(int(d[1]), int(d[1] + d[3]), 2):
+            r, g, b = px[x, y]
+            if r > 190 and b > 140 and g < 140 and r - g > 80:
+                n += 1
+    return n
+
+
+def scroll_into_view(s, name):
+    """Wheel the panel until the control is inside it, as a person does."""
+    st = s.state()
+    panel = st["regions"]["panel"]
+    s.move(panel[0] + panel[2] / 2, panel[1] + panel[3] / 2)
+    for _ in range(40):
+        s.frames(2)
+        st = s.state()
+        if name in st["widgets"]:
+            x, y, w, h = st["widgets"][name]
+            if y >= panel[1] and y + h < panel[1] + panel[3] - 5:
+                return st
+            s.xdo("click", "5" if y + h >= panel[1] + panel[3] - 5 else "4")
+        else:
+            s.xdo("click", "5")
+    raise Fail("the wheel did not bring %s into view" % name)
+
+
+def drag(s, x0, y, x1, steps=8):
+    """Press at (x0, y), move to (x1, y) in steps, release: a slider dragged by hand."""
+    s.move(x0, y)
+    s.xdo("mousedown", "1")
+    s.frames(2)
+    for k in range(1, steps + 1):
+        s.move(x0 + (x1 - x0) * k / steps, y)
+    s.xdo("mouseup", "1")
+    s.frames(3)
+
+
+def open_mechanics(s):
+    st = scroll_into_view(s, "mechanics_header")
+    if not st.get("mechanics", {}).get("open"):
+        s.click("mechanics_header", state=st)
+    return s.wait(lambda st: st["mechanics"]["open"] and st["mechanics"]["on"], 10, "the Mechanics section open")
+
+
+def wait_measured(s, what, timeout=300):
+    """The numbers of the state on screen: measured, not stale, the sweep finished."""
+    return s.wait(lambda st: st.get("done") and st["mechanics"].get("has") and st["mechanics"].get("ok")
+                  and not st["mechanics"]["stale"] and not st["mechanics"]["measuring"], timeout, what)
+
+
+def check_modes(m, k=8):
+    check(len(m["eigenvalues"]) == k, "%d modes, expected %d" % (len(m["eigenvalues"]), k))
+    check(all(a <= b for a, b in zip(m["eigenvalues"], m["eigenvalues"][1:])), "modes not ascending: %s" % m["eigenvalues"])
+    check(all(0 < p <= 1 for p in m["participation"]), "participation ratios: %s" % m["participation"])
+    check(m["lowest_eigenvalue"] == m["eigenvalues"][0], "lowest omega^2 %s is not mode 0's" % m["lowest_eigenvalue"])
+
+
+def mode_slider_drags(s):
+    """Dragged to its far right, the mode slider shows the highest mode; to the far
+    left, mode 0; to the middle, one between. Each redraws the arrows."""
+    st = scroll_into_view(s, "mode_slider")
+    x, y, w, h = st["widgets"]["mode_slider"]
+    cy = y + h / 2
+    drag(s, x + 10, cy, x + w + 60)
+    st = s.wait(lambda st: st["mechanics"]["mode"] == 7, 10, "mode 7 at the slider's right end")
+    check(st["mechanics"]["arrows"] > 0, "no arrows for mode 7")
+    s.frames(2)
+    s.screenshot()
+    drag(s, x + w - 60, cy, x - 60)
+    st = s.wait(lambda st: st["mechanics"]["mode"] == 0, 10, "mode 0 at the slider's left end")
+    # The frame is the item less its label ("mode", on the right).
+    drag(s, x + 5, cy, x + (w - 40) / 2)
+    st = s.wait(lambda st: 2 <= st["mechanics"]["mode"] <= 5, 10, "a middle mode at the slider's middle")
+    drag(s, x + (w - 40) / 2, cy, x - 60)
+    return s.wait(lambda st: st["mechanics"]["mode"] == 0, 10, "back to mode 0")
+
+
+def animation_moves_the_drawing(s):
+    """The animation moves the grains on screen (drawing only): two screenshots at
+    different phases differ inside the drawing, while the engine's step count stays."""
+    st = s.state()
+    steps = st["steps"]
+    s.click("mode_animate")
+    st = s.wait(lambda st: st["mechanics"]["animate"] and st["mechanics"]["phase"] != 0, 10, "the animation on")
+    d = st["regions"]["drawing"]
+    a = s.screenshot()
+    time.sleep(0.4)  # a quarter of a cycle on
+    b = s.screenshot()
+    box = (int(d[0]), int(d[1]), int(d[0] + d[2]), int(d[1] + d[3]))
+    diff = sum(1 for p, q in zip(a.crop(box).getdata(), b.crop(box).getdata()) if sum(abs(x - y) for x, y in zip(p, q)) > 60)
+    check(diff > 200, "the animated drawing did not move (%d pixels changed)" % diff)
+    st = s.state()
+    check(st["steps"] == steps, "the animation ran the engine: steps %d -> %d" % (steps, st["steps"]))
+    s.click("mode_animate")
+    return s.wait(lambda st: not st["mechanics"]["animate"], 10, "the animation off")
+
+
+def arrows_at_sizes(s, sizes=((800, 600), (1600, 900))):
+    for w, h in sizes:
+        s.xdo("windowsize", "--sync", s.window, str(w), str(h))
+        st = s.wait(lambda st: st["window"] == [w, h] and st["mechanics"]["arrows"] > 0, 20, "arrows at %dx%d" % (w, h))
+        s.frames(3)
+        st = s.state()
+        img = s.screenshot()
+        check(img.size == (w, h), "screenshot %s at %dx%d" % (img.size, w, h))
+        m, d = st["mechanics"], st["regions"]["drawing"]
+        check(m["arrow_max_px"] >= 12, "the longest arrow is %.1f px at %dx%d" % (m["arrow_max_px"], w, h))
+        check(m["arrow_max_px"] <= max(12, min(d[2], d[3]) / 6) + 0.5, "arrows of %.0f px overrun the drawing at %dx%d"
+              % (m["arrow_max_px"], w, h))
+        n = arrow_pixels(img, d)
+        check(n > 100, "%d arrow pixels in the drawing at %dx%d (%d arrows drawn)" % (n, w, h, m["arrows"]))
+
+
+def case_mechanics_walls(s):
+    """The teaching scene (2000 grains, walls): the Mechanics section opened by a
+    click shows the wall stiffnesses of the state at rest, its lowest 8 modes as
+    arrows on the backbone grains; the mode slider and the animation work by drag
+    and click; the arrows are seen at 800x600 and 1600x900."""
+    open_mechanics(s)
+    s.tap("space", 30)  # started paused: every state of the sweep is measured
+    st = wait_measured(s, "the teaching scene's numbers")
+    m = st["mechanics"]
+    check(not m["periodic"] and m["B"] is None and m["G_simple"] is None, "walls but periodic moduli: %s" % m)
+    check(m["wall_normal"] > 0 and m["wall_shear"] > 0, "wall stiffnesses %s, %s" % (m["wall_normal"], m["wall_shear"]))
+    check(m["wall_shear"] < m["wall_normal"], "shear stiffness %g above the normal %g" % (m["wall_shear"], m["wall_normal"]))
+    check(m["grains"] == 2000 and 1800 < m["backbone"] < 2000, "backbone %d of %d" % (m["backbone"], m["grains"]))
+    check(m["negative_modes"] == 0 and m["lowest_eigenvalue"] > 0, "unstable? %s" % m)
+    check_modes(m)
+    check(m["step"] is not None and m["row"] == st["rows"] - 1, "not the last state at rest: row %s of %d" % (m["row"], st["rows"]))
+    check(len(m["history"]) == st["rows"], "history %d, rows %d" % (len(m["history"]), st["rows"]))
+    check(m["arrows"] > 100 and m["mode_shown"], "%d arrows drawn" % m["arrows"])
+    check(any("wall shear stiffness" in t for t in st["plots"]), "no shear plot: %s" % st["plots"])
+    # The latency from rest to the numbers on screen was measured, per state.
+    check(len(m["latencies"]) >= 1 and all(0 < t < 60 for t in m["latencies"]), "latencies %s" % m["latencies"])
+    s.screenshot()
+    mode_slider_drags(s)
+    animation_moves_the_drawing(s)
+    arrows_at_sizes(s)
+
+
+def case_mechanics_periodic(s):
+    """The periodic scene: B, G_simple and G_pure of the state at rest; a pulled
+    grain makes them stale (no arrows), and Measure on a state not at rest is
+    refused with the reason."""
+    open_mechanics(s)
+    st = wait_measured(s, "the periodic scene's numbers")
+    m = st["mechanics"]
+    check(m["periodic"] and m["wall_normal"] is None, "periodic but wall numbers: %s" % m)
+    check(m["B"] > 0 and m["G_simple"] > 0 and m["G_pure"] > 0, "B %s, G %s, %s" % (m["B"], m["G_simple"], m["G_pure"]))
+    check(m["G_simple"] < m["B"] and m["G_pure"] < m["B"], "G above B: %s" % m)
+    check_modes(m)
+    check(m["arrows"] > 50, "%d arrows" % m["arrows"])
+    check(any("shear modulus" in t for t in st["plots"]), "no G plot: %s" % st["plots"])
+    s.screenshot()
+    arrows_at_sizes(s, ((800, 600),))
+    # Pull a grain: the state moves off rest, the numbers go stale, the arrows go.
+    st = s.state()
+    d = st["regions"]["drawing"]
+    cx, cy = d[0] + d[2] / 2, d[1] + d[3] / 2
+    grabbed = None
+    for dy in range(0, 200, 7):
+        s.move(cx, cy + dy)
+        if s.state()["hover"] >= 0:
+            grabbed = (cx, cy + dy)
+            break
+    check(grabbed, "no grain under the pointer")
+    s.xdo("mousedown", "1")
+    for k in range(1, 6):
+        s.move(grabbed[0] + 10 * k, grabbed[1])
+    st = s.wait(lambda st: st["mechanics"]["stale"] and st["poke_force"] > 0, 10, "stale numbers while pulling")
+    check(st["mechanics"]["arrows"] == 0 and not st["mechanics"]["mode_shown"], "arrows on a moved state")
+    s.xdo("mouseup", "1")
+    s.wait(lambda st: st["poke_force"] == 0, 10, "the release")
+    st = scroll_into_view(s, "mechanics_measure")
+    s.click("mechanics_measure", state=st)
+    st = s.wait(lambda st: "not at rest" in st["mechanics"]["refused"], 10, "Measure refused off rest")
+    check(st["mechanics"]["stale"], "the old numbers are no longer marked stale")
+    s.screenshot()
+
+
+def case_lesson_rigid_means_g(s):
+    """The lesson's chapter 4: after the sweep, Decompress; the shear stiffness
+    measured at each state falls as the packing comes down, to 0 below nu_J, and
+    the chapter says so."""
+    st = s.wait(lambda st: st["annotation"] != "" and not st["running"], 180, "the onset pause")
+    st = s.wait(lambda st: "shear stiffness" in st["annotation"], 60, "the onset note with the measured stiffness")
+    s.tap("space", 30)
+    st = s.wait(lambda st: st.get("done"), 240, "the sweep to finish")
+    check(st["lesson"] == 3, "chapter %d at the end of the sweep" % st["lesson"])
+    s.click("reverse")
+    st = s.wait(lambda st: st["lesson"] == 4, 60, "chapter 4 on decompressing")
+    st = s.wait(lambda st: st["mechanics"]["open"], 10, "chapter 4 opening the Mechanics")
+    s.screenshot()
+    st = s.wait(lambda st: st.get("done") and st["direction"] == -1 and not st["mechanics"]["measuring"], 300,
+                "the decompression to nu_start")
+    down = [p for p in st["mechanics"]["history"] if p["direction"] == -1]
+    check(len(down) >= 5, "%d decompressed states measured" % len(down))
+    def shear(p):
+        return 0.0 if p["backbone"] == 0 or p["wall_shear"] is None else p["wall_shear"]
+    rigid = [p for p in down if shear(p) > 0]
+    loose = [p for p in down if shear(p) == 0]
+    check(rigid and loose, "decompressed: %d rigid, %d not" % (len(rigid), len(loose)))
+    check(max(p["nu"] for p in loose) < min(p["nu"] for p in rigid), "G = 0 above a rigid state: %s" % down)
+    top = max(rigid, key=lambda p: p["nu"])
+    low = min(rigid, key=lambda p: p["nu"])
+    check(shear(low) < shear(top), "G did not fall on decompressing: %g at %.3f, %g at %.3f" %
+          (shear(top), top["nu"], shear(low), low["nu"]))
+    check("unjammed" in st.get("lesson_now", ""), "the chapter's line: %r" % st.get("lesson_now"))
+    check(any("wall shear stiffness" in t for t in st["plots"]), "no shear plot: %s" % st["plots"])
+    s.screenshot()
+    s.xdo("windowsize", "--sync", s.window, "800", "600")
+    s.wait(lambda st: st["window"] == [800, 600], 10, "800x600")
+    s.frames(3)
+    s.screenshot()
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -663,6 +888,9 @@ CASES = {
     "plots_follow_the_boundary": ("periodic", ()),
     "find_nu_j": ("teaching", ("--paused",)),
     "ensemble_folder": ("seed", ("--paused",)),
+    "mechanics_walls": ("teaching", ("--paused", "--set", "protocol.nu_start=0.85", "--set", "protocol.nu_end=0.86")),
+    "mechanics_periodic": ("periodic", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
+    "lesson_rigid_means_g": ("seed", ("--lesson",)),
 }
 
 
