@@ -121,6 +121,7 @@ void GuiApp::frame() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_canvas_).count() >= canvas_interval_)
     sim_->request_frame();
   if (const Frame* f = sim_->acquire()) frame_ = f;
+  take_mechanics();
   if (frame_ && lesson_on_) lesson_.update(frame_->status);
   if (auto done = recorder_.poll()) notice(*done);
   if (frame_ && frame_->status.saved_serial != saved_serial_) {
@@ -632,7 +633,7 @@ void GuiApp::write_state(const std::string& path) const {
     nlohmann::json mj = {{"on", ms.on}, {"open", mechanics_open_}, {"measuring", ms.measuring},
                          {"waiting", ms.waiting}, {"refused", ms.refused}, {"mode", mode_},
                          {"arrows_on", mode_arrows_}, {"animate", animate_}, {"arrows", arrows_drawn_},
-                         {"arrow_max_px", arrow_max_px_}, {"latencies", mechanics_latencies_},
+                         {"arrow_max_px", arrow_max_px_},
                          {"phase", animate_ && mode_shown() ? animation_phase() : 0.0}};
     if (const LiveMechanics* m = mechanics()) {
       const Mechanics& me = m->mechanics;
@@ -648,6 +649,11 @@ void GuiApp::write_state(const std::string& path) const {
     } else {
       mj["has"] = false;
     }
+    nlohmann::json shown = nlohmann::json::array();
+    for (const MechanicsShown& q : mechanics_latencies_)
+      shown.push_back({{"nu", q.nu}, {"latency", q.latency}, {"seconds", q.seconds}, {"queued", q.queued},
+                       {"delivered", q.delivered}, {"backbone", q.backbone}});
+    mj["latencies"] = shown;
     nlohmann::json history = nlohmann::json::array();
     for (const MechanicsPoint& q : ms.history)
       history.push_back({{"nu", q.nu}, {"direction", q.direction}, {"backbone", q.backbone}, {"B", q.bulk},

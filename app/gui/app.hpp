@@ -82,6 +82,7 @@ class GuiApp {
   void mechanics_wanted(bool on);  // tells the engine when it changes
   // The newest measurement with numbers, or null; stale when the state on screen is another.
   const LiveMechanics* mechanics() const;
+  void take_mechanics();  // once a frame
   bool mechanics_stale() const;
   // A mode is drawn now (arrows or animation): a result with modes, of the state on screen.
   bool mode_shown() const;
@@ -191,13 +192,20 @@ class GuiApp {
   bool mechanics_open_ = false;     // the section was open in the last frame
   bool lesson_opened_mechanics_ = false;  // in chapter 4, which opened the section as it began
   std::optional<bool> mechanics_sent_;  // what the engine was last told
+  std::shared_ptr<const LiveMechanics> mechanics_latest_;  // this frame's (take_mechanics)
   bool mode_arrows_ = true, animate_ = false;
   int mode_ = 0;
   std::chrono::steady_clock::time_point animate_since_;
   int arrows_drawn_ = 0;
   double arrow_max_px_ = 0;
   long long mechanics_drawn_serial_ = 0, mechanics_shown_serial_ = 0;  // numbers drawn / on screen
-  std::vector<double> mechanics_latencies_;  // seconds from rest to numbers on screen, per state
+  // Per state shown: seconds from its coming to rest to its numbers on screen
+  // (a swap), and what it was (the benchmark, bench_gui_mechanics.py, reads them).
+  struct MechanicsShown {
+    double nu, latency, seconds, queued, delivered;  // delivered: from the result to the screen
+    int backbone;
+  };
+  std::vector<MechanicsShown> mechanics_latencies_;
 };
 
 }  // namespace granular::gui

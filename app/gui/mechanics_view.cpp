@@ -33,15 +33,25 @@ std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v
 
 }  // namespace
 
-const LiveMechanics* GuiApp::mechanics() const {
+const LiveMechanics* GuiApp::mechanics() const { return mechanics_latest_.get(); }
+
+// The newest result: the worker's own pointer, which does not wait for the next
+// snapshot (a slow drawing asks for one only every so often: 0.2 to 0.5 s of the
+// latency on a loaded machine went there), or the frame's if that is newer. A
+// reset clears the worker's at once, and the frames after it carry none.
+void GuiApp::take_mechanics() {
+  std::shared_ptr<const LiveMechanics> direct = sim_->mechanics_latest();
   const LiveStatus* st = status();
-  if (!st || !st->mechanics.latest) return nullptr;
-  return st->mechanics.latest.get();
+  const std::shared_ptr<const LiveMechanics> framed = st ? st->mechanics.latest : nullptr;
+  mechanics_latest_ = framed && (!direct || framed->of.serial > direct->of.serial) ? framed : direct;
 }
 
+// The state on screen has moved on since the one measured. A drawing that lags
+// behind the numbers (its snapshot older than the state measured) is not stale,
+// though no mode is drawn on it until it catches up.
 bool GuiApp::mechanics_stale() const {
   const LiveMechanics* m = mechanics();
-  return m && frame_ && m->of.step != frame_->snapshot.step;
+  return m && frame_ && frame_->snapshot.step > m->of.step;
 }
 
 void GuiApp::mechanics_wanted(bool on) {
@@ -52,7 +62,7 @@ void GuiApp::mechanics_wanted(bool on) {
 
 bool GuiApp::mode_shown() const {
   const LiveMechanics* m = mechanics();
-  if (!m || !m->ok || mechanics_stale() || !(mode_arrows_ || animate_)) return false;
+  if (!m || !m->ok || !frame_ || frame_->snapshot.step != m->of.step || !(mode_arrows_ || animate_)) return false;
   const Spectrum& sp = m->mechanics.modes;
   return mode_ >= 0 && mode_ < sp.displacements.cols() && sp.displacements.rows() == 2 * static_cast<long>(sp.grains.size());
 }
@@ -161,7 +171,7 @@ void GuiApp::section_mechanics() {
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const bool watch = lesson_on_ && lesson_.chapter().watch == Watch::Shear;
   ImGui::PushTextWrapPos(0);
-  if (ms.measuring)
+  if (ms.measuring && (!m || m->of.serial < ms.pending.serial))
     ImGui::TextColored(kWatch, "computing... (the state at nu = %.4f%s)", ms.pending.nu,
                        ms.waiting > 1 ? fmt::format(", {} waiting", ms.waiting - 1).c_str() : "");
   else if (!m)
@@ -239,7 +249,9 @@ void GuiApp::section_mechanics() {
     ImGui::Text("mode %d: omega^2 = %.4g, omega = %.4g / t0", mode_, sp.eigenvalues[mode_], sp.omega(mode_));
     ImGui::TextWrapped("participation %.3f: about %.0f of the %zu backbone grains move (1: all alike; ~1/N': a few)",
                        pr, pr * static_cast<double>(sp.grains.size()), sp.grains.size());
-    if (mechanics_stale()) ImGui::TextDisabled("the mode is not drawn: it belongs to the state measured, not to this one");
+    if (!mode_shown() && (mode_arrows_ || animate_))
+      ImGui::TextDisabled(mechanics_stale() ? "the mode is not drawn: it belongs to the state measured, not to this one"
+                                            : "the mode is drawn once the drawing shows the state measured");
     Series part{{}, {}, IM_COL32(90, 230, 255, 255), "participation", false};
     for (int q = 0; q < count; ++q) part.x.push_back(q), part.y.push_back(sp.participation[q]);
     PlotSpec ps;
@@ -299,7 +311,9 @@ void GuiApp::after_swap() {
   if (!mechanics_open_ || mechanics_drawn_serial_ == mechanics_shown_serial_) return;
   mechanics_shown_serial_ = mechanics_drawn_serial_;
   if (const LiveMechanics* m = mechanics(); m && m->of.serial == mechanics_shown_serial_) {
-    mechanics_latencies_.push_back(steady_seconds() - m->of.rest_clock);
+    const double now = steady_seconds();
+    mechanics_latencies_.push_back({m->of.nu, now - m->of.rest_clock, m->seconds, m->start_clock - m->of.rest_clock,
+                                    now - m->done_clock, m->ok ? m->mechanics.moduli.backbone : 0});
     if (mechanics_latencies_.size() > 200) mechanics_latencies_.erase(mechanics_latencies_.begin());
   }
 }

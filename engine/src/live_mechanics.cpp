@@ -37,6 +37,7 @@ void MechanicsWorker::cancel() {
   std::lock_guard<std::mutex> lock(mutex_);
   waiting_.clear();
   results_.clear();
+  latest_.reset();
   ++generation_;
 }
 
@@ -45,6 +46,11 @@ std::vector<std::shared_ptr<const LiveMechanics>> MechanicsWorker::take() {
   std::vector<std::shared_ptr<const LiveMechanics>> out;
   out.swap(results_);
   return out;
+}
+
+std::shared_ptr<const LiveMechanics> MechanicsWorker::latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
 }
 
 std::size_t MechanicsWorker::backlog() const {
@@ -67,7 +73,7 @@ void MechanicsWorker::loop() {
     }
     auto out = std::make_shared<LiveMechanics>();
     out->of = job.request;
-    const double t0 = steady_seconds();
+    const double t0 = out->start_clock = steady_seconds();
     try {
       const World w(std::move(job.state), job.box, job.settings);
       // A backbone of a few grains has fewer non-trivial modes than the GUI
@@ -90,7 +96,10 @@ void MechanicsWorker::loop() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       measuring_ = false;
-      if (generation == generation_) results_.push_back(std::move(out));
+      if (generation == generation_) {
+        if (!latest_ || out->of.serial > latest_->of.serial) latest_ = out;
+        results_.push_back(std::move(out));
+      }
     }
     if (done_) done_();
   }

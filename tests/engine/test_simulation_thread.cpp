@@ -238,6 +238,9 @@ TEST(SimulationThread, MeasuresTheStateNowOnlyAtRest) {
   EXPECT_GT(m.mechanics.moduli.wall_normal_stiffness, 0.0);
   EXPECT_TRUE(std::isnan(m.mechanics.moduli.bulk));
   EXPECT_EQ(f->status.mechanics.history.size(), 1u);
+  // The GUI's shortcut to the worker holds the same result.
+  ASSERT_NE(sim.mechanics_latest(), nullptr);
+  EXPECT_EQ(sim.mechanics_latest()->of.serial, m.of.serial);
   // A kick off rest (a poke held for a while), then released: not at rest now.
   sim.post(command::Poke{Poke{0, f->snapshot.x[0] + 1.0, f->snapshot.y[0], 0.5}});
   std::this_thread::sleep_for(50ms);
@@ -262,6 +265,7 @@ TEST(SimulationThread, ResetDropsTheOldScenesMechanics) {
   });
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->status.mechanics.latest, nullptr);
+  EXPECT_EQ(sim.mechanics_latest(), nullptr);
   EXPECT_TRUE(f->status.mechanics.history.empty());
   EXPECT_TRUE(f->status.mechanics.on);
 }

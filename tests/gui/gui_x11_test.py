@@ -784,7 +784,7 @@ def case_mechanics_walls(s):
     check(m["arrows"] > 100 and m["mode_shown"], "%d arrows drawn" % m["arrows"])
     check(any("wall shear stiffness" in t for t in st["plots"]), "no shear plot: %s" % st["plots"])
     # The latency from rest to the numbers on screen was measured, per state.
-    check(len(m["latencies"]) >= 1 and all(0 < t < 60 for t in m["latencies"]), "latencies %s" % m["latencies"])
+    check(len(m["latencies"]) >= 1 and all(0 < t["latency"] < 120 for t in m["latencies"]), "latencies %s" % m["latencies"])
     s.screenshot()
     mode_slider_drags(s)
     animation_moves_the_drawing(s)

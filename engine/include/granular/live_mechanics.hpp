@@ -58,7 +58,7 @@ struct LiveMechanics {
   std::string error;      // why there are no numbers (ok false)
   Mechanics mechanics;    // with the modes' displacements (Spectrum::displacements)
   double seconds = 0;     // the measurement's wall time on the worker
-  double done_clock = 0;  // steady_seconds() when it finished
+  double start_clock = 0, done_clock = 0;  // steady_seconds() when the worker took it and when it finished
 };
 
 inline constexpr std::size_t kMechanicsBacklog = 64;
@@ -78,6 +78,11 @@ class MechanicsWorker {
   void cancel();
   // The results finished since the last call, in the order they finished.
   std::vector<std::shared_ptr<const LiveMechanics>> take();
+  // The result of the newest request finished so far (null: none since the
+  // last cancel), for any thread: the GUI reads it every frame, so the numbers
+  // reach the screen without waiting for the next snapshot (which a slow
+  // drawing asks for only every so often).
+  std::shared_ptr<const LiveMechanics> latest() const;
   // Jobs waiting or being measured.
   std::size_t backlog() const;
 
@@ -98,6 +103,7 @@ class MechanicsWorker {
   bool measuring_ = false;
   long long generation_ = 0;  // cancel() counts; a result of an older one is dropped
   std::vector<std::shared_ptr<const LiveMechanics>> results_;
+  std::shared_ptr<const LiveMechanics> latest_;
   bool stop_ = false;
   std::thread thread_;
 };

@@ -158,6 +158,9 @@ class SimulationThread {
   // The newest published frame if one arrived since the last call, else nullptr.
   // The pointer stays valid until the next call of acquire() on this thread.
   const Frame* acquire();
+  // The newest mechanics result, straight from the worker (live_mechanics.hpp):
+  // a pointer copy under the worker's lock, for the GUI thread.
+  std::shared_ptr<const LiveMechanics> mechanics_latest() const { return worker_.latest(); }
 
  private:
   void loop();
