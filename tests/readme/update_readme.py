@@ -6,7 +6,7 @@
 The README's numbers live between markers, <!-- begin:NAME --> ... <!-- end:NAME -->;
 each NAME below runs its commands and writes its block (the prose around the
 blocks carries no numbers of its own). Fast blocks take seconds; `front`,
-`accuracy`, `stability`, `throughput` and `gui` run benchmarks for minutes each
+`accuracy`, `stability`, `throughput`, `gui` and `gui_mechanics` run benchmarks for minutes each
 (a quiet machine: nothing else running); `soak` (the GUI for 30 minutes) runs only
 when named in --only. The CSVs are kept in build/readme/.
 """
@@ -271,6 +271,25 @@ def block_gui(c):
               "the panel and copies the drawing, which is rasterised again only when it changed (drawing updates "
               "per second: new engine frames drawn, over the whole run); "
               "`tests/bench/bench_gui.py build/release 2000,10000,100000 gui.csv` (%s)." % machine()]
+    return "\n".join(lines) + "\n"
+
+
+def block_gui_mechanics(c):
+    path = os.path.join(c.out, "gui_mechanics.csv")
+    load = os.getloadavg()[0]
+    sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "bench_gui_mechanics.py"), c.build, "3", path])
+    rs = [r for r in rows(path) if int(r["backbone"]) > 0]
+    med = lambda k: statistics.median(float(r[k]) for r in rs)
+    lines = ["| states | rest to screen, median | slowest | measurement, median | waiting for the worker | "
+             "result to screen |", "|---|---|---|---|---|---|",
+             "| %d | %.2f s | %.2f s | %.2f s | %.2f s | %.2f s |" % (
+                 len(rs), med("rest_to_screen_s"), max(float(r["rest_to_screen_s"]) for r in rs), med("measure_s"),
+                 med("queued_s"), med("delivered_s"))]
+    lines += ["", "The teaching scene (2000 grains, walls), its states with a backbone from nu = 0.82 to 0.88 in steps "
+              "of 0.005, three runs, the sweep running on meanwhile; from the engine recording a state at rest to the "
+              "first frame on screen with its numbers, timed by the GUI on one clock; "
+              "`tests/bench/bench_gui_mechanics.py build/release 3 gui_mechanics.csv` (%s; load average %.1f from "
+              "other jobs when it started)." % (machine(), load)]
     return "\n".join(lines) + "\n"
 
 
@@ -564,7 +583,8 @@ BLOCKS = {
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
     "ensemble_speed": block_ensemble_speed, "ensemble_mechanics": block_ensemble_mechanics,
     "front": block_front, "throughput": block_throughput, "accuracy": block_accuracy,
-    "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui, "pictures": block_pictures,
+    "stability": block_stability, "long_runs": block_long_runs, "gui": block_gui,
+    "gui_mechanics": block_gui_mechanics, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
     "moduli": block_moduli, "moduli_speed": block_moduli_speed, "moduli_accuracy": block_moduli_accuracy,
 }
