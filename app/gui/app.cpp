@@ -626,8 +626,12 @@ void GuiApp::write_state(const std::string& path) const {
     j["jam_trials"] = st->jam.trials;
     j["jam_result"] = st->jam.result;
     nlohmann::json p;
-    for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value;
+    nlohmann::json ranges;
+    for (const LiveValue& v : st->parameters) p[v.parameter->key] = v.value, ranges[v.parameter->key] = {v.lo, v.hi};
     j["parameters"] = p;
+    j["ranges"] = ranges;  // what each control offers now
+    j["force_scale"] = render_options_.force_scale.value;
+    j["speed"] = speed_;
     // The Mechanics section as shown (NaN becomes null).
     const MechanicsStatus& ms = st->mechanics;
     nlohmann::json mj = {{"on", ms.on}, {"open", mechanics_open_}, {"measuring", ms.measuring},

@@ -216,12 +216,15 @@ void GuiApp::section_live() {
   controls_.draw(
       st->parameters, [&](const std::string& key, double value) { sim_->post(command::SetParameter{key, value}); },
       [&](const std::string& key) { note(key); });
+  for (const auto& [key, f] : controls_.frames()) widgets_[key + ".frame"] = Rect{f[0], f[1], f[2], f[3]};
   bool max_speed = st->target_real_time_factor <= 0;
   if (ImGui::Checkbox("as fast as possible", &max_speed)) sim_->post(command::SetSpeed{max_speed ? 0.0 : speed_});
+  note("max_speed");
   if (!max_speed) {
     const double lo = 0.1, hi = 1e5;
-    if (ImGui::SliderScalar("real-time factor", ImGuiDataType_Double, &speed_, &lo, &hi, "%.3g",
-                            ImGuiSliderFlags_Logarithmic) ||
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    widgets_["speed.frame"] = Rect{at.x, at.y, ImGui::CalcItemWidth(), ImGui::GetFrameHeight()};
+    if (log_slider("real-time factor", &speed_, lo, hi, fmt::format("{:.3g}", speed_)) ||
         ImGui::IsItemDeactivatedAfterEdit())
       sim_->post(command::SetSpeed{speed_});
   }
@@ -270,15 +273,19 @@ void GuiApp::section_drawing() {
     ImGui::EndCombo();
   }
   bool fixed = render_options_.force_scale.mode == render::ForceScale::Mode::Fixed;
-  if (ImGui::Checkbox("fixed force scale", &fixed)) {
+  const bool clicked_fixed = ImGui::Checkbox("fixed force scale", &fixed);
+  note("fixed_force_scale");
+  if (clicked_fixed) {
     render_options_.force_scale.mode = fixed ? render::ForceScale::Mode::Fixed : render::ForceScale::Mode::Max;
     if (fixed && render_options_.force_scale.value <= 0)
       render_options_.force_scale.value = frame_ ? std::max(1e-6f, frame_->snapshot.max_force) : 0.1;
   }
   if (fixed) {
     const double lo = 1e-6, hi = 10.0;
-    ImGui::SliderScalar("force scale", ImGuiDataType_Double, &render_options_.force_scale.value, &lo, &hi,
-                        "%.3g k_n x0", ImGuiSliderFlags_Logarithmic);
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    widgets_["force_scale.frame"] = Rect{at.x, at.y, ImGui::CalcItemWidth(), ImGui::GetFrameHeight()};
+    log_slider("force scale", &render_options_.force_scale.value, lo, hi,
+               fmt::format("{:.3g} k_n x0", render_options_.force_scale.value));
   }
   int by = static_cast<int>(render_options_.color_by);
   if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0photoelastic\0"))

@@ -10,6 +10,7 @@ control is) and screenshots taken with the p key. Widget positions come from tha
 state, so a test clicks where the control is drawn now, not at a guessed pixel.
 """
 import json
+import math
 import os
 import shutil
 import signal
@@ -867,6 +868,70 @@ def case_lesson_rigid_means_g(s):
     s.screenshot()
 
 
+# ---------------------------------------------------------------- issue 30
+
+LOG_KEYS = ("contact.gamma_n", "time.dt", "protocol.step", "protocol.relaxation_threshold", "protocol.force_tolerance")
+
+
+def press_at(s, x, y, to_x=None):
+    """Press on a slider, move (a drag) to to_x if given, release."""
+    s.move(x, y)
+    s.xdo("mousedown", "1")
+    s.frames(2)
+    if to_x is not None:
+        for k in range(1, 5):
+            s.move(x + (to_x - x) * k / 4, y)
+    s.xdo("mouseup", "1")
+    s.frames(3)
+
+
+def case_log_sliders_map_right(s):
+    """#30 item 1: every log control maps position to log(value) over its whole
+    track: dragged to 0 %, 50 % and 100 % of the track it reads its low end, the
+    geometric middle and its high end; so does the fixed force scale."""
+    for key in LOG_KEYS:
+        for frac in (0.0, 0.5, 1.0):
+            st = s.state()
+            lo, hi = st["ranges"][key]
+            x, y, w, h = st["widgets"][key + ".frame"]
+            # The grab's centre travels from x + pad + grab/2 to the other end: the
+            # frame's middle is 50 % exactly; past either end is 0 % or 100 %.
+            target = x - 40 if frac == 0 else x + w + 40 if frac == 1 else x + w / 2
+            press_at(s, x + w * 0.3, y + h / 2, target)
+            want = lo if frac == 0 else hi if frac == 1 else math.sqrt(lo * hi)
+            # Two pixels of the track in log10, on either side of the middle.
+            tol = 10 ** (2.5 * math.log10(hi / lo) / max(w - 14, 1))
+            st = s.wait(lambda st, k=key, v=want, t=tol: st["parameters"][k] > 0 and
+                        (abs(st["parameters"][k] / v - 1) < 1e-6 if frac != 0.5 else 1 / t < st["parameters"][k] / v < t),
+                        10, "%s at %d %% of its track: %.4g (got %s)" % (key, frac * 100, want,
+                                                                          s.state()["parameters"][key]))
+            check(st["message"] == "", "%s = %s refused: %s" % (key, st["parameters"][key], st["message"]))
+    # The real-time factor, 0.1 to 1e5.
+    s.click("max_speed")
+    for frac, want in ((0.0, 0.1), (0.5, math.sqrt(0.1 * 1e5)), (1.0, 1e5)):
+        st = s.wait(lambda st: "speed.frame" in st["widgets"], 10, "the real-time factor's slider")
+        x, y, w, h = st["widgets"]["speed.frame"]
+        target = x - 40 if frac == 0 else x + w + 40 if frac == 1 else x + w / 2
+        press_at(s, x + w * 0.3, y + h / 2, target)
+        tol = 10 ** (2.5 * 6 / max(w - 14, 1))
+        s.wait(lambda st, v=want: (abs(st["speed"] / v - 1) < 1e-6 if frac != 0.5 else 1 / tol < st["speed"] / v < tol),
+               10, "the real-time factor at %d %%: %.4g (got %s)" % (frac * 100, want, s.state()["speed"]))
+    # The drawing's fixed force scale, 1e-6 to 10.
+    st = scroll_into_view(s, "drawing_header")
+    s.click("drawing_header", state=st)
+    st = scroll_into_view(s, "fixed_force_scale")
+    s.click("fixed_force_scale", state=st)
+    for frac, want in ((0.0, 1e-6), (0.5, math.sqrt(1e-6 * 10)), (1.0, 10.0)):
+        st = scroll_into_view(s, "force_scale.frame")
+        x, y, w, h = st["widgets"]["force_scale.frame"]
+        target = x - 40 if frac == 0 else x + w + 40 if frac == 1 else x + w / 2
+        press_at(s, x + w * 0.3, y + h / 2, target)
+        tol = 10 ** (2.5 * 7 / max(w - 14, 1))
+        st = s.wait(lambda st, v=want: (abs(st["force_scale"] / v - 1) < 1e-6 if frac != 0.5
+                                        else 1 / tol < st["force_scale"] / v < tol), 10,
+                    "the force scale at %d %%: %.4g (got %s)" % (frac * 100, want, s.state()["force_scale"]))
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -891,6 +956,7 @@ CASES = {
     "mechanics_walls": ("teaching", ("--paused", "--set", "protocol.nu_start=0.85", "--set", "protocol.nu_end=0.86")),
     "mechanics_periodic": ("periodic", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
     "lesson_rigid_means_g": ("seed", ("--lesson",)),
+    "log_sliders_map_right": ("seed", ("--paused",)),
 }
 
 
