@@ -153,7 +153,7 @@ void GuiApp::frame() {
   draw_status_bar();
   {  // every frame: a window closed by its own button frees its textures on the next
     const Rect& d = regions_.drawing;
-    const auto r = ensemble_.draw(d.x + 0.03f * d.w, d.y + 0.03f * d.h, 0.94f * d.w, 0.94f * d.h);
+    const auto r = ensemble_.draw(d.x, d.y, d.w, d.h);
     if (ensemble_.is_open()) widgets_["ensemble_window"] = Rect{r[0], r[1], r[2], r[3]};
   }
   ImGui::Render();
@@ -596,7 +596,8 @@ void GuiApp::write_state(const std::string& path) const {
   j["load_error"] = load_error_;
   j["render_error"] = render_error_;
   j["ensemble"] = {{"open", ensemble_.is_open()}, {"dir", ensemble_.dir()}, {"plots", ensemble_.plots()},
-                   {"rows", ensemble_.rows()}, {"error", ensemble_error_}};
+                   {"rows", ensemble_.rows()}, {"error", ensemble_error_},
+                   {"scroll_max_y", ensemble_.scroll_max_y()}};
   j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;
   j["annotation"] = lesson_.annotation();
   j["lesson_now"] = lesson_on_ ? lesson_.chapter().now : std::string();

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -53,6 +54,7 @@ void EnsembleView::close() {
   rows_.clear();
   header_.clear();
   open_ = false;
+  placed_ = false;  // placed afresh when it opens again
 }
 
 EnsembleView::Opened EnsembleView::open(const std::string& dir) {
@@ -109,11 +111,22 @@ EnsembleView::Opened EnsembleView::open(const std::string& dir) {
 std::array<float, 4> EnsembleView::draw(float x, float y, float w, float h) {
   if (closing_) close();  // closed last frame, whose drawing used the textures
   if (!open_) return {0, 0, 0, 0};
-  ImGui::SetNextWindowPos({x, y}, ImGuiCond_Appearing);
-  ImGui::SetNextWindowSize({w, h}, ImGuiCond_Appearing);
+  // Over the drawing with a margin as it opens; inside it at every size after
+  // (#30 item 2: opened at 1600 x 900 it kept 1015 x 804 at 800 x 600, over the
+  // panel, its close button off the screen). It may be moved and resized within;
+  // what does not fit scrolls.
+  ImGui::SetNextWindowPos({x + 0.03f * w, y + 0.03f * h}, ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize({0.94f * w, 0.94f * h}, ImGuiCond_Appearing);
+  ImGui::SetNextWindowSizeConstraints({std::min(200.0f, w), std::min(120.0f, h)}, {std::max(w, 1.0f), std::max(h, 1.0f)});
+  if (placed_) {
+    const float sw = std::min(size_[0], w), sh = std::min(size_[1], h);
+    const float px = std::clamp(pos_[0], x, std::max(x, x + w - sw)), py = std::clamp(pos_[1], y, std::max(y, y + h - sh));
+    if (px != pos_[0] || py != pos_[1]) ImGui::SetNextWindowPos({px, py}, ImGuiCond_Always);
+  }
   bool keep = true;
   ImGui::Begin(("Ensemble: " + dir_ + "###ensemble").c_str(), &keep, ImGuiWindowFlags_NoSavedSettings);
   const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  pos_ = {pos.x, pos.y}, size_ = {size.x, size.y}, placed_ = true;
   // The summary, the columns a reader wants first; summary.csv has them all.
   const char* wanted[] = {"N", "seeds", "nu_J_mean", "nu_J_sd", "nu_c_mean", "Z_c_mean", "Z_c_sd",
                           "beta", "beta_err", "psi", "psi_err"};
@@ -152,6 +165,7 @@ std::array<float, 4> EnsembleView::draw(float x, float y, float w, float h) {
                  {pw, pw * static_cast<float>(p.height) / static_cast<float>(p.width)});
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", (fs::path(dir_) / p.file).string().c_str());
   }
+  scroll_max_y_ = ImGui::GetScrollMaxY();
   ImGui::End();
   if (!keep) closing_ = true;
   return {pos.x, pos.y, size.x, size.y};

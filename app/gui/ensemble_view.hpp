@@ -32,13 +32,14 @@ class EnsembleView {
   Opened open(const std::string& dir);
   void close();
   bool is_open() const { return open_ && !closing_; }
-  // The window, first placed over (x, y, w, h); closing it closes the view.
-  // Returns where it is (x, y, w, h).
+  // The window, kept inside (x, y, w, h) (the drawing); closing it closes the
+  // view. Returns where it is (x, y, w, h).
   std::array<float, 4> draw(float x, float y, float w, float h);
 
   const std::string& dir() const { return dir_; }
   int plots() const { return static_cast<int>(plots_.size()); }
   int rows() const { return static_cast<int>(rows_.size()); }
+  float scroll_max_y() const { return scroll_max_y_; }  // how far its content scrolls (0: it all fits)
 
  private:
   struct Plot {
@@ -55,6 +56,9 @@ class EnsembleView {
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
   std::vector<Plot> plots_;
+  float scroll_max_y_ = 0;
+  bool placed_ = false;  // drawn since it opened: pos_ and size_ are its last
+  std::array<float, 2> pos_{}, size_{};
 };
 
 }  // namespace granular::gui

@@ -868,6 +868,43 @@ def case_lesson_rigid_means_g(s):
     s.screenshot()
 
 
+def case_ensemble_window_fits(s):
+    """#30 item 2: the ensemble window fits the drawing at every window size (opened
+    at 1600x900, then the window made 800x600, and back), scrolls what does not fit,
+    and closes by its own button at 800x600."""
+    good = os.path.join(s.tmp, "ens")
+    subprocess.run([BINARY, "ensemble", "seed", "--seeds", "1-3", "--sizes", "60,100", "--out", good, "--quiet"],
+                   check=True, capture_output=True)
+    st = scroll_into_view(s, "ensemble_header")
+    s.click("ensemble_header", state=st)
+    s.type_text("ensemble_folder", good, delay=15)
+    s.click("ensemble_open")
+    s.wait(lambda st: st["ensemble"]["open"] and "ensemble_window" in st["widgets"], 10, "the ensemble window")
+
+    def fits(w, h):
+        s.xdo("windowsize", "--sync", s.window, str(w), str(h))
+        st = s.wait(lambda st: st["window"] == [w, h] and "ensemble_window" in st["widgets"], 10, "%dx%d" % (w, h))
+        s.frames(4)
+        st = s.state()
+        x, y, ww, hh = st["widgets"]["ensemble_window"]
+        d = st["regions"]["drawing"]
+        check(x >= d[0] - 0.5 and y >= d[1] - 0.5 and x + ww <= d[0] + d[2] + 0.5 and y + hh <= d[1] + d[3] + 0.5,
+              "the ensemble window %s leaves the drawing %s at %dx%d" % ([x, y, ww, hh], d, w, h))
+        img = s.screenshot()
+        check(img.size == (w, h), "screenshot %s" % (img.size,))
+        return st
+
+    fits(1600, 900)
+    st = fits(800, 600)
+    check(st["ensemble"]["scroll_max_y"] > 0, "at 800x600 the plots do not scroll: %s" % st["ensemble"])
+    fits(1280, 720)
+    st = fits(800, 600)
+    x, y, w, h = st["widgets"]["ensemble_window"]
+    s.click(at=(x + w - 11, y + 9))  # the title bar's close button
+    s.wait(lambda st: not st["ensemble"]["open"] and "ensemble_window" not in st["widgets"], 10,
+           "the close button to close the window at 800x600")
+
+
 # ---------------------------------------------------------------- issue 30
 
 LOG_KEYS = ("contact.gamma_n", "time.dt", "protocol.step", "protocol.relaxation_threshold", "protocol.force_tolerance")
@@ -957,6 +994,7 @@ CASES = {
     "mechanics_periodic": ("periodic", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
     "lesson_rigid_means_g": ("seed", ("--lesson",)),
     "log_sliders_map_right": ("seed", ("--paused",)),
+    "ensemble_window_fits": ("seed", ("--paused",)),
 }
 
 
