@@ -16,6 +16,7 @@
 // and the modes drawn on the grains.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -102,7 +103,7 @@ class GuiApp {
   void request_screenshot() { screenshot_wanted_ = true; }
   void export_frame();  // the state now as .xyz, .vtp, .dump and .csv in the output folder
   void toggle_recording();
-  void notice(std::string text) { notice_ = std::move(text); }
+  void notice(std::string text) { notice_ = std::move(text), ++notice_serial_; }
   // Where the last ImGui item is, under a name the X-event tests can click on
   // (written to GRANULAR_GUI_STATE with the rest of the state).
   void note(const std::string& name);
@@ -164,6 +165,8 @@ class GuiApp {
   std::string path_;  // the scene file the Scene section loads and saves
   int results_columns_ = 0;  // columns of the Results table as last drawn (0: closed), for the tests' state
   std::string load_error_, render_error_, notice_;
+  long long notice_serial_ = 0;
+  std::array<std::string, 7> message_keys_;  // each message slot's text as last drawn (section_messages)
   // An ensemble's folder shown over the drawing (ensemble_view.hpp).
   EnsembleView ensemble_;
   std::string ensemble_dir_, ensemble_error_;

@@ -81,36 +81,71 @@ void GuiApp::draw_panel() {
 
 // A fixed box: what went wrong or what just happened, and what to do when the
 // sweep is finished. Its height never changes, so the controls below never move.
+// Every line wraps inside it, and when a message appears or changes the box
+// scrolls to its first line, so the newest is in sight however many came before
+// (#30 item 3: after three screenshots the newest was below the fold, a long
+// refusal showed from its middle); the older ones are a scroll away.
 void GuiApp::section_messages() {
   const LiveStatus* st = status();
   const float h = 5.2f * ImGui::GetTextLineHeightWithSpacing();
   ImGui::BeginChild("messages", {0, h}, true);
-  if (!load_error_.empty()) {
+  ImGui::PushTextWrapPos(0);
+  // Before each message's first item: whether it is new or changed since the last frame.
+  auto fresh = [&](int slot, const std::string& key) {
+    const bool changed = message_keys_[slot] != key;
+    message_keys_[slot] = key;
+    return changed && !key.empty();
+  };
+  // After that item: a new message's first line goes to the top of the box.
+  auto show = [&](bool is_new) {
+    if (is_new) ImGui::SetScrollHereY(0.0f);
+  };
+  auto red = [&](const std::string& text) {
     ImGui::PushStyleColor(ImGuiCol_Text, kRed);
-    ImGui::TextWrapped("Could not load the scene: %s", load_error_.c_str());
+    ImGui::TextWrapped("%s", text.c_str());
     ImGui::PopStyleColor();
+  };
+  if (!load_error_.empty()) {
+    const bool n = fresh(0, load_error_);
+    red("Could not load the scene: " + load_error_);
+    show(n);
     if (ImGui::SmallButton("Dismiss##load")) load_error_.clear();
+  } else {
+    fresh(0, "");
   }
   if (st && !st->message.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
-    ImGui::TextWrapped("Paused: %s", st->message.c_str());
-    ImGui::PopStyleColor();
+    const bool n = fresh(1, st->message);
+    red("Paused: " + st->message);
+    show(n);
+  } else {
+    fresh(1, "");
   }
   if (!render_error_.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
-    ImGui::TextWrapped("Drawing failed: %s", render_error_.c_str());
-    ImGui::PopStyleColor();
+    const bool n = fresh(2, render_error_);
+    red("Drawing failed: " + render_error_);
+    show(n);
+  } else {
+    fresh(2, "");
   }
   if (!ensemble_error_.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
-    ImGui::TextWrapped("Could not open the ensemble: %s", ensemble_error_.c_str());
-    ImGui::PopStyleColor();
+    const bool n = fresh(3, ensemble_error_);
+    red("Could not open the ensemble: " + ensemble_error_);
+    note("ensemble_error");
+    show(n);
     if (ImGui::SmallButton("Dismiss##ensemble")) ensemble_error_.clear();
+  } else {
+    fresh(3, "");
   }
   if (st && st->done) {
     const double nu_end = st->settings.protocol.nu_end;
-    ImGui::TextColored(kGreen, "Sweep finished at nu = %.4f (%s).", st->nu,
-                       st->direction > 0 ? "nu_end reached" : "back at nu_start");
+    const std::string line = fmt::format("Sweep finished at nu = {:.4f} ({}).", st->nu,
+                                         st->direction > 0 ? "nu_end reached" : "back at nu_start");
+    const bool n = fresh(4, line);
+    ImGui::PushStyleColor(ImGuiCol_Text, kGreen);
+    ImGui::TextWrapped("%s", line.c_str());
+    ImGui::PopStyleColor();
+    note("sweep_finished");
+    show(n);
     if (st->direction > 0) {
       const double next = std::min(0.99, nu_end + 0.05);
       if (ImGui::Button(("Extend to nu = " + fmt::format("{:.2f}", next)).c_str())) sim_->post(command::Extend{next});
@@ -119,6 +154,8 @@ void GuiApp::section_messages() {
     }
     if (ImGui::Button(st->direction > 0 ? "Decompress" : "Compress again")) sim_->post(command::Reverse{});
     note("reverse");
+  } else {
+    fresh(4, "");
   }
   if (st && st->jam.running) {
     // Probing, neither end is known yet; descending from the first jammed state,
@@ -127,18 +164,33 @@ void GuiApp::section_messages() {
     const std::string where = !std::isnan(lo) && !std::isnan(hi) ? fmt::format("between {:.5f} and {:.5f}", lo, hi)
                               : !std::isnan(hi)                    ? fmt::format("jammed at {:.5f}, going down", hi)
                                                                    : std::string("probing the grid");
+    const bool n = fresh(5, "finding");  // its progress changes every frame: new once, as it starts
     ImGui::TextWrapped("Finding nu_J: %s, trial %d at %.5f", where.c_str(), st->jam.trials + 1, st->jam.trial_nu);
+    show(n);
   } else if (st && !st->jam.result.empty()) {
+    const bool n = fresh(5, st->jam.result);
     ImGui::TextWrapped("%s", st->jam.result.c_str());
+    show(n);
+  } else {
+    fresh(5, "");
   }
-  if (!notice_.empty()) ImGui::TextWrapped("%s", notice_.c_str());
+  if (!notice_.empty()) {
+    const bool n = fresh(6, std::to_string(notice_serial_));  // the same words again are news again
+    ImGui::TextWrapped("%s", notice_.c_str());
+    note("notice");
+    show(n);
+  } else {
+    fresh(6, "");
+  }
   if (load_error_.empty() && (!st || st->message.empty()) && render_error_.empty() && notice_.empty() &&
       ensemble_error_.empty() &&
       !(st && (st->done || st->jam.running || !st->jam.result.empty())))
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled)),
         ImGui::TextWrapped("Messages appear here: why the engine paused, what was saved where."),
         ImGui::PopStyleColor();
+  ImGui::PopTextWrapPos();
   ImGui::EndChild();
+  note("messages");
 }
 
 void GuiApp::section_run() {

@@ -907,6 +907,47 @@ def case_ensemble_window_fits(s):
 
 # ---------------------------------------------------------------- issue 30
 
+
+def case_messages_in_sight(s):
+    """#30 item 3: at 800x600 the newest message is in sight in the message box,
+    from its first line, and every line wraps inside the box: after three
+    screenshots, after Record then Stop, after a refused ensemble folder, beside the
+    finished sweep's line."""
+    s.xdo("windowsize", "--sync", s.window, "800", "600")
+    s.wait(lambda st: st["window"] == [800, 600] and st.get("done"), 120, "800x600 and the sweep finished")
+    s.frames(3)
+
+    def in_sight(name, what):
+        s.frames(3)
+        st = s.state()
+        check(name in st["widgets"], "no %s drawn (%s)" % (name, what))
+        bx, by, bw, bh = st["widgets"]["messages"]
+        x, y, w, h = st["widgets"][name]
+        line = 13
+        check(by - 0.5 <= y and y + line <= by + bh + 0.5, "%s: %s at y %.0f..%.0f, the box shows %.0f..%.0f" %
+              (what, name, y, y + h, by, by + bh))
+        check(x + w <= bx + bw + 0.5, "%s: %s runs past the box's right edge (%.0f > %.0f)" % (what, name, x + w, bx + bw))
+        return st
+
+    st = in_sight("sweep_finished", "the finished sweep's line")
+    for k in range(3):
+        s.screenshot()
+        st = in_sight("notice", "screenshot %d" % (k + 1))
+        check(st["notice"].startswith("screenshot "), st["notice"])
+    s.click("record")
+    s.wait(lambda st: st["recording"], 5, "recording")
+    s.frames(12)
+    s.click("record")
+    s.wait(lambda st: st["notice"].startswith("recorded "), 60, "the MP4")
+    in_sight("notice", "Record then Stop")
+    st = scroll_into_view(s, "ensemble_header")
+    s.click("ensemble_header", state=st)
+    s.type_text("ensemble_folder", os.path.join(s.tmp, "no", "such", "folder", "for", "an", "ensemble"), delay=10)
+    s.click("ensemble_open")
+    s.wait(lambda st: "is not a folder" in st["ensemble"]["error"], 10, "the refusal")
+    st = in_sight("ensemble_error", "a refused ensemble folder")
+    s.screenshot()
+
 LOG_KEYS = ("contact.gamma_n", "time.dt", "protocol.step", "protocol.relaxation_threshold", "protocol.force_tolerance")
 
 
@@ -995,6 +1036,7 @@ CASES = {
     "lesson_rigid_means_g": ("seed", ("--lesson",)),
     "log_sliders_map_right": ("seed", ("--paused",)),
     "ensemble_window_fits": ("seed", ("--paused",)),
+    "messages_in_sight": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
 }
 
 
