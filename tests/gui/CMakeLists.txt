@@ -33,7 +33,3 @@ foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   set_tests_properties(gui.x11.${case} PROPERTIES TIMEOUT 900 LABELS gui
                        ENVIRONMENT "GRANULAR_GUI_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output/x11")
 endforeach()
-# Whole sweeps with the Mechanics measured at each state (the teaching scene's
-# 2000 grains, the lesson's compression and decompression): minutes on a loaded
-# 2-core machine, so the generous limit a busy neighbour cannot reach.
-set_tests_properties(gui.x11.mechanics_walls gui.x11.lesson_rigid_means_g PROPERTIES TIMEOUT 900)

@@ -696,7 +696,7 @@ def open_mechanics(s):
     return s.wait(lambda st: st["mechanics"]["open"] and st["mechanics"]["on"], 10, "the Mechanics section open")
 
 
-def wait_measured(s, what, timeout=300):
+def wait_measured(s, what, timeout=120):
     """The numbers of the state on screen: measured, not stale, the sweep finished."""
     return s.wait(lambda st: st.get("done") and st["mechanics"].get("has") and st["mechanics"].get("ok")
                   and not st["mechanics"]["stale"] and not st["mechanics"]["measuring"], timeout, what)
@@ -836,16 +836,16 @@ def case_lesson_rigid_means_g(s):
     """The lesson's chapter 4: after the sweep, Decompress; the shear stiffness
     measured at each state falls as the packing comes down, to 0 below nu_J, and
     the chapter says so."""
-    st = s.wait(lambda st: st["annotation"] != "" and not st["running"], 180, "the onset pause")
+    st = s.wait(lambda st: st["annotation"] != "" and not st["running"], 120, "the onset pause")
     st = s.wait(lambda st: "shear stiffness" in st["annotation"], 60, "the onset note with the measured stiffness")
     s.tap("space", 30)
-    st = s.wait(lambda st: st.get("done"), 240, "the sweep to finish")
+    st = s.wait(lambda st: st.get("done"), 120, "the sweep to finish")
     check(st["lesson"] == 3, "chapter %d at the end of the sweep" % st["lesson"])
     s.click("reverse")
     st = s.wait(lambda st: st["lesson"] == 4, 60, "chapter 4 on decompressing")
     st = s.wait(lambda st: st["mechanics"]["open"], 10, "chapter 4 opening the Mechanics")
     s.screenshot()
-    st = s.wait(lambda st: st.get("done") and st["direction"] == -1 and not st["mechanics"]["measuring"], 300,
+    st = s.wait(lambda st: st.get("done") and st["direction"] == -1 and not st["mechanics"]["measuring"], 150,
                 "the decompression to nu_start")
     down = [p for p in st["mechanics"]["history"] if p["direction"] == -1]
     check(len(down) >= 5, "%d decompressed states measured" % len(down))
