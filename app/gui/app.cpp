@@ -24,6 +24,7 @@
 #include "granular/error.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_file.hpp"
+#include "granular/spectrum.hpp"
 #include "gui/input.hpp"
 #include "gui/picking.hpp"
 #include "render/png_io.hpp"
@@ -69,6 +70,10 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
   path_ = std::filesystem::exists(scene_name_) ? scene_name_ : "my-scene.toml";
   lesson_on_ = options.lesson;
   if (lesson_on_) backbone_ = true;
+  // The Mechanics worker's dense solves (small backbones' modes) share the cores
+  // with the engine and the drawing: OpenBLAS's own pool would only contend
+  // (spectrum.hpp measured 3.6 s against 0.73 s on 2 busy cores).
+  set_dense_solver_threads(1);
   sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
   if (lesson_on_) sim_->post(command::PauseAtRigidity{true});
   if (!options.script.empty()) script_ = read_script(options.script);
