@@ -21,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -578,6 +579,24 @@ def block_moduli_accuracy(c):
     return "\n".join(out) + "\n"
 
 
+def block_cluster_costs(c):
+    """What one ensemble member costs, by size: wall seconds and peak memory of
+    `granular ensemble periodic --seeds 1 --sizes N --jobs 1` (one member, one core)."""
+    import resource
+    out = ["| grains | seconds | peak memory (MB) |", "|---|---|---|"]
+    for n in (500, 1000, 2000, 4000, 8000):
+        work = tempfile.mkdtemp()
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        t0 = time.time()
+        sh([c.bin, "ensemble", "periodic", "--seeds", "1", "--sizes", str(n), "--jobs", "1", "--out", "e", "--quiet"],
+           cwd=work)
+        seconds = time.time() - t0
+        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss  # KiB, the largest child so far
+        out.append("| %d | %.1f | %s |" % (n, seconds, "%.0f" % (peak / 1024.0) if peak > before else "≤ %.0f" % (peak / 1024.0)))
+    out += ["", "(%s; one member on one core, the other core idle)" % machine()]
+    return "\n".join(out) + "\n"
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
@@ -587,6 +606,7 @@ BLOCKS = {
     "gui_mechanics": block_gui_mechanics, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
     "moduli": block_moduli, "moduli_speed": block_moduli_speed, "moduli_accuracy": block_moduli_accuracy,
+    "cluster_costs": block_cluster_costs,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}
