@@ -463,8 +463,14 @@ CASES
     ;;
 
   sigint_writes_checkpoint)
-    # A real Ctrl-C: the teaching scene (2000 grains) runs for several seconds.
-    timeout -s INT --preserve-status 1 "$BIN" run teaching --out t.csv >out.txt 2>err.txt
+    # A real Ctrl-C once the run is stepping (its first progress line; a fixed
+    # delay could land in the setup on a busy machine, which is exit 8): the
+    # teaching scene (2000 grains) runs for several seconds.
+    "$BIN" run teaching --out t.csv >out.txt 2>err.txt &
+    pid=$!
+    for _ in $(seq 1200); do grep -q "steps/s" err.txt && break; sleep 0.05; done
+    kill -INT $pid
+    wait $pid
     RC=$?
     sed 's/^/  stderr: /' err.txt >&2
     expect_rc 130
