@@ -580,22 +580,27 @@ def block_moduli_accuracy(c):
 
 
 def block_cluster_costs(c):
-    """What one ensemble member costs, by size: wall seconds and peak memory of
-    `granular ensemble periodic --seeds 1 --sizes N --jobs 1` (one member, one core)."""
-    import resource
+    """What one ensemble member costs, by size: wall seconds and peak memory of the
+    array task `granular ensemble --out DIR --member 0` of the periodic scene at N
+    grains (one member, one core), each in a fresh process so that its peak is its own."""
+    probe = ("import resource, subprocess, sys, time\n"
+             "t0 = time.time()\n"
+             "r = subprocess.run(sys.argv[1:], capture_output=True)\n"
+             "print(r.returncode, time.time() - t0, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n")
     out = ["| grains | seconds | peak memory (MB) |", "|---|---|---|"]
     for n in (500, 1000, 2000, 4000, 8000):
         work = tempfile.mkdtemp()
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        t0 = time.time()
-        sh([c.bin, "ensemble", "periodic", "--seeds", "1", "--sizes", str(n), "--jobs", "1", "--out", "e", "--quiet"],
-           cwd=work)
-        seconds = time.time() - t0
-        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss  # KiB, the largest child so far
-        out.append("| %d | %.1f | %s |" % (n, seconds, "%.0f" % (peak / 1024.0) if peak > before else "≤ %.0f" % (peak / 1024.0)))
-    out += ["", "(%s; one member on one core, the other core idle)" % machine()]
+        # As an array task runs it: the folder planned (--slurm writes the scripts
+        # and runs nothing), then the member alone (no plots, no GL context).
+        sh([c.bin, "ensemble", "periodic", "--seeds", "1", "--sizes", str(n), "--out", "e", "--slurm"], cwd=work)
+        rc, seconds, peak_kib = sh(["/usr/bin/python3", "-c", probe, c.bin, "ensemble", "--out", "e", "--member", "0",
+                                    "--quiet"], cwd=work).split()
+        if rc != "0":
+            raise SystemExit("update_readme: the member of %d grains failed (%s)" % (n, rc))
+        out.append("| %d | %.1f | %.0f |" % (n, float(seconds), int(peak_kib) / 1024.0))
+    out += ["", "(%s; `granular ensemble --out DIR --member I`, as an array task runs it, one core, the other "
+            "idle)" % machine()]
     return "\n".join(out) + "\n"
-
 
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
