@@ -206,7 +206,8 @@ json member_json(const MemberResult& r) {
           {"steps", r.steps},
           {"seconds", r.seconds},
           {"mechanics_seconds", r.mechanics_seconds},
-          {"commit", r.commit}};
+          {"commit", r.commit},
+          {"machine", r.machine}};
 }
 
 MemberResult member_from(const json& j) {
@@ -247,6 +248,7 @@ MemberResult member_from(const json& j) {
   r.seconds = j.at("seconds").get<double>();
   r.mechanics_seconds = j.at("mechanics_seconds").get<double>();
   r.commit = j.value("commit", std::string("unrecorded"));  // members from before the field
+  r.machine = j.value("machine", std::string("unrecorded"));
   return r;
 }
 

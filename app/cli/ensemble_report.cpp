@@ -170,11 +170,18 @@ std::string ensemble_report(const ReportInputs& in) {
     if (it == commits.end()) commits.emplace_back(r.commit, 1);
     else ++it->second;
   }
-  std::string by;
+  std::vector<std::pair<std::string, int>> machines;  // and where (a cluster's nodes)
+  for (const MemberResult& r : in.members) {
+    auto it = std::find_if(machines.begin(), machines.end(), [&](const auto& c) { return c.first == r.machine; });
+    if (it == machines.end()) machines.emplace_back(r.machine, 1);
+    else ++it->second;
+  }
+  std::string by, where;
   for (const auto& [c, n] : commits) by += fmt::format("{}`{}` ({} members)", by.empty() ? "" : ", ", c, n);
-  s += fmt::format("with granular at commit `{}` on {}; the members were computed at {}. They took {} MD steps and "
-                   "{:.1f} s of one core each summed; the run that completed the ensemble took {:.1f} s.\n\n",
-                   build_commit(), machine_description(), by, steps, member_seconds, in.wall_seconds);
+  for (const auto& [m, n] : machines) where += fmt::format("{}{} ({} members)", where.empty() ? "" : ", ", m, n);
+  s += fmt::format("with granular at commit `{}` on {}; the members were computed at {}, on {}. They took {} MD "
+                   "steps and {:.1f} s of one core each summed; the run that completed the ensemble took {:.1f} s.\n\n",
+                   build_commit(), machine_description(), by, where, steps, member_seconds, in.wall_seconds);
   s += "Each member (a seed at a size) runs the scene's certified sweep, finds its own jamming point ν_J by "
        "bisection from its state at rest at `protocol.nu_start` (bracket " +
        fmt::format("{:g}", in.tolerance) +

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <unistd.h>
 #include <cmath>
 
 #include "granular/build_info.hpp"
@@ -17,6 +18,12 @@
 
 namespace granular {
 namespace {
+
+std::string member_machine() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = 0;
+  return cpu_model() + (host[0] ? std::string(" on ") + host : std::string());
+}
 
 constexpr long long kSlice = 4096;  // steps between looks at `stop`
 
@@ -262,6 +269,7 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
   r.beta_iso = fit_power_law(e_series.x, e_series.y);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.commit = build_commit();
+  r.machine = member_machine();
   return r;
 }
 

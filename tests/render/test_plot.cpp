@@ -154,10 +154,10 @@ TEST(RenderPixels, PlotMarkersLinesAndBarsLandWhereTheFrameSays) {
 // at w_star / 2), a plateau to 1, a peak of three times it to 3.
 ModeCounts plateau_counts(double w_star) {
   ModeCounts c;
-  c.first_bin = static_cast<int>(std::floor(kDosBinsPerDecade * std::log10(w_star))) - 3;
+  c.first_bin = static_cast<int>(std::floor(kDosBinsPerDecade * std::log10(w_star))) - 6;
   for (int k = c.first_bin; k < 4; ++k) {
     const double lo = std::pow(10.0, k / 8.0), hi = std::pow(10.0, (k + 1) / 8.0), w = std::sqrt(lo * hi);
-    c.count.push_back(std::llround(2000.0 * (w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0) * (hi - lo)));
+    c.count.push_back(std::llround(200000.0 * (w < w_star ? w / w_star : w < 1.0 ? 1.0 : 3.0) * (hi - lo)));
   }
   return c;
 }

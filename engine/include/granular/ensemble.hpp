@@ -125,6 +125,7 @@ struct MemberResult {
   double seconds = 0.0;
   double mechanics_seconds = 0.0;   // of those, the mechanics of the states above nu_J
   std::string commit;               // the build that computed it (build_info.hpp)
+  std::string machine;              // where: the processor and the host's name
 };
 
 // The scene for one member: its seed (grains.radii.seed) and size. Throws
