@@ -103,12 +103,74 @@ void fit_walls(const Settings& settings, State& s, Box& box, Problems& problems)
   }
 }
 
+// Grains a file piles on each other: a pair whose centres are closer than half
+// the sum of their radii (an overlap of over half of it), or a cell of the
+// grid holding more centres than disks of half the smallest radius could fill
+// without that. A packing relaxes from overlaps of a few percent; from these
+// the springs' forces would blow it apart in the first steps (a divergence
+// blaming the time step), and a pile of N at one point makes the neighbour
+// list N^2. Counting per cell first keeps the check O(N) on such a pile.
+void check_piles(const State& s, const Box& box, Problems& problems) {
+  const int n = s.n_free;
+  if (n < 2) return;
+  const double r_max = s.radius.head(n).maxCoeff(), r_min = s.radius.head(n).minCoeff();
+  const double cell = 2.0 * r_max;
+  const double x0 = s.x.head(n).minCoeff(), y0 = s.y.head(n).minCoeff();
+  const long long nx = std::max(1LL, static_cast<long long>((s.x.head(n).maxCoeff() - x0) / cell) + 1);
+  const long long ny = std::max(1LL, static_cast<long long>((s.y.head(n).maxCoeff() - y0) / cell) + 1);
+  std::vector<std::pair<long long, int>> in_cell(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const long long cx = std::min(nx - 1, static_cast<long long>((s.x[i] - x0) / cell));
+    const long long cy = std::min(ny - 1, static_cast<long long>((s.y[i] - y0) / cell));
+    in_cell[static_cast<std::size_t>(i)] = {cy * nx + cx, i};
+  }
+  std::sort(in_cell.begin(), in_cell.end());
+  const double most = (cell + r_min) * (cell + r_min) / (std::acos(-1.0) * 0.25 * r_min * r_min);
+  for (std::size_t a = 0; a < in_cell.size();) {
+    std::size_t b = a;
+    while (b < in_cell.size() && in_cell[b].first == in_cell[a].first) ++b;
+    if (static_cast<double>(b - a) > most) {
+      const int g = in_cell[a].second;
+      problems.push_back(fmt::format("grains.initial_configuration: {} grains have their centres within {:.3g} of "
+                                     "({:.6g}, {:.6g}): they pile on each other (overlaps of more than half their "
+                                     "radii); spread them out, or let the program place the grains (leave "
+                                     "grains.initial_configuration out)",
+                                     b - a, cell, s.x[g], s.y[g]));
+      return;
+    }
+    for (std::size_t p = a; p < b; ++p)
+      for (std::size_t q = p + 1; q < b; ++q) {
+        const int i = in_cell[p].second, j = in_cell[q].second;
+        double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+        dx -= box.width * std::round(dx / box.width);
+        if (box.periodic_y) dy -= box.height * std::round(dy / box.height);
+        if (dx * dx + dy * dy < 0.25 * (s.radius[i] + s.radius[j]) * (s.radius[i] + s.radius[j])) {
+          problems.push_back(fmt::format("grains.initial_configuration: grains {} and {} (rows of the file's free "
+                                         "grains) at ({:.6g}, {:.6g}) and ({:.6g}, {:.6g}) overlap by more than half "
+                                         "the sum of their radii; move them apart (a packing relaxes from overlaps of "
+                                         "a few percent)",
+                                         i + 1, j + 1, s.x[i], s.y[i], s.x[j], s.y[j]));
+          return;
+        }
+      }
+    a = b;
+  }
+}
+
 void read_grains(const Settings& settings, State& s, Box& box, Problems& problems) {
-  ConfigurationFile file = read_configuration(settings.grains.initial_configuration);
+  ConfigurationFile file;
+  try {
+    file = read_configuration(settings.grains.initial_configuration);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Input) throw;
+    throw Error(ErrorKind::Input, "grains.initial_configuration = '" + settings.grains.initial_configuration +
+                                      "': " + e.what());
+  }
   s = std::move(file.state);
   fill_masses(settings, file.has_mass, s);
   if (box.periodic_y) fit_periodic_box(settings, s, box, problems);
   else fit_walls(settings, s, box, problems);
+  check_piles(s, box, problems);
 }
 
 // --- checks and the time step ---------------------------------------------------

@@ -48,6 +48,7 @@ set(GRANULAR_CLI_CASES
   moduli_above_jam
   moduli_sweep_and_frames
   moduli_bad_input
+  configuration_piles
   nu_c_full_sweep)
 
 foreach(case IN LISTS GRANULAR_CLI_CASES)

@@ -771,6 +771,23 @@ CASES
     expect_rc 3
     expect_err "nowhere.xyz: not a regular file"
     ;;
+  configuration_piles)
+    # Grains a file piles on each other are refused by key before anything runs
+    # (a pile of 2000 at one point was a divergence blaming dt, and a 10^6 one
+    # ran out of memory in the neighbour list); a folder is refused naming the key.
+    { echo x,y,radius; for _ in $(seq 2000); do echo 1,1,0.5; done; } >pile.csv
+    g run periodic --set grains.initial_configuration=pile.csv --quiet
+    expect_rc 2
+    expect_err "grains.initial_configuration: 2000 grains have their centres within 1 of (1, 1): they pile on each other"
+    printf 'x,y,radius\n5,5,0.5\n5.3,5,0.5\n8,8,0.5\n' >pair.csv
+    g run periodic --set grains.initial_configuration=pair.csv --quiet
+    expect_rc 2
+    expect_err "grains 1 and 2 (rows of the file's free grains) at (5, 5) and (5.3, 5) overlap by more than half"
+    mkdir -p folder
+    g run seed --set grains.initial_configuration=folder --quiet
+    expect_rc 3
+    expect_err "grains.initial_configuration = 'folder': "
+    ;;
   nu_c_full_sweep)
     g run seed --out s.csv --quiet
     expect_rc 0
