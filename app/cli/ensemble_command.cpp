@@ -334,6 +334,7 @@ struct Plan {
   std::string seeds;  // "A-B" as given
   std::vector<EnsembleMember> members;
   json what;          // ensemble.json: what the ensemble is
+  std::string hash;   // of `what`, in every member's .json: a member of another ensemble is refused
   std::string command;  // the command that planned it, for report.md and the messages
   fs::path dir, index, mdir;
 };
@@ -358,6 +359,13 @@ EnsembleOptions options_for(double tolerance) {
   }
   if (const auto problems = opt.validate(); !problems.empty()) throw Error(ErrorKind::Scene, problems);
   return opt;
+}
+
+// FNV-1a 64 of ensemble.json's text: which ensemble a member file belongs to.
+std::string identity_hash(const json& what) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : what.dump()) h = (h ^ c) * 1099511628211ULL;
+  return fmt::format("{:016x}", h);
 }
 
 void set_folder(Plan& p, const std::string& out) {
@@ -406,6 +414,7 @@ Plan plan_from_args(const EnsembleArgs& a) {
       (void)member_settings(p.scene, p.members.back());  // every size checked before anything runs
     }
   p.what = ensemble_identity(p.scene, p.opt);
+  p.hash = identity_hash(p.what);
   p.command = planning_command(a);
   set_folder(p, a.out);
   return p;
@@ -442,6 +451,7 @@ Plan plan_from_folder(const std::string& out) {
     throw Error(ErrorKind::Input, fmt::format("--out {}: its ensemble.json is not one this granular writes (edited, or "
                                               "from another version): plan the ensemble again into a new folder",
                                               out));
+  p.hash = identity_hash(p.what);
   return p;
 }
 
@@ -502,11 +512,16 @@ Scan scan_members(const Plan& p) {
     MemberResult r;
     try {
       const json j = json::parse(read_text(path));
-      if (!has_mechanics(j)) {
+      if (!has_mechanics(j) || !j.contains("ensemble")) {  // from before the mechanics, or before the hash
         ++s.stale;
         s.todo.push_back(i);
         continue;
       }
+      if (j.at("ensemble").get<std::string>() != p.hash)
+        throw Error(ErrorKind::Input,
+                    fmt::format("{} is a member of another ensemble (its scene or options differ from {}'s): it is "
+                                "not this member's; remove it and run again, and that member runs again",
+                                path.string(), p.index.string()));
       r = member_from(j);
     } catch (const std::exception& e) {
       throw Error(ErrorKind::Input, path.string() + " cannot be read (" + e.what() + "): remove it and run again, "
@@ -529,7 +544,8 @@ Scan scan_members(const Plan& p) {
 bool finished(const std::string& path) {
   if (!fs::exists(path)) return false;
   try {
-    return has_mechanics(json::parse(read_text(path)));
+    const json j = json::parse(read_text(path));
+    return has_mechanics(j) && j.contains("ensemble");
   } catch (const std::exception&) {
     return false;
   }
@@ -635,7 +651,9 @@ RunOutcome run_members(const Plan& p, const std::vector<std::size_t>& todo, int 
         write_results(rows, r.rows);
         write_file_atomically(base + ".csv", rows.str(), "choose another --out");
         write_file_atomically(base + "_above.csv", above_csv(r), "choose another --out");
-        write_file_atomically(base + ".json", member_json(r).dump(1) + "\n", "choose another --out");  // done
+        json mj = member_json(r);
+        mj["ensemble"] = p.hash;
+        write_file_atomically(base + ".json", mj.dump(1) + "\n", "choose another --out");  // done
         progress.finished(r);
         std::lock_guard<std::mutex> lock(mutex);
         done.push_back(r);
@@ -890,7 +908,7 @@ int run_ensemble(const EnsembleArgs& a) {
                              todo.size(), jobs, a.shard.empty() ? "" : fmt::format(" (shard {}/{})", shard, shards));
   if (!a.quiet && s.stale > 0)
     std::cerr << fmt::format("granular: ensemble: {} of them {} done before the ensemble measured mechanics (no "
-                             "moduli in {} .json): {} again\n",
+                             "moduli or ensemble hash in {} .json): {} again\n",
                              s.stale, s.stale == 1 ? "was" : "were", s.stale == 1 ? "its" : "their",
                              s.stale == 1 ? "it runs" : "they run");
 

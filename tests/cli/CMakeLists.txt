@@ -49,6 +49,7 @@ set(GRANULAR_CLI_CASES
   moduli_sweep_and_frames
   moduli_bad_input
   configuration_piles
+  ensemble_foreign_member
   nu_c_full_sweep)
 
 foreach(case IN LISTS GRANULAR_CLI_CASES)

@@ -771,6 +771,18 @@ CASES
     expect_rc 3
     expect_err "nowhere.xyz: not a regular file"
     ;;
+  ensemble_foreign_member)
+    # A member file from another ensemble (another gamma_n), copied into this
+    # one's slot of the same seed and size, is refused by the ensemble's hash.
+    g ensemble seed --seeds 1-1 --sizes 60 --out a --quiet
+    expect_rc 0
+    g ensemble seed --seeds 1-1 --sizes 60 --set contact.gamma_n=1.5 --out b --quiet
+    expect_rc 0
+    cp b/members/seed_1_N_60.json a/members/seed_1_N_60.json
+    g ensemble seed --seeds 1-1 --sizes 60 --out a --quiet
+    expect_rc 3
+    expect_err "a/members/seed_1_N_60.json is a member of another ensemble"
+    ;;
   configuration_piles)
     # Grains a file piles on each other are refused by key before anything runs
     # (a pile of 2000 at one point was a divergence blaming dt, and a 10^6 one
@@ -938,7 +950,7 @@ json.dump(j, open(p, 'w'))"
     g ensemble periodic --sizes 300 --seeds 1-2 --jobs 2 --out old
     expect_rc 0
     expect_err "2 members (2 seeds x 1 sizes), 1 done, 1 to run" \
-      "1 of them was done before the ensemble measured mechanics (no moduli in its .json): it runs again"
+      "1 of them was done before the ensemble measured mechanics (no moduli or ensemble hash in its .json): it runs again"
     grep -q '"mechanics"' old/members/seed_1_N_300.json || fail "the old member was not measured again"
     cmp -s mech/summary.csv old/summary.csv || fail "summary after rerunning the old member differs"
     ;;
