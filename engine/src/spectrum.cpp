@@ -186,9 +186,12 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
                   fmt::format("the lowest {} modes did not converge (Lanczos with {} vectors)", nev, ncv));
     return std::pair<Eigen::VectorXd, Eigen::MatrixXd>(eigs.eigenvalues(), eigs.eigenvectors());
   };
-  auto [found, found_vecs] = solve(-kZeroOfScale * scale);
+  // Named members, not a structured binding: clang 14 cannot capture those in a lambda.
+  std::pair<Eigen::VectorXd, Eigen::MatrixXd> solved = solve(-kZeroOfScale * scale);
   sp.negative_modes = op.below_shift();
-  if (sp.negative_modes > 0) std::tie(found, found_vecs) = solve(gershgorin_lower(d) - kZeroOfScale * scale);
+  if (sp.negative_modes > 0) solved = solve(gershgorin_lower(d) - kZeroOfScale * scale);
+  const Eigen::VectorXd& found = solved.first;
+  const Eigen::MatrixXd& found_vecs = solved.second;
   std::vector<Eigen::Index> by_value(static_cast<std::size_t>(found.size()));
   std::iota(by_value.begin(), by_value.end(), 0);
   std::sort(by_value.begin(), by_value.end(), [&](Eigen::Index a, Eigen::Index b) { return found[a] < found[b]; });
