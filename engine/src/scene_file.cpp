@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +24,7 @@
 #include "granular/error.hpp"
 #include "granular/input_file.hpp"
 #include "granular/user_text.hpp"
+#include "text.hpp"
 
 namespace granular {
 namespace {
@@ -110,37 +110,14 @@ std::string got(const toml::node& n) {
   return std::string(type_name(n)) + " " + describe(n);
 }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::size_t edit_distance(std::string_view a0, std::string_view b0) {
-  const std::string a = lower(a0), b = lower(b0);
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
+// "Did you mean": the distance ignores case (box.Width is one letter from box.width).
+std::size_t distance(std::string_view a, std::string_view b) {
+  return text::edit_distance(text::lower(a), text::lower(b));
 }
 
 std::string_view leaf(std::string_view key) {
   const auto dot = key.rfind('.');
   return dot == std::string_view::npos ? key : key.substr(dot + 1);
-}
-
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return std::string(s.substr(b, e - b));
 }
 
 // ---------------------------------------------------------------- the schema
@@ -325,8 +302,8 @@ std::string suggestion(std::string_view key) {
   std::string best;
   std::size_t best_score = std::numeric_limits<std::size_t>::max();
   auto consider = [&](std::string_view cand, bool table) {
-    const std::size_t full = edit_distance(key, cand);
-    const std::size_t by_leaf = edit_distance(leaf(key), leaf(cand)) + 1;
+    const std::size_t full = distance(key, cand);
+    const std::size_t by_leaf = distance(leaf(key), leaf(cand)) + 1;
     const std::size_t score = std::min(full, by_leaf);
     if (score < best_score) {
       best_score = score;
@@ -536,8 +513,8 @@ void apply_override(Settings& s, const std::string& o, std::vector<std::string>&
     problems.push_back(where + "malformed override, expected key=value (e.g. --set box.width=12)");
     return;
   }
-  const std::string key = trim(std::string_view(o).substr(0, eq));
-  const std::string value = trim(std::string_view(o).substr(eq + 1));
+  const std::string key(text::trim(std::string_view(o).substr(0, eq)));
+  const std::string value(text::trim(std::string_view(o).substr(eq + 1)));
   if (key.empty()) {
     problems.push_back(where + "empty key, expected key=value (e.g. --set box.width=12)");
     return;
