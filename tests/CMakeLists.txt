@@ -9,7 +9,7 @@ option(GRANULAR_THREAD_TESTS_ONLY "Engine tests: only the files of the threaded 
 if(GRANULAR_THREAD_TESTS_ONLY)
   list(TRANSFORM GRANULAR_ENGINE_TESTS REPLACE ".*/" "")
   list(FILTER GRANULAR_ENGINE_TESTS INCLUDE REGEX
-       "^test_(ensemble|parallel_forces|rest|simulation_thread|trajectory_writer)\\.cpp$")
+       "^test_(ensemble|jamming|parallel_forces|simulation_thread|trajectory_writer)\\.cpp$")
   list(TRANSFORM GRANULAR_ENGINE_TESTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/engine/)
 endif()
 add_executable(granular_engine_tests ${GRANULAR_ENGINE_TESTS})
