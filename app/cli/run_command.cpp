@@ -127,6 +127,13 @@ struct RunOptions {
 
 std::string fixed4(double v) { return fmt::format("{:.4f}", v); }
 
+// --format's choices: output.trajectory_format's names (settings.hpp).
+std::vector<const char*> trajectory_format_names() {
+  std::vector<const char*> names;
+  for (const EnumName<TrajectoryFormat>& n : enum_names<TrajectoryFormat>) names.push_back(n.name);
+  return names;
+}
+
 // The results CSV: every row flushed as it is written, every write checked, and
 // only whole rows on disk: a write that fails (a full disk) is cut back to the
 // last whole row. The file is locked (a POSIX write lock, gone with the process
@@ -287,7 +294,7 @@ int run_sweep(const RunOptions& o) {
   if (!o.out.empty()) output.csv = o.out;
   if (!o.dump.empty()) output.dump = o.dump;
   if (!o.trajectory.empty()) output.trajectory = o.trajectory;
-  if (!o.format.empty()) output.trajectory_format = o.format == "vtk" ? TrajectoryFormat::Vtk : TrajectoryFormat::ExtXyz;
+  if (!o.format.empty()) output.trajectory_format = *enum_from_name<TrajectoryFormat>(o.format);  // checked by --format
   if (o.every > 0) output.trajectory_every = o.every;
   if (o.relaxed_only) output.trajectory_every = 0;
   if (output.trajectory.empty() && (!o.format.empty() || o.every > 0 || o.relaxed_only)) {
@@ -522,7 +529,7 @@ void register_run_command(CLI::App& app, Selected& selected) {
                   "Trajectory format: extxyz (OVITO, ASE; the default) or vtk (ParaView: .vtp frames and a .pvd "
                   "index) (output.trajectory_format)")
       ->type_name("FORMAT")
-      ->check(CLI::IsMember({"extxyz", "vtk"}));
+      ->check(CLI::IsMember(trajectory_format_names()));
   sub->add_flag("-q,--quiet", o->quiet, "No progress on stderr (warnings and errors still go there)");
   sub->add_option("--resume", o->resume,
                                      "Continue an interrupted run from its checkpoint; the scene and the output paths "

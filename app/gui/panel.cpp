@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "granular/measurement.hpp"
 #include "granular/nu_c.hpp"
@@ -30,6 +31,21 @@ void same_line_if_fits(float width) {
 }
 float button_width(const char* label) {
   return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
+}
+
+// A choice among an enum's values, labelled from its table (settings.hpp).
+template <NamedEnum E>
+bool enum_combo(const char* label, E& value) {
+  static const std::vector<const char*> labels = [] {
+    std::vector<const char*> v;
+    for (const EnumName<E>& n : enum_names<E>) v.push_back(n.label);
+    return v;
+  }();
+  int i = 0;
+  while (i < static_cast<int>(labels.size()) && enum_names<E>[static_cast<std::size_t>(i)].value != value) ++i;
+  if (!ImGui::Combo(label, &i, labels.data(), static_cast<int>(labels.size()))) return false;
+  value = enum_names<E>[static_cast<std::size_t>(i)].value;
+  return true;
 }
 
 // A tooltip of a sentence or two, wrapped to a readable width that also fits a
@@ -302,12 +318,8 @@ void GuiApp::section_scene() {
   ImGui::InputDouble("W width", &edit_.box.width, 1.0, 5.0, "%.2f");
   int seed = static_cast<int>(edit_.grains.radii.seed);
   if (ImGui::InputInt("seed", &seed)) edit_.grains.radii.seed = static_cast<std::uint64_t>(std::max(0, seed));
-  int mode = edit_.protocol.mode == CompressionMode::Jump ? 0 : 1;
-  if (ImGui::Combo("compression", &mode, "jump (seed)\0affine\0"))
-    edit_.protocol.mode = mode == 0 ? CompressionMode::Jump : CompressionMode::Affine;
-  int relax = static_cast<int>(edit_.protocol.relaxation);
-  if (ImGui::Combo("relaxation", &relax, "dashpot\0FIRE\0dashpot then FIRE\0"))
-    edit_.protocol.relaxation = static_cast<Relaxation>(relax);
+  enum_combo("compression", edit_.protocol.mode);
+  enum_combo("relaxation", edit_.protocol.relaxation);
   if (ImGui::Button("Apply and reset")) {
     const auto problems = edit_.validate();
     if (problems.empty()) reset(edit_);

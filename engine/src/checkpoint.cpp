@@ -264,7 +264,7 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       if (r.left() > 0) {  // absent before trajectories
         c.output.trajectory = r.str();
         const long long format = r.i64();
-        if (format < 0 || format > static_cast<long long>(TrajectoryFormat::Vtk))
+        if (!is_enum_value<TrajectoryFormat>(format))
           r.fail("section OUTP has an unknown trajectory format " + std::to_string(format));
         c.output.trajectory_format = static_cast<TrajectoryFormat>(format);
         c.output.trajectory_every = r.i64();
@@ -278,7 +278,7 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
       c.world.law.gamma_n = r.f64();
       c.world.law.non_attractive = r.i64() != 0;
       const long long d = r.i64();
-      if (d < 0 || d > static_cast<long long>(DampingVelocity::Corrected))
+      if (!is_enum_value<DampingVelocity>(d))
         r.fail("section WRLD has an unknown damping velocity " + std::to_string(d));
       c.world.damping = static_cast<DampingVelocity>(d);
       c.world.skin = r.f64();

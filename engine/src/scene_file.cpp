@@ -12,7 +12,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -166,14 +165,14 @@ template <class Get>
 KeySpec make_enum(const char* key, Get get) {
   using E = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
   KeySpec k(key, Type::Enum);
-  // names in order of the enum's values, from to_string
-  for (int i = 0;; ++i) {
-    const char* n = to_string(static_cast<E>(i));
-    if (std::strcmp(n, "unknown") == 0) break;
-    k.names.push_back(n);
-  }
-  k.set_enum = [get](Settings& s, int i) { get(s) = static_cast<E>(i); };
-  k.get_enum = [get](const Settings& s) { return static_cast<int>(get(const_cast<Settings&>(s))); };
+  for (const EnumName<E>& n : enum_names<E>) k.names.push_back(n.name);
+  k.set_enum = [get](Settings& s, int i) { get(s) = enum_names<E>[static_cast<std::size_t>(i)].value; };
+  k.get_enum = [get](const Settings& s) {
+    const E v = get(const_cast<Settings&>(s));
+    for (std::size_t i = 0; i < enum_names<E>.size(); ++i)
+      if (enum_names<E>[i].value == v) return static_cast<int>(i);
+    return -1;
+  };
   return k;
 }
 
@@ -316,14 +315,7 @@ std::string suggestion(std::string_view key) {
 }
 
 std::string enum_list(const KeySpec& k) {
-  std::string out;
-  for (std::size_t i = 0; i < k.names.size(); ++i) {
-    if (i) out += i + 1 == k.names.size() ? " or " : ", ";
-    out += '"';
-    out += k.names[i];
-    out += '"';
-  }
-  return out;
+  return quoted_name_list(std::vector<std::string_view>(k.names.begin(), k.names.end()));
 }
 
 // ---------------------------------------------------------------- applying values

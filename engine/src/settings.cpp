@@ -1,4 +1,4 @@
-// Settings::validate() and the enum names used by the scene file and the GUI.
+// Settings::validate() and the list of an enum's names that its messages quote.
 //
 // Every message has the form "<dotted.key> = <value>: must be <rule> (<fix>)", so a
 // user can find the line in the scene file, see what was read and what to write
@@ -12,70 +12,15 @@
 
 namespace granular {
 
-const char* to_string(Boundary b) {
-  switch (b) {
-    case Boundary::RoughWalls: return "walls";
-    case Boundary::Periodic: return "periodic";
+std::string quoted_name_list(const std::vector<std::string_view>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) out += i + 1 == names.size() ? " or " : ", ";
+    out += '"';
+    out += names[i];
+    out += '"';
   }
-  return "unknown";
-}
-
-const char* to_string(DampingVelocity d) {
-  switch (d) {
-    case DampingVelocity::HalfStep: return "half-step";
-    case DampingVelocity::Predicted: return "predicted";
-    case DampingVelocity::Corrected: return "corrected";
-  }
-  return "unknown";
-}
-
-const char* to_string(CompressionMode m) {
-  switch (m) {
-    case CompressionMode::Jump: return "jump";
-    case CompressionMode::Affine: return "affine";
-  }
-  return "unknown";
-}
-
-const char* to_string(StepUnit u) {
-  switch (u) {
-    case StepUnit::PackingFraction: return "nu";
-    case StepUnit::WallDisplacement: return "displacement";
-  }
-  return "unknown";
-}
-
-const char* to_string(MassRule m) {
-  switch (m) {
-    case MassRule::Area: return "area";
-    case MassRule::SeedLinear: return "seed-linear";
-  }
-  return "unknown";
-}
-
-const char* to_string(Relaxation r) {
-  switch (r) {
-    case Relaxation::Dashpot: return "dashpot";
-    case Relaxation::Fire: return "fire";
-    case Relaxation::DashpotFire: return "dashpot-fire";
-  }
-  return "unknown";
-}
-
-const char* to_string(RestCriterion r) {
-  switch (r) {
-    case RestCriterion::Certified: return "certified";
-    case RestCriterion::Kinetic: return "kinetic";
-  }
-  return "unknown";
-}
-
-const char* to_string(TrajectoryFormat f) {
-  switch (f) {
-    case TrajectoryFormat::ExtXyz: return "extxyz";
-    case TrajectoryFormat::Vtk: return "vtk";
-  }
-  return "unknown";
+  return out;
 }
 
 namespace {
@@ -116,6 +61,13 @@ class Checker {
   }
 
   void add(std::string message) { out_.push_back(std::move(message)); }
+
+  // A value outside its enum's table (the parser makes none; a cast can).
+  template <NamedEnum E>
+  void known(const char* key, E value) {
+    if (!is_enum_value<E>(static_cast<long long>(value)))
+      add(std::string(key) + " has an unknown value: must be " + enum_name_list<E>());
+  }
 
  private:
   std::vector<std::string>& out_;
@@ -177,8 +129,7 @@ std::vector<std::string> Settings::validate() const {
   c.non_negative("box.bulk_margin", box.bulk_margin,
                  "use 0 to measure nu_bulk up to the walls; the default is " + value_text(d.box.bulk_margin));
   c.positive("box.aspect", box.aspect, "height / width of a periodic box; the default is " + value_text(d.box.aspect));
-  if (box.boundary != Boundary::RoughWalls && box.boundary != Boundary::Periodic)
-    c.add("box.boundary has an unknown value: must be \"walls\" or \"periodic\"");
+  c.known("box.boundary", box.boundary);
 
   // [grains]
   if (grains.initial_configuration.empty() && (grains.count < 1 || grains.count > kMaxGrains))
@@ -215,8 +166,7 @@ std::vector<std::string> Settings::validate() const {
   c.in_open_closed("grains.placement_packing", grains.placement_packing, 0.0, 0.6,
                    "random placement without overlap gets slow above 0.6; the default is " +
                        value_text(d.grains.placement_packing));
-  if (grains.mass_rule != MassRule::Area && grains.mass_rule != MassRule::SeedLinear)
-    c.add("grains.mass_rule has an unknown value: must be \"area\" or \"seed-linear\"");
+  c.known("grains.mass_rule", grains.mass_rule);
 
   // [contact]
   // Lengths, masses and energies are in units where k_n = 1 (physics.md): the
@@ -234,10 +184,7 @@ std::vector<std::string> Settings::validate() const {
   c.in_open_closed("time.dt_fraction", time.dt_fraction, 0.0, 0.5,
                    "a fraction of the smallest pair's collision time; the default is " +
                        value_text(d.time.dt_fraction));
-  if (time.damping_velocity != DampingVelocity::HalfStep &&
-      time.damping_velocity != DampingVelocity::Predicted &&
-      time.damping_velocity != DampingVelocity::Corrected)
-    c.add("time.damping_velocity has an unknown value: must be \"half-step\", \"predicted\" or \"corrected\"");
+  c.known("time.damping_velocity", time.damping_velocity);
 
   // [protocol]
   const bool nu_unit = protocol.step_unit == StepUnit::PackingFraction;
@@ -317,23 +264,17 @@ std::vector<std::string> Settings::validate() const {
   if (protocol.max_relax_steps < 1)
     c.fail("protocol.max_relax_steps", protocol.max_relax_steps, "an integer >= 1",
            "the default is " + value_text(d.protocol.max_relax_steps));
-  if (protocol.mode != CompressionMode::Jump && protocol.mode != CompressionMode::Affine)
-    c.add("protocol.mode has an unknown value: must be \"jump\" or \"affine\"");
-  if (protocol.step_unit != StepUnit::PackingFraction && protocol.step_unit != StepUnit::WallDisplacement)
-    c.add("protocol.step_unit has an unknown value: must be \"nu\" or \"displacement\"");
-  if (protocol.relaxation != Relaxation::Dashpot && protocol.relaxation != Relaxation::Fire &&
-      protocol.relaxation != Relaxation::DashpotFire)
-    c.add("protocol.relaxation has an unknown value: must be \"dashpot\", \"fire\" or \"dashpot-fire\"");
-  if (protocol.rest != RestCriterion::Certified && protocol.rest != RestCriterion::Kinetic)
-    c.add("protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
+  c.known("protocol.mode", protocol.mode);
+  c.known("protocol.step_unit", protocol.step_unit);
+  c.known("protocol.relaxation", protocol.relaxation);
+  c.known("protocol.rest", protocol.rest);
   if (engine.threads < 1 || engine.threads > kMaxThreads)
     c.fail("engine.threads", static_cast<long long>(engine.threads), "an integer in [1, " + std::to_string(kMaxThreads) + "]",
            "the threads of each step; more than the machine's cores are capped to them");
   if (output.trajectory_every < 0)
     c.fail("output.trajectory_every", output.trajectory_every, "an integer >= 0",
            "the MD steps between trajectory frames; 0 writes one frame per recorded state");
-  if (output.trajectory_format != TrajectoryFormat::ExtXyz && output.trajectory_format != TrajectoryFormat::Vtk)
-    c.add("output.trajectory_format has an unknown value: must be \"extxyz\" or \"vtk\"");
+  c.known("output.trajectory_format", output.trajectory_format);
   c.in_open_closed("protocol.force_tolerance", protocol.force_tolerance, 0.0, 1.0,
                    "the largest |net force| / mean contact force (and wall-pressure mismatch) a state at rest "
                    "may keep; the default is " + value_text(d.protocol.force_tolerance) +

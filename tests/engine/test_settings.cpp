@@ -47,6 +47,28 @@ TEST(SettingsValidate, EnumNames) {
   EXPECT_STREQ(to_string(MassRule::SeedLinear), "seed-linear");
 }
 
+// One table per enum (settings.hpp): to_string, the reader's names, the list a
+// message quotes and the range a checkpoint accepts all come from it.
+TEST(SettingsValidate, EnumTablesNameEachValueOnce) {
+  for (const EnumName<Relaxation>& n : enum_names<Relaxation>) {
+    EXPECT_STREQ(to_string(n.value), n.name);
+    EXPECT_EQ(enum_from_name<Relaxation>(n.name), n.value);
+    EXPECT_TRUE(is_enum_value<Relaxation>(static_cast<long long>(n.value)));
+  }
+  EXPECT_STREQ(to_string(static_cast<Relaxation>(7)), "unknown");
+  EXPECT_FALSE(enum_from_name<Relaxation>("Fire").has_value());
+  EXPECT_FALSE(is_enum_value<TrajectoryFormat>(2));
+  EXPECT_EQ(enum_name_list<DampingVelocity>(), "\"half-step\", \"predicted\" or \"corrected\"");
+  EXPECT_EQ(enum_name_list<Boundary>(), "\"walls\" or \"periodic\"");
+  EXPECT_STREQ(kRelaxationNames[2].label, "dashpot then FIRE");  // the GUI's
+  // A value outside its table (a cast; the reader makes none) is named.
+  Settings cast;
+  cast.protocol.rest = static_cast<RestCriterion>(5);
+  const auto p = cast.validate();
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], "protocol.rest has an unknown value: must be \"certified\" or \"kinetic\"");
+}
+
 TEST(SettingsValidate, MessageNamesKeyValueRangeAndFix) {
   Settings s;
   s.contact.k_n = -1;

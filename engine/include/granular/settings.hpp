@@ -8,7 +8,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace granular {
@@ -147,13 +151,107 @@ struct Settings {
   std::vector<std::string> validate() const;
 };
 
-const char* to_string(Boundary);
-const char* to_string(DampingVelocity);
-const char* to_string(CompressionMode);
-const char* to_string(StepUnit);
-const char* to_string(MassRule);
-const char* to_string(Relaxation);
-const char* to_string(RestCriterion);
-const char* to_string(TrajectoryFormat);
+// ---------------------------------------------------------------- enum names
+//
+// Each enum's values listed once, in the enum's order, with the word a scene file
+// uses and a label for people: to_string, the scene parser and writer, the
+// messages ("allowed: ..."), `run --format`, the checkpoint's range checks and
+// the GUI's choices all read these tables.
+template <class E>
+struct EnumName {
+  E value;
+  const char* name;   // in scene files, e.g. "dashpot-fire"
+  const char* label;  // for people, e.g. "dashpot then FIRE"
+};
+
+template <class E>
+inline constexpr std::span<const EnumName<E>> enum_names{};
+
+inline constexpr EnumName<Boundary> kBoundaryNames[] = {
+    {Boundary::RoughWalls, "walls", "rough walls"},
+    {Boundary::Periodic, "periodic", "periodic"},
+};
+inline constexpr EnumName<DampingVelocity> kDampingVelocityNames[] = {
+    {DampingVelocity::HalfStep, "half-step", "half-step (LAMMPS)"},
+    {DampingVelocity::Predicted, "predicted", "predicted"},
+    {DampingVelocity::Corrected, "corrected", "corrected"},
+};
+inline constexpr EnumName<CompressionMode> kCompressionModeNames[] = {
+    {CompressionMode::Jump, "jump", "jump (seed)"},
+    {CompressionMode::Affine, "affine", "affine"},
+};
+inline constexpr EnumName<StepUnit> kStepUnitNames[] = {
+    {StepUnit::PackingFraction, "nu", "packing fraction"},
+    {StepUnit::WallDisplacement, "displacement", "wall displacement"},
+};
+inline constexpr EnumName<MassRule> kMassRuleNames[] = {
+    {MassRule::Area, "area", "area"},
+    {MassRule::SeedLinear, "seed-linear", "seed-linear"},
+};
+inline constexpr EnumName<Relaxation> kRelaxationNames[] = {
+    {Relaxation::Dashpot, "dashpot", "dashpot"},
+    {Relaxation::Fire, "fire", "FIRE"},
+    {Relaxation::DashpotFire, "dashpot-fire", "dashpot then FIRE"},
+};
+inline constexpr EnumName<RestCriterion> kRestCriterionNames[] = {
+    {RestCriterion::Certified, "certified", "certified"},
+    {RestCriterion::Kinetic, "kinetic", "kinetic"},
+};
+inline constexpr EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
+    {TrajectoryFormat::ExtXyz, "extxyz", "extxyz"},
+    {TrajectoryFormat::Vtk, "vtk", "vtk"},
+};
+template <>
+inline constexpr std::span<const EnumName<Boundary>> enum_names<Boundary>{kBoundaryNames};
+template <>
+inline constexpr std::span<const EnumName<DampingVelocity>> enum_names<DampingVelocity>{kDampingVelocityNames};
+template <>
+inline constexpr std::span<const EnumName<CompressionMode>> enum_names<CompressionMode>{kCompressionModeNames};
+template <>
+inline constexpr std::span<const EnumName<StepUnit>> enum_names<StepUnit>{kStepUnitNames};
+template <>
+inline constexpr std::span<const EnumName<MassRule>> enum_names<MassRule>{kMassRuleNames};
+template <>
+inline constexpr std::span<const EnumName<Relaxation>> enum_names<Relaxation>{kRelaxationNames};
+template <>
+inline constexpr std::span<const EnumName<RestCriterion>> enum_names<RestCriterion>{kRestCriterionNames};
+template <>
+inline constexpr std::span<const EnumName<TrajectoryFormat>> enum_names<TrajectoryFormat>{kTrajectoryFormatNames};
+
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && !enum_names<E>.empty();
+
+// The scene file's word for a value; "unknown" for a value outside the table.
+template <NamedEnum E>
+constexpr const char* to_string(E value) {
+  for (const EnumName<E>& n : enum_names<E>)
+    if (n.value == value) return n.name;
+  return "unknown";
+}
+
+// The value a scene file's word names, if any.
+template <NamedEnum E>
+constexpr std::optional<E> enum_from_name(std::string_view name) {
+  for (const EnumName<E>& n : enum_names<E>)
+    if (name == n.name) return n.value;
+  return std::nullopt;
+}
+
+// Whether an integer (a checkpoint's, a cast's) is one of the enum's values.
+template <NamedEnum E>
+constexpr bool is_enum_value(long long v) {
+  for (const EnumName<E>& n : enum_names<E>)
+    if (static_cast<long long>(n.value) == v) return true;
+  return false;
+}
+
+// The names as messages list them: "a" or "b"; "a", "b" or "c" (each in double quotes).
+std::string quoted_name_list(const std::vector<std::string_view>& names);
+template <NamedEnum E>
+std::string enum_name_list() {
+  std::vector<std::string_view> names;
+  for (const EnumName<E>& n : enum_names<E>) names.emplace_back(n.name);
+  return quoted_name_list(names);
+}
 
 }  // namespace granular
