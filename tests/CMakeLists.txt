@@ -14,6 +14,8 @@ if(GRANULAR_THREAD_TESTS_ONLY)
 endif()
 add_executable(granular_engine_tests ${GRANULAR_ENGINE_TESTS})
 target_link_libraries(granular_engine_tests PRIVATE granular_engine GTest::gtest_main)
+# The engine's own headers too: test_setting_specs.cpp reads the table of settings.
+target_include_directories(granular_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(granular_engine_tests PRIVATE
   GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANULAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

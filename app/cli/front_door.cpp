@@ -77,7 +77,7 @@ CLI::Option* add_threads_option(CLI::App& sub, int& threads) {
                   "Threads of each step (engine.threads; default 1): the force pass from 8192 listed pairs, the rest from 16384 "
                   "grains; more than the cores are capped to them")
       ->type_name("T")
-      ->check(whole_number_in(1, 256, "threads", "--threads 2"), "T");
+      ->check(whole_number_in(1, kMaxThreads, "threads", "--threads 2"), "T");
 }
 
 namespace {

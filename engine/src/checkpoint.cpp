@@ -16,6 +16,7 @@
 #include "granular/error.hpp"
 #include "granular/input_file.hpp"
 #include "granular/scene_file.hpp"
+#include "setting_specs.hpp"
 
 namespace granular {
 namespace {
@@ -405,11 +406,8 @@ Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
     if (!ec) ic = abs.lexically_normal().string();
   }
   Settings as_toml = c.settings;  // TOML holds UTF-8 only; OUTP keeps the bytes
-  as_toml.name = utf8_or_marked(as_toml.name);
-  as_toml.grains.initial_configuration = utf8_or_marked(as_toml.grains.initial_configuration);
-  as_toml.output.csv = utf8_or_marked(as_toml.output.csv);
-  as_toml.output.dump = utf8_or_marked(as_toml.output.dump);
-  as_toml.output.trajectory = utf8_or_marked(as_toml.output.trajectory);
+  for (const spec::SettingSpec& k : spec::table())
+    if (k.type == spec::Type::String) k.text(as_toml) = utf8_or_marked(k.text(as_toml));
   c.scene_toml = scene_to_toml(as_toml);
   c.output = output;
   c.world = w.settings();

@@ -1,58 +1,34 @@
 #include "granular/live_parameters.hpp"
 
-#include <algorithm>
-#include <cmath>
 
 #include "granular/contact_law.hpp"
+#include "setting_specs.hpp"
 
 namespace granular {
-namespace {
 
-void fixed(double lo, double hi, double& a, double& b) { a = lo, b = hi; }
+double LiveParameter::get(const Settings& s) const {
+  Settings& m = const_cast<Settings&>(s);  // the accessors only read here
+  return toggle ? (toggle(m) ? 1.0 : 0.0) : number(m);
+}
 
-}  // namespace
+void LiveParameter::set(Settings& s, double v) const {
+  if (toggle) toggle(s) = v != 0.0;
+  else number(s) = v;
+}
 
+// Every setting whose spec is live, in the scene file's order.
 const std::vector<LiveParameter>& live_parameters() {
-  static const std::vector<LiveParameter> table = {
-      {"contact.gamma_n", "gamma_n (damping)", "1/t0",
-       "Dashpot strength: how much of a collision's energy each contact takes.", LiveKind::Log, true,
-       [](const Settings& s) { return s.contact.gamma_n; }, [](Settings& s, double v) { s.contact.gamma_n = v; },
-       [](const LiveContext& c, double& lo, double& hi) {
-         // Up to the damping the running step stays stable with (stability.hpp).
-         const double max = stability_gamma_bound(c.settings.contact.k_n, c.dt, c.stability.m_ij_min,
-                                                  c.settings.time.damping_velocity);
-         lo = 1e-3, hi = std::max(1e-3, 0.999 * max);
-       }},
-      {"contact.non_attractive", "non-attractive clamp", "",
-       "Stops the dashpot pulling two separating grains together at the end of a contact.", LiveKind::Toggle,
-       true, [](const Settings& s) { return s.contact.non_attractive ? 1.0 : 0.0; },
-       [](Settings& s, double v) { s.contact.non_attractive = v != 0.0; },
-       [](const LiveContext&, double& lo, double& hi) { fixed(0, 1, lo, hi); }},
-      {"time.dt", "dt (time step)", "t0", "Velocity Verlet's step; below the stability bound of the smallest pair.",
-       LiveKind::Log, true, [](const Settings& s) { return s.time.dt; }, [](Settings& s, double v) { s.time.dt = v; },
-       [](const LiveContext& c, double& lo, double& hi) {
-         const double bound = stability_bound(c.settings.contact.k_n, c.settings.contact.gamma_n,
-                                              c.stability.m_ij_min, c.settings.time.damping_velocity);
-         lo = 1e-3 * bound, hi = 0.999 * bound;
-       }},
-      {"protocol.step", "compression step", "nu",
-       "How far each compression goes before the packing relaxes again.", LiveKind::Log, false,
-       [](const Settings& s) { return s.protocol.step; }, [](Settings& s, double v) { s.protocol.step = v; },
-       [](const LiveContext& c, double& lo, double& hi) {
-         if (c.settings.protocol.step_unit == StepUnit::PackingFraction) fixed(1e-4, 0.05, lo, hi);
-         else fixed(1e-4, 0.5, lo, hi);
-       }},
-      {"protocol.relaxation_threshold", "relaxation threshold", "k_n x0^2",
-       "Mean kinetic energy per grain below which a state may count as relaxed.", LiveKind::Log, false,
-       [](const Settings& s) { return s.protocol.relaxation_threshold; },
-       [](Settings& s, double v) { s.protocol.relaxation_threshold = v; },
-       [](const LiveContext&, double& lo, double& hi) { fixed(1e-14, 1e-2, lo, hi); }},
-      {"protocol.force_tolerance", "force tolerance", "<f>",
-       "Largest net force on a backbone grain, over the mean contact force, that still counts as rest.",
-       LiveKind::Log, false, [](const Settings& s) { return s.protocol.force_tolerance; },
-       [](Settings& s, double v) { s.protocol.force_tolerance = v; },
-       [](const LiveContext&, double& lo, double& hi) { fixed(1e-6, 1.0, lo, hi); }},
-  };
+  static const std::vector<LiveParameter> table = [] {
+    std::vector<LiveParameter> out;
+    for (const spec::SettingSpec& k : spec::table()) {
+      if (!k.is_live) continue;
+      LiveParameter p{k.key, k.live.label, k.unit, k.help, k.live.kind, k.live.world, k.live.range, k.live.shown};
+      p.number = k.real;
+      p.toggle = k.flag;
+      out.push_back(p);
+    }
+    return out;
+  }();
   return table;
 }
 
@@ -67,8 +43,7 @@ std::vector<LiveValue> live_values(const LiveContext& context) {
   for (const LiveParameter& p : live_parameters()) {
     LiveValue v;
     v.parameter = &p;
-    v.value = p.get(context.settings);
-    if (std::string_view(p.key) == "time.dt" && v.value == 0.0) v.value = context.dt;  // derived from dt_fraction
+    v.value = p.value(context);
     p.range(context, v.lo, v.hi);
     out.push_back(v);
   }

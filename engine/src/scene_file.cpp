@@ -1,8 +1,8 @@
 // Scene files: TOML <-> Settings, with every problem collected and named.
 //
-// One table of keys (kSchema below) drives the reader, the --set overrides, the
-// "did you mean" suggestions and the writer, so a key added to Settings needs one
-// line here.
+// The table of settings (setting_specs.hpp) drives the reader, the --set
+// overrides, the "did you mean" suggestions and the writer: a key added there
+// needs nothing here.
 #include "granular/scene_file.hpp"
 #include "granular/toml_guard.hpp"
 
@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -23,6 +22,7 @@
 #include "granular/error.hpp"
 #include "granular/input_file.hpp"
 #include "granular/user_text.hpp"
+#include "setting_specs.hpp"
 #include "text.hpp"
 
 namespace granular {
@@ -119,164 +119,15 @@ std::string_view leaf(std::string_view key) {
   return dot == std::string_view::npos ? key : key.substr(dot + 1);
 }
 
-// ---------------------------------------------------------------- the schema
+// ---------------------------------------------------------------- the keys
 
-enum class Type { Float, Int, Seed, Bool, String, Enum };
+using spec::SettingSpec;
+using spec::Type;
 
-struct KeySpec {
-  KeySpec(const char* k, Type t) : key(k), type(t) {}
-  const char* key;
-  Type type;
-  // Float
-  std::function<double&(Settings&)> f;
-  // Int: the stored range and the text of the allowed range
-  std::function<void(Settings&, long long)> set_int;
-  std::function<long long(const Settings&)> get_int;
-  long long lo = 0, hi = 0;
-  std::string range;  // the allowed range in words, for a value that does not fit
-  // Seed
-  std::function<std::uint64_t&(Settings&)> u;
-  // Bool
-  std::function<bool&(Settings&)> b;
-  // String
-  std::function<std::string&(Settings&)> s;
-  // Enum: the names in order of the enum's values
-  std::vector<const char*> names;
-  std::function<void(Settings&, int)> set_enum;
-  std::function<int(const Settings&)> get_enum;
-};
-
-KeySpec float_key(const char* key, std::function<double&(Settings&)> f) {
-  KeySpec k(key, Type::Float);
-  k.f = std::move(f);
-  return k;
-}
-KeySpec bool_key(const char* key, std::function<bool&(Settings&)> b) {
-  KeySpec k(key, Type::Bool);
-  k.b = std::move(b);
-  return k;
-}
-KeySpec string_key(const char* key, std::function<std::string&(Settings&)> s) {
-  KeySpec k(key, Type::String);
-  k.s = std::move(s);
-  return k;
-}
-template <class Get>
-KeySpec make_enum(const char* key, Get get) {
-  using E = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
-  KeySpec k(key, Type::Enum);
-  for (const EnumName<E>& n : enum_names<E>) k.names.push_back(n.name);
-  k.set_enum = [get](Settings& s, int i) { get(s) = enum_names<E>[static_cast<std::size_t>(i)].value; };
-  k.get_enum = [get](const Settings& s) {
-    const E v = get(const_cast<Settings&>(s));
-    for (std::size_t i = 0; i < enum_names<E>.size(); ++i)
-      if (enum_names<E>[i].value == v) return static_cast<int>(i);
-    return -1;
-  };
-  return k;
-}
-
-template <class Get>
-KeySpec make_int(const char* key, Get get, std::string range) {
-  using I = std::remove_reference_t<decltype(get(std::declval<Settings&>()))>;
-  KeySpec k(key, Type::Int);
-  k.lo = std::numeric_limits<I>::min();
-  k.hi = std::numeric_limits<I>::max();
-  k.range = std::move(range);
-  k.set_int = [get](Settings& s, long long v) { get(s) = static_cast<I>(v); };
-  k.get_int = [get](const Settings& s) { return static_cast<long long>(get(const_cast<Settings&>(s))); };
-  return k;
-}
-
-const std::vector<KeySpec>& schema() {
-  static const std::vector<KeySpec> keys = [] {
-    std::vector<KeySpec> k;
-    k.push_back(string_key("name", [](Settings& s) -> std::string& { return s.name; }));
-    k.push_back(make_enum("box.boundary", [](Settings& s) -> Boundary& { return s.box.boundary; }));
-    k.push_back(float_key("box.width", [](Settings& s) -> double& { return s.box.width; }));
-    k.push_back(float_key("box.wall_spacing", [](Settings& s) -> double& { return s.box.wall_spacing; }));
-    k.push_back(float_key("box.wall_radius", [](Settings& s) -> double& { return s.box.wall_radius; }));
-    k.push_back(float_key("box.wall_mass", [](Settings& s) -> double& { return s.box.wall_mass; }));
-    k.push_back(float_key("box.bulk_margin", [](Settings& s) -> double& { return s.box.bulk_margin; }));
-    k.push_back(float_key("box.aspect", [](Settings& s) -> double& { return s.box.aspect; }));
-    k.push_back(make_int("grains.count", [](Settings& s) -> int& { return s.grains.count; },
-                       "an integer in [1, 10000000]"));
-    k.push_back(string_key("grains.initial_configuration",
-                           [](Settings& s) -> std::string& { return s.grains.initial_configuration; }));
-    k.push_back(make_enum("grains.mass_rule", [](Settings& s) -> MassRule& { return s.grains.mass_rule; }));
-    k.push_back(float_key("grains.placement_packing",
-                          [](Settings& s) -> double& { return s.grains.placement_packing; }));
-    k.push_back(float_key("grains.radii.mean", [](Settings& s) -> double& { return s.grains.radii.mean; }));
-    k.push_back(float_key("grains.radii.sd", [](Settings& s) -> double& { return s.grains.radii.sd; }));
-    k.push_back(float_key("grains.radii.min", [](Settings& s) -> double& { return s.grains.radii.min; }));
-    k.push_back(float_key("grains.radii.max", [](Settings& s) -> double& { return s.grains.radii.max; }));
-    {
-      KeySpec seed("grains.radii.seed", Type::Seed);
-      seed.u = [](Settings& s) -> std::uint64_t& { return s.grains.radii.seed; };
-      k.push_back(std::move(seed));
-    }
-    k.push_back(float_key("contact.k_n", [](Settings& s) -> double& { return s.contact.k_n; }));
-    k.push_back(float_key("contact.gamma_n", [](Settings& s) -> double& { return s.contact.gamma_n; }));
-    k.push_back(bool_key("contact.non_attractive", [](Settings& s) -> bool& { return s.contact.non_attractive; }));
-    k.push_back(float_key("time.dt", [](Settings& s) -> double& { return s.time.dt; }));
-    k.push_back(float_key("time.dt_fraction", [](Settings& s) -> double& { return s.time.dt_fraction; }));
-    k.push_back(make_enum("time.damping_velocity",
-                          [](Settings& s) -> DampingVelocity& { return s.time.damping_velocity; }));
-    k.push_back(make_enum("protocol.mode", [](Settings& s) -> CompressionMode& { return s.protocol.mode; }));
-    k.push_back(make_enum("protocol.step_unit", [](Settings& s) -> StepUnit& { return s.protocol.step_unit; }));
-    k.push_back(float_key("protocol.step", [](Settings& s) -> double& { return s.protocol.step; }));
-    k.push_back(float_key("protocol.nu_start", [](Settings& s) -> double& { return s.protocol.nu_start; }));
-    k.push_back(float_key("protocol.nu_end", [](Settings& s) -> double& { return s.protocol.nu_end; }));
-    k.push_back(float_key("protocol.relaxation_threshold",
-                          [](Settings& s) -> double& { return s.protocol.relaxation_threshold; }));
-    k.push_back(make_int("protocol.max_relax_steps",
-                         [](Settings& s) -> long long& { return s.protocol.max_relax_steps; },
-                         "an integer in [1, 9223372036854775807]"));
-    k.push_back(make_enum("protocol.rest", [](Settings& s) -> RestCriterion& { return s.protocol.rest; }));
-    k.push_back(float_key("protocol.force_tolerance",
-                          [](Settings& s) -> double& { return s.protocol.force_tolerance; }));
-    k.push_back(float_key("protocol.force_floor", [](Settings& s) -> double& { return s.protocol.force_floor; }));
-    k.push_back(make_enum("protocol.relaxation", [](Settings& s) -> Relaxation& { return s.protocol.relaxation; }));
-    k.push_back(make_int("protocol.fire.n_min", [](Settings& s) -> int& { return s.protocol.fire.n_min; },
-                         "an integer in [0, 2147483647]"));
-    k.push_back(float_key("protocol.fire.f_inc", [](Settings& s) -> double& { return s.protocol.fire.f_inc; }));
-    k.push_back(float_key("protocol.fire.f_dec", [](Settings& s) -> double& { return s.protocol.fire.f_dec; }));
-    k.push_back(float_key("protocol.fire.alpha_start",
-                          [](Settings& s) -> double& { return s.protocol.fire.alpha_start; }));
-    k.push_back(float_key("protocol.fire.f_alpha", [](Settings& s) -> double& { return s.protocol.fire.f_alpha; }));
-    k.push_back(float_key("protocol.fire.dt_max_factor",
-                          [](Settings& s) -> double& { return s.protocol.fire.dt_max_factor; }));
-    k.push_back(float_key("protocol.fire.dt_min_factor",
-                          [](Settings& s) -> double& { return s.protocol.fire.dt_min_factor; }));
-
-    k.push_back(string_key("output.csv", [](Settings& s) -> std::string& { return s.output.csv; }));
-    k.push_back(string_key("output.dump", [](Settings& s) -> std::string& { return s.output.dump; }));
-    k.push_back(string_key("output.trajectory", [](Settings& s) -> std::string& { return s.output.trajectory; }));
-    k.push_back(make_enum("output.trajectory_format",
-                          [](Settings& s) -> TrajectoryFormat& { return s.output.trajectory_format; }));
-    k.push_back(make_int("output.trajectory_every", [](Settings& s) -> long long& { return s.output.trajectory_every; },
-                         "an integer in [0, 9223372036854775807]"));
-    k.push_back(make_int("engine.threads", [](Settings& s) -> int& { return s.engine.threads; },
-                         "an integer in [1, 256]"));
-    return k;
-  }();
-  return keys;
-}
-
-const std::vector<std::string>& table_names() {
-  static const std::vector<std::string> t = {"box", "grains", "grains.radii", "contact",
-                                             "time", "protocol", "protocol.fire", "output", "engine"};
-  return t;
-}
-
-const KeySpec* find_key(std::string_view key) {
-  for (const auto& k : schema())
-    if (key == k.key) return &k;
-  return nullptr;
-}
+const SettingSpec* find_key(std::string_view key) { return spec::find(key); }
 
 bool is_table_name(std::string_view key) {
-  const auto& t = table_names();
+  const auto& t = spec::table_names();
   return std::find(t.begin(), t.end(), key) != t.end();
 }
 
@@ -309,12 +160,12 @@ std::string suggestion(std::string_view key) {
       best = table ? "[" + std::string(cand) + "]" : std::string(cand);
     }
   };
-  for (const auto& k : schema()) consider(k.key, false);
-  for (const auto& t : table_names()) consider(t, true);
+  for (const auto& k : spec::table()) consider(k.key, false);
+  for (const auto& t : spec::table_names()) consider(t, true);
   return " (did you mean " + best + "?)";
 }
 
-std::string enum_list(const KeySpec& k) {
+std::string enum_list(const SettingSpec& k) {
   return quoted_name_list(std::vector<std::string_view>(k.names.begin(), k.names.end()));
 }
 
@@ -328,7 +179,7 @@ struct Problem {
 // Sets one key from one TOML value; `where` prefixes the message ("scene.toml:3: " or
 // "--set box.width=x: "). `raw` (from --set) is the text to use for a string key when
 // the value parsed as some other TOML type.
-void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string& where,
+void apply(Settings& s, const SettingSpec& k, const toml::node& n, const std::string& where,
            const std::string* raw, std::vector<std::string>& problems) {
   const std::string key = k.key;
   auto type_error = [&](const char* expected) {
@@ -337,9 +188,9 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
   switch (k.type) {
     case Type::Float:
       if (auto f = n.as_floating_point())
-        k.f(s) = f->get();
+        k.real(s) = f->get();
       else if (auto i = n.as_integer())
-        k.f(s) = static_cast<double>(i->get());
+        k.real(s) = static_cast<double>(i->get());
       else
         type_error("a number (float or integer)");
       return;
@@ -354,7 +205,8 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
           return;
         }
         if (d < -9.2e18 || d > 9.2e18) {
-          problems.push_back(fmt::format("{}{} = {:.6g}: out of range (must be {})", where, key, d, k.range));
+          problems.push_back(
+              fmt::format("{}{} = {:.6g}: out of range (must be {})", where, key, d, spec::integer_range_text(k)));
           return;
         }
         v = static_cast<long long>(d);
@@ -362,8 +214,9 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
         type_error("an integer");
         return;
       }
-      if (v < k.lo || v > k.hi) {
-        problems.push_back(where + key + " = " + std::to_string(v) + ": out of range (must be " + k.range + ")");
+      if (v < k.int_min || v > k.int_max) {
+        problems.push_back(where + key + " = " + std::to_string(v) + ": out of range (must be " +
+                           spec::integer_range_text(k) + ")");
         return;
       }
       k.set_int(s, v);
@@ -377,14 +230,14 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
           problems.push_back(where + key + " = " + std::to_string(i->get()) + ": " + range);
           return;
         }
-        k.u(s) = static_cast<std::uint64_t>(i->get());
+        k.seed(s) = static_cast<std::uint64_t>(i->get());
       } else if (auto f = n.as_floating_point()) {
         const double d = f->get();
         if (!std::isfinite(d) || d != std::floor(d) || d < 0 || d >= 18446744073709551616.0) {
           problems.push_back(fmt::format("{}{} = {:.6g}: {}", where, key, d, range));
           return;
         }
-        k.u(s) = static_cast<std::uint64_t>(d);
+        k.seed(s) = static_cast<std::uint64_t>(d);
       } else if (auto str = n.as_string()) {
         const std::string& t = str->get();
         std::uint64_t v = 0;
@@ -393,7 +246,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
           problems.push_back(where + key + " = " + describe(n) + ": " + range);
           return;
         }
-        k.u(s) = v;
+        k.seed(s) = v;
       } else {
         type_error("a non-negative integer");
       }
@@ -401,7 +254,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
     }
     case Type::Bool:
       if (auto b = n.as_boolean())
-        k.b(s) = b->get();
+        k.flag(s) = b->get();
       else
         type_error("a boolean (true or false)");
       return;
@@ -425,7 +278,7 @@ void apply(Settings& s, const KeySpec& k, const toml::node& n, const std::string
                            "0x20, DEL): remove it");
         return;
       }
-      k.s(s) = std::move(text);
+      k.text(s) = std::move(text);
       return;
     }
     case Type::Enum: {
@@ -469,9 +322,9 @@ struct Reader {
   void walk(const toml::table& t, const std::string& prefix) {
     for (auto&& [k, node] : t) {
       const std::string full = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (const KeySpec* spec = find_key(full)) {
+      if (const SettingSpec* k = find_key(full)) {
         std::vector<std::string> out;
-        apply(settings, *spec, node, where(node), nullptr, out);
+        apply(settings, *k, node, where(node), nullptr, out);
         for (auto& m : out) add(node, std::move(m));
       } else if (is_table_name(full)) {
         if (auto sub = node.as_table())
@@ -511,13 +364,13 @@ void apply_override(Settings& s, const std::string& o, std::vector<std::string>&
     problems.push_back(where + "empty key, expected key=value (e.g. --set box.width=12)");
     return;
   }
-  const KeySpec* spec = find_key(key);
-  if (!spec) {
+  const SettingSpec* k = find_key(key);
+  if (!k) {
     if (is_table_name(key)) {
       std::string example = "?";
-      for (const auto& k : schema())
-        if (std::string_view(k.key).substr(0, key.size() + 1) == key + ".") {
-          example = k.key;
+      for (const auto& candidate : spec::table())
+        if (std::string_view(candidate.key).substr(0, key.size() + 1) == key + ".") {
+          example = candidate.key;
           break;
         }
       problems.push_back(where + key + " is a table, not a key; set one of its keys (e.g. --set " + example +
@@ -537,10 +390,10 @@ void apply_override(Settings& s, const std::string& o, std::vector<std::string>&
     parsed.reset();
   }
   if (parsed && parsed->size() == 1 && parsed->get("v")) {
-    apply(s, *spec, *parsed->get("v"), where, &value, problems);
+    apply(s, *k, *parsed->get("v"), where, &value, problems);
   } else {
     const toml::value<std::string> as_string(value);
-    apply(s, *spec, as_string, where, &value, problems);
+    apply(s, *k, as_string, where, &value, problems);
   }
 }
 
@@ -556,7 +409,7 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
 const std::vector<std::string>& scene_keys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> out;
-    for (const auto& k : schema()) out.emplace_back(k.key);
+    for (const auto& k : spec::table()) out.emplace_back(k.key);
     return out;
   }();
   return keys;
@@ -618,7 +471,7 @@ Settings load_scene(const std::string& path, const std::vector<std::string>& ove
 std::string scene_to_toml(const Settings& settings) {
   std::string out = "# granular scene\n";
   std::string table;
-  for (const auto& k : schema()) {
+  for (const auto& k : spec::table()) {
     const std::string key = k.key;
     const auto dot = key.rfind('.');
     const std::string t = dot == std::string::npos ? "" : key.substr(0, dot);
@@ -629,17 +482,17 @@ std::string scene_to_toml(const Settings& settings) {
     out += std::string(leaf(key)) + " = ";
     Settings& s = const_cast<Settings&>(settings);  // the accessors only read here
     switch (k.type) {
-      case Type::Float: out += toml_float(k.f(s)); break;
+      case Type::Float: out += toml_float(k.real(s)); break;
       case Type::Int: out += std::to_string(k.get_int(s)); break;
       case Type::Seed: {
-        const std::uint64_t v = k.u(s);
+        const std::uint64_t v = k.seed(s);
         out += v <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
                    ? std::to_string(v)
                    : toml_string(std::to_string(v));
         break;
       }
-      case Type::Bool: out += k.b(s) ? "true" : "false"; break;
-      case Type::String: out += toml_string(k.s(s)); break;
+      case Type::Bool: out += k.flag(s) ? "true" : "false"; break;
+      case Type::String: out += toml_string(k.text(s)); break;
       case Type::Enum: {
         const int i = k.get_enum(s);
         out += toml_string(i >= 0 && i < static_cast<int>(k.names.size()) ? k.names[static_cast<std::size_t>(i)]

@@ -305,3 +305,22 @@ TEST(SettingsValidate, ReportsEveryProblemNotJustTheFirst) {
                           "protocol.max_relax_steps = -5"})
     EXPECT_TRUE(contains(p, key)) << key;
 }
+
+// The own rules run in an order kept from before they came from the specs: a
+// scene with several problems lists them as it always did.
+TEST(SettingsValidate, ProblemsComeInTheirLongStandingOrder) {
+  Settings s;
+  s.grains.placement_packing = 0.9;
+  s.grains.radii.sd = -1;
+  s.engine.threads = 0;
+  s.output.trajectory_every = -1;
+  s.protocol.force_tolerance = 2;
+  s.protocol.fire.f_inc = 3;
+  s.box.width = 1;
+  const auto p = s.validate();
+  std::vector<std::string> keys;
+  for (const auto& m : p) keys.push_back(m.substr(0, m.find(' ')));
+  EXPECT_EQ(keys, (std::vector<std::string>{"grains.radii.sd", "grains.placement_packing", "engine.threads",
+                                            "output.trajectory_every", "protocol.force_tolerance",
+                                            "protocol.fire.f_inc", "box.width"}));
+}

@@ -10,8 +10,9 @@
 // (label, unit, scale, the range allowed now), the script verb `set KEY VALUE`
 // takes the same keys, and LiveStatus carries one LiveValue per entry.
 //
-// Adding a live parameter: one entry in live_parameters() (live_parameters.cpp)
-// with its scene key; if it changes the world's law or step, `world = true`.
+// The table is built from the settings' specs (engine/src/setting_specs.cpp): a
+// setting becomes live with `.live_as({label, kind, world, range})` in its entry;
+// if it changes the world's law or step, `world = true`.
 #pragma once
 
 #include <string>
@@ -39,11 +40,19 @@ struct LiveParameter {
   const char* help;   // one sentence: what it does to the physics
   LiveKind kind;
   bool world;  // changes the world's contact law or step (else only the protocol)
-  double (*get)(const Settings&);
-  void (*set)(Settings&, double);
   // The range a control offers now, [lo, hi]; values outside are refused by the
   // same validation as the scene file (a typed value may try).
   void (*range)(const LiveContext&, double& lo, double& hi);
+  // The value a control shows when it is not the setting's own (time.dt = 0: the
+  // step derived from dt_fraction); nullptr: the setting's.
+  double (*shown)(const LiveContext&) = nullptr;
+  // The field in Settings: a number, or a toggle read and written as 0 or 1.
+  double& (*number)(Settings&) = nullptr;
+  bool& (*toggle)(Settings&) = nullptr;
+
+  double get(const Settings& s) const;
+  void set(Settings& s, double v) const;
+  double value(const LiveContext& c) const { return shown ? shown(c) : get(c.settings); }
 };
 
 const std::vector<LiveParameter>& live_parameters();

@@ -17,6 +17,11 @@
 
 namespace granular {
 
+// Limits stated once: the scene file's reader, Settings::validate, the messages and
+// the reference (docs/scene_reference.md) take them from here.
+inline constexpr int kMaxGrains = 10'000'000;  // grains.count
+inline constexpr int kMaxThreads = 256;        // engine.threads, --threads
+
 enum class Boundary { RoughWalls, Periodic };
 // Which velocity the dashpot sees when the force at t + dt is evaluated
 // (physics.md, Integration).
