@@ -64,6 +64,14 @@ add_test(NAME readme.quoted_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py $<TARGET_FILE:granular>
                  ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 1800 LABELS cli)
+# The scene reference (docs/scene_reference.md) is what the settings' specs give,
+# and docs/contributing.md's quoted entries are still in the sources.
+add_executable(granular_scene_reference ${CMAKE_CURRENT_SOURCE_DIR}/readme/scene_reference.cpp)
+target_link_libraries(granular_scene_reference PRIVATE granular_engine)
+add_test(NAME docs.scene_reference_current
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_scene_reference.py
+                 $<TARGET_FILE:granular_scene_reference> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.scene_reference_current PROPERTIES TIMEOUT 60 LABELS cli)
 # Every generated block of the README and docs/ holds numbers: not empty, no nan,
 # no table without rows.
 add_test(NAME readme.blocks_hold_numbers

@@ -1,7 +1,7 @@
 // The table of scene settings (setting_specs.hpp says what reads it).
 //
 // Adding a setting: its field with its default in settings.hpp, and one entry
-// below, where it belongs in the scene file.
+// below, where it belongs in the scene file (docs/contributing.md).
 #include "setting_specs.hpp"
 
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "granular/error.hpp"
+#include "granular/scene_file.hpp"
 #include "granular/stability.hpp"
 
 namespace granular::spec {
@@ -121,7 +122,7 @@ std::vector<SettingSpec> make_table() {
                     .only(grains_drawn, "unless grains.initial_configuration is set")));
   add(setting(KEY(grains.initial_configuration), "",
               "A configuration CSV instead of drawn grains, relative to the scene file; one denser than nu_start "
-              "starts the sweep at the first grid point at or above it."));
+              "starts the sweep at the first grid point at or above it (refused past nu_end)."));
   add(setting(KEY(grains.mass_rule), "",
               "Grain masses: (R/R_mean)^2 (area), or the seed's literal R/R_mean^2 (seed-linear)."));
   add(setting(KEY(grains.placement_packing), "", "nu of the random start without overlaps.")
@@ -457,3 +458,39 @@ std::string rules_text(const SettingSpec& k) {
 }
 
 }  // namespace granular::spec
+
+namespace granular {
+
+std::string scene_reference_markdown() {
+  const auto cell = [](const std::string& text) {  // a '|' would end the cell
+    std::string out;
+    for (const char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  };
+  const auto code = [&](const std::string& text) {
+    return text.empty() ? std::string() : fmt::format("`{}`", cell(text));
+  };
+  const auto type_name = [](spec::Type t) {
+    switch (t) {
+      case spec::Type::Float: return "float";
+      case spec::Type::Int: return "integer";
+      case spec::Type::Seed: return "seed";
+      case spec::Type::Bool: return "boolean";
+      case spec::Type::String: return "string";
+      case spec::Type::Enum: return "choice";
+    }
+    return "";
+  };
+  const Settings defaults;
+  std::string out = "| key | type | default | unit | allowed | live | meaning |\n|---|---|---|---|---|---|---|\n";
+  for (const spec::SettingSpec& k : spec::table())
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", code(k.key), type_name(k.type),
+                       code(k.quote(defaults)), code(k.unit), cell(spec::rules_text(k)), k.is_live ? "yes" : "",
+                       cell(k.help));
+  return out;
+}
+
+}  // namespace granular

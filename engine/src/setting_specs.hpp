@@ -8,8 +8,9 @@
 // scene file's reader and writer and the --set overrides (scene_file.cpp), each
 // key's own range check with its message (Settings::validate, which adds only the
 // rules across keys), the live table (live_parameters.cpp), the text keys the
-// checkpoint keeps as bytes (checkpoint.cpp). The table's order is the scene
-// file's order.
+// checkpoint keeps as bytes (checkpoint.cpp) and the reference of
+// docs/scene_reference.md (scene_reference_markdown). The table's order is the
+// scene file's order.
 #pragma once
 
 #include <cstdint>

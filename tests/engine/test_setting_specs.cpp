@@ -1,6 +1,6 @@
 // The table of settings (engine/src/setting_specs.cpp): every key is the path of
 // its field, every own rule refuses a value outside it by name and takes the
-// default, and the live table comes from it.
+// default, and the live table and the reference come from it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,8 +128,8 @@ TEST(SettingSpecs, EveryEnumKeyHasEachValueOfItsTable) {
   EXPECT_EQ(enums, 8);
 }
 
-// The limits are stated once (settings.hpp): the reader's range and validate's
-// rule say the same.
+// The limits are stated once (settings.hpp): the reader's range, validate's rule
+// and the reference say the same.
 TEST(SettingSpecs, LimitsComeFromTheirConstants) {
   EXPECT_EQ(spec::integer_range_text(*spec::find("grains.count")),
             "an integer in [1, " + std::to_string(kMaxGrains) + "]");
@@ -142,6 +142,7 @@ TEST(SettingSpecs, LimitsComeFromTheirConstants) {
   EXPECT_TRUE(names_key(s.validate(), "grains.count"));
   s.grains.count = kMaxGrains;
   EXPECT_FALSE(names_key(s.validate(), "grains.count"));
+  EXPECT_NE(scene_reference_markdown().find("[1, " + std::to_string(kMaxGrains) + "]"), std::string::npos);
 }
 
 // The live table is the live specs, in the table's order, with their unit and help.
@@ -163,4 +164,19 @@ TEST(SettingSpecs, TheLiveTableIsTheLiveSpecs) {
   EXPECT_EQ(table, live);
   EXPECT_EQ(table, (std::vector<std::string>{"contact.gamma_n", "contact.non_attractive", "time.dt", "protocol.step",
                                              "protocol.relaxation_threshold", "protocol.force_tolerance"}));
+}
+
+// One row a key, in the table's order, each with its default and help.
+TEST(SettingSpecs, TheReferenceHasARowPerKey) {
+  const std::string md = scene_reference_markdown();
+  std::size_t at = 0;
+  for (const spec::SettingSpec& k : spec::table()) {
+    const auto row = md.find("\n| `" + std::string(k.key) + "` |", at);
+    ASSERT_NE(row, std::string::npos) << k.key;
+    EXPECT_NE(md.substr(row, md.find('\n', row + 1) - row).find(k.help), std::string::npos) << k.key;
+    at = row + 1;
+  }
+  EXPECT_NE(md.find("| `box.width` | float | `10` | `x0` | > 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `protocol.force_tolerance` | float | `0.001` | `<f>` | (0, 1] | yes |"), std::string::npos)
+      << md;
 }

@@ -68,6 +68,11 @@ def block_machine(c):
     return "Machine: %s; Release build, one engine thread unless said.\n" % machine()
 
 
+def block_scene_reference(c):
+    """docs/scene_reference.md's table, from the settings' specs."""
+    return sh([os.path.join(c.build, "tests", "granular_scene_reference")])
+
+
 def block_runs(c):
     out = []
     for scene in ("seed", "seed-gamma2"):
@@ -612,6 +617,7 @@ BLOCKS = {
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
     "moduli": block_moduli, "moduli_speed": block_moduli_speed, "moduli_accuracy": block_moduli_accuracy,
     "cluster_costs": block_cluster_costs,
+    "scene_reference": block_scene_reference,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
 ON_REQUEST = {"soak"}

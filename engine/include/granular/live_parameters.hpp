@@ -11,8 +11,8 @@
 // takes the same keys, and LiveStatus carries one LiveValue per entry.
 //
 // The table is built from the settings' specs (engine/src/setting_specs.cpp): a
-// setting becomes live with `.live_as({label, kind, world, range})` in its entry;
-// if it changes the world's law or step, `world = true`.
+// setting becomes live with `.live_as({label, kind, world, range})` in its entry
+// (docs/contributing.md); if it changes the world's law or step, `world = true`.
 #pragma once
 
 #include <string>

@@ -40,4 +40,9 @@ std::string scene_to_toml(const Settings& s);
 // Every key a scene file may contain, dotted ("box.width"), in file order.
 const std::vector<std::string>& scene_keys();
 
+// Every key's type, default, unit, allowed values, whether it is live and its
+// meaning, as the Markdown table of docs/scene_reference.md (from the settings'
+// specs; tests/readme/update_readme.py writes it there).
+std::string scene_reference_markdown();
+
 }  // namespace granular
