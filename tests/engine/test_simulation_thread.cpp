@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <string>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "granular/experiment.hpp"
 #include "granular/mechanics.hpp"
 #include "granular/presets.hpp"
+#include "granular/scene_file.hpp"
 #include "granular/simulation_thread.hpp"
 
 namespace {
@@ -124,7 +127,8 @@ TEST(SimulationThread, RealTimeFactorIsHeld) {
 }
 
 // Every live parameter is refused by the same rules as a scene file: a bad value
-// pauses with the key, the value and the fix, and changes nothing.
+// pauses with the key, the value and the fix, and changes nothing: not the
+// refused parameter (shown as before) and no other setting.
 TEST(SimulationThread, BadLiveValuesAreRefusedAsTheSceneFileRefusesThem) {
   for (const auto& [key, value, needle] : std::vector<std::tuple<std::string, double, std::string>>{
            {"contact.gamma_n", -1.0, "contact.gamma_n = -1"},
@@ -135,13 +139,19 @@ TEST(SimulationThread, BadLiveValuesAreRefusedAsTheSceneFileRefusesThem) {
            {"no.such", 1.0, "is not a live parameter"}}) {
     SCOPED_TRACE(key);
     SimulationThread sim(load_preset("seed"));
+    const Frame* first = wait_for_frame(sim, [](const Frame&) { return true; });
+    ASSERT_NE(first, nullptr);
+    const double before = first->status.parameter(key);  // NaN for no.such
+    const std::string settings_before = scene_to_toml(first->status.settings);
     sim.post(command::SetParameter{key, value});
     const Frame* f = wait_for_frame(sim, [](const Frame& fr) { return !fr.status.message.empty(); });
     ASSERT_NE(f, nullptr);
     EXPECT_NE(f->status.message.find(needle), std::string::npos) << f->status.message;
     EXPECT_FALSE(f->status.running);
-    EXPECT_EQ(f->status.settings.contact.gamma_n, 1.0);
-    EXPECT_EQ(f->status.settings.protocol.step, 0.01);
+    if (!std::isnan(before)) {
+      EXPECT_EQ(f->status.parameter(key), before);
+    }
+    EXPECT_EQ(scene_to_toml(f->status.settings), settings_before);
   }
 }
 
@@ -270,12 +280,23 @@ TEST(SimulationThread, ResetDropsTheOldScenesMechanics) {
   EXPECT_TRUE(f->status.mechanics.on);
 }
 
+// The destructor stops the engine inside a slice and joins: it returns within
+// about a slice (kSliceSeconds, 5 ms), not when the sweep would end, whether
+// nobody ever read a frame or a frame built on request waits unread.
 TEST(SimulationThread, DestroyedMidRunWithoutReading) {
-  for (int i = 0; i < 5; ++i) {
-    SimulationThread sim(load_preset("teaching"));
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE(i);
+    auto sim = std::make_unique<SimulationThread>(load_preset("teaching"));
+    if (i % 2) {  // certainly mid-run: it has stepped, and runs on
+      ASSERT_NE(wait_for_frame(*sim, [](const Frame& f) { return f.status.running && f.status.steps > 0; }), nullptr);
+      sim->request_frame();
+    }
     std::this_thread::sleep_for(5ms);
-  }  // each destructor stops the engine inside a slice and joins
-  SUCCEED();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.reset();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(seconds, 5.0) << "the destructor waited far longer than a slice";
+  }
 }
 
 }  // namespace
