@@ -41,7 +41,7 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
       const double r2 = dx * dx + dy * dy;
       if (r2 >= reach * reach) continue;
       const double r = std::sqrt(r2);
-      const double overlap = reach - r;  // delta > 0: touching (physics.md fixes seed 1.1's sign)
+      const double overlap = reach - r;  // delta > 0: touching (docs/physics.md, The contact force: the sign)
       // n points from j to i. Coincident centres have no direction: pick +y
       // rather than divide by zero.
       const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
@@ -58,7 +58,7 @@ ForceTotals kernel(const State& s, const Box& box, const NeighbourList& list, co
       const double fxp = f * nx, fyp = f * ny;
       fxi += fxp;
       fyi += fyp;
-      fx[j] -= fxp;  // Newton's third law, seed 1.8-1.9
+      fx[j] -= fxp;  // Newton's third law
       fy[j] -= fyp;
       if constexpr (Totals) {
         const double spring = k * overlap;

@@ -184,7 +184,7 @@ GRANULAR_AVX2 ForceTotals kernel4(const State& s, const Box& box, const Neighbou
       }
     }
     // Stage 3, scalar, in list order: the sums the scalar kernel makes, in its
-    // order (Newton's third law, seed 1.8-1.9). A grain's own sum is added once
+    // order (Newton's third law). A grain's own sum is added once
     // its contacts end; a grain with none adds +0.0 there, which changes nothing.
     for (int q = 0; q < n; ++q) {
       if (c.i[q] != owner) {

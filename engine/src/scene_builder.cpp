@@ -224,7 +224,7 @@ std::string time_step_too_small(const Settings& settings, const State& s, double
                      settings.time.dt_fraction, why, settings.time.dt_fraction * steps / max_steps);
 }
 
-// The time step from the smallest pair, never from the mean (physics.md).
+// The time step from the smallest pair, never from the mean (docs/physics.md).
 StabilityInfo choose_time_step(const Settings& settings, const State& s, Problems& problems) {
   const ContactSettings& c = settings.contact;
   double m_ij_min = 0.0, m_ij_max = 0.0;

@@ -103,7 +103,7 @@ std::vector<SettingSpec> make_table() {
               "isotropic affine compression (periodic)."));
   add(setting(KEY(box.width), "x0", "The box's width W; it must exceed twice the largest interaction range.")
           .rule(positive("the seed uses {default}")));
-  add(setting(KEY(box.wall_spacing), "x0", "Centre distance of the wall particles (seed 1.6.1).")
+  add(setting(KEY(box.wall_spacing), "x0", "Centre distance of the wall particles.")
           .rule(positive("the default is one diameter, {default}")));
   add(setting(KEY(box.wall_radius), "x0", "Radius of the wall particles: the mean grain radius in the seed.")
           .rule(positive("the seed uses the mean radius, {default}")));
@@ -139,7 +139,7 @@ std::vector<SettingSpec> make_table() {
   add(setting(KEY(grains.radii.seed), "", "Seed of the radii's and the placement's random numbers."));
 
   // [contact]
-  // Lengths, masses and energies are in units where k_n = 1 (physics.md): the
+  // Lengths, masses and energies are in units where k_n = 1 (docs/physics.md): the
   // thresholds (relaxation_threshold, force_floor) are absolute in them, so a k_n
   // far from 1 puts rest out of reach (1e300 relaxed for ever at E_k ~ 1e277).
   add(setting(KEY(contact.k_n), "k_n", "Spring constant of the contact force k_n delta; the unit of stiffness.")

@@ -202,7 +202,7 @@ void periodic_box_steps_in_nu(Checker& c, const Settings& s) {
           "compressed in steps of nu (set protocol.step_unit = \"nu\" or box.boundary = \"walls\")");
 }
 
-// Geometry (physics.md, Boundaries): with the minimum-image convention the box must be
+// Geometry (docs/physics.md, Boundaries): with the minimum-image convention the box must be
 // wider than twice the largest interaction range. Between grains the range is 2 R_max;
 // between a grain and a wall particle it is R_max + wall_radius (walls do not interact
 // with each other).

@@ -30,7 +30,7 @@ void append_wall_rows(State& s, const Box& box, double spacing, double wall_mass
       out.x[i] = (k + 0.5) * pitch;
       out.y[i] = row == 0 ? box.y_bottom : box.y_top;
       out.radius[i] = box.wall_radius;
-      out.mass[i] = wall_mass;  // used in m_ij of free-wall pairs (seed 1.6.1)
+      out.mass[i] = wall_mass;  // used in m_ij of free-wall pairs (docs/physics.md, Boundaries)
       out.inv_mass[i] = 0.0;    // never integrated
       out.kind[i] = row == 0 ? GrainKind::Bottom : GrainKind::Top;
     }

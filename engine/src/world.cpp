@@ -326,7 +326,7 @@ void World::set_poke(const Poke& p) {
   ledger_.external_work += change;
 }
 
-// Second half of seed 1.2-1.3: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
+// Second half of the velocity-Verlet step (docs/physics.md, Time stepping): v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
 void World::integrate_second_half() {
   PhaseTimer timer(profile_.integrate);
   const int n = s_.n_free;
@@ -356,7 +356,7 @@ void World::integrate_second_half() {
   }
 }
 
-// The divergence guard, part 1: grains through a wall (physics.md, Boundaries).
+// The divergence guard, part 1: grains through a wall (docs/physics.md, Boundaries).
 //
 // A free grain whose centre is past a wall row's centre line has gone through
 // the wall. It is caught on the step it crosses, at no per-step cost: between two

@@ -168,7 +168,7 @@ is state["name"]; those that do not clash with an array are attributes too
       }, "M x 2 int32 particle indices (i free, i < j); a strided view")
       .def_property_readonly("contact_forces", [](py::object self) {
         return contact_view(self.cast<const PyState&>(), &Contact::force, 1, self);
-      }, "M normal force magnitudes (seed 1.1), along the normal")
+      }, "M normal force magnitudes (docs/physics.md, The contact force), along the normal")
       .def_property_readonly("overlaps", [](py::object self) {
         return contact_view(self.cast<const PyState&>(), &Contact::overlap, 1, self);
       })

@@ -7,7 +7,7 @@
 //
 // Parts (all by default; rows of one CSV, column `part`):
 //  collisions  e_n of a head-on binary collision against the closed form
-//              (collision_closed_form, physics.md) for dt = t_col/10 ... t_col/400,
+//              (collision_closed_form, docs/physics.md) for dt = t_col/10 ... t_col/400,
 //              t_col of the seed scene's smallest pair, and each damping scheme. The
 //              pairs: the smallest (1:1 with the seed's m_ij,min), the mean 1:1 and
 //              0.2:2.19, all at the same dt. In a packing a contact begins and ends

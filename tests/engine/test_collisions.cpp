@@ -1,4 +1,4 @@
-// Binary collisions against the closed forms of physics.md ("Binary collision:
+// Binary collisions against the closed forms of docs/physics.md ("Binary collision:
 // closed forms for tests"), through the whole World::step() pipeline: free-free
 // head-on pairs of mass ratios 1:1, 0.2:2.19 and 1:4 (also along an oblique line)
 // and a free grain hitting a bottom-row wall particle (straight down and at 75
@@ -251,11 +251,11 @@ const Case kCases[] = {
 const DampingVelocity kSchemes[] = {DampingVelocity::HalfStep, DampingVelocity::Predicted,
                                     DampingVelocity::Corrected};
 
-// The closed form the simulation must follow. physics.md's forms are for a pair of
+// The closed form the simulation must follow. docs/physics.md's closed forms are for a pair of
 // reduced mass m_ij: x_i - x_j obeys m_ij d'' = -k d - gamma m_ij d'. A wall
 // particle never moves, so for a free-wall contact the relative coordinate is the
 // free grain's own, with inertia m, while the dashpot coefficient is still
-// gamma m_ij with m_ij from the wall's mass 1 (physics.md, Boundaries):
+// gamma m_ij with m_ij from the wall's mass 1 (docs/physics.md, Boundaries):
 // m d'' = -k d - gamma m_ij d', i.e. the same forms with mass m and gamma m_ij / m.
 granular::CollisionClosedForm reference(const Case& c, double gamma) {
   if (!c.wall) return collision_closed_form(1.0, gamma, c.m_i * c.m_j / (c.m_i + c.m_j));
@@ -358,7 +358,7 @@ TEST(Collision, UnderdampedGammaOneClamped) { check_underdamped(1.0, true); }
 TEST(Collision, UnderdampedGammaOneAndAHalf) { check_underdamped(1.5, false); }
 TEST(Collision, UnderdampedGammaOneAndAHalfClamped) { check_underdamped(1.5, true); }
 
-// Overdamped (beta = 1.5 omega0), no clamp: the pair never separates (physics.md:
+// Overdamped (beta = 1.5 omega0), no clamp: the pair never separates (docs/physics.md:
 // e_n = 0). The overlap decays as A (e^{r1 t} - e^{r2 t}), r1,2 = -beta +- Omega,
 // A = v0 / (2 Omega), which stays positive; after 10 t_ref the overlap is still
 // positive and the relative velocity has all but vanished (the closed form gives
@@ -413,7 +413,7 @@ double overdamped_force_zero_time(double beta, double omega0) {
   return std::log((beta + big_omega) / (beta - big_omega)) / big_omega;
 }
 
-// Overdamped with the clamp: the pair separates with physics.md's
+// Overdamped with the clamp: the pair separates with docs/physics.md's
 // e_n = exp[-(beta/Omega) ln((beta+Omega)/(beta-Omega))], when the force reaches
 // 0 at t_f above.
 TEST(Collision, OverdampedClampedRestitution) {

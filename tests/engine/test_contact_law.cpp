@@ -1,4 +1,4 @@
-// The closed forms themselves, against the example values physics.md quotes, so
+// The closed forms themselves, against the example values docs/physics.md quotes, so
 // that the collision tests below compare simulations with the right numbers.
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ TEST(ClosedForm, MatchesPhysicsMdGammaOneAndAHalf) {
 }
 
 TEST(ClosedForm, SmallestSeedPairCollisionTime) {
-  // R = 0.2241 grains: m = 0.2, m_ij = 0.1, t_col ~ 1.006 (physics.md).
+  // R = 0.2241 grains: m = 0.2, m_ij = 0.1, t_col ~ 1.006 (docs/physics.md).
   const auto c = collision_closed_form(1.0, 1.0, 0.1);
   EXPECT_NEAR(c.t_col, 1.006, 5e-4);
 }

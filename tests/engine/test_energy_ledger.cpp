@@ -1,7 +1,7 @@
 // The energy ledger over a seed sweep (gamma = 1): the walls' work goes into the
 // packing and out through the dashpots, and the residual
 //   E_k + E_p - (E_0 + W_ext - D)
-// is the integrator's energy error (physics.md, Measured). It must stay small
+// is the integrator's energy error (docs/physics.md, What is measured). It must stay small
 // relative to the work done, with a bound set by the scheme's order:
 //
 //  - Half step: the dashpot sees a velocity dt/2 old, so each contact's dissipated

@@ -1,10 +1,10 @@
-// What is measured at a relaxed state (physics.md, "What is measured"), and the
+// What is measured at a relaxed state (docs/physics.md, "What is measured"), and the
 // nu grid the protocol measures it on.
 //
 //  - The grid: the k-th row is taken with the walls (or the periodic box) exactly
 //    at nu_k = nu_start + k step, the nu measured from the box equals nu_k to
 //    1e-12, and the grid indices run 0, 1, ..., K with none missing or repeated
-//    (no fmod tolerance hack, physics.md Protocol).
+//    (no fmod tolerance hack, docs/physics.md, The protocol).
 //  - disk_band_area against numerical integration, the whole disk and the edge
 //    cases; nu_bulk from it.
 //  - find_rattlers on hand-built contact graphs: fewer than 3 contacts makes a

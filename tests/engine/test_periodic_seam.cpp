@@ -1,7 +1,7 @@
 // The periodic seam is invisible: a pair straddling x = 0 = W (and y = 0 = H in a
 // fully periodic box, and both at a corner) feels exactly the forces of the same
 // pair translated into the middle of the box, and moves the same way through a
-// whole collision. Distances use the minimum image (physics.md, Boundaries), so
+// whole collision. Distances use the minimum image (docs/physics.md, Boundaries), so
 // the only differences allowed are round-off in the separations, ~1e-15.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Seeded polydisperse radii (physics.md, Grains): N(0.5, 0.1) with draws outside
+// Seeded polydisperse radii (docs/physics.md, Grains): N(0.5, 0.1) with draws outside
 // [0.2241, 0.7402] redrawn, i.e. a TRUNCATED normal. Its mean and sd are computed
 // here from the closed form and compared with large samples within their
 // statistical error; the truncation shifts the mean by -0.0013 and the sd by

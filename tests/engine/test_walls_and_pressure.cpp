@@ -116,7 +116,7 @@ TEST(WallPressure, EqualsVirialStressAtRest) {
   const Worst c = worst(tight, "certified (1e-5)");
   ASSERT_GE(b.rows, 4);
   ASSERT_GE(c.rows, 4);
-  // At rest: equal to 1e-3 (physics.md), and the walls to the tolerance the
+  // At rest: equal to 1e-3 (docs/physics.md), and the walls to the tolerance the
   // certificate holds them to.
   EXPECT_LT(b.virial, 1e-3);
   EXPECT_LE(b.walls, 1e-3 * (1 + 1e-9));

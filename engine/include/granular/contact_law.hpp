@@ -1,5 +1,5 @@
-// The normal contact law (seed 1.1, physics.md "Contact force") and the closed
-// forms of a binary collision under it (seed 1.6, 1.7; physics.md).
+// The normal contact law (docs/physics.md, "The contact force") and the closed
+// forms of a binary collision under it (docs/physics.md, "An isolated collision").
 //
 //   F_ij = [k_n delta - gamma_n m_ij v_n] n,   delta = R_i + R_j - r_ij > 0,
 //   n = (x_i - x_j) / r_ij,  v_n = (v_i - v_j) . n,  m_ij = m_i m_j / (m_i + m_j).
@@ -40,7 +40,7 @@ struct ContactLaw {
   }
 };
 
-// Closed forms for an isolated pair of reduced mass m_ij (physics.md, Binary collision).
+// Closed forms for an isolated pair of reduced mass m_ij (docs/physics.md, "An isolated collision").
 struct CollisionClosedForm {
   double omega0 = 0;  // sqrt(k / m_ij)
   double beta = 0;    // gamma / 2
@@ -59,8 +59,8 @@ inline CollisionClosedForm collision_closed_form(double k_n, double gamma_n, dou
   if (!c.overdamped) {
     const double w = std::sqrt(c.omega0 * c.omega0 - c.beta * c.beta);
     const double pi = std::acos(-1.0);
-    c.t_col = pi / w;  // seed 1.7
-    c.restitution = std::exp(-c.beta * c.t_col);  // seed 1.6
+    c.t_col = pi / w;  // docs/physics.md, An isolated collision
+    c.restitution = std::exp(-c.beta * c.t_col);  // the same
     c.t_clamped = (pi - 2.0 * std::atan(c.beta / w)) / w;
     c.restitution_clamped = std::exp(-c.beta * c.t_clamped);
   } else {

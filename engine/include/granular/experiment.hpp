@@ -1,4 +1,4 @@
-// The seed's experiment (physics.md, Protocol): relax to the kinetic-energy
+// The seed's experiment (docs/physics.md, The protocol): relax to the kinetic-energy
 // threshold, measure, compress, repeat until nu_end.
 //
 // Design note. The nu grid is met exactly, with no fmod tolerance (the seed's

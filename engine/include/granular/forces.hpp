@@ -1,4 +1,4 @@
-// Contact forces over the neighbour list (seed 1.1, Appendix B; physics.md).
+// Contact forces over the neighbour list (docs/physics.md, The contact force).
 #pragma once
 
 #include <memory>
@@ -48,7 +48,7 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
 struct Contact {
   int i = 0, j = 0;      // i < j, i free
   double overlap = 0.0;  // delta > 0
-  double force = 0.0;    // normal force magnitude along n (seed 1.1), >= 0 when clamped
+  double force = 0.0;    // normal force magnitude along n (docs/physics.md, The contact force), >= 0 when clamped
   double nx = 0.0, ny = 0.0;  // n = (x_i - x_j) / r_ij, minimum image
   double branch_x = 0.0, branch_y = 0.0;  // x_i - x_j, minimum image
 };

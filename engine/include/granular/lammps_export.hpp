@@ -3,7 +3,7 @@
 // protocol, and what is needed to read LAMMPS's dumps back (tests, benchmark).
 //
 // Design note. The model is LAMMPS pair_style gran/hooke with Kt = 0, gamma_t = 0,
-// xmu = 0, dampflag 0 (physics.md, Contact force): F = [k_n delta - m_eff gamma_n
+// xmu = 0, dampflag 0 (docs/physics.md, The contact force): F = [k_n delta - m_eff gamma_n
 // v_n] n with m_eff = m_i m_j / (m_i + m_j) and the same gamma_n as ours (not
 // halved), as long as no fix freeze exists, so the walls are simply left out of
 // fix nve. In LAMMPS 29Sep2021 (Debian 12's package) gran/hooke does not clamp
@@ -34,7 +34,7 @@ namespace granular {
 
 // Both give the same law; each gets `limit_damping` when contact.non_attractive.
 enum class LammpsPairStyle {
-  GranHooke,  // pair_style gran/hooke k_n 0 gamma_n 0 0 0 (physics.md's counterpart)
+  GranHooke,  // pair_style gran/hooke k_n 0 gamma_n 0 0 0 (docs/physics.md's law)
   Granular,   // pair_style granular, hooke k_n gamma_n, damping mass_velocity, no tangential force
 };
 

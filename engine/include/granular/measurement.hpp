@@ -1,4 +1,4 @@
-// One relaxed state's numbers (physics.md, "What is measured"), and the one table
+// One relaxed state's numbers (docs/physics.md, "What is measured"), and the one table
 // of its fields that the results CSV, the checkpoint and the GUI all read.
 #pragma once
 

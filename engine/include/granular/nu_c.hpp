@@ -1,5 +1,5 @@
 // nu_c, the packing fraction of the rigidity (jamming) transition, from a sweep's
-// states at rest (physics.md, "What is measured" and "Rest, and counting
+// states at rest (docs/physics.md, "What is measured" and "Rest, and counting
 // constraints"). Only rows with at_rest = 1 are read: a state that still moves
 // has transient "backbones" and wall pressures that disagree.
 //

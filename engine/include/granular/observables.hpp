@@ -1,4 +1,4 @@
-// What is measured at a relaxed state (physics.md, "What is measured").
+// What is measured at a relaxed state (docs/physics.md, "What is measured").
 #pragma once
 
 #include <cmath>

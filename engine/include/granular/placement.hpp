@@ -1,4 +1,4 @@
-// The protocol's first step (physics.md, Protocol 1): free grains placed without
+// The protocol's first step (docs/physics.md, The protocol): free grains placed without
 // overlap, at rest, in a tall box at low packing.
 #pragma once
 

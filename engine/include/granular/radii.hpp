@@ -1,4 +1,4 @@
-// Seeded polydisperse radii (seed 1.5) and the mass rule (physics.md, Grains).
+// Seeded polydisperse radii and the mass rule (docs/physics.md, Grains).
 #pragma once
 
 #include <vector>

@@ -1,4 +1,4 @@
-// Rattlers: grains the frictionless contacts cannot hold in place (physics.md,
+// Rattlers: grains the frictionless contacts cannot hold in place (docs/physics.md,
 // "What is measured"), and the backbone that is left.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Relaxation: bringing a compressed packing to rest (physics.md, Protocol step 2;
+// Relaxation: bringing a compressed packing to rest (docs/physics.md, The protocol;
 // "Rest, and counting constraints").
 //
 // Design note. Three ways to relax (protocol.relaxation), two ways to say when it

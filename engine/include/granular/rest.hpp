@@ -1,4 +1,4 @@
-// The rest certificate: is a state at mechanical equilibrium? (physics.md, "Rest,
+// The rest certificate: is a state at mechanical equilibrium? (docs/physics.md, "Rest"; docs/methods.md, "Rest,
 // and counting constraints")
 //
 // Design note. The seed calls a state relaxed when the mean kinetic energy per

@@ -24,7 +24,7 @@ inline constexpr int kMaxThreads = 256;        // engine.threads, --threads
 
 enum class Boundary { RoughWalls, Periodic };
 // Which velocity the dashpot sees when the force at t + dt is evaluated
-// (physics.md, Integration).
+// (docs/physics.md, Time stepping).
 enum class DampingVelocity {
   HalfStep,   // v(t + dt/2): LAMMPS fix nve + gran/hooke; first order in the dashpot
   Predicted,  // v(t + dt/2) + a(t) dt/2: second order, one force pass
@@ -46,7 +46,7 @@ enum class RestCriterion {
 };
 
 struct RadiusDistribution {
-  double mean = 0.5;  // seed 1.5
+  double mean = 0.5;  // docs/physics.md, Grains
   double sd = 0.1;
   double min = 0.2241;  // draws outside [min, max] are redrawn
   double max = 0.7402;
@@ -58,13 +58,13 @@ struct GrainSettings {
   std::string initial_configuration;  // CSV path; when set, count and radii are ignored
   RadiusDistribution radii;
   // m_i = (R_i / Rbar)^2 (Area) or the seed's literal R_i / Rbar^2 (SeedLinear);
-  // physics.md, Grains: Area is what "a grain of mean radius has mass 1" means.
+  // docs/physics.md, Grains: Area is what "a grain of mean radius has mass 1" means.
   MassRule mass_rule = MassRule::Area;
   double placement_packing = 0.45;  // nu of the random non-overlapping start
 };
 
 struct ContactSettings {
-  double k_n = 1.0;      // seed 1.4
+  double k_n = 1.0;      // the unit of stiffness
   double gamma_n = 1.0;  // seed gamma_1; gamma_2 = 1.5
   bool non_attractive = false;  // clamp |F| >= 0 at the end of a contact
 };
@@ -77,9 +77,9 @@ struct TimeStepSettings {
 
 struct BoxSettings {
   Boundary boundary = Boundary::RoughWalls;
-  double width = 10.0;        // W, seed 1.6.2
+  double width = 10.0;        // W (docs/physics.md, Boundaries)
   double wall_spacing = 1.0;  // centre distance of wall particles
-  double wall_radius = 0.5;   // seed 1.6.1: wall particles have the mean radius...
+  double wall_radius = 0.5;   // wall particles have the mean radius...
   double wall_mass = 1.0;     // ...and the mean mass
   double bulk_margin = 2.0;   // nu_bulk is measured this far from each wall's surface
   double aspect = 1.0;        // periodic box: height / width

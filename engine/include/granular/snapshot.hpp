@@ -13,7 +13,7 @@ class World;
 
 struct SnapshotContact {
   int i = 0, j = 0;      // particle indices, i free
-  float force = 0.0f;    // normal force magnitude (seed 1.1)
+  float force = 0.0f;    // normal force magnitude (docs/physics.md, The contact force)
   // End points: i's centre, and j's centre as seen from i (minimum image), so the
   // segment is short; across the periodic seam it pokes out of the cell, and the
   // renderer draws it again shifted by the period.

@@ -1,7 +1,7 @@
 // The particle state as a structure of arrays (Eigen arrays, one per quantity).
 //
 // Free grains come first, [0, n_free); wall particles follow. Wall particles are
-// never integrated (physics.md, Boundaries): their velocity stays 0 and their
+// never integrated (docs/physics.md, Boundaries): their velocity stays 0 and their
 // force is accumulated only to measure the wall load.
 #pragma once
 
@@ -44,7 +44,7 @@ struct Box {
   double shear_x = 0.0;
 
   // The height nu is measured in: between the wall rows' centre lines less one wall
-  // diameter (physics.md, Measured), or the box height when fully periodic.
+  // diameter (docs/physics.md, What is measured), or the box height when fully periodic.
   double packing_height() const {
     return periodic_y ? height : (y_top - y_bottom) - 2.0 * wall_radius;
   }

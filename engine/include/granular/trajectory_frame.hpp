@@ -26,7 +26,7 @@ class World;
 struct FrameContact {
   int i = 0, j = 0;                       // State indices, i < j, i free
   double branch_x = 0.0, branch_y = 0.0;  // x_i - x_j, minimum image
-  double force = 0.0;                     // normal force magnitude (seed 1.1)
+  double force = 0.0;                     // normal force magnitude (docs/physics.md, The contact force)
   double overlap = 0.0;                   // delta > 0
 };
 

@@ -1,4 +1,4 @@
-// Rough walls of particles (seed 1.6.1, physics.md Boundaries): a row along the
+// Rough walls of particles (docs/physics.md, Boundaries): a row along the
 // bottom at y_bottom and one along the top at y_top. They are never integrated and
 // never interact with each other; the top row moves only by the protocol.
 #pragma once

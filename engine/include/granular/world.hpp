@@ -1,6 +1,6 @@
 // The world: state, box, neighbour list and the time step that advances them.
 //
-// step() is one velocity-Verlet step (seed 1.2 - 1.5) and reads as the physics it
+// step() is one velocity-Verlet step (docs/physics.md, Time stepping) and reads as the physics it
 // runs, each phase timed into profile():
 //   integrate (first half: kick to t + dt/2, drift to t + dt)
 //   neighbours (rebuild the Verlet list when a grain moved skin/2)
@@ -31,7 +31,7 @@ struct StepProfile {  // seconds spent per phase, summed over `steps`
   double total() const { return integrate + neighbours + forces + walls + observables; }
 };
 
-// Work done on the grains, energy dissipated, and what is left (physics.md,
+// Work done on the grains, energy dissipated, and what is left (docs/physics.md,
 // Measured). The residual is the integrator's energy error.
 struct EnergyLedger {
   double initial = 0.0;        // E_k + E_p when the run started
