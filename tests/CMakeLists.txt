@@ -62,7 +62,7 @@ endif()
 # prints now (tests/readme/update_readme.py writes those blocks).
 add_test(NAME readme.quoted_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py $<TARGET_FILE:granular>
-                 ${PROJECT_SOURCE_DIR}/README.md)
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme.quoted_commands PROPERTIES TIMEOUT 1800 LABELS cli)
 # The scene reference (docs/scene_reference.md) is what the settings' specs give,
 # and docs/contributing.md's quoted entries are still in the sources.
@@ -77,3 +77,7 @@ set_tests_properties(docs.scene_reference_current PROPERTIES TIMEOUT 60 LABELS c
 add_test(NAME readme.blocks_hold_numbers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_blocks.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme.blocks_hold_numbers PROPERTIES TIMEOUT 600 LABELS cli)
+# The documentation stands on its own: every link resolves inside the repository.
+add_test(NAME docs.links_resolve
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links_resolve PROPERTIES TIMEOUT 600 LABELS cli)
