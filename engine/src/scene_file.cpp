@@ -104,6 +104,36 @@ std::string describe(const toml::node& n) {
   return o.str();
 }
 
+bool is_integer_text(std::string_view t) {
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.remove_prefix(1);
+  return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The dotted key and the value text written on line `line` (1-based) of a TOML
+// document, the table from the last [header] above it; empty when the line holds
+// no `key = value`.
+std::pair<std::string, std::string> key_on_line(std::string_view doc, std::uint32_t line) {
+  std::string table;
+  std::uint32_t n = 1;
+  for (std::size_t at = 0; at <= doc.size() && n <= line; ++n) {
+    std::size_t end = doc.find('\n', at);
+    if (end == std::string_view::npos) end = doc.size();
+    const std::string_view l = text::trim(doc.substr(at, end - at));
+    at = end + 1;
+    if (l.starts_with("[") && !l.starts_with("[[")) {
+      const std::size_t close = l.find(']');
+      if (close != std::string_view::npos) table = std::string(text::trim(l.substr(1, close - 1)));
+    } else if (n == line) {
+      const std::size_t eq = l.find('=');
+      if (eq == std::string_view::npos) break;
+      const std::string key(text::trim(l.substr(0, eq)));
+      const std::string_view value = text::trim(l.substr(eq + 1, l.find('#', eq) - eq - 1));
+      return {table.empty() ? key : table + "." + key, std::string(value)};
+    }
+  }
+  return {};
+}
+
 std::string got(const toml::node& n) {
   if (n.is_array() || n.is_table()) return describe(n);
   return std::string(type_name(n)) + " " + describe(n);
@@ -210,6 +240,11 @@ void apply(Settings& s, const SettingSpec& k, const toml::node& n, const std::st
           return;
         }
         v = static_cast<long long>(d);
+      } else if (auto str = n.as_string(); str && raw && is_integer_text(str->get())) {
+        // --set gives a number beyond 64 bits to us as text: it is out of range, not a string.
+        problems.push_back(where + key + " = " + str->get() + ": out of range (must be " +
+                           spec::integer_range_text(k) + ")");
+        return;
       } else {
         type_error("an integer");
         return;
@@ -429,9 +464,18 @@ Settings parse_scene(std::string_view toml_text, const std::string& source_name,
       table = toml::parse(toml_text, source);
     } catch (const toml::parse_error& e) {
       const auto& b = e.source().begin;
-      problems.push_back(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+      // An integer too large for 64 bits is a syntax error to the parser; to the
+      // user it is a value out of its key's range.
+      const auto [key, value] = key_on_line(toml_text, b.line);
+      const SettingSpec* k = key.empty() ? nullptr : spec::find(key);
+      if (k && k->type == Type::Int && std::string_view(e.description()).find("not representable") != std::string_view::npos) {
+        problems.push_back(source + ":" + std::to_string(b.line) + ": " + key + " = " + escape_control_characters(value) +
+                           ": out of range (must be " + spec::integer_range_text(*k) + ")");
+      } else {
+        problems.push_back(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
                          ": TOML syntax error: " + std::string(e.description()) +
                          " (fix the file at that position; the format is described at https://toml.io)");
+      }
     }
   }
 

@@ -202,6 +202,22 @@ void periodic_box_steps_in_nu(Checker& c, const Settings& s) {
           "compressed in steps of nu (set protocol.step_unit = \"nu\" or box.boundary = \"walls\")");
 }
 
+// The wall keys mean nothing in a periodic box: a value other than the default
+// there was meant for walls, and would be ignored without a word.
+void wall_keys_unused_in_a_periodic_box(Checker& c, const Settings& s) {
+  if (s.box.boundary != Boundary::Periodic) return;
+  const Settings d;
+  const std::pair<const char*, double BoxSettings::*> keys[] = {{"box.wall_spacing", &BoxSettings::wall_spacing},
+                                                        {"box.wall_radius", &BoxSettings::wall_radius},
+                                                        {"box.wall_mass", &BoxSettings::wall_mass},
+                                                        {"box.bulk_margin", &BoxSettings::bulk_margin}};
+  for (const auto& [key, field] : keys)
+    if (c.ok(key) && s.box.*field != d.box.*field)
+      c.add(std::string(key) + " = " + value_text(s.box.*field) +
+            ": a periodic box (box.boundary = \"periodic\") has no walls, so this key would change nothing "
+            "(remove it, keep its default " + value_text(d.box.*field) + ", or set box.boundary = \"walls\")");
+}
+
 // Geometry (docs/physics.md, Boundaries): with the minimum-image convention the box must be
 // wider than twice the largest interaction range. Between grains the range is 2 R_max;
 // between a grain and a wall particle it is R_max + wall_radius (walls do not interact
@@ -295,6 +311,7 @@ std::vector<std::string> Settings::validate() const {
   c.own_rules("output.");
   c.own_rules("protocol.");
   periodic_box_steps_in_nu(c, *this);
+  wall_keys_unused_in_a_periodic_box(c, *this);
   box_wider_than_its_range(c, *this);
   box_holds_a_wall_row(c, *this);
   wall_row_not_too_dense(c, *this);

@@ -644,6 +644,14 @@ CASES
     g run seed --set box.bulk_margin=100 --out b.csv
     expect_rc 2
     expect_err "box.bulk_margin = 100" "use box.bulk_margin <"
+    # A periodic box has no walls: a margin for them ran and was ignored (issue 31, item 9).
+    g run periodic --set box.bulk_margin=3 --out b.csv
+    expect_rc 2
+    expect_err "box.bulk_margin = 3: a periodic box" "has no walls"
+    # Beyond 64 bits the message still names the key (issue 31, item 10).
+    g run seed --set grains.count=99999999999999999999 --out c.csv
+    expect_rc 2
+    expect_err "grains.count = 99999999999999999999: out of range" "[1, 10000000]"
     g run seed --set time.dt=5 --out dt.csv
     expect_rc 2
     # Tolerances below a double's resolution at nu ran for ever (issue 31, item 8);

@@ -179,7 +179,7 @@ dump = ""
 Settings unusual_settings() {
   Settings s;
   s.name = "a \"quoted\" name with \\ backslash, 'apostrophes', # and unicode \xC3\xA9";
-  s.box.boundary = Boundary::Periodic;
+  s.box.boundary = Boundary::RoughWalls;  // where the wall keys mean something (periodic_unusual_settings)
   s.box.width = 12.345678901234567;
   s.box.wall_spacing = 0.9;
   s.box.wall_radius = 0.45;
@@ -247,15 +247,28 @@ TEST(SceneFile, DefaultsRoundTrip) {
   expect_settings_eq(parse_scene(text, "defaults.toml"), Settings{});
 }
 
+// The same in a periodic box, whose scene may not set the wall keys.
+Settings periodic_unusual_settings() {
+  Settings s = unusual_settings();
+  const Settings d;
+  s.box.boundary = Boundary::Periodic;
+  s.box.wall_spacing = d.box.wall_spacing;
+  s.box.wall_radius = d.box.wall_radius;
+  s.box.wall_mass = d.box.wall_mass;
+  s.box.bulk_margin = d.box.bulk_margin;
+  return s;
+}
+
 TEST(SceneFile, EveryFieldRoundTripsExactly) {
-  const Settings s = unusual_settings();
-  ASSERT_TRUE(s.validate().empty());
-  const std::string text = scene_to_toml(s);
-  const Settings back = parse_scene(text, "round.toml");
-  expect_settings_eq(back, s);
-  EXPECT_EQ(scene_to_toml(back), text);
-  // The seed above 2^63 - 1 went through the decimal-string form.
-  EXPECT_NE(text.find("seed = \"18446744073709551615\""), std::string::npos) << text;
+  for (const Settings& s : {unusual_settings(), periodic_unusual_settings()}) {
+    ASSERT_TRUE(s.validate().empty());
+    const std::string text = scene_to_toml(s);
+    const Settings back = parse_scene(text, "round.toml");
+    expect_settings_eq(back, s);
+    EXPECT_EQ(scene_to_toml(back), text);
+    // The seed above 2^63 - 1 went through the decimal-string form.
+    EXPECT_NE(text.find("seed = \"18446744073709551615\""), std::string::npos) << text;
+  }
 }
 
 TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
@@ -414,6 +427,12 @@ TEST(SceneErrors, IntegersOutOfTheirRange) {
   expect_scene_error("[grains.radii]\nseed = -1\n", {"grains.radii.seed = -1", "[0, 18446744073709551615]"});
   expect_scene_error("[grains.radii]\nseed = \"12x\"\n", {"grains.radii.seed = \"12x\""});
   expect_scene_error("[protocol]\nmax_relax_steps = 1e30\n", {"protocol.max_relax_steps", "out of range"});
+  // Beyond 64 bits, where the TOML reader itself gives up: still the key, its value and its range.
+  expect_scene_error("[grains]\ncount = 99999999999999999999 # many\n",
+                     {":2: grains.count = 99999999999999999999: out of range", "[1, 10000000]"});
+  expect_scene_error("", {"grains.count = 99999999999999999999: out of range", "[1, 10000000]"},
+                     {"grains.count=99999999999999999999"});
+  expect_scene_error("", {"grains.count = -99999999999999999999: out of range"}, {"grains.count=-99999999999999999999"});
 }
 
 TEST(SceneErrors, UnknownEnumValuesListTheAllowedOnes) {

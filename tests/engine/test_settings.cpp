@@ -184,10 +184,11 @@ TEST(SettingsValidate, BulkMarginThatLeavesNoBulkIsRefused) {
   auto with = [](auto f) { Settings s; f(s); return s; };
   expect_invalid(with([](Settings& s) { s.box.bulk_margin = 100; }), "box.bulk_margin", "100");
   EXPECT_TRUE(with([](Settings& s) { s.box.bulk_margin = 3; }).validate().empty());
-  EXPECT_TRUE(with([](Settings& s) {  // a periodic box has no margins
-                s.box.boundary = Boundary::Periodic;
-                s.box.bulk_margin = 100;
-              }).validate().empty());
+  expect_invalid(with([](Settings& s) {  // a periodic box has no margins to set
+                   s.box.boundary = Boundary::Periodic;
+                   s.box.bulk_margin = 100;
+                 }),
+                 "box.bulk_margin", "100");
 }
 
 TEST(SettingsValidate, ContactAndTime) {
@@ -282,9 +283,9 @@ TEST(SettingsValidate, WallRowsFarDenserThanTheirParticlesAndForceFloorsBelowRou
   EXPECT_TRUE(contains(s.validate(), "box.wall_spacing = 0.001: must be >= box.wall_radius / 10 = 0.05"));
   s.box.wall_spacing = 0.05;
   EXPECT_TRUE(s.validate().empty());
-  s.box.boundary = Boundary::Periodic;  // no walls: the spacing is not used
+  s.box.boundary = Boundary::Periodic;  // no walls: the spacing would change nothing
   s.box.wall_spacing = 1e-300;
-  EXPECT_FALSE(contains(s.validate(), "box.wall_spacing"));
+  EXPECT_TRUE(contains(s.validate(), "box.wall_spacing = 1e-300: a periodic box"));
   Settings f;
   f.protocol.force_floor = 1e-300;
   EXPECT_TRUE(contains(f.validate(), "protocol.force_floor = 1e-300: must be at least 1e-14"));
@@ -323,4 +324,26 @@ TEST(SettingsValidate, ProblemsComeInTheirLongStandingOrder) {
   EXPECT_EQ(keys, (std::vector<std::string>{"grains.radii.sd", "grains.placement_packing", "engine.threads",
                                             "output.trajectory_every", "protocol.force_tolerance",
                                             "protocol.fire.f_inc", "box.width"}));
+}
+
+// A wall key set in a periodic box would be ignored: refused by name. Its
+// default (the periodic preset writes them all) and walls are fine.
+TEST(SettingsValidate, WallKeysOtherThanTheirDefaultAreRefusedInAPeriodicBox) {
+  Settings s;
+  s.box.boundary = Boundary::Periodic;
+  s.protocol.step_unit = StepUnit::PackingFraction;
+  EXPECT_TRUE(s.validate().empty());
+  Settings margin = s;
+  margin.box.bulk_margin = 3.0;
+  expect_invalid(margin, "box.bulk_margin", "3");
+  EXPECT_TRUE(contains(margin.validate(), "has no walls"));
+  Settings mass = s;
+  mass.box.wall_mass = 2.0;
+  expect_invalid(mass, "box.wall_mass", "2");
+  Settings spacing = s;
+  spacing.box.wall_spacing = 0.9;
+  expect_invalid(spacing, "box.wall_spacing", "0.9");
+  Settings walls = margin;
+  walls.box.boundary = Boundary::RoughWalls;
+  EXPECT_FALSE(contains(walls.validate(), "has no walls"));
 }
