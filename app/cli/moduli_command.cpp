@@ -287,6 +287,7 @@ int run_moduli(const ModuliArgs& a) {
   Settings settings;
   if (a.configuration.empty()) {
     settings = resolve_scene(a.scene, a.sets, a.has_seed ? std::optional<std::uint64_t>(a.seed) : std::nullopt);
+    o.force_floor = settings.protocol.force_floor;
     if (out.empty()) out = settings.name + "_moduli.csv";
   } else if (out.empty()) {
     out = std::filesystem::path(a.configuration).stem().string() + "_moduli.csv";

@@ -397,6 +397,11 @@ std::uint64_t checkpoint_checksum(const char* data, std::size_t n) {
 Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
   Checkpoint c;
   const World& w = e.world();
+  // The format keeps a box without images: a sheared one would resume unsheared.
+  if (w.box().lees_edwards)
+    throw Error(ErrorKind::Output,
+                "a sheared periodic cell (Lees-Edwards images) cannot be checkpointed: its shear would be lost on "
+                "resume; checkpoint the state before it is strained");
   c.settings = e.settings();  // the one truth: live changes are in it (Experiment::set_parameter)
   c.settings.output = output;
   std::string& ic = c.settings.grains.initial_configuration;

@@ -50,7 +50,7 @@ double sd(const std::vector<double>& v) {
 // measures it, but D(omega) from inertia counts (spectrum.hpp: the same bins
 // as from the eigenvalues, 50 times faster at 2000 grains) and the lowest mode
 // by shift-invert.
-void measure_point(AbovePoint& a, const World& model) {
+void measure_point(AbovePoint& a, const World& model, double force_floor) {
   const auto t0 = std::chrono::steady_clock::now();
   MechanicsOptions o;
   o.modes = 1;
@@ -58,6 +58,7 @@ void measure_point(AbovePoint& a, const World& model) {
   o.count_modes = true;
   o.mode_vectors = false;
   o.participation = false;
+  o.force_floor = force_floor;
   const Mechanics m = measure_mechanics(model, o);
   const ElasticModuli& e = m.moduli;
   a.backbone = e.backbone;
@@ -257,7 +258,7 @@ MemberResult run_member(const Settings& scene, const EnsembleMember& member, con
     a.z_rattler_free = m.z_rattler_free, a.pressure = row_pressure(m, periodic), a.isostatic_excess = m.isostatic_excess;
     check_stop(stop);
     const World model = with_model_inertia(above.world(), masses);
-    measure_point(a, model);
+    measure_point(a, model, settings.protocol.force_floor);
     r.steps += a.polish_steps;
     r.mechanics_seconds += a.mechanics_seconds;
     if (measured) measured(a, model);

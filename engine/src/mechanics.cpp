@@ -54,7 +54,8 @@ Mechanics from_contacts(const State& s, const Box& box, const std::vector<Contac
 }  // namespace
 
 Mechanics measure_mechanics(const World& w, const MechanicsOptions& o) {
-  const ProtocolSettings p = fire_to_force_balance(o.rest_tolerance, o.max_polish_steps);
+  ProtocolSettings p = fire_to_force_balance(o.rest_tolerance, o.max_polish_steps);
+  p.force_floor = o.force_floor;
   const double k_n = w.settings().law.k_n;
   RestCertificate before = Relaxer::certify(w, p);
   if (o.rest_tolerance <= 0.0 || before.balanced) {

@@ -224,6 +224,7 @@ void SimulationThread::request_mechanics(const World& w, long long row, double n
   r.rest_clock = steady_seconds();
   MechanicsOptions o;
   o.modes = ms.modes;
+  o.force_floor = experiment_->settings().protocol.force_floor;
   o.mode_vectors = true;
   worker_.submit(r, w, o);
   ms.measuring = true;

@@ -404,3 +404,19 @@ TEST(Checkpoint, UnwritablePathIsAnOutputError) {
 }
 
 }  // namespace
+
+// A checkpoint keeps the box without its Lees-Edwards images: a sheared cell is
+// refused rather than resumed unsheared.
+TEST(Checkpoint, AShearedCellIsRefusedNotResumedUnsheared) {
+  const Settings s = load_preset("periodic", {"grains.count=60", "box.width=8"});
+  Experiment e(s);
+  EXPECT_NO_THROW(make_checkpoint(e, s.output));
+  e.world().shear_affine(1e-3);
+  try {
+    make_checkpoint(e, s.output);
+    ADD_FAILURE() << "a sheared cell was checkpointed";
+  } catch (const Error& err) {
+    EXPECT_EQ(err.kind(), ErrorKind::Output);
+    EXPECT_NE(std::string(err.what()).find("Lees-Edwards"), std::string::npos) << err.what();
+  }
+}

@@ -134,4 +134,14 @@ TEST(Mechanics, ThePolishMeasuresAMinimum) {
   EXPECT_NEAR(a.z_rattler_free, b.z_rattler_free, 0.02);
 }
 
+TEST(Mechanics, ThePolishTakesTheScenesForceFloor) {
+  // The floor is the force scale's least value: one far above the contacts'
+  // forces makes the loose state balanced already, where the default polishes.
+  const World loose = test::above_jamming("periodic", 300, 1e-3, 1e-3);
+  MechanicsOptions o;
+  EXPECT_GT(measure_mechanics(loose, o).polish_steps, 0);
+  o.force_floor = 1e3;
+  EXPECT_EQ(measure_mechanics(loose, o).polish_steps, 0);
+}
+
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "granular/moduli.hpp"
+#include "granular/settings.hpp"
 #include "granular/spectrum.hpp"
 
 namespace granular {
@@ -37,6 +38,8 @@ struct MechanicsOptions {
   // The force balance the state is relaxed on to first (relative, as
   // protocol.force_tolerance, with its floor of 1e-6); 0: measured as it is.
   double rest_tolerance = 1e-7;
+  // The force below which a contact holds no load: the scene's protocol.force_floor.
+  double force_floor = ProtocolSettings{}.force_floor;
   long long max_polish_steps = 2'000'000;
 };
 
