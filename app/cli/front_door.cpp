@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <new>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -199,6 +200,12 @@ int guarded(const std::function<int()>& body) {
   } catch (const Error& e) {
     print_error(e.what());
     return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    // What the estimate before building (scene_builder.hpp) cannot foresee: a
+    // configuration's rows, or memory taken by others meanwhile.
+    print_error("out of memory: the scene needs more memory than this machine had free; lower grains.count or "
+                "use a smaller initial configuration");
+    return static_cast<int>(ErrorKind::Scene);
   } catch (const std::exception& e) {
     std::cerr << "granular: error: internal error: " << e.what() << "\n";
     return kExitUsage;

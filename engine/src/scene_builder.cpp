@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <fstream>
+#include <string>
 #include <thread>
+
+#include <sys/resource.h>
 
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
@@ -14,6 +18,34 @@
 #include "granular/walls.hpp"
 
 namespace granular {
+
+std::uint64_t available_memory() {
+  std::uint64_t bytes = std::numeric_limits<std::uint64_t>::max();
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    std::uint64_t kib = 0;
+    if (key == "MemAvailable:" && meminfo >> kib) {
+      bytes = kib * 1024;
+      break;
+    }
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    bytes = std::min<std::uint64_t>(bytes, limit.rlim_cur);
+  return bytes;
+}
+
+std::string memory_problem(long long grains, std::uint64_t available) {
+  const double need = static_cast<double>(grains) * kPeakBytesPerGrain;
+  if (need <= static_cast<double>(available)) return "";
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  return fmt::format("grains.count = {}: needs about {:.2f} GiB ({} bytes a grain at its peak, while the packing "
+                     "is built), and this machine has {:.2f} GiB available: lower grains.count to at most {}",
+                     grains, need / gib, kPeakBytesPerGrain, static_cast<double>(available) / gib,
+                     static_cast<long long>(static_cast<double>(available) / kPeakBytesPerGrain));
+}
+
 namespace {
 
 using Problems = std::vector<std::string>;
@@ -294,7 +326,11 @@ InitialScene build_scene(const Settings& settings) {
   box.wall_radius = settings.box.wall_radius;
 
   Problems problems;
-  if (settings.grains.initial_configuration.empty()) draw_and_place(settings, scene.state, box);
+  if (settings.grains.initial_configuration.empty()) {
+    if (std::string why = memory_problem(settings.grains.count, available_memory()); !why.empty())
+      throw Error(ErrorKind::Scene, why);
+    draw_and_place(settings, scene.state, box);
+  }
   else read_grains(settings, scene.state, box, problems);
   throw_if(problems);
 

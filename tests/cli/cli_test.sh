@@ -648,6 +648,15 @@ CASES
     g run periodic --set box.bulk_margin=3 --out b.csv
     expect_rc 2
     expect_err "box.bulk_margin = 3: a periodic box" "has no walls"
+    # Grains that cannot fit in memory: refused before they are drawn, by key
+    # (issue 31, item 7). An address-space limit stands for a smaller machine;
+    # a sanitizer build cannot start under one, and is left out of this check.
+    if (ulimit -v 2000000; "$BIN" --version >/dev/null 2>&1); then
+        (ulimit -v 2000000; exec "$BIN" run seed --set grains.count=10000000 --out m.csv) >out.txt 2>err.txt
+        RC=$?
+        expect_rc 2
+        expect_err "grains.count = 10000000: needs about" "lower grains.count to at most"
+    fi
     # Beyond 64 bits the message still names the key (issue 31, item 10).
     g run seed --set grains.count=99999999999999999999 --out c.csv
     expect_rc 2
