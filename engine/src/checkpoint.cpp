@@ -190,6 +190,7 @@ std::string section_body(const Checkpoint& c, int which) {
       w.i64(c.world.law.non_attractive ? 1 : 0);
       w.i64(static_cast<long long>(c.world.damping));
       w.f64(c.world.skin);
+      w.i64(static_cast<long long>(c.world.contact_onset));
       break;
     case 3: {
       const State& s = c.state;
@@ -283,6 +284,12 @@ void read_section(Checkpoint& c, int which, Reader& r, const std::string& source
         r.fail("section WRLD has an unknown damping velocity " + std::to_string(d));
       c.world.damping = static_cast<DampingVelocity>(d);
       c.world.skin = r.f64();
+      if (r.left() > 0) {  // absent before time.contact_onset
+        const long long o = r.i64();
+        if (o < 0 || o > static_cast<long long>(ContactOnset::Crossing))
+          r.fail("section WRLD has an unknown contact onset " + std::to_string(o));
+        c.world.contact_onset = static_cast<ContactOnset>(o);
+      }
       break;
     }
     case 3: {
@@ -556,8 +563,9 @@ std::unique_ptr<Experiment> resume(const Checkpoint& c) {
   else if (!same_bits(now.law.k_n, c.world.law.k_n)) problem = differs("k_n", c.world.law.k_n, now.law.k_n);
   else if (!same_bits(now.law.gamma_n, c.world.law.gamma_n)) problem = differs("gamma_n", c.world.law.gamma_n, now.law.gamma_n);
   else if (!same_bits(now.skin, c.world.skin)) problem = differs("skin", c.world.skin, now.skin);
-  else if (now.law.non_attractive != c.world.law.non_attractive || now.damping != c.world.damping)
-    problem = "the contact clamp or the damping velocity differs from when the checkpoint was written";
+  else if (now.law.non_attractive != c.world.law.non_attractive || now.damping != c.world.damping ||
+           now.contact_onset != c.world.contact_onset)
+    problem = "the contact clamp, the damping velocity or the contact onset differs from when the checkpoint was written";
   if (!problem.empty()) {
     std::string msg = "resuming: the scene stored in the checkpoint no longer gives the same world (" + problem + ")";
     if (!c.settings.grains.initial_configuration.empty())

@@ -345,6 +345,7 @@ InitialScene build_scene(const Settings& settings) {
   scene.world.law = ContactLaw{settings.contact.k_n, settings.contact.gamma_n, settings.contact.non_attractive};
   scene.world.dt = scene.stability.dt;
   scene.world.damping = settings.time.damping_velocity;
+  scene.world.contact_onset = settings.time.contact_onset;
   scene.world.skin = skin;
   scene.world.threads = settings.engine.threads;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

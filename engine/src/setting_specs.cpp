@@ -179,6 +179,10 @@ std::vector<SettingSpec> make_table() {
                             "a fraction of the smallest pair's collision time; the default is {default}")));
   add(setting(KEY(time.damping_velocity), "",
               "The velocity the dashpot sees: half-step (LAMMPS's), predicted or corrected (second order)."));
+  add(setting(KEY(time.contact_onset), "",
+              "When a contact's dashpot force begins and ends: at the step it is seen (step, LAMMPS's; e_n first "
+              "order) or from the moment the overlap crosses zero (crossing; e_n second order with predicted or "
+              "corrected, 20-90 % more per step)."));
 
   // [protocol]
   add(setting(KEY(protocol.mode), "",

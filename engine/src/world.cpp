@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "granular/contact_onset.hpp"
 #include "granular/error.hpp"
 #include "granular/stability.hpp"
 #include "granular/vector_path.hpp"
@@ -181,10 +182,13 @@ void World::step() { step(settings_.dt); }
 
 void World::step(double dt) {
   step_dt_ = dt;
+  const bool onsets = onsets_corrected();
+  if (onsets) x_prev_ = s_.x, y_prev_ = s_.y;
   integrate_first_half();
   update_neighbours();
   compute_forces();
   integrate_second_half();
+  if (onsets) correct_contact_onsets();
   update_walls();
   update_observables();
   time_ += step_dt_;
@@ -356,6 +360,21 @@ void World::integrate_second_half() {
   }
 }
 
+// The step's contacts that began or ended between x_prev_ and x: each gets the
+// impulse the whole-step force sampling missed (contact_onset.hpp). The search
+// splits over the grain parts, the impulses are added in list order: the bits of
+// one thread.
+void World::correct_contact_onsets() {
+  PhaseTimer timer(profile_.forces);
+  onsets_.resize(static_cast<std::size_t>(grain_parts()));
+  for_grain_parts([&](int k, int begin, int end) {
+    onsets_[k].clear();
+    find_contact_crossings(s_, box_, list_, settings_.law, x_prev_, y_prev_, step_dt_, begin, end, onsets_[k]);
+  });
+  onset_dissipation_ = 0.0;
+  for (const auto& part : onsets_) onset_dissipation_ += apply_onset_impulses(s_, part);
+}
+
 // The divergence guard, part 1: grains through a wall (docs/physics.md, Boundaries).
 //
 // A free grain whose centre is past a wall row's centre line has gone through
@@ -474,6 +493,7 @@ void World::update_observables() {
   ledger_.kinetic = kinetic_;
   ledger_.potential = totals_.potential;
   ledger_.dissipated += 0.5 * step_dt_ * (last_dissipation_ + totals_.dissipation);
+  if (onsets_corrected()) ledger_.dissipated += onset_dissipation_;
   last_dissipation_ = totals_.dissipation;
   const double e = ledger_.total();
   const double w = guard_.omega0 * step_dt_;

@@ -49,6 +49,7 @@ void expect_settings_eq(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.time.dt, b.time.dt);
   EXPECT_EQ(a.time.dt_fraction, b.time.dt_fraction);
   EXPECT_EQ(a.time.damping_velocity, b.time.damping_velocity);
+  EXPECT_EQ(a.time.contact_onset, b.time.contact_onset);
   EXPECT_EQ(a.protocol.mode, b.protocol.mode);
   EXPECT_EQ(a.protocol.step_unit, b.protocol.step_unit);
   EXPECT_EQ(a.protocol.step, b.protocol.step);
@@ -201,6 +202,7 @@ Settings unusual_settings() {
   s.time.dt = 1e-3;
   s.time.dt_fraction = 0.01;
   s.time.damping_velocity = DampingVelocity::Corrected;
+  s.time.contact_onset = granular::ContactOnset::Crossing;
   s.protocol.mode = CompressionMode::Affine;
   s.protocol.step_unit = StepUnit::PackingFraction;
   s.protocol.step = 0.005;
@@ -276,7 +278,7 @@ TEST(SceneFile, WriterEmitsEveryKeyInItsTable) {
   for (const char* table :
        {"[box]", "[grains]", "[grains.radii]", "[contact]", "[time]", "[protocol]", "[protocol.fire]", "[output]", "[engine]"})
     EXPECT_NE(text.find(table), std::string::npos) << table;
-  EXPECT_EQ(scene_keys().size(), 47u);
+  EXPECT_EQ(scene_keys().size(), 48u);
   for (const auto& key : scene_keys()) {
     const auto dot = key.rfind('.');
     const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
@@ -301,11 +303,13 @@ TEST(SceneFile, DottedKeysAndInlineTablesAreTheSameKeys) {
 TEST(SceneFile, EnumNames) {
   const Settings s = parse_scene(
       "[box]\nboundary = \"periodic\"\n[grains]\nmass_rule = \"seed-linear\"\n"
-      "[time]\ndamping_velocity = \"predicted\"\n[protocol]\nmode = \"affine\"\nstep_unit = \"nu\"\n",
+      "[time]\ndamping_velocity = \"predicted\"\ncontact_onset = \"crossing\"\n[protocol]\nmode = \"affine\"\n"
+      "step_unit = \"nu\"\n",
       "enums.toml");
   EXPECT_EQ(s.box.boundary, Boundary::Periodic);
   EXPECT_EQ(s.grains.mass_rule, MassRule::SeedLinear);
   EXPECT_EQ(s.time.damping_velocity, DampingVelocity::Predicted);
+  EXPECT_EQ(s.time.contact_onset, granular::ContactOnset::Crossing);
   EXPECT_EQ(s.protocol.mode, CompressionMode::Affine);
   const Settings d = parse_scene("[protocol]\nstep_unit = \"displacement\"\nstep = 0.5\n", "enums.toml");
   EXPECT_EQ(d.protocol.step_unit, StepUnit::WallDisplacement);
@@ -318,6 +322,7 @@ TEST(SceneOverride, EachValueForm) {
                                  {"box.width=12.5", "box.wall_mass=2", "grains.count=250", "grains.radii.seed=7",
                                   "protocol.max_relax_steps=3e5", "contact.non_attractive=true",
                                   "name=\"my scene\"", "output.csv=run-1.csv", "time.damping_velocity=predicted",
+                                  "time.contact_onset=crossing",
                                   "protocol.mode=\"affine\"", "output.dump=2024"});
   EXPECT_EQ(s.box.width, 12.5);
   EXPECT_EQ(s.box.wall_mass, 2.0);
@@ -328,6 +333,7 @@ TEST(SceneOverride, EachValueForm) {
   EXPECT_EQ(s.name, "my scene");
   EXPECT_EQ(s.output.csv, "run-1.csv");  // not TOML: a bare string
   EXPECT_EQ(s.time.damping_velocity, DampingVelocity::Predicted);
+  EXPECT_EQ(s.time.contact_onset, granular::ContactOnset::Crossing);
   EXPECT_EQ(s.protocol.mode, CompressionMode::Affine);
   EXPECT_EQ(s.output.dump, "2024");  // a string key takes the text of a number
 }
@@ -440,6 +446,7 @@ TEST(SceneErrors, UnknownEnumValuesListTheAllowedOnes) {
   expect_scene_error("[grains]\nmass_rule = \"volume\"\n", {"grains.mass_rule = \"volume\"", "\"seed-linear\""});
   expect_scene_error("[time]\ndamping_velocity = \"full\"\n",
                      {"time.damping_velocity = \"full\"", "\"half-step\", \"predicted\" or \"corrected\""});
+  expect_scene_error("[time]\ncontact_onset = \"exact\"\n", {"time.contact_onset = \"exact\"", "\"step\" or \"crossing\""});
   expect_scene_error("[protocol]\nmode = \"Jump\"\n", {"protocol.mode = \"Jump\"", "\"jump\" or \"affine\""});
   expect_scene_error("[protocol]\nstep_unit = \"x0\"\n", {"protocol.step_unit = \"x0\"", "\"displacement\""});
 }

@@ -30,6 +30,12 @@ enum class DampingVelocity {
   Predicted,  // v(t + dt/2) + a(t) dt/2: second order, one force pass
   Corrected,  // Predicted, then one corrector pass with v(t + dt): two force passes
 };
+// When a contact's force begins and ends within a step (docs/physics.md, "A
+// contact that begins within a step"; contact_onset.hpp).
+enum class ContactOnset {
+  Step,      // at the step it is first seen: LAMMPS's; first order in e_n
+  Crossing,  // from the moment its overlap crosses zero: second order
+};
 enum class CompressionMode { Jump, Affine };
 enum class StepUnit { PackingFraction, WallDisplacement };
 enum class MassRule { Area, SeedLinear };
@@ -73,6 +79,7 @@ struct TimeStepSettings {
   double dt = 0.0;            // absolute; 0 means: use dt_fraction
   double dt_fraction = 0.02;  // of t_col of the smallest pair in the scene
   DampingVelocity damping_velocity = DampingVelocity::HalfStep;
+  ContactOnset contact_onset = ContactOnset::Step;
 };
 
 struct BoxSettings {
@@ -181,6 +188,10 @@ inline constexpr EnumName<DampingVelocity> kDampingVelocityNames[] = {
     {DampingVelocity::Predicted, "predicted", "predicted"},
     {DampingVelocity::Corrected, "corrected", "corrected"},
 };
+inline constexpr EnumName<ContactOnset> kContactOnsetNames[] = {
+    {ContactOnset::Step, "step", "at the step (LAMMPS)"},
+    {ContactOnset::Crossing, "crossing", "from the crossing"},
+};
 inline constexpr EnumName<CompressionMode> kCompressionModeNames[] = {
     {CompressionMode::Jump, "jump", "jump (seed)"},
     {CompressionMode::Affine, "affine", "affine"},
@@ -210,6 +221,8 @@ template <>
 inline constexpr std::span<const EnumName<Boundary>> enum_names<Boundary>{kBoundaryNames};
 template <>
 inline constexpr std::span<const EnumName<DampingVelocity>> enum_names<DampingVelocity>{kDampingVelocityNames};
+template <>
+inline constexpr std::span<const EnumName<ContactOnset>> enum_names<ContactOnset>{kContactOnsetNames};
 template <>
 inline constexpr std::span<const EnumName<CompressionMode>> enum_names<CompressionMode>{kCompressionModeNames};
 template <>

@@ -6,6 +6,8 @@
 //   neighbours (rebuild the Verlet list when a grain moved skin/2)
 //   forces     (contact law at t + dt, dashpot on the chosen velocity)
 //   integrate  (second half: kick to t + dt; corrector pass if asked for)
+//   onsets     (contacts that began or ended within the step, with
+//               contact_onset = Crossing: timed with the forces)
 //   walls      (wall load; containment check)
 //   observables (kinetic energy, energy ledger, divergence guard)
 #pragma once
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "granular/contact_law.hpp"
+#include "granular/contact_onset.hpp"
 #include "granular/forces.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/settings.hpp"
@@ -58,6 +61,7 @@ struct WorldSettings {
   ContactLaw law;
   double dt = 0.02;
   DampingVelocity damping = DampingVelocity::HalfStep;
+  ContactOnset contact_onset = ContactOnset::Step;  // contact_onset.hpp
   double skin = 0.3;           // Verlet-list skin, in x0
   bool ledger = true;          // energy sums in the force kernel (a few flops a contact)
   int containment_interval = 32;  // steps between wall-containment checks
@@ -128,6 +132,7 @@ class World {
   void set_non_attractive(bool on) { settings_.law.non_attractive = on; }
   void set_dt(double dt) { settings_.dt = dt; }
   void set_damping_velocity(DampingVelocity d) { settings_.damping = d; }
+  void set_contact_onset(ContactOnset o) { settings_.contact_onset = o; }
 
   const State& state() const { return s_; }
   const Box& box() const { return box_; }
@@ -174,6 +179,11 @@ class World {
   void update_neighbours();
   void compute_forces();
   void integrate_second_half();
+  void correct_contact_onsets();
+  // Crossing asked for and a dashpot to correct (the spring alone is continuous).
+  bool onsets_corrected() const {
+    return settings_.contact_onset == ContactOnset::Crossing && settings_.law.gamma_n != 0.0 && !dashpot_suspended_;
+  }
   void update_walls();
   void update_observables();
   void refresh_after_move();
@@ -212,6 +222,11 @@ class World {
   ForceTotals totals_;
   Eigen::ArrayXd damp_vx_, damp_vy_;  // velocity the dashpot sees (Predicted, Corrected)
   Eigen::ArrayXd half_vx_, half_vy_;  // v(t + dt/2), kept for the corrector pass
+  // contact_onset = Crossing: the positions at the start of the step, the
+  // crossings found in each grain part, and the dashpot energy they add.
+  Eigen::ArrayXd x_prev_, y_prev_;
+  std::vector<std::vector<OnsetImpulse>> onsets_;
+  double onset_dissipation_ = 0.0;
   double kinetic_ = 0.0;
   double last_dissipation_ = 0.0;
   double time_ = 0.0;
