@@ -1,208 +1,156 @@
 #!/usr/bin/python3
-"""Draw bench_accuracy's run-time-versus-error fronts into one PNG.
+"""Draw bench_accuracy's run-time-against-error fronts into one PNG.
 
-    /usr/bin/python3 tests/bench/plot_accuracy.py bench_accuracy.csv [more.csv ...] [--out accuracy_front.png]
+    /usr/bin/python3 tests/bench/plot_accuracy.py bench_accuracy.csv [--out accuracy_front.png]
 
-Use Debian's /usr/bin/python3 (python3-matplotlib); a python3 earlier on PATH may
-lack matplotlib. Several CSV files are merged (a later file's rows of a part
-replace an earlier file's rows of that part), so parts run separately
-(bench_accuracy --part ...) plot together.
+Use Debian's /usr/bin/python3 (python3-matplotlib).
 
-Panels, log-log, one series per scheme and method:
-  1  collisions: max |e_n error| over onset phases of the smallest pair (solid) and
-     the mean pair (dashed) against the seed packing's run time per unit simulated
-     time, labelled with N in dt = t_col / N;
-  2  |e_n bias| (mean error over phases), smallest pair, the same axes;
-  3  sweeps, nu_c error against the run time of a whole seed sweep, labelled with
-     the threshold's exponent (solid, dt = t_col/50) and the dt series at 1e-6
-     (dotted, labelled 1/N), against the reference (FIRE, t_col/400, 1e-12);
-  4  the same for the largest |P - P_ref| over the states above both nu_c + 0.02;
-  5  the same for the largest |Z - Z_ref| over the whole grid;
-  6  self-convergence: nu_c error against the series' own tightest threshold.
-Grey lines on 3 - 5: the noise floor (part floor), the largest error between two
-sweeps whose dt differs by 0.25 - 0.5%: below it an error says nothing.
-Sweeps that did not finish are drawn as crosses at the time they took, on the
-panel's top edge, and listed in the panel's corner. Errors of exactly 0 are drawn at the panel's floor.
+One row of panels per scene (part `front`): the error in nu_c, in nu_J and in P
+(the largest relative |P - P_ref| over the states jammed in both) against the run
+time of the whole certified sweep plus `granular jam`, one colour per relaxation
+path, the marker's size growing with the force tolerance's tightness, hollow
+markers for dt_fraction 0.05, filled for 0.02 and 0.01 (a smaller dt darker).
+The black line is the Pareto front over all paths; the star is the scene's
+defaults. Grey band: the noise floor, from the smallest to the largest error of
+the reference rerun with dt changed by 0.5 % (part `floor`); the dotted line:
+the standard deviation over four radius seeds at the defaults (part `spread`).
+A point inside the band measures chaos, not accuracy. Configurations that did
+not finish are crosses on the top edge.
+
+Last row (part `collision`): the mean over onset phases of |e_n error| / e_n
+against N in dt = t_col / N, the largest over the pairs, gamma_n and clamps, for
+each damping scheme with time.contact_onset "step" (dashed) and "crossing"
+(solid).
 """
 import argparse
 import csv
 import math
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLOURS = {"half-step": "tab:blue", "predicted": "tab:orange", "corrected": "tab:green"}
-MARKERS = {"dashpot": "o", "fire": "s", "md": "o"}
-
-
-def read(paths):
-    parts = {}
-    machine = ""
-    for path in paths:
-        with open(path) as f:
-            lines = [l for l in f if l.strip()]
-        comments = [l for l in lines if l.startswith("#")]
-        if comments and not machine:
-            machine = comments[0].lstrip("# ").strip()
-        rows = list(csv.DictReader([l for l in lines if not l.startswith("#")]))
-        by_part = {}
-        for r in rows:
-            by_part.setdefault(r["part"], []).append(r)
-        parts.update(by_part)  # a later file's part replaces an earlier one's
-    return parts, machine
+PATHS = {"dashpot-fire": "tab:blue", "fire": "tab:orange", "dashpot": "tab:green"}
+SCHEMES = {"half-step": "tab:blue", "predicted": "tab:orange", "corrected": "tab:green"}
+DEFAULTS = {"tolerance": 1e-3, "dt_fraction": 0.02}
 
 
 def num(r, key):
     try:
-        v = float(r[key])
-    except (KeyError, ValueError):
+        return float(r[key])
+    except (KeyError, ValueError, TypeError):
         return math.nan
-    return v
 
 
-def floor_of(values, default=1e-8):
-    pos = [v for v in values if v > 0 and math.isfinite(v)]
-    return min(pos) / 3 if pos else default
+def read(path):
+    with open(path) as f:
+        lines = [l for l in f if l.strip()]
+    machine = next((l.lstrip("# ").strip() for l in lines if l.startswith("#")), "")
+    return list(csv.DictReader(l for l in lines if not l.startswith("#"))), machine
 
 
-def series_plot(ax, rows, xkey, ykey, label_of, style="-", label_prefix="", floor=None):
-    """One line per (method, scheme), points in the rows' order."""
-    groups = {}
-    plotted = 0
-    for r in rows:
-        groups.setdefault((r["method"], r["scheme"]), []).append(r)
-    for (method, scheme), rs in groups.items():
-        xs, ys, labels = [], [], []
-        fails = []
-        for r in rs:
-            x, y = num(r, xkey), num(r, ykey)
-            if r.get("status", "ok") != "ok":
-                fails.append((x, r))
-                continue
-            if not math.isfinite(x) or not math.isfinite(y):
-                continue
-            xs.append(x)
-            ys.append(max(y, floor) if floor else y)
-            labels.append(label_of(r))
-        colour = COLOURS.get(scheme, "black")
-        name = f"{label_prefix}{method} {scheme}".strip()
-        plotted += len(xs) + len(fails)
-        ax._granular_x = getattr(ax, "_granular_x", []) + xs + [x for x, _ in fails if math.isfinite(x)]
-        ax._granular_y = getattr(ax, "_granular_y", []) + ys
-        if xs:
-            ax.plot(xs, ys, style, marker=MARKERS.get(method, "o"), color=colour, ms=4,
-                    mfc="white" if method == "fire" else colour, label=name, lw=1.2)
-            for x, y, t in zip(xs, ys, labels):
-                ax.annotate(t, (x, y), textcoords="offset points", xytext=(3, 3), fontsize=6, color=colour)
-        for x, r in fails:
-            if math.isfinite(x):
-                ax.plot([x], [0.97], "x", color=colour, ms=6, transform=ax.get_xaxis_transform(), clip_on=False)
-        if fails:
-            done = getattr(ax, "_granular_fails", [])
-            times = [x for x, _ in fails if math.isfinite(x)]
-            done.append(f"{name}: {', '.join(label_of(r) for _, r in fails)} "
-                        f"({min(times):.0f} - {max(times):.0f} s)" if times else name)
-            ax._granular_fails = done
-    ax._granular_points = getattr(ax, "_granular_points", 0) + plotted
+def pareto(points):
+    """The points no other point beats in both time and error, by time."""
+    front, best = [], math.inf
+    for t, e in sorted(points):
+        if e < best:
+            front.append((t, e))
+            best = e
+    return front
 
 
-def exponent(r):
-    t = num(r, "threshold")
-    return f"{math.log10(t):.0f}" if t > 0 else "?"
-
-
-def one_over(r):
-    f = num(r, "dt_fraction")
-    return f"1/{round(1 / f)}" if f > 0 else "?"
+def panel(ax, rows, floor, spread, key, label, relative):
+    grid = [r for r in rows if r["part"] == "grid"]
+    ok = [r for r in grid if r["status"] == "ok" and num(r, key) > 0]
+    ys = [num(r, key) for r in ok] + [num(r, key) for r in floor if num(r, key) > 0]
+    top = max(ys) * 3 if ys else 1.0
+    for r in grid:
+        t = num(r, "sweep_s") + (num(r, "jam_s") if math.isfinite(num(r, "jam_s")) else 0.0)
+        colour = PATHS.get(r["path"], "grey")
+        size = 12 + 10 * (-math.log10(num(r, "tolerance")) - 2)
+        f = num(r, "dt_fraction")
+        if r["status"] != "ok" or not num(r, key) > 0:
+            if math.isfinite(t) and r["status"] != "skipped":
+                ax.scatter([t], [top], marker="x", color=colour, s=size)
+            continue
+        shade = {0.05: 0.0, 0.02: 0.6, 0.01: 1.0}.get(round(f, 4), 0.6)
+        face = "none" if shade == 0.0 else colour
+        ax.scatter([t], [num(r, key)], s=size, edgecolors=colour, facecolors=face, alpha=0.5 + 0.5 * shade)
+        if r["path"] == rows[0].get("default_path", "dashpot-fire") and abs(num(r, "tolerance") - DEFAULTS["tolerance"]) < 1e-12 \
+                and abs(f - DEFAULTS["dt_fraction"]) < 1e-12:
+            ax.scatter([t], [num(r, key)], marker="*", s=160, color="black", zorder=5)
+    front = pareto([(num(r, "sweep_s") + num(r, "jam_s"), num(r, key)) for r in ok
+                    if math.isfinite(num(r, "jam_s"))])
+    if front:
+        ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="black", lw=1)
+    fl = [num(r, key) for r in floor if num(r, key) > 0]
+    if fl:
+        ax.axhspan(min(fl), max(fl), color="grey", alpha=0.25, lw=0)
+    for r in spread:
+        if num(r, key) > 0:
+            ax.axhline(num(r, key), color="grey", ls=":", lw=1)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("sweep + jam run time (s)")
+    ax.set_ylabel(label + (" (relative)" if relative else ""))
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("csv", nargs="+")
+    ap = argparse.ArgumentParser()
+    ap.add_argument("csv")
     ap.add_argument("--out", default="accuracy_front.png")
-    args = ap.parse_args()
-    parts, machine = read(args.csv)
-
-    fig, axes = plt.subplots(3, 2, figsize=(13, 15))
-    (a1, a2), (a3, a4), (a5, a6) = axes
-
-    coll = parts.get("collision", [])
-    if coll:
-        small = [r for r in coll if r["pair"].startswith("smallest")]
-        mean = [r for r in coll if r["pair"].startswith("mean")]
-        floor = floor_of([num(r, "e_n_error") for r in coll])
-        series_plot(a1, small, "time_per_sim_time", "e_n_error", one_over, "-", "smallest pair: ", floor)
-        series_plot(a1, mean, "time_per_sim_time", "e_n_error", one_over, "--", "mean pair: ", floor)
-        a1.set_title("collision: max |e_n - closed form| over onset phases (gamma_n = 1)")
-        floor = floor_of([num(r, "e_n_bias") for r in small])
-        series_plot(a2, small, "time_per_sim_time", "e_n_bias", one_over, "-", "smallest pair: ", floor)
-        a2.set_title("collision: |mean e_n error| over onset phases, smallest pair")
-        for a in (a1, a2):
-            a.set_xlabel("run time per unit simulated time, seed packing at nu = 0.86 [s / t0]")
-            a.set_ylabel("e_n error")
-
-    thr = parts.get("threshold", [])
-    dts = [r for r in parts.get("dt", []) if r["method"] == "dashpot"]
-    ref = parts.get("reference", [])
-    panels = [(a3, "err_nu_c", "|nu_c - nu_c,ref|"),
-              (a4, "err_p_above", "max |P - P_ref| above both nu_c + 0.02 [k_n]"),
-              (a5, "err_z", "max |Z - Z_ref| over the grid")]
-    noise = parts.get("floor", [])
-    for ax, key, title in panels:
-        floor = floor_of([num(r, key) for r in thr + dts])
-        series_plot(ax, thr, "time_s", key, exponent, "-", "", floor)
-        series_plot(ax, dts, "time_s", key, one_over, ":", "dt series: ", floor)
-        # The noise floor: the largest error between sweeps whose dt differs by 0.5%.
-        for method, ls in (("fire", "--"), ("dashpot", "-.")):
-            vals = [num(r, key) for r in noise if r["method"] == method and math.isfinite(num(r, key))]
-            if vals:
-                ax.axhline(max(vals), color="grey", ls=ls, lw=1,
-                           label=f"noise floor, {method} (dt changed by 0.5%)")
-        ax.set_title("seed sweep 0.75 -> 0.90: " + title)
-        ax.set_xlabel("run time of the whole sweep [s]")
-        ax.set_ylabel(title)
-    # The tightest threshold of each series is its own reference (error 0): left out.
-    selfs = [r for r in thr if r.get("status") != "ok" or num(r, "err_nu_c_self") != 0.0]
-    floor = floor_of([num(r, "err_nu_c_self") for r in selfs])
-    series_plot(a6, selfs, "time_s", "err_nu_c_self", exponent, "-", "", floor)
-    a6.set_title("seed sweep: |nu_c - nu_c at the series' tightest finished threshold|")
-    a6.set_xlabel("run time of the whole sweep [s]")
-    a6.set_ylabel("self-convergence of nu_c")
-
-    for a in axes.flat:
-        if not getattr(a, "_granular_points", 0):
-            a.text(0.5, 0.5, "no data in the CSV", ha="center", va="center", transform=a.transAxes)
-            continue
-        a.set_xscale("log")
-        a.set_yscale("log")
-        xs = [v for v in a._granular_x if v > 0]
-        ys = [v for v in getattr(a, "_granular_y", []) if v > 0]
-        if xs:
-            a.set_xlim(min(xs) / 1.5, max(xs) * 2.5)
-        if ys:
-            a.set_ylim(min(ys) / 2, max(ys) * 6)
-        a.grid(True, which="both", alpha=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(fontsize=6, loc="upper right", framealpha=0.7)
-        fails = getattr(a, "_granular_fails", [])
-        if fails:
-            a.text(0.01, 0.01, "x at the top: not relaxed within max_relax_steps\n" + "\n".join(fails),
-                   transform=a.transAxes, fontsize=6, va="bottom", ha="left",
-                   bbox=dict(facecolor="white", alpha=0.7, lw=0))
-    note = "labels: thresholds as log10, dt as 1/N of t_col (smallest pair)"
-    if ref:
-        r = ref[0]
-        note += f"; reference: FIRE, dt = t_col/{round(1 / num(r, 'dt_fraction'))}, threshold {num(r, 'threshold'):.0e}, " \
-                f"nu_c = {num(r, 'nu_c'):.4f}, max|F| = {num(r, 'max_force'):.1e}"
-    fig.suptitle(f"granular bench_accuracy: run time against error\n{machine}\n{note}", fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    fig.savefig(args.out, dpi=110)
-    print(f"wrote {args.out}")
-    return 0
+    a = ap.parse_args()
+    rows, machine = read(a.csv)
+    scenes = []
+    for r in rows:
+        if r["part"] in ("grid", "reference") and r["scene"] not in scenes:
+            scenes.append(r["scene"])
+    keys = [("err_nu_c", "|nu_c - nu_c,ref|", False), ("err_nu_j", "|nu_J - nu_J,ref|", False),
+            ("err_p", "max |P - P_ref| / P_ref", False)]
+    fig, axes = plt.subplots(len(scenes) + 1, 3, figsize=(14, 4.2 * (len(scenes) + 1)), squeeze=False)
+    for k, scene in enumerate(scenes):
+        mine = [r for r in rows if r["scene"] == scene]
+        ref = next((r for r in mine if r["part"] == "reference"), None)
+        for r in mine:
+            r["default_path"] = ref["path"] if ref else "dashpot-fire"
+        floor = [r for r in mine if r["part"] == "floor"]
+        spread = [r for r in mine if r["part"] == "spread"]
+        for c, (key, label, rel) in enumerate(keys):
+            panel(axes[k][c], mine, floor, spread, key, label, rel)
+            axes[k][c].set_title("%s: %s" % (scene, label), fontsize=10)
+    handles = [plt.Line2D([], [], marker="o", ls="", color=col, label=p) for p, col in PATHS.items()]
+    handles += [plt.Line2D([], [], marker="*", ls="", color="black", label="defaults"),
+                plt.Line2D([], [], color="black", label="Pareto front"),
+                plt.Rectangle((0, 0), 1, 1, color="grey", alpha=0.25, label="noise floor (dt +- 0.5 %)"),
+                plt.Line2D([], [], color="grey", ls=":", label="sd over radius seeds")]
+    axes[0][0].legend(handles=handles, fontsize=7, loc="lower left")
+    coll = [r for r in rows if r["part"] == "collision"]
+    for c, scheme in enumerate(SCHEMES):
+        ax = axes[len(scenes)][c]
+        for onset, style in (("step", "--"), ("crossing", "-")):
+            by_n = {}
+            for r in coll:
+                if r["scheme"] == scheme and r.get("onset") == onset:
+                    n = int(r["n_per_t_col"])
+                    by_n[n] = max(by_n.get(n, 0.0), num(r, "e_n_mean_abs"))
+            ns = sorted(by_n)
+            if ns:
+                ax.plot(ns, [by_n[n] for n in ns], style, marker="o", color=SCHEMES[scheme],
+                        label="contact_onset = %s" % onset)
+        ns = sorted({int(r["n_per_t_col"]) for r in coll})
+        if ns:
+            ax.plot(ns, [1e-5] * len(ns), ":", color="grey", label="1e-5")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("N, dt = t_col / N")
+        ax.set_ylabel("mean over onset phases |e_n error| / e_n")
+        ax.set_title("collisions, %s (worst pair, gamma_n, clamp)" % scheme, fontsize=10)
+        ax.legend(fontsize=7)
+    fig.suptitle("Run time against error (%s)" % machine, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=90)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()

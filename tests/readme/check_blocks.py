@@ -12,9 +12,7 @@ import os
 import re
 import sys
 
-KNOWN_STALE = {
-    "accuracy": "#28 item 1: the accuracy front regenerated on today's protocols",
-}
+KNOWN_STALE = {}
 
 root = sys.argv[1]
 files = [os.path.join(root, "README.md")]

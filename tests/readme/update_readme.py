@@ -13,6 +13,7 @@ when named in --only. The CSVs are kept in build/readme/.
 import argparse
 import csv
 import json
+import math
 import os
 import platform
 import re
@@ -199,31 +200,101 @@ def block_throughput(c):
     return "\n".join(lines) + "\n"
 
 
+def accuracy_cell(v, digits=2):
+    return "–" if v != v else "%.*g" % (digits, v)
+
+
+def accuracy_body(path):
+    """The accuracy block from bench_accuracy's CSV: the front, its floor, the
+    collisions."""
+    data = rows(path)
+    num = lambda r, k: float(r[k]) if r.get(k) not in (None, "", "nan") else float("nan")
+    lines = ["Whole certified sweeps plus `granular jam` (dnu = 1e-4), one thread, against each scene's reference "
+             "(its default path at a quarter of the default dt and a force tolerance 10^4 - 10^5 times the "
+             "default's; err P: the largest relative |P - P_ref| over the states jammed in both). **Bold**: the "
+             "defaults. The floor rows are the reference itself rerun with dt changed by -0.5 % and +0.5 %; the "
+             "seeds row the standard deviation over radius seeds 1 - 4 at the defaults (P and G relative): an "
+             "error below them measures the chaos of one packing, not accuracy.", "",
+             "| scene | path | force tolerance | dt / t_col | sweep + jam (s) | err nu_c | err nu_J | err Z_rf | "
+             "err P | err G | status |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    scenes = []
+    for r in data:
+        if r["part"] == "reference" and r["scene"] not in scenes:
+            scenes.append(r["scene"])
+    verdicts = []
+    for scene in scenes:
+        mine = [r for r in data if r["scene"] == scene]
+        ref = next(r for r in mine if r["part"] == "reference")
+        default_path = ref["path"]
+        for r in mine:
+            if r["part"] not in ("grid", "floor", "spread"):
+                continue
+            t = num(r, "sweep_s") + num(r, "jam_s")
+            is_default = (r["part"] == "grid" and r["path"] == default_path and abs(num(r, "tolerance") - 1e-3) < 1e-12
+                          and abs(num(r, "dt_fraction") - 0.02) < 1e-12)
+            path_text = {"grid": r["path"], "floor": "floor: reference, dt x %.3f" % (num(r, "dt_fraction") /
+                                                                                     num(ref, "dt_fraction")),
+                         "spread": "seeds: sd over 4"}[r["part"]]
+            cells = [scene, path_text, "%.0e" % num(r, "tolerance") if r["part"] != "spread" else "1e-03",
+                     "%.3g" % num(r, "dt_fraction"), "–" if r["part"] == "spread" else accuracy_cell(t, 3)]
+            cells += [accuracy_cell(num(r, k)) for k in ("err_nu_c", "err_nu_j", "err_z_rf", "err_p", "err_g")]
+            cells.append(r["status"] if r["part"] != "spread" else "")
+            if is_default:
+                cells = ["**%s**" % x if x else x for x in cells]
+            lines.append("| " + " | ".join(cells) + " |")
+        # Is the defaults' point on the front in nu_c and nu_J, and is its error above the floor?
+        grid = [r for r in mine if r["part"] == "grid" and r["status"] == "ok"]
+        floor = [r for r in mine if r["part"] == "floor"]
+        d = next((r for r in grid if r["path"] == default_path and abs(num(r, "tolerance") - 1e-3) < 1e-12
+                  and abs(num(r, "dt_fraction") - 0.02) < 1e-12), None)
+        if d:
+            td = num(d, "sweep_s") + num(d, "jam_s")
+            words = []
+            for key, name in (("err_nu_c", "nu_c"), ("err_nu_j", "nu_J")):
+                e = num(d, key)
+                fl = max(num(r, key) for r in floor)
+                beaten = [r for r in grid if num(r, "sweep_s") + num(r, "jam_s") < td and num(r, key) < e]
+                if e <= fl:
+                    verdict = "below the floor, so no setting is measurably more accurate"
+                elif beaten:
+                    verdict = "above the floor; %d faster settings are closer (%s)" % (
+                        len(beaten), ", ".join(sorted({r["path"] for r in beaten})))
+                else:
+                    verdict = "above the floor, on the front"
+                words.append("%s error %s (floor up to %s): %s" % (name, accuracy_cell(e), accuracy_cell(fl), verdict))
+            verdicts.append("%s, defaults (%s, 1e-3, t_col/50, %.2f s): %s." % (scene, default_path, td, "; ".join(words)))
+    lines += [""] + ["- " + v for v in verdicts]
+    coll = [r for r in data if r["part"] == "collision"]
+    ns = sorted({int(r["n_per_t_col"]) for r in coll})
+    lines += ["", "Collisions: the mean over 16 onset phases of |e_n - closed form| / e_n, dt = t_col/N of the pair, "
+              "the largest over the pairs 1:1 and 0.2:2.19, gamma_n 1 and 1.5, clamped and not "
+              "(`time.contact_onset`, docs/physics.md):", "",
+              "| damping velocity | contact onset | " + " | ".join("N = %d" % n for n in ns) + " | order (N 50 -> 200) |",
+              "|---|---|" + "---|" * len(ns) + "---|"]
+    for scheme in ("half-step", "predicted", "corrected"):
+        for onset in ("step", "crossing"):
+            worst = {}
+            for r in coll:
+                if r["scheme"] == scheme and r["onset"] == onset:
+                    n = int(r["n_per_t_col"])
+                    worst[n] = max(worst.get(n, 0.0), num(r, "e_n_mean_abs"))
+            if not worst:
+                continue
+            order = math.log(worst[50] / worst[200]) / math.log(4.0) if 50 in worst and 200 in worst else float("nan")
+            lines.append("| %s | %s | %s | %s |" % (scheme, onset, " | ".join("%.1e" % worst[n] for n in ns),
+                                                  accuracy_cell(order)))
+    total = [l for l in open(path) if l.startswith("# total")]
+    lines += ["", "`bench_accuracy --scene seed --scene periodic --csv accuracy.csv`%s (%s; one engine thread)." % (
+        ", " + total[0][2:].strip() if total else "", machine())]
+    return "\n".join(lines) + "\n"
+
+
 def block_accuracy(c):
     path = os.path.join(c.out, "accuracy.csv")
-    sh([os.path.join(c.bench, "bench_accuracy"), "--csv", path])
-    data = rows(path)
-    lines = ["Collisions, dt = t_col/50 of the smallest pair (the default):", "",
-             "| pair | damping velocity | e_n | e_n exact | worst error over onset phases | mean error |", "|---|---|---|---|---|---|"]
-    for r in data:
-        if r["part"] == "collisions" and abs(float(r["dt_fraction"]) - 0.02) < 1e-9:
-            lines.append("| %s | %s | %.5f | %.5f | %.2g | %.2g |" % (r["pair"], r["scheme"], float(r["e_n"]),
-                                                                    float(r["e_n_exact"]), float(r["e_n_error"]),
-                                                                    float(r["e_n_bias"])))
-    lines += ["", "The presets' own sweeps, the seed's dashpot relaxation against FIRE (kinetic thresholds):", "",
-              "| scene | method | threshold | time | nu_c | \\|nu_c - dashpot's\\| |", "|---|---|---|---|---|---|"]
-    for r in data:
-        if r["part"] == "agreement":
-            lines.append("| %s | %s | %s | %.2f s | %.4f | %s |" % (r["preset"], r["method"], r["threshold"], float(r["time_s"]),
-                                                                 float(r["nu_c"]), r["err_nu_c"]))
-    floor = [r for r in data if r["part"] == "floor"]
-    if floor:
-        worst = max(float(r["err_nu_c"]) for r in floor if r["err_nu_c"] not in ("nan", ""))
-        lines += ["", "Noise floor: dt changed by 0.25-0.5%% moves one 100-grain sweep's nu_c by up to %.3f." % worst]
-    lines += ["", "`bench_accuracy --csv accuracy.csv` (%s)." % machine()]
+    sh([os.path.join(c.bench, "bench_accuracy"), "--scene", "seed", "--scene", "periodic", "--csv", path])
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_accuracy.py"), path, "--out",
         os.path.join(ROOT, "assets", "readme", "accuracy_front.png")])
-    return "\n".join(lines) + "\n"
+    return accuracy_body(path)
 
 
 def block_stability(c):
