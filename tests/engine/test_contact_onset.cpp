@@ -1,4 +1,4 @@
-// time.contact_onset = "crossing" (contact_onset.hpp; physics.md, "A contact that
+// time.contact_onset = "crossing" (contact_onset.hpp; docs/physics.md, "A contact that
 // begins within a step"): the step in which a contact begins or ends integrated
 // from the moment its overlap crosses zero.
 //

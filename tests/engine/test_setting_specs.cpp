@@ -125,7 +125,7 @@ TEST(SettingSpecs, EveryEnumKeyHasEachValueOfItsTable) {
       EXPECT_EQ(spec::own_rule_problem(k, s), "") << k.key;
     }
   }
-  EXPECT_EQ(enums, 8);
+  EXPECT_EQ(enums, 9);
 }
 
 // The limits are stated once (settings.hpp): the reader's range, validate's rule

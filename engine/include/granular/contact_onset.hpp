@@ -1,5 +1,5 @@
 // The step in which a contact begins or ends, integrated from the moment its
-// overlap crosses zero (time.contact_onset = "crossing"; physics.md, "A contact
+// overlap crosses zero (time.contact_onset = "crossing"; docs/physics.md, "A contact
 // that begins within a step").
 //
 // The dashpot force of a contact jumps from 0 to -gamma_n m_ij v_n when the
@@ -21,7 +21,7 @@ namespace granular {
 
 // One contact that began or ended within the step: the impulse on i (j takes
 // minus it unless it is a wall particle) and the dashpot energy the step's
-// trapezoidal ledger missed (physics.md).
+// trapezoidal ledger missed (docs/physics.md).
 struct OnsetImpulse {
   int i = 0, j = 0;
   double px = 0.0, py = 0.0;
