@@ -178,7 +178,7 @@ std::string suggestion(std::string_view key) {
     if (key == r.key) return std::string(": ") + r.instead;
   // No key is longer than 30 characters: a far longer word is no typo of one, and
   // the edit distance would cost its length squared.
-  if (key.size() > 48) return " (the scene's keys are listed in the README, Scene files)";
+  if (key.size() > 48) return " (the scene's keys are listed in docs/scene_reference.md)";
   std::string best;
   std::size_t best_score = std::numeric_limits<std::size_t>::max();
   auto consider = [&](std::string_view cand, bool table) {

@@ -112,8 +112,14 @@ std::vector<SettingSpec> make_table() {
   add(setting(KEY(box.bulk_margin), "x0",
               "nu_bulk is measured this far from each wall's surface; below half the packing's height.")
           .rule(non_negative("use 0 to measure nu_bulk up to the walls; the default is {default}")));
-  add(setting(KEY(box.aspect), "", "Height over width of a periodic box.")
-          .rule(positive("height / width of a periodic box; the default is {default}")));
+  // Read so that scene files that name it load; it never shaped the box, whose
+  // height follows from the grains' area, box.width and the placement's packing.
+  add(setting(KEY(box.aspect), "",
+              "Unused, kept so that older scene files load: a periodic box's height is the grains' area over "
+              "box.width x grains.placement_packing.")
+          .rule(within(1, 1,
+                       "the key shapes nothing: remove it; a periodic box's height follows from grains.count, "
+                       "grains.placement_packing and box.width, so set box.width to shape the box")));
 
   // [grains]
   add(setting(KEY(grains.count), "",

@@ -186,7 +186,6 @@ Settings unusual_settings() {
   s.box.wall_radius = 0.45;
   s.box.wall_mass = 1.25;
   s.box.bulk_margin = 0.0;
-  s.box.aspect = 1.0 / 3.0;
   s.grains.count = 1234;
   s.grains.initial_configuration = "packings/start.csv";
   s.grains.mass_rule = MassRule::SeedLinear;

@@ -87,6 +87,8 @@ TEST(SettingsValidate, Box) {
   expect_invalid(with([&](Settings& s) { s.box.wall_mass = inf; }), "box.wall_mass", "inf");
   expect_invalid(with([](Settings& s) { s.box.bulk_margin = -0.1; }), "box.bulk_margin", "-0.1");
   expect_invalid(with([](Settings& s) { s.box.aspect = 0; }), "box.aspect", "0");
+  // It shaped nothing (issue 30, item 15): only the value older files hold loads.
+  expect_invalid(with([](Settings& s) { s.box.aspect = 2; }), "box.aspect", "2");
   EXPECT_TRUE(with([](Settings& s) { s.box.bulk_margin = 0; }).validate().empty());
 }
 

@@ -89,7 +89,7 @@ struct BoxSettings {
   double wall_radius = 0.5;   // wall particles have the mean radius...
   double wall_mass = 1.0;     // ...and the mean mass
   double bulk_margin = 2.0;   // nu_bulk is measured this far from each wall's surface
-  double aspect = 1.0;        // periodic box: height / width
+  double aspect = 1.0;        // unused: must be 1 (setting_specs.cpp says why)
 };
 
 // FIRE's parameters: the values of FIRE 2.0 (Guenole, Noehring, Vaid, Houlle, Xie,
