@@ -116,7 +116,6 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return s;
 }
 
-std::string member_name(const MemberResult& r) { return fmt::format("seed_{}_N_{}", r.member.seed, r.grains); }
 std::string member_name(std::uint64_t seed, int grains) { return fmt::format("seed_{}_N_{}", seed, grains); }
 
 double or_nan(const json& j) { return j.is_null() ? NAN : j.get<double>(); }

@@ -155,7 +155,9 @@ TEST(Hessian, RattlersAndTheirBondsAreLeftOut) {
   EXPECT_EQ(static_cast<int>(h.grains.size()), w.state().n_free - r.count);
   for (const HessianBond& b : h.bonds) {
     EXPECT_FALSE(r.is_rattler[b.i]);
-    if (b.b >= 0) EXPECT_FALSE(r.is_rattler[b.j]);
+    if (b.b >= 0) {
+      EXPECT_FALSE(r.is_rattler[b.j]);
+    }
   }
   EXPECT_EQ(h.matrix.rows(), 2 * static_cast<Eigen::Index>(h.grains.size()));
 }

@@ -87,8 +87,9 @@ TEST(Spectrum, ShiftInvertEqualsDense) {
       // Same mode up to sign, where the eigenvalue is not degenerate.
       const bool alone = (k == 0 || dense.eigenvalues[k] - dense.eigenvalues[k - 1] > 1e-6) &&
                          dense.eigenvalues[k + 1] - dense.eigenvalues[k] > 1e-6;
-      if (alone)
+      if (alone) {
         EXPECT_NEAR(std::fabs(lanczos.displacements.col(k).dot(dense.displacements.col(k))), 1.0, 1e-6) << k;
+      }
       EXPECT_NEAR(lanczos.participation[k], dense.participation[k], 1e-6);
     }
     EXPECT_EQ(lanczos.negative_modes, dense.negative_modes);
