@@ -75,7 +75,7 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
   // (spectrum.hpp measured 3.6 s against 0.73 s on 2 busy cores).
   set_dense_solver_threads(1);
   sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
-  if (lesson_on_) sim_->post(command::PauseAtRigidity{true});
+  if (lesson_on_) sim_->post(command::Lesson{true, 0.0, false});
   if (!options.script.empty()) script_ = read_script(options.script);
   if (!options.ensemble.empty()) open_ensemble(options.ensemble);
   last_frame_ = std::chrono::steady_clock::now();

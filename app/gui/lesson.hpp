@@ -3,7 +3,7 @@
 // the shear modulus the Mechanics section measures falls to 0 as the packing
 // comes down to nu_J), each naming the one observable to watch, and a note on
 // the drawing while the engine holds at the first state whose backbone is rigid
-// (the engine's own pause, command::PauseAtRigidity, so it stops at that very
+// (the engine's own pause, command::Lesson, so it stops at that very
 // state however fast the sweep runs).
 #pragma once
 

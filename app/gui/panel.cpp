@@ -255,7 +255,7 @@ void GuiApp::section_run() {
   if (ImGui::Checkbox("Lesson", &lesson_on_)) {
     lesson_.restart();
     backbone_ = lesson_on_ || backbone_;
-    sim_->post(command::PauseAtRigidity{lesson_on_});
+    sim_->post(command::Lesson{lesson_on_, 0.0, false});
   }
   note("lesson");
   ImGui::PushTextWrapPos(0);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "granular/error.hpp"
+#include "granular/fire.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/relaxation.hpp"
 #include "granular/rest.hpp"
@@ -23,6 +24,11 @@ constexpr std::size_t kHistoryCap = 4000;  // kinetic-energy samples kept for th
 // 0.1-0.25 s (live_mechanics.hpp), 10^4 about 2 s; 10^5 would hold the worker
 // (and a quit, which waits for it) for a minute. Beyond it: granular moduli.
 constexpr int kMechanicsGrains = 20000;
+// The lesson's edge of rigidity is bisected this finely in nu (start_edge).
+constexpr double kEdgeTolerance = 1e-4;
+constexpr double kClockWindow = 1.0;  // seconds the measured real-time factor averages over
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <class... Ts>
 struct Overloaded : Ts... {
@@ -82,8 +88,10 @@ void SimulationThread::apply(const Command& c) {
   std::visit(
       Overloaded{
           [&](const command::Play&) {
-            if (experiment_ && !experiment_->done())
+            if (experiment_ && !experiment_->done()) {
               status_.running = true, status_.message.clear(), status_.paused_at_rigidity = false;
+              clear_edge();  // the sweep's own state again, compressed on
+            }
           },
           [&](const command::Pause&) { status_.running = false; },
           [&](const command::SingleStep&) {
@@ -100,7 +108,13 @@ void SimulationThread::apply(const Command& c) {
               auto fresh = std::make_unique<Experiment>(r.settings);
               experiment_ = std::move(fresh);
               rigidity_seen_ = false;
-              arm_rigidity_pause();
+              hold_ = Hold::None;
+              paced_ = false;
+              clock_samples_.clear();  // the new world's clock starts at 0
+              clear_edge();
+              status_.edge = EdgeStatus{};
+              status_.paused_at_rigidity = false;
+              arm_lesson();
               jam_.reset();
               status_.jam = JamStatus{};
               status_.warnings = experiment_->warnings();
@@ -150,6 +164,8 @@ void SimulationThread::apply(const Command& c) {
             try {
               experiment_->reverse();
               status_.running = true, status_.message.clear();
+              // Compressing again: the lesson pauses at the onset again, in this pass.
+              if (experiment_->direction() > 0) rigidity_seen_ = false;
             } catch (const Error& e) {
               fail(e.what());
             }
@@ -166,21 +182,36 @@ void SimulationThread::apply(const Command& c) {
           [&](const command::Poke& p) {
             if (!experiment_) return;
             try {
-              experiment_->set_poke(p.poke);
+              // On the world on screen; a release clears both (a hold that began on
+              // the sweep's state may end over the edge of rigidity).
+              if (p.poke.grain < 0) {
+                experiment_->set_poke({});
+                if (edge_world_) edge_world_->set_poke({});
+              } else if (edge_world_) {
+                edge_world_->set_poke(p.poke);
+              } else {
+                experiment_->set_poke(p.poke);
+              }
             } catch (const Error& e) {
               fail(e.what());
             }
           },
-          [&](const command::PauseAtRigidity& p) {
-            pause_at_rigidity_ = p.on;
-            arm_rigidity_pause();
+          [&](const command::Lesson& l) {
+            lesson_ = l;
+            arm_lesson();
+            if (hold_ == Hold::Pace && !(l.on && l.seconds_per_state > 0)) hold_until_ = Clock::now();
+            if (!l.on) clear_edge();
           },
           [&](const command::CancelJamming&) {
             if (jam_) status_.jam.result = "jamming finder cancelled";
             jam_.reset();
             status_.jam.running = false;
           },
-          [&](const command::SetSpeed& s) { status_.target_real_time_factor = s.real_time_factor; },
+          [&](const command::SetSpeed& s) {
+            status_.target_real_time_factor = s.real_time_factor;
+            paced_ = false;  // the new pace from now
+            clock_samples_.clear();
+          },
           [&](const command::MeasureAtRest& m) {
             const bool was_on = status_.mechanics.on;
             status_.mechanics.on = m.on;
@@ -244,6 +275,15 @@ void SimulationThread::measure_now(bool asked) {
     ++ms.refused_serial;
   };
   if (!experiment_) return refuse("no scene");
+  if (edge_world_) {  // the lesson's edge of rigidity on screen, at rest unless pulled
+    const World& e = *edge_world_;
+    if (e.poke().active() || e.steps() != edge_steps_)
+      return refuse("the edge of rigidity has been pulled off rest: press Play to go on with the sweep");
+    const bool have = (ms.latest && ms.latest->of.step == e.steps() && ms.latest->of.row < 0) ||
+                      (ms.measuring && ms.pending.step == e.steps());
+    if (!have) request_mechanics(e, -1, status_.edge.nu, 1);
+    return;
+  }
   const World& w = experiment_->world();
   if (w.poke().active()) return refuse("a grain is held: let go of it, and measure when the packing is at rest again");
   const auto& rows = experiment_->rows();
@@ -292,10 +332,10 @@ void SimulationThread::collect_mechanics() {
 void SimulationThread::publish() {
   Frame& f = buffers_[back_];
   if (experiment_) {
-    const World& w = experiment_->world();
+    const World& w = shown_world();
     f.snapshot = make_snapshot(w, SnapshotOptions{true, true});
     status_.done = experiment_->done();
-    status_.nu = experiment_->nu();
+    status_.nu = edge_world_ ? status_.edge.nu : experiment_->nu();
     status_.target_nu = experiment_->settings().protocol.step_unit == StepUnit::PackingFraction
                             ? experiment_->nu_of_grid(experiment_->protocol_state().grid_index)
                             : experiment_->nu();
@@ -305,7 +345,9 @@ void SimulationThread::publish() {
     status_.direction = experiment_->direction();
     status_.poke = w.poke();
     status_.poke_force = w.poke_force();
-    status_.phase = experiment_->done()          ? "done"
+    status_.phase = edge_world_                  ? "the edge of rigidity (nu_J)"
+                    : edge_finder_               ? "finding the edge of rigidity"
+                    : experiment_->done()        ? "done"
                     : experiment_->approaching() ? "approach to nu_start"
                     : experiment_->relaxer().phase() == RelaxPhase::Fire ? "FIRE"
                                                                          : "dashpot MD";
@@ -321,13 +363,92 @@ void SimulationThread::publish() {
   fresh_ = true;
 }
 
-void SimulationThread::arm_rigidity_pause() {
+void SimulationThread::arm_lesson() {
   if (!experiment_) return;
-  if (!pause_at_rigidity_) return experiment_->stop_after({});
+  if (!lesson_.on) return experiment_->stop_after({});
   experiment_->stop_after([this](const Measurement& m) {
-    if (rigidity_seen_ || m.direction < 0 || !m.at_rest || !rigid_backbone(m)) return false;
-    return rigidity_seen_ = true;
+    hold_ = Hold::None;
+    if (!rigidity_seen_ && m.direction > 0 && m.at_rest && rigid_backbone(m)) {
+      rigidity_seen_ = true;
+      hold_ = Hold::Rigidity;
+    } else if (lesson_.seconds_per_state > 0) {
+      hold_ = Hold::Pace;
+    }
+    return hold_ != Hold::None;
   });
+}
+
+// The edge of rigidity: the finder descends from the sweep's first rigid state
+// (it is jammed, the state one grid step below it is not) and bisects to
+// kEdgeTolerance, so the class sees the packing a few contacts above isostatic
+// (the teaching scene: +13 at nu_J = 0.8430, against +272 at the grid's 0.850).
+void SimulationThread::start_edge() {
+  status_.edge = EdgeStatus{};
+  if (!lesson_.edge || experiment_->rows().empty()) return;
+  const Measurement& m = experiment_->rows().back();
+  const Settings& s = experiment_->settings();
+  status_.edge.nu_rigid = m.nu;
+  if (!is_jammed(m, s.box.boundary == Boundary::Periodic, s.protocol.force_floor)) {
+    status_.edge.result = fmt::format("the backbone at nu = {:.4f} holds no load above protocol.force_floor yet: "
+                                      "shown as it is",
+                                      m.nu);
+    return;
+  }
+  try {
+    JamOptions o;
+    o.from_jammed = true;
+    o.tolerance = kEdgeTolerance;
+    o.nu_low = std::min(0.5, m.nu - 0.05);
+    o.nu_high = std::min(0.99, std::max(0.95, m.nu));
+    o.step = s.protocol.step_unit == StepUnit::PackingFraction ? s.protocol.step : 0.01;
+    o.threads = 1;  // the engine thread's: the GUI and the Mechanics have the other core
+    edge_finder_ = std::make_unique<JammingFinder>(s, experiment_->stability(), experiment_->world(), o);
+    status_.edge.finding = true;
+  } catch (const Error& e) {
+    status_.edge.result = std::string("no edge of rigidity: ") + e.what();
+  }
+}
+
+void SimulationThread::advance_edge(long long steps) {
+  EdgeStatus& e = status_.edge;
+  try {
+    const bool finished = edge_finder_->advance(steps);
+    e.nu = edge_finder_->nu_jammed();
+    e.nu_loose = edge_finder_->nu_unjammed();
+    if (!finished) return;
+    // Its clock and step count go on from the sweep's, the search's steps
+    // included: the frame's step tells it from every recorded state.
+    const World& j = edge_finder_->jammed_state();
+    World::Counters c = j.counters();
+    c.steps = experiment_->world().steps() + std::max<long long>(1, edge_finder_->steps());
+    c.time = experiment_->world().time();
+    edge_world_ = std::make_unique<World>(j.state(), j.box(), j.settings(), c);
+    edge_steps_ = edge_world_->steps();
+    e.finding = false;
+    e.shown = true;
+    e.nu = edge_finder_->nu_j();
+    e.at = edge_finder_->at_jamming();
+    e.result = fmt::format("nu_J = {:.5f}, bisected down from the sweep's first rigid state at {:.4f} (loose at "
+                           "{:.5f}): Z_rf = {:.3f}, isostatic_excess = {:+.0f}",
+                           e.nu, e.nu_rigid, e.nu_loose, e.at.z_rattler_free, e.at.isostatic_excess);
+    // The plots' nu_J marker, as Find nu_J would set it.
+    status_.jam.nu_j = e.nu;
+    status_.jam.nu_unjammed = e.nu_loose;
+    status_.jam.nu_jammed = e.nu;
+    status_.jam.at_jamming = e.at;
+    status_.jam.result = "the lesson's edge of rigidity: " + e.result;
+    if (status_.mechanics.on) request_mechanics(*edge_world_, -1, e.nu, 1);
+  } catch (const Error& err) {
+    e = EdgeStatus{};
+    e.result = std::string("no edge of rigidity: ") + err.what();
+  }
+  edge_finder_.reset();
+}
+
+void SimulationThread::clear_edge() {
+  edge_finder_.reset();
+  edge_world_.reset();
+  status_.edge.finding = status_.edge.shown = false;
 }
 
 void SimulationThread::advance_jamming(long long steps) {
@@ -352,9 +473,89 @@ void SimulationThread::advance_jamming(long long steps) {
   jam_.reset();
 }
 
+// One slice of the sweep. With a real-time factor the world's clock may run to
+// pace_sim0_ + factor x (wall - pace_wall0_): a slice takes what is owed, in
+// steps of the length that runs now (FIRE's own, up to dt_max_factor x time.dt;
+// a step count from time.dt alone ran FIRE 3x too fast), and a slice ahead of
+// the pace sleeps it off, waking for commands.
+void SimulationThread::run_slice(long long& slice, double& measured_sps) {
+  World& w = experiment_->world();
+  const double target = status_.target_real_time_factor;
+  const auto t0 = Clock::now();
+  long long n = slice;
+  if (target > 0) {
+    if (!paced_) paced_ = true, pace_wall0_ = t0, pace_sim0_ = w.time();
+    double owed = pace_sim0_ + target * seconds(t0 - pace_wall0_) - w.time();
+    // A machine too busy for the pace does not sprint afterwards to catch up:
+    // at most a quarter of a second's worth is owed.
+    if (owed > 0.25 * target) pace_sim0_ -= owed - 0.25 * target, owed = 0.25 * target;
+    if (owed <= 0) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::duration<double>(std::min(-owed / target, 0.02)),
+                     [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });
+      return;
+    }
+    const FireRelaxation* fire = experiment_->relaxer().phase() == RelaxPhase::Fire ? experiment_->fire() : nullptr;
+    const double dt = fire && fire->dt() > 0 ? fire->dt() : w.settings().dt;
+    n = std::clamp<long long>(static_cast<long long>(std::ceil(owed / dt)), 1, slice);
+  }
+  // Each state at rest, copied for the worker while the world is still in it.
+  const auto at_rest = [this](const Measurement& m, const World& world) {
+    if (!status_.mechanics.on) return;
+    if (!m.at_rest) {
+      status_.mechanics.refused = fmt::format("the state at nu = {:.4f} did not meet the rest tolerances: not measured", m.nu);
+      ++status_.mechanics.refused_serial;
+      return;
+    }
+    request_mechanics(world, m.index, m.nu, static_cast<int>(m.direction));
+  };
+  const long long steps0 = w.steps();
+  try {
+    experiment_->advance(n, at_rest);
+    if (experiment_->holding() && hold_ == Hold::Rigidity) {
+      status_.running = false, status_.paused_at_rigidity = true;
+      start_edge();
+    } else if (experiment_->holding() && hold_ == Hold::Pace) {
+      hold_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(lesson_.seconds_per_state));
+      status_.pace_hold_left = lesson_.seconds_per_state;
+    }
+    if (experiment_->done()) status_.running = false;  // finished: Play says so (the GUI offers more)
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  const auto t1 = Clock::now();
+  const double wall = seconds(t1 - t0);
+  const long long ran = w.steps() - steps0;
+  if (wall > 0 && ran > 0) {
+    slice = std::clamp<long long>(std::llround(static_cast<double>(ran) * kSliceSeconds / wall), 1, 1'000'000);
+    measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(ran) / wall);
+  }
+  status_.steps_per_second = measured_sps;
+  sample_clock(t1, w.time());
+  if (w.time() >= kinetic_sample_time_) {
+    status_.kinetic_history.emplace_back(w.time(), w.mean_kinetic_energy());
+    if (status_.kinetic_history.size() > kHistoryCap) {  // keep every other sample
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < status_.kinetic_history.size(); i += 2) status_.kinetic_history[k++] = status_.kinetic_history[i];
+      status_.kinetic_history.resize(k);
+    }
+    kinetic_sample_time_ = w.time() + 10.0 * w.settings().dt;
+  }
+}
+
+// The measured real-time factor: the world's clock over the last kClockWindow
+// seconds of running (sleeps included, holds and pauses not).
+void SimulationThread::sample_clock(Clock::time_point now, double sim) {
+  clock_samples_.emplace_back(now, sim);
+  while (clock_samples_.size() > 2 && seconds(now - clock_samples_[1].first) >= kClockWindow) clock_samples_.pop_front();
+  const double span = seconds(now - clock_samples_.front().first);
+  if (span >= 0.1) status_.real_time_factor = (sim - clock_samples_.front().second) / span;
+}
+
 void SimulationThread::loop() {
   long long slice = 64, jam_slice = 64;
-  double measured_sps = 0, measured_rtf = 0;
+  double measured_sps = 0;
   bool dirty = true;  // something changed since the last published frame
   while (!stop_.load(std::memory_order_acquire)) {
     std::deque<Command> commands;
@@ -368,87 +569,69 @@ void SimulationThread::loop() {
       collect_mechanics();
       dirty = true;
     }
+    if (experiment_ && !experiment_->holding()) hold_ = Hold::None;
 
     const bool run = status_.running && experiment_ && !experiment_->done();
-    const bool poke_only = experiment_ && experiment_->world().poke().active() && !run && !jam_;
+    const bool poke_only = experiment_ && shown_world().poke().active() && !run && !jam_;
+    const bool pace_hold = run && hold_ == Hold::Pace;
+    if (!run || pace_hold) paced_ = false, clock_samples_.clear();  // the pace restarts where running resumes
+    if (!pace_hold) status_.pace_hold_left = 0;
+    if (status_.pulling != poke_only) status_.pulling = poke_only, dirty = true;
     if (poke_only) {
-      // Held while the sweep waits: plain MD, so the packing answers the pull.
-      World& w = experiment_->world();
+      // Held while the sweep waits: plain MD, so the packing answers the pull
+      // (and the status says so, steps per second included).
+      World& w = shown_world();
       const auto t0 = Clock::now();
+      const long long steps0 = w.steps();
       try {
         for (long long k = 0; k < slice; ++k) w.step();
       } catch (const Error& e) {
         experiment_->set_poke({});
+        if (edge_world_) edge_world_->set_poke({});
         fail(e.what());
       }
-      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (wall > 0) slice = std::clamp<long long>(std::llround(static_cast<double>(slice) * kSliceSeconds / wall), 1, 1'000'000);
+      const auto t1 = Clock::now();
+      const double wall = seconds(t1 - t0);
+      if (wall > 0) {
+        slice = std::clamp<long long>(std::llround(static_cast<double>(slice) * kSliceSeconds / wall), 1, 1'000'000);
+        measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(w.steps() - steps0) / wall);
+      }
+      status_.steps_per_second = measured_sps;
+      sample_clock(t1, w.time());
       dirty = true;
     } else if (jam_) {
       // The finder runs on its own copy of the packing; the sweep waits for it.
       const auto t0 = Clock::now();
       advance_jamming(jam_slice);
-      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double wall = seconds(Clock::now() - t0);
       if (wall > 0) jam_slice = std::clamp<long long>(std::llround(jam_slice * kSliceSeconds / wall), 1, 1'000'000);
       dirty = true;
-    } else if (run) {
-      World& w = experiment_->world();
-      long long n = slice;
-      if (status_.target_real_time_factor > 0)  // a 60th of a second of display time per slice
-        n = std::min(n, std::max<long long>(1, std::llround(status_.target_real_time_factor / 60.0 / w.settings().dt)));
-      const double t_sim0 = w.time();
+    } else if (edge_finder_) {
       const auto t0 = Clock::now();
-      // Each state at rest, copied for the worker while the world is still in it.
-      const auto at_rest = [this](const Measurement& m, const World& world) {
-        if (!status_.mechanics.on) return;
-        if (!m.at_rest) {
-          status_.mechanics.refused = fmt::format("the state at nu = {:.4f} did not meet the rest tolerances: not measured", m.nu);
-          ++status_.mechanics.refused_serial;
-          return;
-        }
-        request_mechanics(world, m.index, m.nu, static_cast<int>(m.direction));
-      };
-      try {
-        experiment_->advance(n, at_rest);
-        if (experiment_->holding()) status_.running = false, status_.paused_at_rigidity = true;
-        if (experiment_->done()) status_.running = false;  // finished: Play says so (the GUI offers more)
-      } catch (const Error& e) {
-        fail(e.what());
+      advance_edge(edge_slice_);
+      const double wall = seconds(Clock::now() - t0);
+      if (wall > 0) edge_slice_ = std::clamp<long long>(std::llround(edge_slice_ * kSliceSeconds / wall), 1, 1'000'000);
+      dirty = true;
+    } else if (pace_hold) {
+      // The lesson holds the state just recorded on screen, counting down; the
+      // next advance moves on from it.
+      const double left = seconds(hold_until_ - Clock::now());
+      status_.steps_per_second = 0, status_.real_time_factor = 0;  // nothing runs meanwhile
+      if (left <= 0) {
+        hold_ = Hold::None;
+      } else {
+        if (std::abs(left - status_.pace_hold_left) > 0.1) status_.pace_hold_left = left, dirty = true;
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait_for(lock, std::chrono::duration<double>(std::min(left, 0.02)),
+                       [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });
       }
-      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double sim = w.time() - t_sim0;
-      if (wall > 0) {
-        slice = std::clamp<long long>(std::llround(static_cast<double>(n) * kSliceSeconds / wall), 1, 1'000'000);
-        measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(n) / wall);
-      }
-      if (status_.target_real_time_factor > 0) {
-        // Hold the requested pace: sleep off what this slice ran ahead, waking for commands.
-        const double ahead = sim / status_.target_real_time_factor - wall;
-        if (ahead > 0) {
-          std::unique_lock<std::mutex> lock(mutex_);
-          wake_.wait_for(lock, std::chrono::duration<double>(std::min(ahead, 0.05)),
-                         [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });
-        }
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-        if (elapsed > 0) measured_rtf = 0.8 * measured_rtf + 0.2 * (sim / elapsed);
-      } else if (wall > 0) {
-        measured_rtf = 0.8 * measured_rtf + 0.2 * (sim / wall);
-      }
-      status_.steps_per_second = measured_sps;
-      status_.real_time_factor = measured_rtf;
-      if (w.time() >= kinetic_sample_time_) {
-        status_.kinetic_history.emplace_back(w.time(), w.mean_kinetic_energy());
-        if (status_.kinetic_history.size() > kHistoryCap) {  // keep every other sample
-          std::size_t k = 0;
-          for (std::size_t i = 0; i < status_.kinetic_history.size(); i += 2) status_.kinetic_history[k++] = status_.kinetic_history[i];
-          status_.kinetic_history.resize(k);
-        }
-        kinetic_sample_time_ = w.time() + 10.0 * w.settings().dt;
-      }
+    } else if (run) {
+      run_slice(slice, measured_sps);
       dirty = true;
     } else {
       status_.steps_per_second = 0;
       status_.real_time_factor = 0;
+      measured_sps = 0;
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait_for(lock, std::chrono::milliseconds(10),
                      [&] { return !queue_.empty() || stop_.load() || mechanics_ready_.load(); });

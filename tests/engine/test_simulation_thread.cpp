@@ -126,6 +126,87 @@ TEST(SimulationThread, RealTimeFactorIsHeld) {
   EXPECT_NEAR(rtf, 20.0, 8.0);
 }
 
+// #30 item 5: FIRE steps by its own adaptive dt (up to 10 x time.dt); a pace
+// counted in steps of time.dt ran the periodic scene at x250-300 when x100 was
+// asked, x10-16 for x5. The world's clock (the frame's snapshot time) must
+// advance at the factor asked, and the measured factor must say so.
+TEST(SimulationThread, RealTimeFactorIsHeldDuringFire) {
+  for (const double factor : {5.0, 100.0}) {
+    SimulationThread sim(load_preset("periodic"));
+    // As fast as possible past the approach to nu_start, into the FIRE relaxations.
+    ASSERT_NE(wait_for_frame(sim, [](const Frame& f) { return !f.status.rows.empty(); }), nullptr);
+    sim.post(command::SetSpeed{factor});
+    std::this_thread::sleep_for(300ms);
+    // The frame asked for now: the first one acquired after a wait is the one
+    // asked for before it.
+    const auto now_frame = [&] {
+      wait_for_frame(sim, [](const Frame&) { return true; });
+      return wait_for_frame(sim, [](const Frame&) { return true; });
+    };
+    const Frame* a = now_frame();
+    ASSERT_NE(a, nullptr);
+    const double t0 = a->snapshot.time;
+    const auto w0 = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(1500ms);
+    const Frame* b = now_frame();
+    ASSERT_NE(b, nullptr);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    EXPECT_NEAR((b->snapshot.time - t0) / wall, factor, 0.25 * factor) << "x" << factor << ", phase " << b->status.phase;
+    EXPECT_NEAR(b->status.real_time_factor, factor, 0.25 * factor) << "x" << factor;
+  }
+}
+
+// #30 item 4: the lesson pauses at the first rigid state of each compression
+// pass, there shows the edge of rigidity the finder bisects down to (a few
+// contacts above isostatic, below the grid's state), and pauses again when the
+// packing is decompressed and compressed again.
+TEST(SimulationThread, LessonPausesAtTheEdgeOfRigidityInEveryCompression) {
+  Settings s = load_preset("seed");
+  s.protocol.nu_start = 0.80;
+  SimulationThread sim(s);
+  sim.post(command::Lesson{true, 0.0, true});
+  for (int pass = 0; pass < 2; ++pass) {
+    const Frame* f = wait_for_frame(sim, [](const Frame& f) { return f.status.edge.shown; }, 60000ms);
+    ASSERT_NE(f, nullptr) << "pass " << pass;
+    const LiveStatus& st = f->status;
+    EXPECT_TRUE(st.paused_at_rigidity && !st.running);
+    EXPECT_LT(st.edge.nu, st.rows.back().nu);
+    EXPECT_GE(st.edge.nu, st.rows.back().nu - s.protocol.step);
+    EXPECT_GE(st.edge.at.isostatic_excess, 0);
+    EXPECT_LE(st.edge.at.isostatic_excess, st.rows.back().isostatic_excess);
+    EXPECT_DOUBLE_EQ(st.nu, st.edge.nu);  // the state on screen is the edge's
+    EXPECT_DOUBLE_EQ(st.jam.nu_j, st.edge.nu);
+    sim.post(command::Play{});
+    ASSERT_NE(wait_for_frame(sim, [](const Frame& f) { return f.status.done && f.status.direction > 0; }, 60000ms), nullptr);
+    sim.post(command::Reverse{});
+    ASSERT_NE(wait_for_frame(sim, [](const Frame& f) { return f.status.done && f.status.direction < 0; }, 60000ms), nullptr);
+    sim.post(command::Reverse{});  // compress again: the lesson pauses at the onset again
+  }
+}
+
+// The lesson's pace: each recorded state stays at least seconds_per_state.
+TEST(SimulationThread, LessonHoldsEachStateForItsPace) {
+  Settings s = load_preset("seed");
+  s.protocol.nu_start = 0.78;
+  s.protocol.nu_end = 0.82;
+  SimulationThread sim(s);
+  sim.post(command::Lesson{true, 0.25, false});
+  std::vector<std::chrono::steady_clock::time_point> arrivals;
+  std::size_t rows = 0;
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < end) {
+    sim.request_frame();
+    if (const Frame* f = sim.acquire()) {
+      if (f->status.rows.size() > rows) rows = f->status.rows.size(), arrivals.push_back(std::chrono::steady_clock::now());
+      if (f->status.done) break;
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_EQ(arrivals.size(), 5u);
+  for (std::size_t k = 1; k < arrivals.size(); ++k)
+    EXPECT_GE(std::chrono::duration<double>(arrivals[k] - arrivals[k - 1]).count(), 0.24) << "state " << k;
+}
+
 // Every live parameter is refused by the same rules as a scene file: a bad value
 // pauses with the key, the value and the fix, and changes nothing: not the
 // refused parameter (shown as before) and no other setting.

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -50,8 +51,17 @@ struct Extend { double nu_end; };      // continue a sweep up to this nu: Experi
 // A spring from a grain to a point (World's Poke): while held, the world steps
 // as plain MD even when the sweep is paused or done; `Poke{}` releases it.
 struct Poke { granular::Poke poke; };
-// Pause by itself at the first state at rest whose backbone is rigid (the lesson).
-struct PauseAtRigidity { bool on; };
+// The lesson's protocol (the GUI's lesson mode). Pause by itself at the first
+// state at rest of each compression pass whose backbone is rigid; with `edge`,
+// find there the edge of rigidity (the jamming finder, down from that state to
+// its nu_J) and show that state until Play; and hold every other recorded state
+// on screen for `seconds_per_state` of wall time before moving on (0: no hold),
+// so that a sweep that relaxes a state in 0.2 s keeps a pace a class can follow.
+struct Lesson {
+  bool on = false;
+  double seconds_per_state = 0.0;
+  bool edge = true;
+};
 // The state now as files other tools read (save_frame_files): BASE.xyz, .vtp,
 // .dump and the configuration BASE.csv; LiveStatus::saved says where, or why not.
 struct SaveFrame { std::string base; };
@@ -70,7 +80,7 @@ struct MeasureNow {};
 using Command = std::variant<command::Play, command::Pause, command::SingleStep, command::Reset,
                              command::SetParameter, command::SetSpeed, command::FindJamming,
                              command::CancelJamming, command::Reverse, command::Extend, command::Poke,
-                             command::PauseAtRigidity, command::SaveFrame, command::MeasureAtRest,
+                             command::Lesson, command::SaveFrame, command::MeasureAtRest,
                              command::MeasureNow>;
 
 // The jamming finder running on a copy of the packing, while the sweep waits.
@@ -108,14 +118,30 @@ struct MechanicsStatus {
   long long refused_serial = 0;  // counts refusals
 };
 
+// The lesson's edge of rigidity (command::Lesson::edge): the state at nu_J the
+// finder reaches from the sweep's first rigid state, shown while the lesson holds.
+struct EdgeStatus {
+  bool finding = false;  // the finder runs
+  bool shown = false;    // the snapshot is of the state at nu_J, not the sweep's
+  double nu_rigid = NAN;  // the sweep's first rigid state, where the search began
+  double nu = NAN, nu_loose = NAN;  // nu_J, and the loosest trial above it found loose
+  Measurement at;        // the state at nu_J
+  std::string result;    // one line; or why there is no edge
+};
+
 // What the GUI shows besides the picture: copied with each snapshot.
 struct LiveStatus {
   bool running = false;
   bool done = false;
   std::string message;           // why the engine paused (empty if by the user)
   double steps_per_second = 0;   // measured
-  double real_time_factor = 0;   // measured: simulated time per wall second
+  // Measured over the last second: simulated time per wall second. The clock is
+  // the world's, which FIRE advances by its own adaptive step (up to
+  // dt_max_factor x time.dt): during FIRE it is a minimiser's clock, not
+  // physical time, and the pace holds on it all the same.
+  double real_time_factor = 0;
   double target_real_time_factor = 0;
+  bool pulling = false;          // a held grain is pulled while the sweep waits: plain MD runs
   double target_nu = 0, nu = 0, mean_kinetic_energy = 0;
   std::string phase;             // what the engine does now: "approach", "dashpot MD", "FIRE", "done"
   int direction = 1;             // the sweep's: +1 compressing, -1 decompressing
@@ -130,7 +156,9 @@ struct LiveStatus {
   std::vector<std::pair<double, double>> kinetic_history;  // (time, mean E_k), decimated
   std::vector<std::string> warnings;
   JamStatus jam;
-  bool paused_at_rigidity = false;  // the pause of PauseAtRigidity is on now
+  bool paused_at_rigidity = false;  // the lesson's pause at the onset is on now
+  double pace_hold_left = 0;        // the lesson holds the state recorded last this many seconds more
+  EdgeStatus edge;
   std::string saved;                // what the last SaveFrame wrote, or why it could not
   long long saved_serial = 0;       // counts SaveFrame commands answered
   MechanicsStatus mechanics;
@@ -168,7 +196,14 @@ class SimulationThread {
   void publish();
   void fail(const std::string& message);
   void advance_jamming(long long steps);
-  void arm_rigidity_pause();
+  void arm_lesson();
+  void start_edge();
+  void advance_edge(long long steps);
+  void clear_edge();
+  // The world on screen: the lesson's edge of rigidity while shown, else the sweep's.
+  World& shown_world() { return edge_world_ ? *edge_world_ : experiment_->world(); }
+  void run_slice(long long& slice, double& measured_sps);
+  void sample_clock(std::chrono::steady_clock::time_point now, double sim);
   // The mechanics of the world's state now, on the worker (row: its recorded row, or -1).
   void request_mechanics(const World& w, long long row, double nu, int direction);
   void measure_now(bool asked);
@@ -178,7 +213,21 @@ class SimulationThread {
   std::unique_ptr<Experiment> experiment_;
   std::unique_ptr<JammingFinder> jam_;
   LiveStatus status_;
-  bool pause_at_rigidity_ = false, rigidity_seen_ = false;
+  command::Lesson lesson_;
+  bool rigidity_seen_ = false;  // in this compression pass
+  enum class Hold { None, Rigidity, Pace } hold_ = Hold::None;  // why the experiment holds
+  std::chrono::steady_clock::time_point hold_until_;
+  std::unique_ptr<JammingFinder> edge_finder_;
+  std::unique_ptr<World> edge_world_;
+  long long edge_slice_ = 64;
+  long long edge_steps_ = 0;  // the edge world's step count when found (at rest until it moves)
+  // The pace of a real-time factor: the world's clock may run to sim0 + factor x
+  // (wall - wall0); `paced_` false restarts the origin (after a pause, a hold, a
+  // new factor or scene).
+  bool paced_ = false;
+  std::chrono::steady_clock::time_point pace_wall0_;
+  double pace_sim0_ = 0;
+  std::deque<std::pair<std::chrono::steady_clock::time_point, double>> clock_samples_;  // (wall, sim), the last second
   double kinetic_sample_time_ = 0;
 
   // Exchange.
