@@ -75,7 +75,8 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
   // (spectrum.hpp measured 3.6 s against 0.73 s on 2 busy cores).
   set_dense_solver_threads(1);
   sim_ = std::make_unique<SimulationThread>(settings_, !options.start_paused);
-  if (lesson_on_) sim_->post(command::Lesson{true, 0.0, false});
+  lesson_pace_ = options.lesson_pace;
+  if (lesson_on_) send_lesson();
   if (!options.script.empty()) script_ = read_script(options.script);
   if (!options.ensemble.empty()) open_ensemble(options.ensemble);
   last_frame_ = std::chrono::steady_clock::now();
@@ -412,7 +413,10 @@ void GuiApp::press(int key, int mods) {
 void GuiApp::toggle_play() {
   const LiveStatus* st = status();
   if (st && st->done) {
-    notice("The sweep is finished (nu_end reached): extend it or decompress (above).");
+    notice(st->direction > 0 ? "The sweep is finished (nu_end reached): extend it or decompress (the buttons under "
+                               "the messages)."
+                             : "The sweep is finished (back at nu_start): compress again (the button under the "
+                               "messages).");
     return;
   }
   const bool running = shown_running();
@@ -431,7 +435,8 @@ bool GuiApp::shown_running() const {
 void GuiApp::single_step() {
   const LiveStatus* st = status();
   if (st && st->done) {
-    notice("The sweep is finished (nu_end reached): a step would do nothing; extend it or decompress (above).");
+    notice("The sweep is finished: a step would do nothing; extend it, or decompress or compress again (the buttons "
+           "under the messages).");
     return;
   }
   sim_->post(command::SingleStep{});
@@ -606,11 +611,17 @@ void GuiApp::write_state(const std::string& path) const {
   j["lesson"] = lesson_on_ ? lesson_.chapter().number : 0;
   j["annotation"] = lesson_.annotation();
   j["lesson_now"] = lesson_on_ ? lesson_.chapter().now : std::string();
+  j["lesson_text"] = lesson_on_ ? std::string(lesson_.chapter().text) : std::string();
+  j["lesson_pace"] = lesson_pace_;
+  j["lesson_pace_text"] = lesson_on_ ? lesson_pace_text_ : std::string();
   j["recording"] = recorder_.recording();
   nlohmann::json w;
   for (const auto& [name, r] : widgets_) w[name] = rect(r);
   j["widgets"] = w;
   j["plots"] = plot_titles_;
+  j["markers"] = markers_shown_;
+  j["status_items"] = status_items_;
+  if (frame_) j["time"] = frame_->snapshot.time;
   const render::View v = frame_ ? current_view() : render::View{};
   j["view"] = {{"origin", {v.origin_x, v.origin_y}}, {"scale", v.scale}, {"fb_scale", fb_scale()}};
   if (frame_) j["cell"] = {frame_->snapshot.width, frame_->snapshot.periodic_y ? frame_->snapshot.height : 0.0,
@@ -627,6 +638,22 @@ void GuiApp::write_state(const std::string& path) const {
     j["direction"] = st->direction;
     j["grains"] = st->settings.grains.count;
     j["poke_force"] = st->poke_force;
+    j["phase"] = st->phase;
+    j["pulling"] = st->pulling;
+    j["steps_per_second"] = st->steps_per_second;
+    j["real_time_factor"] = st->real_time_factor;
+    j["target_real_time_factor"] = st->target_real_time_factor;
+    j["pace_hold_left"] = st->pace_hold_left;
+    j["paused_at_rigidity"] = st->paused_at_rigidity;
+    auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+    j["edge"] = {{"finding", st->edge.finding}, {"shown", st->edge.shown}, {"nu", num(st->edge.nu)},
+                 {"nu_rigid", num(st->edge.nu_rigid)}, {"excess", num(st->edge.at.isostatic_excess)},
+                 {"z_rf", st->edge.at.z_rattler_free}, {"result", st->edge.result}};
+    if (!st->rows.empty()) {
+      const Measurement& m = st->rows.back();
+      j["last_row"] = {{"nu", m.nu}, {"z", m.z}, {"z_rf", m.z_rattler_free}, {"excess", num(m.isostatic_excess)},
+                       {"rattlers", m.rattlers}, {"direction", m.direction}, {"at_rest", m.at_rest}};
+    }
     j["nu_j"] = std::isnan(st->jam.nu_j) ? nlohmann::json() : nlohmann::json(st->jam.nu_j);
     j["jam_running"] = st->jam.running;
     j["jam_trials"] = st->jam.trials;

@@ -36,6 +36,7 @@
 #include "gui/layout.hpp"
 #include "gui/lesson.hpp"
 #include "gui/output.hpp"
+#include "gui/plots.hpp"
 #include "render/offscreen.hpp"
 #include "render/renderer.hpp"
 
@@ -68,6 +69,7 @@ class GuiApp {
   void draw_panel();
   void draw_status_bar();
   void section_messages();
+  void sweep_row();
   void section_run();
   void section_lesson();
   void section_live();
@@ -76,6 +78,7 @@ class GuiApp {
   void section_plots();
   void section_results();
   void section_ensemble();
+  std::vector<Marker> nu_markers(bool with_nu_c) const;  // nu_c and nu_J on the plots, named
 
   // mechanics_view.cpp
   void section_mechanics();
@@ -157,6 +160,9 @@ class GuiApp {
   LiveControls controls_;
   Lesson lesson_;
   bool lesson_on_ = false;
+  double lesson_pace_ = 3.0;  // seconds each state at rest stays on screen in the lesson
+  std::string lesson_pace_text_;  // what the lesson says of its pace, as last drawn
+  void send_lesson() { sim_->post(command::Lesson{lesson_on_, lesson_pace_, true}); }
   double speed_ = 100.0;
   std::optional<bool> pending_running_;
   long long pending_serial_ = 0;  // the frame that was newest when it was pressed
@@ -189,6 +195,8 @@ class GuiApp {
   bool quit_ = false;
   std::map<std::string, Rect> widgets_;
   std::vector<std::string> plot_titles_;
+  std::vector<std::string> markers_shown_;
+  std::vector<std::string> status_items_;  // the status bar's items as last drawn  // the Z plot's marker labels, for the tests' state
 
   // Mechanics (mechanics_view.cpp).
   static constexpr int kModes = 8;  // lowest non-trivial modes asked for

@@ -13,6 +13,7 @@ struct GuiOptions {
   std::string script;                  // scripted input (gui_script.hpp), for tests
   bool start_paused = false;
   bool lesson = false;                 // lesson mode from the start (--lesson)
+  double lesson_pace = 3.0;            // seconds each state at rest stays on screen in the lesson (--lesson-pace)
   std::string ensemble;                // an ensemble's folder to show (--ensemble DIR)
 };
 

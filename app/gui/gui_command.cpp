@@ -27,7 +27,12 @@ void register_gui_command(CLI::App& app, Selected& selected) {
                   "Show an ensemble's folder (the --out of granular ensemble): its summary and plots")
       ->type_name("DIR");
   sub->add_flag("--lesson", options->lesson,
-                "Lesson mode: three chapters (loose, jamming, rigid) and a pause when the packing turns rigid");
+                "Lesson mode: four chapters (loose, jamming, rigid, rigid means G > 0), a pause at the edge of "
+                "rigidity, and a pace a class can follow");
+  sub->add_option("--lesson-pace", options->lesson_pace,
+                  "Seconds each state at rest stays on screen in the lesson (default 3; 0: as fast as it relaxes)")
+      ->type_name("SECONDS")
+      ->check(CLI::Range(0.0, 60.0));
   sub->callback([&selected, options, threads] {
     if (*threads > 0) options->overrides.push_back("engine.threads=" + std::to_string(*threads));
     selected = [options] {

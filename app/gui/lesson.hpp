@@ -1,10 +1,16 @@
-// Lesson mode: four short chapters for a class, following the packing as it is
-// compressed (loose, jamming, rigid) and then decompressed ("rigid means G > 0":
-// the shear modulus the Mechanics section measures falls to 0 as the packing
-// comes down to nu_J), each naming the one observable to watch, and a note on
-// the drawing while the engine holds at the first state whose backbone is rigid
-// (the engine's own pause, command::Lesson, so it stops at that very
-// state however fast the sweep runs).
+// Lesson mode: four short chapters for a class, each naming the one observable
+// to watch, chosen by the state on screen (not by how far the lesson has got), so
+// that decompressing and compressing again walk them back and forth:
+//   1 loose      compressing, the newest state at rest has no rigid backbone
+//   2 jamming    the engine holds at the onset (command::Lesson): the first rigid
+//                state of this compression pass, or the edge of rigidity the
+//                finder bisects down to from it
+//   3 rigid      compressing past the onset, the backbone rigid
+//   4 rigid means G > 0   decompressing: G, which the Mechanics measure at each
+//                state, falls to 0 as the packing comes down through nu_J
+// Each chapter has a line of the numbers it talks about, of the newest state at
+// rest, so its words never disagree with the screen. The engine holds each state
+// at rest for the lesson's pace (seconds per state) and the chapter says so.
 #pragma once
 
 #include <string>
@@ -20,28 +26,26 @@ struct Chapter {
   const char* title = "";
   const char* text = "";
   Watch watch = Watch::Z;
-  std::string now;  // chapter 4: what the measured G says at the latest states ("" before any)
+  std::string now;  // the numbers of the state the text is about ("" before any)
 };
 
 class Lesson {
  public:
-  // Follows the frame's rows and the engine's pause at rigidity.
+  // Follows the frame: its rows, its direction, the engine's hold and edge.
   void update(const LiveStatus& status);
-  Chapter chapter() const;
+  Chapter chapter() const { return chapter_; }
   // The note for the drawing while the onset pause holds ("" otherwise).
   const std::string& annotation() const { return annotation_; }
+  // Every chapter's words, for a text box as tall as the longest (no control
+  // below it moves when the chapter changes).
+  static std::vector<const char*> texts();
 
   void restart();  // a new scene: from chapter 1
 
  private:
-  std::size_t rows_seen_ = 0;
-  bool rigid_ = false;        // a rigid backbone has been seen at rest
-  bool beyond_ = false;       // and the sweep went on past it
-  bool decompressing_ = false;  // after that, the last state recorded was one decompressed
-  bool periodic_ = false;
-  std::string now_;
-  double onset_nu_ = 0.0;
+  Chapter chapter_ = first();
   std::string annotation_;
+  static Chapter first();
 };
 
 }  // namespace granular::gui

@@ -51,7 +51,9 @@ void GuiApp::take_mechanics() {
 // though no mode is drawn on it until it catches up.
 bool GuiApp::mechanics_stale() const {
   const LiveMechanics* m = mechanics();
-  return m && frame_ && frame_->snapshot.step > m->of.step;
+  // Another step count is another state (the lesson's edge of rigidity counts on
+  // from the sweep's steps, and the sweep resumes below it).
+  return m && frame_ && frame_->snapshot.step != m->of.step;
 }
 
 void GuiApp::mechanics_wanted(bool on) {
@@ -298,8 +300,7 @@ void GuiApp::shear_plot(const char* id, float height) {
   gs.h_line_label = "0: not rigid";
   gs.h_line_label_right = true;  // the loose states sit on the line at the left
   gs.x_span = std::make_pair(st->settings.protocol.nu_start, st->settings.protocol.nu_end);
-  if (!std::isnan(st->jam.nu_j))
-    gs.markers.push_back({st->jam.nu_j, "nu_J " + fmt::format("{:.4f}", st->jam.nu_j), IM_COL32(120, 220, 255, 230)});
+  gs.markers = nu_markers(false);
   line_plot(gs, periodic ? std::vector<Series>{up, up_pure, down} : std::vector<Series>{up, down});
   note(id);
   plot_titles_.push_back(gs.y_title);

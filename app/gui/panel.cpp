@@ -162,14 +162,7 @@ void GuiApp::section_messages() {
     ImGui::PopStyleColor();
     note("sweep_finished");
     show(n);
-    if (st->direction > 0) {
-      const double next = std::min(0.99, nu_end + 0.05);
-      if (ImGui::Button(("Extend to nu = " + fmt::format("{:.2f}", next)).c_str())) sim_->post(command::Extend{next});
-      note("extend");
-      ImGui::SameLine();
-    }
-    if (ImGui::Button(st->direction > 0 ? "Decompress" : "Compress again")) sim_->post(command::Reverse{});
-    note("reverse");
+    (void)nu_end;
   } else {
     fresh(4, "");
   }
@@ -207,6 +200,35 @@ void GuiApp::section_messages() {
   ImGui::PopTextWrapPos();
   ImGui::EndChild();
   note("messages");
+  sweep_row();
+}
+
+// Where the sweep goes next, in a row of its own under the messages: in the
+// message box a newer message scrolled these buttons out of sight (a screenshot
+// after the sweep hid "Compress again"). Always there, enabled when they apply.
+void GuiApp::sweep_row() {
+  const LiveStatus* st = status();
+  const bool done = st && st->done, down = st && st->direction < 0;
+  const double next = st ? std::min(0.99, st->settings.protocol.nu_end + 0.05) : 0.9;
+  ImGui::BeginDisabled(!(done && !down));
+  const float extend_w = button_width("Extend to nu = 0.00");
+  if (ImGui::Button(fmt::format("Extend to nu = {:.2f}###extend", next).c_str(), {extend_w, 0}))
+    sim_->post(command::Extend{next});
+  note("extend");
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    wrapped_tooltip("Once the sweep has reached nu_end: compress on, 0.05 further.");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!st || st->phase.rfind("approach", 0) == 0);
+  const float reverse_w = std::max(button_width("Decompress"), button_width("Compress again"));
+  if (ImGui::Button(down ? "Compress again###reverse" : "Decompress###reverse", {reverse_w, 0}))
+    sim_->post(command::Reverse{});
+  note("reverse");
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    wrapped_tooltip(down ? "Compress again from here, state by state on the same grid, up to nu_end."
+                         : "Decompress from here, state by state on the same grid, down to nu_start: watch G fall "
+                           "to 0 at nu_J (Mechanics).");
 }
 
 void GuiApp::section_run() {
@@ -255,7 +277,7 @@ void GuiApp::section_run() {
   if (ImGui::Checkbox("Lesson", &lesson_on_)) {
     lesson_.restart();
     backbone_ = lesson_on_ || backbone_;
-    sim_->post(command::Lesson{lesson_on_, 0.0, false});
+    send_lesson();
   }
   note("lesson");
   ImGui::PushTextWrapPos(0);
@@ -263,9 +285,19 @@ void GuiApp::section_run() {
   ImGui::PopTextWrapPos();
 }
 
+// The chapter's words in a box as tall as the longest chapter's, then the pace
+// and the plot of G: no control below moves when the chapter changes (#30 item
+// 12: chapters of different lengths moved every slider by 13-37 px).
 void GuiApp::section_lesson() {
   const Chapter c = lesson_.chapter();
   ImGui::Separator();
+  const float wrap = ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().WindowPadding.x;
+  float text_h = 0;
+  for (const char* t : Lesson::texts()) text_h = std::max(text_h, ImGui::CalcTextSize(t, nullptr, false, wrap).y);
+  const float line = ImGui::GetTextLineHeightWithSpacing();
+  // The title, the longest text, a "now" line and the pace of up to 6 lines together.
+  const float h = text_h + 7.2f * line;
+  ImGui::BeginChild("lesson_text", {0, h}, false);
   ImGui::TextColored(kWatch, "%s", c.title);
   ImGui::TextWrapped("%s", c.text);
   if (!c.now.empty()) {
@@ -274,7 +306,26 @@ void GuiApp::section_lesson() {
     ImGui::PopStyleColor();
     note("lesson_now");
   }
-  if (c.number == 4) shear_plot("lesson_shear_plot", 60);  // in view with the text, whatever the window
+  const LiveStatus* st = status();
+  lesson_pace_text_ =
+      st && st->pace_hold_left > 0
+          ? fmt::format("Pace: this state stays on screen {:.1f} s more, then the packing moves on.", st->pace_hold_left)
+      : lesson_pace_ > 0 ? fmt::format("Pace: each state at rest stays on screen {:.3g} s.", lesson_pace_)
+                         : std::string("Pace: each state moves on as soon as it is at rest.");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("%s", lesson_pace_text_.c_str());
+  ImGui::PopStyleColor();
+  ImGui::EndChild();
+  note("lesson_text");
+  ImGui::SetNextItemWidth(-ImGui::CalcTextSize("relaxation threshold").x - ImGui::GetStyle().ItemInnerSpacing.x);
+  float pace = static_cast<float>(lesson_pace_);
+  if (ImGui::SliderFloat("seconds per state", &pace, 0.0f, 10.0f, "%.1f s")) lesson_pace_ = pace;
+  if (ImGui::IsItemDeactivatedAfterEdit()) send_lesson();
+  note("lesson_pace");
+  if (ImGui::IsItemHovered())
+    wrapped_tooltip("How long each state at rest stays on screen before the packing is compressed on: the lesson's "
+                    "pace. A state of the teaching scene relaxes in a fifth of a second, too fast to follow.");
+  shear_plot("lesson_shear_plot", 60);  // in view with the text, whatever the window
   ImGui::Separator();
 }
 
@@ -370,17 +421,10 @@ void GuiApp::section_plots() {
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
   auto emphasis = [&](Watch w, ImU32 c) { return lesson_on_ && watch == w ? IM_COL32(255, 220, 80, 255) : c; };
-  std::vector<Marker> marks;
-  std::optional<double> nu_c;
-  if (st->rows.size() >= 2) {
-    const NuCEstimate est = estimate_nu_c(st->rows, NuCOptions{periodic});
-    if (est.found) {
-      nu_c = est.nu_c;
-      marks.push_back({est.nu_c, "nu_c " + fmt::format("{:.4f}", est.nu_c), IM_COL32(240, 200, 60, 230)});
-    }
-  }
+  std::vector<Marker> marks = nu_markers(true);
+  markers_shown_.clear();
+  for (const Marker& m : marks) markers_shown_.push_back(m.label);
   const double nu_j = st->jam.nu_j;
-  if (!std::isnan(nu_j)) marks.push_back({nu_j, "nu_J " + fmt::format("{:.4f}", nu_j), IM_COL32(120, 220, 255, 230)});
   if (!std::isnan(nu_j)) ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
   const bool from_j = plots_from_nu_j_ && !std::isnan(nu_j);
 
@@ -451,6 +495,27 @@ void GuiApp::section_plots() {
   line_plot(plot_spec("ledger_plot", 70, "nu (packing fraction)", "ledger residual (k_n x0^2)"), {residual});
 }
 
+// The plots' markers, each naming its estimate (#30 item 8: an unnamed nu_c
+// moved 0.8450, 0.8442, 0.8448 as the pressure fit took more states, and the
+// lesson's note said 0.850). nu_c is the sweep's (nu_c.hpp: the onset bracket's
+// midpoint, with the pressure fit once it has states); nu_J the bisection's
+// (Find nu_J, or the lesson's edge of rigidity), the number the lesson's note says.
+std::vector<Marker> GuiApp::nu_markers(bool with_nu_c) const {
+  std::vector<Marker> marks;
+  const LiveStatus* st = status();
+  if (!st) return marks;
+  if (with_nu_c && st->rows.size() >= 2) {
+    const NuCEstimate est = estimate_nu_c(st->rows, NuCOptions{st->settings.box.boundary == Boundary::Periodic});
+    if (est.found) {
+      const char* how = est.z_found && est.p_found ? "onset + P fit" : est.z_found ? "onset" : "P fit";
+      marks.push_back({est.nu_c, fmt::format("nu_c {:.4f} ({})", est.nu_c, how), IM_COL32(240, 200, 60, 230)});
+    }
+  }
+  if (!std::isnan(st->jam.nu_j))
+    marks.push_back({st->jam.nu_j, fmt::format("nu_J {:.4f} (bisection)", st->jam.nu_j), IM_COL32(120, 220, 255, 230)});
+  return marks;
+}
+
 // Every recorded state with every column of the results CSV: the one field table
 // (measurement.hpp) that the CSV and the checkpoint read, so nothing is left out.
 void GuiApp::section_results() {
@@ -484,6 +549,22 @@ void GuiApp::section_results() {
   results_columns_ = static_cast<int>(fields.size());
 }
 
+namespace {
+
+// The measured real-time factor, and what it means: during FIRE the clock is
+// the minimiser's (its adaptive step, up to dt_max_factor x dt), not physical
+// time, though the pace holds on it (simulation_thread.hpp); a machine too busy
+// for the factor asked says so.
+std::string real_time_text(const LiveStatus& st) {
+  const double got = st.real_time_factor, asked = st.target_real_time_factor;
+  std::string t = fmt::format("real-time x{:.3g}", got);
+  if (asked > 0 && got > 0 && got < 0.8 * asked) t += fmt::format(" of x{:.3g} (busy)", asked);
+  if (st.phase == "FIRE" && got > 0) t += " (FIRE's clock)";
+  return t;
+}
+
+}  // namespace
+
 void GuiApp::draw_status_bar() {
   const Rect& r = regions_.status;
   ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
@@ -502,6 +583,7 @@ void GuiApp::draw_status_bar() {
   // In order of importance; what no longer fits the bar's width is left out.
   const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
   bool first = true, full = false;
+  status_items_.clear();
   auto item = [&](bool watched, const char* text) {
     if (full) return;
     const float w = ImGui::CalcTextSize(text).x;
@@ -510,10 +592,16 @@ void GuiApp::draw_status_bar() {
       ImGui::SameLine(0, 18);
     }
     first = false;
+    status_items_.emplace_back(text);
     if (lesson_on_ && watched) ImGui::TextColored(kWatch, "%s", text);
     else ImGui::TextUnformatted(text);
   };
-  item(false, st->done ? "finished" : shown_running() ? "running" : "paused");
+  // A pull runs plain MD while the sweep waits: never "paused, 0 steps/s" then.
+  item(false, st->done && !st->pulling  ? "finished"
+              : st->pulling              ? "pulling a grain: MD runs while held"
+              : st->pace_hold_left > 0   ? "holding this state (lesson pace)"
+              : shown_running()          ? "running"
+                                         : "paused");
   item(false, fmt::format("nu {:.4f}", st->nu).c_str());
   item(watch == Watch::Z, fmt::format("Z {:.3f}", s.z).c_str());
   item(watch == Watch::ZRattlerFree, fmt::format("Z rattler-free {:.3f}", s.z_rattler_free).c_str());
@@ -528,7 +616,7 @@ void GuiApp::draw_status_bar() {
   item(false, (st->phase + (st->direction < 0 ? " (decompressing)" : "")).c_str());
   item(false, fmt::format("{:.0f} fps", fps_).c_str());
   item(false, fmt::format("{:.3g} steps/s", st->steps_per_second).c_str());
-  item(false, fmt::format("real-time x{:.3g}", st->real_time_factor).c_str());
+  item(false, real_time_text(*st).c_str());
   if (!st->rows.empty()) {
     const Measurement& m = st->rows.back();
     ImGui::PushStyleColor(ImGuiCol_Text, m.at_rest ? ImVec4(0.75f, 0.75f, 0.8f, 1) : kRed);

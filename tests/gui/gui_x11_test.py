@@ -948,6 +948,111 @@ def case_messages_in_sight(s):
     st = in_sight("ensemble_error", "a refused ensemble folder")
     s.screenshot()
 
+def case_lesson_reads_true(s):
+    """#30 items 4 and 8, the teaching scene as fast as possible: the lesson holds each
+    state at rest for its pace and says so; chapter 1's words follow the newest state
+    (its nu and Z, never "Z stays small" at Z = 3.5); at the onset the engine finds the
+    edge of rigidity by bisection and shows it, a few contacts above isostatic, and
+    the note and the plots' nu_J marker give the same number, each marker naming its
+    estimate; Decompress walks on to chapter 4 down to the loose end, and Compress
+    again walks back through chapter 1 to a second pause at the onset."""
+    pace = 1.0
+    st = s.state()
+    check(st["target_real_time_factor"] <= 0, "not as fast as possible: %s" % st["target_real_time_factor"])
+    arrivals, rows, seen_ch1 = [], st["rows"], 0
+    end = time.time() + 240 * TIME_SCALE
+    while True:
+        check(time.time() < end, "no onset pause; last state: %s" % json.dumps(s.state())[:1500])
+        st = s.state()
+        if st["rows"] != rows:
+            arrivals.append(time.time())
+            rows = st["rows"]
+        if st["lesson"] == 1 and st.get("last_row"):
+            m = st["last_row"]
+            seen_ch1 += 1
+            ch1_widgets = st
+            check("stays small" not in st["lesson_text"], "chapter 1 says Z stays small: %r" % st["lesson_text"])
+            check("nu = %.3f" % m["nu"] in st["lesson_now"] and "Z = %.2f" % m["z"] in st["lesson_now"],
+                  "chapter 1's line %r is not about the newest state %s" % (st["lesson_now"], m))
+            check("stays on screen" in st["lesson_pace_text"], "the pace is not said: %r" % st["lesson_pace_text"])
+        if st["lesson"] == 2 and st["edge"]["shown"] and not st["running"] and st["annotation"]:
+            break
+        time.sleep(0.05)
+    check(seen_ch1 > 0, "chapter 1 was never read with a state at rest")
+    # #30 item 12: chapters of different lengths move no control.
+    fixed = ("lesson_pace", "time.dt", "contact.gamma_n", "max_speed", "reverse")
+    places = {}
+
+    def same_places(st, chapter):
+        for name in fixed:
+            places.setdefault(name, st["widgets"][name])
+            check(st["widgets"][name] == places[name], "%s moved in chapter %d: %s -> %s" %
+                  (name, chapter, places[name], st["widgets"][name]))
+    # Each arrival is seen up to a frame and a poll late (more on a busy machine),
+    # which can only shorten one gap by lengthening the next: the mean holds.
+    gaps = [b - a for a, b in zip(arrivals, arrivals[1:])]
+    check(len(gaps) >= 4 and sum(gaps) / len(gaps) >= 0.95 * pace and min(gaps) >= 0.5 * pace,
+          "states came %s s apart, the pace is %g s" % (["%.2f" % g for g in gaps], pace))
+    e, grid = st["edge"], st["last_row"]
+    check(0 <= e["excess"] <= 20 and e["excess"] < grid["excess"],
+          "the edge has %s contacts above isostatic (the grid's state %s)" % (e["excess"], grid["excess"]))
+    check(e["nu"] < grid["nu"] and abs(st["nu_j"] - e["nu"]) < 1e-12, "edge %s, grid %s, nu_J %s" %
+          (e["nu"], grid["nu"], st["nu_j"]))
+    check(abs(st["nu"] - e["nu"]) < 1e-12, "the screen's nu %s is not the edge's %s" % (st["nu"], e["nu"]))
+    label = "%.4f" % e["nu"]
+    check(label in st["annotation"] and label in st["lesson_now"], "the note does not say nu_J = %s: %r" %
+          (label, st["annotation"]))
+    check("nu_J %s (bisection)" % label in st["markers"], "markers %s, the note says %s" % (st["markers"], label))
+    check(all("(" in m for m in st["markers"]), "a marker does not name its estimate: %s" % st["markers"])
+    same_places(ch1_widgets, 1)
+    same_places(st, 2)
+    s.screenshot()
+    s.tap("space", 30)
+    st = s.wait(lambda st: st["lesson"] == 3 and st["running"], 20, "chapter 3 after Play")
+    st = s.wait(lambda st: st.get("done"), 120, "the end of the sweep")
+    check("P = " in st["lesson_now"] and "nu = %.3f" % st["last_row"]["nu"] in st["lesson_now"], st["lesson_now"])
+    same_places(st, 3)
+    s.click("reverse")
+    st = s.wait(lambda st: st["lesson"] == 4 and st["direction"] == -1, 30, "chapter 4 on decompressing")
+    st = s.wait(lambda st: st.get("done") and st["direction"] == -1, 240, "the decompression to nu_start")
+    check(st["lesson"] == 4 and "unjammed" in st["lesson_now"] and st["last_row"]["z"] < 1.0,
+          "at nu = %.3f, Z = %.2f: chapter %d, %r" % (st["nu"], st["last_row"]["z"], st["lesson"], st["lesson_now"]))
+    same_places(st, 4)
+    s.screenshot()
+    s.click("reverse")
+    st = s.wait(lambda st: st["lesson"] == 1 and st["direction"] == 1 and st["running"], 30, "chapter 1 on compressing again")
+    st = s.wait(lambda st: st["lesson"] == 2 and not st["running"] and st["paused_at_rigidity"], 240,
+                "a second pause at the onset")
+    s.wait(lambda st: st["edge"]["shown"], 120, "the second edge of rigidity")
+    s.screenshot()
+
+
+def case_real_time_factor_held(s):
+    """#30 item 5, the teaching scene (FIRE): the real-time factor set to 100, then
+    typed as 5, is what the world's clock does (FIRE's adaptive step ran it at
+    x250-300 and x10-16), the status bar reads it, and names FIRE's clock."""
+    s.wait(lambda st: st["rows"] >= 1, 60, "the first state at rest (past the approach)")
+    s.click("max_speed")
+    st = s.wait(lambda st: st["target_real_time_factor"] == 100, 10, "the factor 100 asked")
+
+    def held(factor):
+        s.wait(lambda st: st["phase"] == "FIRE" and st["target_real_time_factor"] == factor, 20, "FIRE at x%g" % factor)
+        time.sleep(1.0)  # the measured factor averages over the last second
+        a, ta = s.state(), time.time()
+        time.sleep(3.0)
+        b, tb = s.state(), time.time()
+        clock = (b["time"] - a["time"]) / (tb - ta)
+        check(0.75 * factor < clock < 1.25 * factor, "x%g asked, the world's clock ran x%.3g" % (factor, clock))
+        check(0.75 * factor < b["real_time_factor"] < 1.25 * factor,
+              "x%g asked, x%.3g measured" % (factor, b["real_time_factor"]))
+        line = [t for t in b["status_items"] if t.startswith("real-time")]
+        check(line and "FIRE's clock" in line[0], "the status bar during FIRE: %s" % b["status_items"])
+
+    held(100)
+    s.type_value("speed.frame", "5")
+    held(5)
+
+
 LOG_KEYS = ("contact.gamma_n", "time.dt", "protocol.step", "protocol.relaxation_threshold", "protocol.force_tolerance")
 
 
@@ -1027,13 +1132,15 @@ CASES = {
     "large_scene_stays_responsive": ("large", ()),
     "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
-    "lesson": ("seed", ("--lesson",)),
+    "lesson": ("seed", ("--lesson", "--lesson-pace", "0.3")),
+    "lesson_reads_true": ("teaching", ("--lesson", "--lesson-pace", "1")),
+    "real_time_factor_held": ("teaching", ()),
     "plots_follow_the_boundary": ("periodic", ()),
     "find_nu_j": ("teaching", ("--paused",)),
     "ensemble_folder": ("seed", ("--paused",)),
     "mechanics_walls": ("teaching", ("--paused", "--set", "protocol.nu_start=0.85", "--set", "protocol.nu_end=0.86")),
     "mechanics_periodic": ("periodic", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
-    "lesson_rigid_means_g": ("seed", ("--lesson",)),
+    "lesson_rigid_means_g": ("seed", ("--lesson", "--lesson-pace", "0.3")),
     "log_sliders_map_right": ("seed", ("--paused",)),
     "ensemble_window_fits": ("seed", ("--paused",)),
     "messages_in_sight": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
