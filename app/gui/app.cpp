@@ -32,19 +32,20 @@
 namespace granular::gui {
 namespace {
 
-render::Image read_window(const render::GlApi& gl, int width, int height) {
-  render::Image img;
-  img.width = width;
-  img.height = height;
-  img.rgb.resize(static_cast<std::size_t>(width) * height * 3);
-  std::vector<std::uint8_t> rows(img.rgb.size());
+// The back buffer as llvmpipe keeps it, BGRA with the bottom row first: a
+// memcpy (0.2-0.6 ms at 1600 x 900, where GL_RGB took 2-4 ms to convert).
+render::BgraPicture read_window_bgra(const render::GlApi& gl, int width, int height) {
+  render::BgraPicture p;
+  p.width = width, p.height = height;
+  p.bgra.resize(static_cast<std::size_t>(width) * height * 4);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
   gl.ReadBuffer(GL_BACK);
-  gl.ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
-  for (int y = 0; y < height; ++y)  // GL's first row is the bottom one
-    std::copy_n(&rows[static_cast<std::size_t>(height - 1 - y) * width * 3], width * 3,
-                &img.rgb[static_cast<std::size_t>(y) * width * 3]);
-  return img;
+  gl.ReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, p.bgra.data());
+  return p;
+}
+
+render::Image read_window(const render::GlApi& gl, int width, int height) {
+  return render::to_image(read_window_bgra(gl, width, height));
 }
 
 }  // namespace
@@ -84,10 +85,15 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
 
 int GuiApp::run() {
   const char* state_path = std::getenv("GRANULAR_GUI_STATE");  // for the X-event tests (tests/gui)
-  while (!quit_) {
+  for (;;) {
     begin_input_frame();
     glfwPollEvents();
-    if (window_lost() || glfwWindowShouldClose(window_)) break;
+    if (window_lost()) break;
+    if (glfwWindowShouldClose(window_)) glfwSetWindowShouldClose(window_, GLFW_FALSE), quit_ = true;
+    if (quit_ && !finishing_before_quit()) break;
+    // The size as it is now, kept for the preferences: a window destroyed from
+    // outside has none to read at the end (#30 item 14).
+    glfwGetWindowSize(window_, &window_w_, &window_h_);
     int fb_w = 0, fb_h = 0;
     glfwGetFramebufferSize(window_, &fb_w, &fb_h);
     if (fb_w <= 0 || fb_h <= 0) {  // minimised: draw nothing, ask for nothing
@@ -114,8 +120,11 @@ int GuiApp::run() {
     if (state_path) write_state(state_path);
   }
   // Closed by Ctrl+Q, the window manager, the script or the window's loss: the
-  // same clean end, preferences kept.
-  if (!window_lost()) glfwGetWindowSize(window_, &prefs_.window_width, &prefs_.window_height);
+  // same clean end, preferences kept, a recording finished (with no window to
+  // say it in, on stderr).
+  if (recorder_.recording() || recorder_.encoding())
+    if (const std::string m = recorder_.finish(); !m.empty()) std::fprintf(stderr, "granular: gui: %s\n", m.c_str());
+  if (window_w_ > 0 && window_h_ > 0) prefs_.window_width = window_w_, prefs_.window_height = window_h_;
   prefs_.last_scene = scene_name_;
   save_preferences(prefs_);
   if (state_path) write_state(state_path);
@@ -129,7 +138,10 @@ void GuiApp::frame() {
   if (const Frame* f = sim_->acquire()) frame_ = f;
   take_mechanics();
   if (frame_ && lesson_on_) lesson_.update(frame_->status);
-  if (auto done = recorder_.poll()) notice(*done);
+  if (auto done = recorder_.poll()) {
+    notice(*done);
+    if (quit_) std::fprintf(stderr, "granular: gui: %s\n", done->c_str());  // the window goes next
+  }
   if (frame_ && frame_->status.saved_serial != saved_serial_) {
     saved_serial_ = frame_->status.saved_serial;
     if (!frame_->status.saved.empty()) notice(frame_->status.saved);
@@ -492,11 +504,35 @@ void GuiApp::save_scene() {
 
 void GuiApp::toggle_recording() {
   try {
-    if (!recorder_.recording()) notice("recording frames to " + recorder_.start());
-    else notice(recorder_.stop());
+    int fb_w = 0, fb_h = 0;
+    glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+    if (recorder_.recording()) {
+      notice(recorder_.stop());
+    } else {
+      // Record again before the last video is whole: it is finished first (its
+      // last few pictures, a moment), and both messages are shown.
+      const std::string last = recorder_.encoding() ? recorder_.finish() : "";
+      notice((last.empty() ? "" : last + "; ") + "recording to " + recorder_.start(fb_w, fb_h));
+    }
   } catch (const std::exception& e) {
     notice(e.what());
   }
+}
+
+// A quit while recording (Ctrl+Q, the window's close button, a script) first
+// finishes the video, the window saying so, then quits (#30 item 6: it exited
+// 0 with no MP4 and no word). True while that goes on.
+bool GuiApp::finishing_before_quit() {
+  if (recorder_.recording()) {
+    notice(recorder_.stop() + " Quitting once the video is whole.");
+    quit_asked_ = std::chrono::steady_clock::now();
+  }
+  if (!recorder_.encoding()) return false;
+  if (std::chrono::steady_clock::now() - quit_asked_ > std::chrono::seconds(60)) {
+    std::fprintf(stderr, "granular: gui: the video was not finished after 60 s; quitting without waiting for it\n");
+    return false;
+  }
+  return true;
 }
 
 void GuiApp::after_frame() {
@@ -515,9 +551,11 @@ void GuiApp::after_frame() {
     }
     screenshot_wanted_ = false;
   }
-  if (recorder_.recording()) {
+  // Only when the wall clock has come to the next video frame (Recorder): a
+  // window faster than the video reads back no picture it would not use.
+  if (recorder_.due()) {
     try {
-      recorder_.add(read_window(gl_, fb_w, fb_h));
+      recorder_.add(read_window_bgra(gl_, fb_w, fb_h));
     } catch (const std::exception& e) {
       notice(e.what());
       recorder_.stop();
@@ -553,13 +591,17 @@ void GuiApp::run_script() {
                           "{:.2f},{:.2f},{:.4g}\n",
                           frame_ ? frame_->snapshot.x.size() : 0, static_cast<unsigned long long>(frame_times_.count()),
                           1e3 * median, 1.0 / median,
-                          seconds > 0 ? static_cast<double>(canvas_frames_) / seconds : 0.0,
+                          seconds > 0 ? static_cast<double>(canvas_frames_ - canvas_frames_timed_) / seconds : 0.0,
                           frame_ ? frame_->status.steps_per_second : 0.0),
               "give the script's fps a path in a folder you can write to");
         } catch (const Error& e) {
           notice(e.what());
         }
       }
+      frame_times_ = FrameTimes{};  // the next fps is of the frames after this one
+      canvas_frames_timed_ = canvas_frames_;
+    } else if (a.verb == "record") {
+      toggle_recording();
     } else if (a.verb == "key") {
       const int key = a.name == "space" ? GLFW_KEY_SPACE : a.name.size() == 1 ? GLFW_KEY_A + (a.name[0] - 'a') : 0;
       press(key, 0);

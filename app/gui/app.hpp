@@ -106,6 +106,7 @@ class GuiApp {
   void request_screenshot() { screenshot_wanted_ = true; }
   void export_frame();  // the state now as .xyz, .vtp, .dump and .csv in the output folder
   void toggle_recording();
+  bool finishing_before_quit();
   void notice(std::string text) { notice_ = std::move(text), ++notice_serial_; }
   // Where the last ImGui item is, under a name the X-event tests can click on
   // (written to GRANULAR_GUI_STATE with the rest of the state).
@@ -189,10 +190,13 @@ class GuiApp {
   bool waiting_ = false;
   std::chrono::steady_clock::time_point wait_until_;
   long long wait_frames_ = 0, frames_ = 0;
-  FrameTimes frame_times_;
+  FrameTimes frame_times_;  // since the last fps line of a script
+  long long canvas_frames_timed_ = 0;  // canvas_frames_ at that line
   std::chrono::steady_clock::time_point last_frame_;
   double fps_ = 0;
   bool quit_ = false;
+  std::chrono::steady_clock::time_point quit_asked_;  // a quit that waits for a recording
+  int window_w_ = 0, window_h_ = 0;  // the window's size in the last frame
   std::map<std::string, Rect> widgets_;
   std::vector<std::string> plot_titles_;
   std::vector<std::string> markers_shown_;

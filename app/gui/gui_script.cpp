@@ -34,8 +34,8 @@ std::vector<ScriptAction> read_script(const std::string& path) {
         for (const LiveParameter& p : live_parameters()) known += std::string(", ") + p.key;
         bad(("'" + a.name + "' is not a live parameter (" + known + ")").c_str());
       }
-    } else if (a.verb != "quit") {
-      bad("unknown action (wait, frames, until_nu, key, set, screenshot, fps, quit)");
+    } else if (a.verb != "quit" && a.verb != "record") {
+      bad("unknown action (wait, frames, until_nu, key, set, screenshot, fps, record, quit)");
     }
     actions.push_back(a);
   }

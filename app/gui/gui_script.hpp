@@ -7,7 +7,8 @@
 //                         e.g. contact.gamma_n, or speed (the real-time factor; 0: max)
 //   until_nu NU           let the program run until the sweep's nu reaches NU
 //   screenshot PATH       save the window as PNG
-//   fps PATH              write the median frame time and rate so far (CSV) to PATH
+//   fps PATH              write the median frame time and rate since the last fps (CSV) to PATH
+//   record                start or stop a recording, as the Record button
 //   quit                  close the window, as the user would
 #pragma once
 

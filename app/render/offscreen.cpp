@@ -7,6 +7,18 @@
 
 namespace granular::render {
 
+Image to_image(const BgraPicture& p) {
+  Image img;
+  img.width = p.width, img.height = p.height;
+  img.rgb.resize(static_cast<std::size_t>(p.width) * p.height * 3);
+  for (int y = 0; y < p.height; ++y) {
+    const std::uint8_t* in = &p.bgra[static_cast<std::size_t>(p.height - 1 - y) * p.width * 4];
+    std::uint8_t* out = &img.rgb[static_cast<std::size_t>(y) * p.width * 3];
+    for (int x = 0; x < p.width; ++x, in += 4, out += 3) out[0] = in[2], out[1] = in[1], out[2] = in[0];
+  }
+  return img;
+}
+
 SizeLimits size_limits(const GlApi& gl) {
   GLint rb = 0, vp[2] = {0, 0};
   gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);

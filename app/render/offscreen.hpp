@@ -16,6 +16,14 @@ struct Image {
   const std::uint8_t* pixel(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
 
+// A read-back as the GL keeps it: BGRA rows, the bottom one first (llvmpipe's own
+// layout, so reading it is a copy), for a caller that converts off the GL thread.
+struct BgraPicture {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> bgra;  // width * height * 4
+};
+Image to_image(const BgraPicture& p);  // RGB, the top row first
+
 // The largest picture this context can make: min(GL_MAX_RENDERBUFFER_SIZE,
 // GL_MAX_VIEWPORT_DIMS) per side.
 struct SizeLimits {

@@ -2,7 +2,7 @@
 // (arguments go as they are, so a path with a quote or a space is safe).
 #pragma once
 
-#include <future>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,7 +15,23 @@ std::string find_on_path(const std::string& program);
 // not start or did not exit normally.
 int run_program(const std::vector<std::string>& argv);
 
-// The same on another thread, for a caller that must not wait (the GUI thread).
-std::future<int> run_program_async(std::vector<std::string> argv);
+// A program fed on its standard input (ffmpeg reading raw frames): started by
+// the constructor, written to by one thread, ended by finish().
+class PipeProcess {
+ public:
+  explicit PipeProcess(const std::vector<std::string>& argv);  // throws std::runtime_error
+  ~PipeProcess();  // finish() if not done
+  PipeProcess(const PipeProcess&) = delete;
+  PipeProcess& operator=(const PipeProcess&) = delete;
+  // All of it, or false once the program has stopped reading (it exited).
+  bool write(const void* data, std::size_t size);
+  // Closes its input and waits: the exit status, or -1 as run_program.
+  int finish();
+
+ private:
+  int fd_ = -1;
+  int pid_ = -1;
+  int status_ = -1;
+};
 
 }  // namespace granular::render

@@ -70,6 +70,17 @@ std::string mp4_problem(const std::string& path) {
 
 }  // namespace
 
+void keep_whole_mp4(const std::string& written, const std::string& output, const std::string& hint) {
+  const std::string why = mp4_problem(written);
+  if (!why.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(written, ec);
+    throw Error(ErrorKind::Output, "cannot write the MP4 '" + output + "': ffmpeg ended without error, but " + why +
+                                       " (is the disk full?); " + hint + ".");
+  }
+  replace_with(written, output, hint, "the MP4");
+}
+
 int encode_video(const VideoJob& job) {
   // ffmpeg writes beside the MP4; only a whole file is renamed into place.
   VideoJob aside = job;
@@ -77,20 +88,23 @@ int encode_video(const VideoJob& job) {
   std::vector<std::string> argv = video_command(aside);
   argv.insert(argv.end() - 1, {"-f", "mp4"});  // the temporary's name does not say the format
   const int rc = run_program(argv);
-  std::string why = rc == 0 ? mp4_problem(aside.output) : "";
-  if (rc != 0 || !why.empty()) {
+  if (rc != 0) {
     std::error_code ec;
     std::filesystem::remove(aside.output, ec);
-    if (rc != 0) return rc;
-    throw Error(ErrorKind::Output, "cannot write the MP4 '" + job.output + "': ffmpeg ended without error, but " + why +
-                                       " (is the disk full?); the frames are still in " + job.folder + ".");
+    return rc;
   }
-  replace_with(aside.output, job.output, "the frames are still in " + job.folder, "the MP4");
+  keep_whole_mp4(aside.output, job.output, "the frames are still in " + job.folder);
   return 0;
 }
 
-std::future<int> encode_video_async(const VideoJob& job) {
-  return std::async(std::launch::async, [job] { return encode_video(job); });
+std::vector<std::string> stream_command(const std::string& ffmpeg, int width, int height, double fps,
+                                        const std::string& output) {
+  // ultrafast on one thread: the encoder shares two cores with the engine and
+  // the window, and must never be what slows them.
+  return {ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "bgra", "-s",
+          std::to_string(width) + "x" + std::to_string(height), "-framerate", value_text(fps), "-i", "-",
+          "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "ultrafast", "-threads", "1",
+          "-pix_fmt", "yuv420p", "-f", "mp4", output};
 }
 
 }  // namespace granular::render

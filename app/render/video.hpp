@@ -2,7 +2,6 @@
 // GUI's recorder share.
 #pragma once
 
-#include <future>
 #include <string>
 #include <vector>
 
@@ -29,6 +28,16 @@ std::vector<std::string> video_command(const VideoJob& job);
 // exit status (0: the MP4 is there). Throws granular::Error(Output) when ffmpeg
 // ends well but the file is not whole (a full disk), or cannot be put in place.
 int encode_video(const VideoJob& job);
-std::future<int> encode_video_async(const VideoJob& job);
+
+// The argv of an ffmpeg that reads raw BGRA frames (top row first) of width x height on its
+// standard input, `fps` a second, and writes an H.264 MP4 (the GUI's recorder:
+// no frame ever goes to disk). `output` has no .mp4 (a temporary): the format is
+// named.
+std::vector<std::string> stream_command(const std::string& ffmpeg, int width, int height, double fps,
+                                        const std::string& output);
+
+// Renames `written`, the MP4 ffmpeg made aside, to `output` once it is whole;
+// else removes it and throws granular::Error(Output) saying why, with `hint`.
+void keep_whole_mp4(const std::string& written, const std::string& output, const std::string& hint);
 
 }  // namespace granular::render

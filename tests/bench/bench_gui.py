@@ -5,12 +5,13 @@
 
 For each N: the teaching scene's density at N grains (the width grows as sqrt(N)),
 the engine running flat out on its own thread. After a warm-up the GUI writes its
-median frame time over 150 frames (its script's `fps`); then space is pressed for
+median frame time over 150 frames (its script's `fps`), and again over 150 frames
+while it records a video (fps_recording); then space is pressed for
 real (xdotool, XTEST) R times and the time until the GUI's state says "paused" is
 the input-to-screen latency of Pause (the state is written after the frame that
 shows it); the time until the engine's own status says it has stopped is the
-engine's latency. Medians; CSV columns grains, frames, median_frame_ms, fps,
-engine_steps_per_second, pause_latency_ms, engine_pause_ms.
+engine's latency. Medians; CSV columns grains, frames, median_frame_ms, fps, canvas_per_second,
+engine_steps_per_second, fps_recording, pause_latency_ms, engine_pause_ms.
 """
 import csv
 import json
@@ -43,7 +44,9 @@ for n in sizes:
     width = 50 * (n / 2000) ** 0.5
     script = os.path.join(tmp, "script")
     with open(script, "w") as f:
-        f.write("wait 5\nframes 150\nfps %s/fps.csv\nwait 600\nquit\n" % tmp)
+        # Then the same while recording (a video piped to ffmpeg on the side).
+        f.write("wait 5\nframes 150\nfps %s/fps.csv\nrecord\nwait 1\nframes 1\nfps %s/skip.csv\nframes 150\n"
+                "fps %s/fps_recording.csv\nrecord\nwait 600\nquit\n" % (tmp, tmp, tmp))
     r, w = os.pipe()
     xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1600x900x24", "-nolisten", "tcp"],
                             pass_fds=(w,), stderr=subprocess.DEVNULL)
@@ -62,6 +65,14 @@ for n in sizes:
         time.sleep(0.2)
     with open(fps_path) as f:
         row = list(csv.DictReader(f))[0]
+    recording_path = os.path.join(tmp, "fps_recording.csv")
+    while not os.path.exists(recording_path) and gui.poll() is None:
+        time.sleep(0.2)
+    with open(recording_path) as f:
+        row["fps_recording"] = list(csv.DictReader(f))[0]["fps"]
+    t0 = time.time()  # the video finished, so that its encoder does not slow the Pause timed next
+    while not state(state_path).get("notice", "").startswith("recorded ") and time.time() - t0 < 120:
+        time.sleep(0.2)
     window = subprocess.run(["xdotool", "search", "--sync", "--onlyvisible", "--pid", str(gui.pid)], env=env,
                             capture_output=True, text=True).stdout.split()[0]
     subprocess.run(["xdotool", "windowfocus", "--sync", window], env=env)

@@ -26,7 +26,8 @@ set(GRANULAR_GUI_X11_CASES
   plots_follow_the_boundary export_frame ensemble_folder find_nu_j
   large_scene_stays_responsive mechanics_walls mechanics_periodic lesson_rigid_means_g
   log_sliders_map_right ensemble_window_fits messages_in_sight
-  lesson_reads_true real_time_factor_held)
+  lesson_reads_true real_time_factor_held recording_plays_at_speed record_again_at_once quit_while_recording
+  destroyed_while_recording)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>

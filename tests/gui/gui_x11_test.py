@@ -1053,6 +1053,99 @@ def case_real_time_factor_held(s):
     held(5)
 
 
+def probe_duration(mp4):
+    out = subprocess.run(["ffprobe", "-v", "error", "-show_entries", "format=duration", "-of", "csv=p=0", mp4],
+                         capture_output=True, text=True, check=True)
+    return float(out.stdout.strip())
+
+
+def frame_rate(s, seconds):
+    a, ta = s.state(), time.time()
+    time.sleep(seconds)
+    b, tb = s.state(), time.time()
+    return (b["frames"] - a["frames"]) / (tb - ta)
+
+
+def case_recording_plays_at_speed(s):
+    """#30 item 6: a recording is as long as the time it was recorded (its frames
+    are timed to the wall clock, 30 a second), no frame is left on disk, and the
+    window keeps most of its frame rate while it records (PNG frames written on the
+    window's thread took it from 31 to 6 a second)."""
+    s.wait(lambda st: st["rows"] >= 1, 60, "a state at rest")
+    s.frames(10)
+    before = frame_rate(s, 3)
+    s.click("record")
+    st = s.wait(lambda st: st["recording"], 5, "recording")
+    t0 = time.time()
+    time.sleep(0.5)
+    during = frame_rate(s, 3)
+    time.sleep(1.0)
+    s.click("record")
+    t1 = time.time()
+    st = s.wait(lambda st: st["notice"].startswith("recorded "), 60, "the MP4")
+    mp4 = st["notice"].split()[1]
+    length = probe_duration(mp4)
+    # The clicks land a frame or two after the times taken here.
+    check(abs(length - (t1 - t0)) < 0.1 * (t1 - t0) + 0.3, "%.2f s recorded became a %.2f s video" % (t1 - t0, length))
+    left = [f for f in os.listdir(s.out) if f != os.path.basename(mp4)]
+    check(not left, "left in the output folder besides the MP4: %s" % left)
+    check(during >= 0.4 * before, "%.1f frames a second while recording, %.1f before" % (during, before))
+    print("fps %.1f before, %.1f while recording; %.2f s -> %.2f s video" % (before, during, t1 - t0, length))
+
+
+def recording_finished_on_quit(s, how):
+    s.click("record")
+    s.wait(lambda st: st["recording"], 5, "recording")
+    time.sleep(2.0)
+    if how == "key":
+        s.xdo("key", "ctrl+q")
+    else:
+        s.xdo("windowclose", s.window)
+    s.finish(0, timeout=60)
+    mp4s = [f for f in os.listdir(s.out) if f.endswith(".mp4")]
+    check(len(mp4s) == 1 and sorted(os.listdir(s.out)) == mp4s, "in the output folder: %s" % os.listdir(s.out))
+    length = probe_duration(os.path.join(s.out, mp4s[0]))
+    check(length > 1.5, "a %.2f s video of 2 s recorded" % length)
+    check("recorded " + os.path.join(s.out, mp4s[0]) in s.logtext(), "no word on stderr: " + s.logtext())
+
+
+def case_record_again_at_once(s):
+    """#30 item 6: Record again while the last video is still being finished: that
+    one is finished first, both videos are whole (two writers on one encoder ended
+    the program)."""
+    def recording_to(st):
+        return st["recording"] and "recording to " in st["notice"] and st["notice"].rsplit("recording to ", 1)[1]
+
+    s.click("record")
+    first = s.wait(recording_to, 5, "recording")
+    time.sleep(1.0)
+    s.move(*s.widget("record"))
+    for _ in range(2):  # Stop and Record, a frame apart
+        s.xdo("mousedown", "1")
+        time.sleep(0.03)
+        s.xdo("mouseup", "1")
+        s.frames(1)
+    st = s.wait(lambda st: recording_to(st) not in (False, recording_to(first)), 10, "the second recording")
+    print("the second recording began with: " + st["notice"])
+    time.sleep(1.0)
+    s.click("record")
+    s.wait(lambda st: st["notice"].startswith("recorded "), 60, "the second MP4")
+    mp4s = sorted(f for f in os.listdir(s.out) if f.endswith(".mp4"))
+    check(len(mp4s) == 2 and sorted(os.listdir(s.out)) == mp4s, "in the output folder: %s" % os.listdir(s.out))
+    for f in mp4s:
+        check(probe_duration(os.path.join(s.out, f)) > 0.7, "%s is not a video of 1 s" % f)
+
+
+def case_quit_while_recording(s):
+    """#30 item 6: Ctrl+Q while recording finishes the video, says where on stderr, exits 0."""
+    recording_finished_on_quit(s, "key")
+
+
+def case_destroyed_while_recording(s):
+    """#30 item 6: the window destroyed while recording: the video is finished all the same."""
+    recording_finished_on_quit(s, "destroy")
+
+
 LOG_KEYS = ("contact.gamma_n", "time.dt", "protocol.step", "protocol.relaxation_threshold", "protocol.force_tolerance")
 
 
@@ -1135,6 +1228,10 @@ CASES = {
     "lesson": ("seed", ("--lesson", "--lesson-pace", "0.3")),
     "lesson_reads_true": ("teaching", ("--lesson", "--lesson-pace", "1")),
     "real_time_factor_held": ("teaching", ()),
+    "recording_plays_at_speed": ("teaching", ()),
+    "record_again_at_once": ("seed", ()),
+    "quit_while_recording": ("seed", ()),
+    "destroyed_while_recording": ("seed", ()),
     "plots_follow_the_boundary": ("periodic", ()),
     "find_nu_j": ("teaching", ("--paused",)),
     "ensemble_folder": ("seed", ("--paused",)),
