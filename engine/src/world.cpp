@@ -281,46 +281,45 @@ void World::compute_forces() {
   add_poke(totals_);
 }
 
-double World::poke_energy() const {
-  if (!poke_.active()) return 0.0;
+World::PokePull World::poke_pull() const {
+  if (!poke_.active()) return {};
   const int i = poke_.grain;
   const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
   const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
-  return 0.5 * poke_.stiffness * (dx * dx + dy * dy);
+  const double k = poke_.stiffness, d = std::hypot(dx, dy);
+  const double d_max = poke_.max_force / k;  // the stretch where the force reaches its bound
+  if (d <= d_max) return {k * dx, k * dy, 0.5 * k * d * d};
+  const double f = poke_.max_force / d;
+  return {f * dx, f * dy, 0.5 * poke_.max_force * d_max + poke_.max_force * (d - d_max)};
 }
 
 void World::add_poke(ForceTotals& t) {
   if (!poke_.active()) return;
-  const int i = poke_.grain;
-  const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
-  const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
-  s_.fx[i] += poke_.stiffness * dx;
-  s_.fy[i] += poke_.stiffness * dy;
-  t.potential += 0.5 * poke_.stiffness * (dx * dx + dy * dy);
+  const PokePull p = poke_pull();
+  s_.fx[poke_.grain] += p.fx;
+  s_.fy[poke_.grain] += p.fy;
+  t.potential += p.energy;
 }
 
 double World::poke_force() const {
-  return poke_.active() ? std::sqrt(2.0 * poke_energy() * poke_.stiffness) : 0.0;
+  const PokePull p = poke_pull();
+  return std::hypot(p.fx, p.fy);
 }
 
 void World::set_poke(const Poke& p) {
   if (p.grain >= s_.n_free || (p.grain >= 0 && !(std::isfinite(p.stiffness) && p.stiffness >= 0.0 &&
-                                                  std::isfinite(p.x) && std::isfinite(p.y)))) {
+                                                  p.max_force > 0.0 && std::isfinite(p.x) && std::isfinite(p.y)))) {
     throw Error(ErrorKind::Scene,
-                fmt::format("poke: grain {} with stiffness {:.3g} at ({:.3g}, {:.3g}) refused: only free grains (0 to "
-                            "{}) can be pulled, by a finite stiffness >= 0 towards a finite point",
-                            p.grain, p.stiffness, p.x, p.y, s_.n_free - 1));
+                fmt::format("poke: grain {} with stiffness {:.3g}, at most {:.3g}, at ({:.3g}, {:.3g}) refused: only free "
+                            "grains (0 to {}) can be pulled, by a finite stiffness >= 0 and a bound > 0 on the force, "
+                            "towards a finite point",
+                            p.grain, p.stiffness, p.max_force, p.x, p.y, s_.n_free - 1));
   }
   // Take the old spring's force off, put the new one on, and book the energy change
   // (at fixed positions) as work done on the grains.
-  const double before = poke_energy();
-  if (poke_.active()) {
-    const int i = poke_.grain;
-    const double dx = minimum_image(poke_.x - s_.x[i], box_.width);
-    const double dy = box_.periodic_y ? minimum_image(poke_.y - s_.y[i], box_.height) : poke_.y - s_.y[i];
-    s_.fx[i] -= poke_.stiffness * dx;
-    s_.fy[i] -= poke_.stiffness * dy;
-  }
+  const PokePull old = poke_pull();
+  if (poke_.active()) s_.fx[poke_.grain] -= old.fx, s_.fy[poke_.grain] -= old.fy;
+  const double before = old.energy;
   poke_ = p.grain >= 0 ? p : Poke{};
   ForceTotals added;
   add_poke(added);

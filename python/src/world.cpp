@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -174,11 +175,13 @@ World(scene, state=s) continues from a State with the scene's protocol.)")
            "NotAtRestError past max_steps (default protocol.max_relax_steps)")
       .def("compress_to", &compress_to, py::arg("nu"),
            "Scale affinely to packing fraction nu (walls: y about the bottom row; periodic: both periods)")
-      .def("poke", [](PyWorld& w, int grain, double x, double y, double stiffness) {
+      .def("poke", [](PyWorld& w, int grain, double x, double y, double stiffness, double max_force) {
         Using in_use(w);
-        w.world->set_poke(Poke{grain, x, y, stiffness});
+        w.world->set_poke(Poke{grain, x, y, stiffness, max_force});
       }, py::arg("grain"), py::arg("x"), py::arg("y"), py::arg("stiffness") = 1.0,
-         "Hold free grain `grain` by a spring F = stiffness (X - x_i) to the point (x, y); its energy is booked as work")
+         py::arg("max_force") = std::numeric_limits<double>::infinity(),
+         "Hold free grain `grain` by a spring F = stiffness (X - x_i) to the point (x, y), |F| at most max_force; its "
+         "energy is booked as work")
       .def("release", [](PyWorld& w) {
         Using in_use(w);
         w.world->set_poke(Poke{});

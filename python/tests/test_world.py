@@ -48,6 +48,8 @@ def test_poke():
     w.poke(0, x + 0.5, y, stiffness=0.1)
     w.step(100)
     assert w.poke_force > 0 and w.state.positions[0, 0] > x
+    w.poke(0, x + 5.0, y, stiffness=0.1, max_force=0.01)  # far: the force stays at its bound
+    assert abs(w.poke_force - 0.01) < 1e-12
     w.release()
     assert w.poke_force == 0
     with pytest.raises(granular.SceneError):

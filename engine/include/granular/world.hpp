@@ -14,6 +14,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,14 +47,17 @@ struct EnergyLedger {
 };
 
 // A spring from one grain to a point the user drags (the GUI's "poke a grain"):
-// F = k (X - x_i), minimum image. Its energy 1/2 k |X - x_i|^2 counts as potential
-// energy, so setting, moving or clearing it is work done on the grains, booked in
-// the ledger as external work; while it holds, the ledger residual stays the
-// integrator's error.
+// F = k (X - x_i), minimum image, its magnitude bounded by max_force (past a
+// stretch of max_force / k the force stays max_force along X - x_i, so a fast or
+// long drag pulls no harder than a short one). Its energy, the integral of that
+// force (1/2 k d^2, then linear in d), counts as potential energy, so setting,
+// moving or clearing it is work done on the grains, booked in the ledger as
+// external work; while it holds, the ledger residual stays the integrator's error.
 struct Poke {
   int grain = -1;  // < 0: none
   double x = 0.0, y = 0.0;
   double stiffness = 0.0;
+  double max_force = std::numeric_limits<double>::infinity();
   bool active() const { return grain >= 0 && stiffness > 0.0; }
 };
 
@@ -108,7 +112,8 @@ class World {
   bool dashpot_suspended() const { return dashpot_suspended_; }
 
   // Sets, moves or clears (grain < 0) the poke spring; throws Error(Scene) for a
-  // grain that is not free or a stiffness that is not finite and >= 0.
+  // grain that is not free, a stiffness that is not finite and >= 0, or a bound
+  // that is not > 0.
   void set_poke(const Poke& p);
   const Poke& poke() const { return poke_; }
   // The poke's force on its grain now (0 when there is none).
@@ -187,9 +192,13 @@ class World {
   void update_walls();
   void update_observables();
   void refresh_after_move();
+  // The poke's force on its grain and its energy, at the positions now.
+  struct PokePull {
+    double fx = 0, fy = 0, energy = 0;
+  };
+  PokePull poke_pull() const;
   // Adds the poke's force to its grain and its energy to t.potential.
   void add_poke(ForceTotals& t);
-  double poke_energy() const;
   [[noreturn]] void diverged(const std::string& what, int grain) const;
 
   // What the divergence guard remembers between steps (update_walls,
