@@ -135,7 +135,7 @@ void GuiApp::frame() {
   if (canvas_interval_ <= 0 ||
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_canvas_).count() >= canvas_interval_)
     sim_->request_frame();
-  if (const Frame* f = sim_->acquire()) frame_ = f;
+  if (const Frame* f = sim_->acquire()) frame_ = f, follow_selection();
   take_mechanics();
   if (frame_ && lesson_on_) lesson_.update(frame_->status);
   if (auto done = recorder_.poll()) {
@@ -225,6 +225,15 @@ void GuiApp::note(const std::string& name) {
   widgets_[name] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
 }
 
+// A selected contact shows its force now; one that has opened is deselected,
+// and the message box says so (#30 item 7: it stayed drawn with its old force).
+void GuiApp::follow_selection() {
+  if (!selected_ || !frame_) return;
+  const int i = selected_->i, j = selected_->j;
+  selected_ = find_contact(frame_->snapshot, i, j);
+  if (!selected_) notice(fmt::format("contact {}-{} has opened: no longer selected", i, j));
+}
+
 void GuiApp::fit_view() {
   zoom_ = 1.0, pan_x_ = pan_y_ = 0.0;
   hover_ = -1;
@@ -311,14 +320,16 @@ void GuiApp::handle_mouse() {
   const auto at = mouse_world();
   const bool over = at && !io.WantCaptureMouse;
   if (poke_grain_ >= 0) {  // the hold outlives leaving the drawing
+    if (frame_) poke_moved_ = displacement(frame_->snapshot, poke_grain_, poke_from_x_, poke_from_y_);
     if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       sim_->post(command::Poke{});
       poke_grain_ = -1;
       poke_dragging_ = false;
     } else if (at) {
-      if (!poke_dragging_ && std::hypot(io.MousePos.x - poke_press_x_, io.MousePos.y - poke_press_y_) > 3.0)
+      if (!poke_dragging_ && std::hypot(io.MousePos.x - poke_press_x_, io.MousePos.y - poke_press_y_) > poke_drag_px_)
         poke_dragging_ = true;
-      if (poke_dragging_) sim_->post(command::Poke{Poke{poke_grain_, at->first, at->second, kPokeStiffness}});
+      if (poke_dragging_)
+        sim_->post(command::Poke{Poke{poke_grain_, at->first, at->second, kPokeStiffness, kPokeMaxForce}});
     }
   }
   if (!over) return;
@@ -346,6 +357,11 @@ void GuiApp::handle_mouse() {
       poke_grain_ = hover_;
       poke_dragging_ = false;
       poke_press_x_ = io.MousePos.x, poke_press_y_ = io.MousePos.y;
+      // A press on a contact line is a click that selects it: a hand that moves a
+      // few pixels while clicking pulls nothing (#30 item 7). A drag still pulls.
+      poke_drag_px_ = selected_ ? 12.0f : 3.0f;
+      poke_from_x_ = s.x[hover_], poke_from_y_ = s.y[hover_];
+      poke_moved_ = 0;
     }
   }
   if (hover_ >= 0 && poke_grain_ < 0) {
@@ -379,8 +395,15 @@ void GuiApp::draw_annotation() {
     if (g < static_cast<int>(s.x.size())) {
       const ImVec2 a = to_screen(s.x[g], s.y[g]), b = to_screen(st->poke.x, st->poke.y);
       dl->AddLine(a, b, IM_COL32(255, 255, 255, 220), 2.0f);
-      dl->AddText({b.x + 8, b.y - 8}, IM_COL32(255, 255, 255, 255),
-                  fmt::format("pull {:.3g} k_n x0", st->poke_force).c_str());
+      // The force (bounded: the most is named) and what it did: a class reads
+      // loose against rigid in the second number, whatever the drag's speed.
+      const bool most = st->poke_force >= 0.999 * st->poke.max_force;
+      const std::string text = fmt::format("pull {:.2g} k_n x0{}, grain moved {:.3f} x0", st->poke_force,
+                                           most ? " (the most)" : "", poke_moved_);
+      const ImVec2 at{b.x + 10, b.y - 10}, size = ImGui::CalcTextSize(text.c_str());
+      // On a box of its own: over the contacts and the colour bar it must still read.
+      dl->AddRectFilled({at.x - 4, at.y - 2}, {at.x + size.x + 4, at.y + size.y + 2}, IM_COL32(20, 24, 40, 225), 4.0f);
+      dl->AddText(at, IM_COL32(255, 255, 255, 255), text.c_str());
     }
   }
   if (!lesson_on_ || lesson_.annotation().empty()) return;
@@ -680,6 +703,8 @@ void GuiApp::write_state(const std::string& path) const {
     j["direction"] = st->direction;
     j["grains"] = st->settings.grains.count;
     j["poke_force"] = st->poke_force;
+    j["poke_max_force"] = st->poke.active() ? st->poke.max_force : 0.0;
+    j["poke_moved"] = poke_grain_ >= 0 ? poke_moved_ : 0.0;
     j["phase"] = st->phase;
     j["pulling"] = st->pulling;
     j["steps_per_second"] = st->steps_per_second;

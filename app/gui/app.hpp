@@ -151,11 +151,20 @@ class GuiApp {
   double zoom_ = 1.0, pan_x_ = 0.0, pan_y_ = 0.0;
   int hover_ = -1;
   std::optional<SnapshotContact> selected_;
-  // Poke: the grain held by the mouse.
+  void follow_selection();  // the selected contact as it is in the snapshot now
+  // Poke: the grain held by the mouse, pulled by a bounded spring (World's Poke).
   int poke_grain_ = -1;
   bool poke_dragging_ = false;
   double poke_press_x_ = 0, poke_press_y_ = 0;
-  static constexpr double kPokeStiffness = 0.1;  // in k_n: a pull of one diameter is 0.1 k_n x0
+  float poke_drag_px_ = 3;              // how far the pointer goes before a press becomes a pull
+  double poke_from_x_ = 0, poke_from_y_ = 0;  // the grain where it was grabbed (world)
+  double poke_moved_ = 0;               // how far it has moved since (x0)
+  static constexpr double kPokeStiffness = 0.1;  // in k_n: the spring to the cursor
+  // In k_n x0, reached 0.1 x0 from the grain: below the contact forces of a packing
+  // past nu_c, so a rigid one holds the grain however far or fast the drag (the seed
+  // at nu = 0.88: it moves 0.04 x0) while a loose one lets it go (2.3 x0 in the same
+  // time at 0.80; Poke.BoundedForceResistedByARigidPackingOnly).
+  static constexpr double kPokeMaxForce = 0.01;
 
   // Panel.
   LiveControls controls_;

@@ -37,4 +37,16 @@ std::optional<SnapshotContact> pick_contact(const Snapshot& s, double x, double 
   return best;
 }
 
+std::optional<SnapshotContact> find_contact(const Snapshot& s, int i, int j) {
+  for (const SnapshotContact& c : s.contacts)
+    if ((c.i == i && c.j == j) || (c.i == j && c.j == i)) return c;
+  return std::nullopt;
+}
+
+double displacement(const Snapshot& s, int i, double x, double y) {
+  if (i < 0 || i >= static_cast<int>(s.x.size())) return 0.0;
+  const render::Periodicity cell = cell_of(s);
+  return std::hypot(cell.dx(s.x[i], x), cell.dy(s.y[i], y));
+}
+
 }  // namespace granular::gui

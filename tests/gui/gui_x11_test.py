@@ -554,6 +554,96 @@ def case_poke(s):
     s.wait(lambda st: st["poke_force"] == 0, 5, "the release")
 
 
+def grain_near_middle(s, st):
+    d = st["regions"]["drawing"]
+    cx = d[0] + d[2] / 2
+    for dy in range(0, 200, 7):
+        s.move(cx, d[1] + d[3] / 2 + dy)
+        if s.state()["hover"] >= 0:
+            return cx, d[1] + d[3] / 2 + dy
+    raise Fail("no grain under the pointer")
+
+
+def pull(s, at, fast, hold):
+    """Press on a grain, drag 200 px to the right (in one move, or 12 px a frame),
+    hold there `hold` seconds; the state then, the pointer still down."""
+    s.xdo("mousedown", "1")
+    s.frames(2)
+    if fast:
+        s.move(at[0] + 200, at[1])
+    else:
+        for step in range(1, 17):
+            s.move(at[0] + 12.5 * step, at[1])
+    time.sleep(hold)
+    return s.state()
+
+
+def case_poke_rigid_holds(s):
+    """#30 item 7: a grain of a rigid packing (the seed at nu = 0.88, past nu_c), dragged
+    far and fast, is pulled by a bounded force and barely moves; slow or fast, the
+    force is the same (its spring pulled it through the packing, by a force that
+    grew with the drag)."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep to 0.88")
+    at = grain_near_middle(s, st)
+    for fast in (True, False):  # the grain stays where the first pull left it: the second moves it no further
+        st = pull(s, at, fast, 3.0)
+        check(st["pulling"] and st["poke_force"] > 0, "not pulling: %s" % st["status_items"])
+        check(st["poke_force"] <= st["poke_max_force"] * 1.0001 and st["poke_max_force"] < 0.05,
+              "a pull of %.3g k_n x0 (the most %.3g)" % (st["poke_force"], st["poke_max_force"]))
+        check(st["poke_moved"] < 0.3, "a rigid packing let the grain go %.2f x0" % st["poke_moved"])
+        check(not fast or st["poke_moved"] > 0.005, "the pulled grain has not moved: %.4f x0" % st["poke_moved"])
+        print("%s drag at nu = %.2f: pull %.3g k_n x0, moved %.3f x0" % ("fast" if fast else "slow", st["nu"],
+                                                                        st["poke_force"], st["poke_moved"]))
+        if fast:
+            s.screenshot()
+        s.xdo("mouseup", "1")
+        s.wait(lambda st: st["poke_force"] == 0, 5, "the release")
+        s.move(*at)
+
+
+def case_poke_loose_yields(s):
+    """#30 item 7: the same pull on a loose packing (nu = 0.80, below nu_c) takes the
+    grain along: the number beside the cursor says so."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep to 0.80")
+    at = grain_near_middle(s, st)
+    pull(s, at, True, 0.1)
+    st = s.wait(lambda st: st["poke_moved"] > 1.0, 20, "the grain to follow the pull")
+    print("fast drag at nu = %.2f: pull %.3g k_n x0, moved %.3f x0" % (st["nu"], st["poke_force"], st["poke_moved"]))
+    s.screenshot()
+    s.xdo("mouseup", "1")
+    s.wait(lambda st: st["poke_force"] == 0, 5, "the release")
+
+
+def case_contact_click_selects(s):
+    """#30 item 7: a click on a contact line selects the contact, even when the hand
+    moves a few pixels (it pulled the grain under it), and the contact is deselected,
+    with a word, once it has opened (it stayed drawn with its old force)."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep")
+    d = st["regions"]["drawing"]
+    selected = None
+    for i in range(24):
+        x, y = d[0] + d[2] * (0.3 + 0.017 * i), d[1] + d[3] * (0.45 + 0.004 * i)
+        s.move(x, y)
+        s.xdo("mousedown", "1")
+        s.frames(2)
+        s.xdo("mousemove_relative", "--", "6", "-4")  # a hand, not a drag
+        s.frames(3)
+        during = s.state()
+        s.xdo("mouseup", "1")
+        s.frames(2)
+        after = s.state()
+        if during["selected"] is not None:
+            check(during["poke_force"] == 0 and not during["pulling"],
+                  "a click on contact %s pulled grain (force %.3g)" % (during["selected"], during["poke_force"]))
+            check(after["selected"] == during["selected"], "the click did not keep contact %s selected" % during["selected"])
+            selected = after["selected"]
+            break
+    check(selected, "no contact selected in 24 clicks")
+    s.click("reverse")  # decompress: below nu_c the contacts open
+    st = s.wait(lambda st: st["selected"] is None, 60, "the opened contact deselected")
+    check("%d-%d" % tuple(selected) in st["notice"] and "opened" in st["notice"], "no word: %r" % st["notice"])
+
+
 def case_lesson(s):
     """Lesson mode pauses where the packing turns rigid and says so on the drawing;
     Play goes on to the next chapter."""
@@ -1225,6 +1315,9 @@ CASES = {
     "large_scene_stays_responsive": ("large", ()),
     "picking_across_the_seam": ("periodic", ("--set", "protocol.nu_end=0.86")),
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
+    "poke_rigid_holds": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.88")),
+    "poke_loose_yields": ("seed", ("--set", "protocol.nu_start=0.76", "--set", "protocol.nu_end=0.80")),
+    "contact_click_selects": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.86")),
     "lesson": ("seed", ("--lesson", "--lesson-pace", "0.3")),
     "lesson_reads_true": ("teaching", ("--lesson", "--lesson-pace", "1")),
     "real_time_factor_held": ("teaching", ()),
