@@ -27,6 +27,7 @@
 #include "granular/spectrum.hpp"
 #include "gui/input.hpp"
 #include "gui/picking.hpp"
+#include "render/periodic.hpp"
 #include "render/png_io.hpp"
 
 namespace granular::gui {
@@ -251,19 +252,17 @@ void GuiApp::draw_drawing() {
   const int w = static_cast<int>(regions_.drawing.w * k), h = static_cast<int>(regions_.drawing.h * k);
   const int y0 = fb_h - static_cast<int>((regions_.drawing.y + regions_.drawing.h) * k);  // GL's y is up
   render::RenderOptions o = render_options_;
-  o.title = settings_.name;
+  o.title = frame_->status.settings.name;  // the scene drawn, not one asked for and not yet built
   const bool moving = animate_ && mode_shown();
   o.dim_rattlers = backbone_ || (mode_arrows_ && mode_shown());  // rattlers have no arrows: faint
   o.highlight_grain = hover_;
-  if (selected_) o.highlight_contact = std::make_pair(selected_->i, selected_->j);
   try {
     const render::View view = current_view();
     const std::string key =
-        fmt::format("{} {} {} {:.17g} {:.17g} {:.17g} {} {} {:.9g} {} {} {} {} {} {} {} {}", frame_->serial, w, h,
+        fmt::format("{} {} {} {:.17g} {:.17g} {:.17g} {} {} {:.9g} {} {} {} {} {} {}", frame_->serial, w, h,
                     view.origin_x, view.origin_y, view.scale, o.colormap, static_cast<int>(o.force_scale.mode),
                     o.force_scale.value, static_cast<int>(o.color_by), o.dim_rattlers, o.highlight_grain,
-                    o.highlight_contact ? o.highlight_contact->first : -1,
-                    o.highlight_contact ? o.highlight_contact->second : -1, show_contacts_, show_walls_, o.title) +
+                    show_contacts_, show_walls_, o.title) +
         (moving ? fmt::format(" mode {} {:.3f}", mode_, animation_phase()) : std::string());
     // A slow canvas is drawn into the cache (and copied every frame); a fast one
     // straight into the window every frame, which costs less than the copy.
@@ -378,19 +377,36 @@ void GuiApp::handle_mouse() {
   }
 }
 
-// The lesson's note at the onset of rigidity, and the pull while a grain is held.
+// The selected contact, the lesson's note at the onset of rigidity, and the pull
+// while a grain is held.
 void GuiApp::draw_annotation() {
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   const LiveStatus* st = status();
+  if (!frame_) return;  // nothing drawn yet
+  const render::View v = current_view();
+  const double k = fb_scale();
+  auto to_screen = [&](double x, double y) {
+    const auto p = v.to_pixel(x, y);
+    return ImVec2(static_cast<float>(regions_.drawing.x + p[0] / k),
+                  static_cast<float>(regions_.drawing.y + regions_.drawing.h - p[1] / k));
+  };
+  if (selected_) {
+    // One line over the contact, outlined so it reads on any colour, at each of
+    // its images in the cell (#30 item 14: it was a stack of offset disks).
+    const Snapshot& s = frame_->snapshot;
+    const SnapshotContact& c = *selected_;
+    const Rect& r = regions_.drawing;
+    dl->PushClipRect({r.x, r.y}, {r.x + r.w, r.y + r.h}, true);
+    render::for_each_image({s.width, s.periodic_y, s.height}, std::min(c.xi, c.xj), std::min(c.yi, c.yj),
+                           std::max(c.xi, c.xj), std::max(c.yi, c.yj), [&](double sx, double sy) {
+                             const ImVec2 a = to_screen(c.xi + sx, c.yi + sy), b = to_screen(c.xj + sx, c.yj + sy);
+                             dl->AddLine(a, b, IM_COL32(20, 24, 40, 255), 7.0f * regions_.scale);
+                             dl->AddLine(a, b, IM_COL32(255, 255, 255, 255), 3.0f * regions_.scale);
+                           });
+    dl->PopClipRect();
+  }
   if (st && st->poke.active()) {
     const Snapshot& s = frame_->snapshot;
-    const render::View v = current_view();
-    const double k = fb_scale();
-    auto to_screen = [&](double x, double y) {
-      const auto p = v.to_pixel(x, y);
-      return ImVec2(static_cast<float>(regions_.drawing.x + p[0] / k),
-                    static_cast<float>(regions_.drawing.y + regions_.drawing.h - p[1] / k));
-    };
     const int g = st->poke.grain;
     if (g < static_cast<int>(s.x.size())) {
       const ImVec2 a = to_screen(s.x[g], s.y[g]), b = to_screen(st->poke.x, st->poke.y);
@@ -484,6 +500,27 @@ void GuiApp::reset(const Settings& s) {
   fit_view();
   sim_->post(command::Reset{s});
   sim_->post(command::Play{});
+}
+
+// The Scene section's edits: the scene rebuilt, its name marked changed when it
+// is no longer the one loaded, and the message saying what it now is (#30 item
+// 14: "(2000 grains)" and "teaching" stayed after a reset with 300).
+void GuiApp::apply_scene_edits() {
+  Settings s = edit_;
+  if (const auto problems = s.validate(); !problems.empty()) {
+    load_error_ = problems.front();
+    return;
+  }
+  const bool changed = s.grains.count != settings_.grains.count || s.box.width != settings_.box.width ||
+                       s.grains.radii.seed != settings_.grains.radii.seed || s.protocol.mode != settings_.protocol.mode ||
+                       s.protocol.relaxation != settings_.protocol.relaxation;
+  const std::string mark = " (changed)";
+  if (changed && !(s.name.size() >= mark.size() && s.name.compare(s.name.size() - mark.size(), mark.size(), mark) == 0))
+    s.name += mark;
+  load_error_.clear();
+  reset(s);
+  notice(fmt::format("reset: {}, {} grains, width {:.2f}, seed {}", s.name, s.grains.count, s.box.width,
+                     s.grains.radii.seed));
 }
 
 void GuiApp::load_named(const std::string& name) {
@@ -660,6 +697,7 @@ void GuiApp::write_state(const std::string& path) const {
   j["heap_mib"] = static_cast<double>(heap.uordblks) / (1024.0 * 1024.0);
   j["heap_held_mib"] = static_cast<double>(heap.arena + heap.hblkhd) / (1024.0 * 1024.0);  // taken from the system
   j["scene"] = scene_name_;
+  if (frame_) j["title"] = frame_->status.settings.name, j["drawn_grains"] = frame_->snapshot.n_free;
   j["zoom"] = zoom_;
   j["pan"] = {pan_x_, pan_y_};
   j["hover"] = hover_;

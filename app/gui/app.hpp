@@ -106,6 +106,7 @@ class GuiApp {
   void request_screenshot() { screenshot_wanted_ = true; }
   void export_frame();  // the state now as .xyz, .vtp, .dump and .csv in the output folder
   void toggle_recording();
+  void apply_scene_edits();
   bool finishing_before_quit();
   void notice(std::string text) { notice_ = std::move(text), ++notice_serial_; }
   // Where the last ImGui item is, under a name the X-event tests can click on

@@ -366,16 +366,14 @@ void GuiApp::section_scene() {
   if (ImGui::Button("Save")) save_scene();
   note("save");
   ImGui::InputInt("N grains", &edit_.grains.count);
+  note("n_grains");
   ImGui::InputDouble("W width", &edit_.box.width, 1.0, 5.0, "%.2f");
   int seed = static_cast<int>(edit_.grains.radii.seed);
   if (ImGui::InputInt("seed", &seed)) edit_.grains.radii.seed = static_cast<std::uint64_t>(std::max(0, seed));
   enum_combo("compression", edit_.protocol.mode);
   enum_combo("relaxation", edit_.protocol.relaxation);
-  if (ImGui::Button("Apply and reset")) {
-    const auto problems = edit_.validate();
-    if (problems.empty()) reset(edit_);
-    else load_error_ = problems.front();
-  }
+  if (ImGui::Button("Apply and reset")) apply_scene_edits();
+  note("apply_reset");
 }
 
 void GuiApp::section_drawing() {

@@ -296,7 +296,7 @@ class Builder {
     if (dense()) rasterise_dense_layer(list_);
   }
 
-  // The picked grain, and the picked contact as a row of dots.
+  // The picked grain.
   void marks() {
     auto mark = [&](double x, double y, double r, std::uint8_t alpha) {
       for_images(x - r, y - r, x + r, y + r, [&](double sx, double sy) {
@@ -307,11 +307,6 @@ class Builder {
     };
     const int g = o_.highlight_grain;
     if (g >= 0 && g < static_cast<int>(s_.x.size())) mark(s_.x[g], s_.y[g], s_.radius[g], 90);
-    if (o_.highlight_contact)
-      for (const SnapshotContact& c : s_.contacts)
-        if (c.i == o_.highlight_contact->first && c.j == o_.highlight_contact->second)
-          for (int q = 0; q <= 8; ++q)
-            mark(c.xi + (c.xj - c.xi) * q / 8.0, c.yi + (c.yj - c.yi) * q / 8.0, 1.2 * max_half_width(), 160);
   }
 
   // Around the cell and its walls: the lines cross no grain centre.

@@ -51,9 +51,9 @@ struct RenderOptions {
   bool dim_rattlers = false;  // the backbone overlay: rattlers drawn faint
   std::string title;          // shown before the text line (scene name)
   std::string note;           // a second line under the status (the rest certificate)
-  // Picked things, drawn marked (the GUI's hover and click): particle indices.
+  // The picked grain, drawn marked (the GUI's hover): a particle index. (A
+  // selected contact is the GUI's own overlay: a line, not a row of disks.)
   int highlight_grain = -1;
-  std::optional<std::pair<int, int>> highlight_contact;
   // Small grains into the dense layer (kDenseGrainPixels); off: every grain and
   // contact an instance, as the tests' reference draws them.
   bool dense_layer = true;

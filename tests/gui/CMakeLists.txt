@@ -27,7 +27,8 @@ set(GRANULAR_GUI_X11_CASES
   large_scene_stays_responsive mechanics_walls mechanics_periodic lesson_rigid_means_g
   log_sliders_map_right ensemble_window_fits messages_in_sight
   lesson_reads_true real_time_factor_held recording_plays_at_speed record_again_at_once quit_while_recording
-  destroyed_while_recording poke_rigid_holds poke_loose_yields contact_click_selects)
+  destroyed_while_recording poke_rigid_holds poke_loose_yields contact_click_selects
+  scene_edits_say_what window_size_kept_on_close)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>

@@ -639,9 +639,59 @@ def case_contact_click_selects(s):
             selected = after["selected"]
             break
     check(selected, "no contact selected in 24 clicks")
+    # #30 item 14: drawn as one white line (it was a stack of offset disks).
+    s.move(d[0] + 5, d[1] + 5)  # the pointer off the grains: no hover mark
+    img, (x0, y0, w, h) = s.screenshot(), [int(v) for v in d]
+    white = sum(1 for p in img.crop((x0, y0, x0 + w, y0 + h)).getdata() if p == (255, 255, 255))
+    check(white > 30, "the selected contact is not drawn as a line: %d white pixels" % white)
     s.click("reverse")  # decompress: below nu_c the contacts open
     st = s.wait(lambda st: st["selected"] is None, 60, "the opened contact deselected")
     check("%d-%d" % tuple(selected) in st["notice"] and "opened" in st["notice"], "no word: %r" % st["notice"])
+
+
+def case_scene_edits_say_what(s):
+    """#30 item 14: Apply and reset with other grains says what the scene now is (the
+    message kept "(100 grains)", the header the preset's name), and a scene loaded
+    is named in the header only once it is drawn (the new name showed over the old
+    scene for a moment)."""
+    s.click("scene_header")
+    x, y = s.widget("n_grains")
+    s.click(at=(x - 60, y))  # the number, not its - and + buttons
+    s.wait(lambda st: st.get("text_input"), 5, "the N grains box")
+    s.xdo("key", "ctrl+a")
+    s.frames(2)
+    s.xdo("type", "--delay", "30", "60")
+    s.xdo("key", "Return")
+    s.frames(2)
+    s.click("apply_reset")
+    st = s.wait(lambda st: st.get("drawn_grains") == 60, 30, "the scene rebuilt with 60 grains")
+    check("60 grains" in st["notice"] and "(changed)" in st["notice"], "the message: %r" % st["notice"])
+    check(st["title"].endswith("(changed)"), "the header names %r" % st["title"])
+    s.type_text("file", "teaching")
+    s.click("load")
+    end = time.time() + 60 * TIME_SCALE
+    while time.time() < end:
+        st = s.state()
+        check(st["title"] != "teaching" or st["drawn_grains"] == 2000,
+              "the header says teaching over %d grains" % st["drawn_grains"])
+        if st["drawn_grains"] == 2000:
+            break
+        time.sleep(0.01)
+    check(st["title"] == "teaching" and st["drawn_grains"] == 2000, "teaching not drawn: %s" % st["title"])
+    check("2000 grains" in st["notice"], st["notice"])
+
+
+def case_window_size_kept_on_close(s):
+    """#30 item 14: the window resized, then closed by the window manager
+    (xdotool windowclose destroys it): the new size is kept (only the scene was)."""
+    s.xdo("windowsize", s.window, "1100", "700")
+    s.wait(lambda st: st["window"] == [1100, 700], 10, "the new size")
+    s.frames(3)
+    s.xdo("windowclose", s.window)
+    s.finish(0)
+    with open(os.path.join(s.config, "granular", "gui.toml")) as f:
+        text = f.read()
+    check("window_width = 1100" in text and "window_height = 700" in text, "gui.toml: " + text)
 
 
 def case_lesson(s):
@@ -1317,6 +1367,8 @@ CASES = {
     "poke": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.9")),
     "poke_rigid_holds": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.88")),
     "poke_loose_yields": ("seed", ("--set", "protocol.nu_start=0.76", "--set", "protocol.nu_end=0.80")),
+    "scene_edits_say_what": ("seed", ()),
+    "window_size_kept_on_close": ("seed", ()),
     "contact_click_selects": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.86")),
     "lesson": ("seed", ("--lesson", "--lesson-pace", "0.3")),
     "lesson_reads_true": ("teaching", ("--lesson", "--lesson-pace", "1")),

@@ -106,15 +106,13 @@ TEST(DrawList, HighlightsDimmedRattlersAndTheNoteLine) {
   s.rattler = {1, 0, 0};
   RenderOptions o;
   o.highlight_grain = 0;
-  o.highlight_contact = std::make_pair(2, 1);
   o.dim_rattlers = true;
   const DrawList plain = build_draw_list(s, RenderOptions{}, Style{}, 800, 800, std::nullopt, font);
   o.note = "at rest: |F|/<f> <= 1e-3";
   const DrawList l = build_draw_list(s, o, Style{}, 800, 800, std::nullopt, font);
   EXPECT_TRUE(plain.marks.empty());
   ASSERT_FALSE(l.marks.empty());
-  EXPECT_NEAR(l.marks.front().x, 5.0, 1e-5);  // the grain first, then the contact's dots
-  EXPECT_GT(l.marks.size(), 5u);
+  EXPECT_NEAR(l.marks.front().x, 5.0, 1e-5);  // the grain
   for (const DiskInstance& d : l.disks)
     if (std::abs(d.x - 5.0f) < 1e-4f) {
       EXPECT_LT(d.rgba[3], 255) << "the rattler is not dimmed";
