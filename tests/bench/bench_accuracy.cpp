@@ -213,20 +213,9 @@ void run_jam(const Settings& s, Outcome& out, int max_repeats) {
   int repeats = 0;
   auto once = [&] {
     const auto t0 = Clock::now();
-    JamOptions opt;
-    opt.tolerance = 1e-4;
-    opt.nu_low = s.protocol.nu_start;
-    opt.nu_high = s.protocol.nu_end;
-    opt.step = s.protocol.step;
-    Settings start = s;
-    start.protocol.nu_end = start.protocol.nu_start;
-    Experiment e(start);
-    while (!e.done()) e.advance(1 << 20);
-    JammingFinder f(s, e.stability(), e.world(), opt);
-    while (!f.advance(1 << 20)) {
-    }
-    out.nu_j = f.nu_j();
-    out.jam_steps = e.world().steps() + f.steps();
+    const bench::JamRun r = bench::jam_as_the_command_does(s);
+    out.nu_j = r.nu_j;
+    out.jam_steps = r.steps;
     return seconds_since(t0);
   };
   out.jam_s = median_time(once, max_repeats, repeats);

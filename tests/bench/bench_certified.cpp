@@ -46,18 +46,8 @@ Outcome jam(const std::string& preset, bool uniform_inertia = true, int threads 
   JamOptions opt;
   opt.uniform_inertia = uniform_inertia;
   opt.threads = threads;
-  opt.tolerance = 1e-4;
-  opt.nu_low = s.protocol.nu_start;
-  opt.nu_high = s.protocol.nu_end;
-  opt.step = s.protocol.step;
-  Settings start = s;
-  start.protocol.nu_end = start.protocol.nu_start;
-  Experiment e(start);
-  while (!e.done()) e.advance(1 << 16);
-  JammingFinder f(s, e.stability(), e.world(), opt);
-  while (!f.advance(1 << 16)) {
-  }
-  return {e.world().steps() + f.steps(), f.nu_j()};
+  const bench::JamRun r = bench::jam_as_the_command_does(s, opt);
+  return {r.steps, r.nu_j};
 }
 
 }  // namespace

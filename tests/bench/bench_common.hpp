@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "granular/build_info.hpp"
+#include "granular/experiment.hpp"
+#include "granular/jamming.hpp"
 #include "granular/vector_path.hpp"
 
 namespace granular::bench {
@@ -28,6 +30,27 @@ inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// `granular jam SCENE` as jam_command.cpp runs it: the packing at rest at
+// nu_start, then the finder over the scene's window in its steps, to dnu = 1e-4.
+struct JamRun {
+  long long steps = 0;  // the sweep's to nu_start and the finder's
+  double nu_j = 0.0;
+};
+inline JamRun jam_as_the_command_does(const Settings& s, JamOptions opt = {}) {
+  opt.tolerance = 1e-4;
+  opt.nu_low = s.protocol.nu_start;
+  opt.nu_high = s.protocol.nu_end;
+  opt.step = s.protocol.step;
+  Settings start = s;
+  start.protocol.nu_end = start.protocol.nu_start;
+  Experiment e(start);
+  while (!e.done()) e.advance(1 << 16);
+  JammingFinder f(s, e.stability(), e.world(), opt);
+  while (!f.advance(1 << 16)) {
+  }
+  return {e.world().steps() + f.steps(), f.nu_j()};
 }
 
 }  // namespace granular::bench
