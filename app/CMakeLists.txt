@@ -35,7 +35,6 @@ granular_embed(kRenderColormaps ${CMAKE_CURRENT_BINARY_DIR}/render_colormaps.cpp
   ${PROJECT_SOURCE_DIR}/assets/colormaps/*.csv)
 
 file(GLOB GRANULAR_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
-list(REMOVE_ITEM GRANULAR_RENDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/render/render_command.cpp)
 add_library(granular_render STATIC ${GRANULAR_RENDER_SOURCES} ${GRANULAR_RENDER_EMBEDDED})
 target_include_directories(granular_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granular_render
@@ -43,7 +42,7 @@ target_link_libraries(granular_render
   PRIVATE PkgConfig::GRANULAR_IMGUI PkgConfig::GRANULAR_PNG ${CMAKE_DL_LIBS})
 
 file(GLOB GRANULAR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(granular ${GRANULAR_APP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/render/render_command.cpp)
+add_executable(granular ${GRANULAR_APP_SOURCES})
 target_include_directories(granular PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(nlohmann_json REQUIRED)  # ensemble.json and the members' results; the GUI's state for tests
 target_link_libraries(granular PRIVATE granular_engine granular_render CLI11::CLI11 nlohmann_json::nlohmann_json)

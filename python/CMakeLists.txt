@@ -5,12 +5,13 @@
 # so PYTHONPATH=build/release/python is enough; `cmake --install` puts the same
 # package into Debian's site folder for /usr/local.
 #
-# A shared object needs position-independent code, so the engine and the
-# renderer are compiled with -fPIC here (for the programs too: one build of
+# A shared object needs position-independent code, so the engine's layers and
+# the renderer are compiled with -fPIC here (for the programs too: one build of
 # each). -fno-semantic-interposition keeps the calls inside them direct, as in
 # the programs' -fPIE code: the teaching sweep runs as fast (docs/python.md,
 # Speed).
-foreach(lib granular_engine granular_render)
+list(TRANSFORM GRANULAR_LAYERS PREPEND granular_ OUTPUT_VARIABLE GRANULAR_ENGINE_LIBRARIES)
+foreach(lib ${GRANULAR_ENGINE_LIBRARIES} granular_render)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
 endforeach()

@@ -13,9 +13,8 @@ if(GRANULAR_THREAD_TESTS_ONLY)
   list(TRANSFORM GRANULAR_ENGINE_TESTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/engine/)
 endif()
 add_executable(granular_engine_tests ${GRANULAR_ENGINE_TESTS})
-target_link_libraries(granular_engine_tests PRIVATE granular_engine GTest::gtest_main)
-# The engine's own headers too: test_setting_specs.cpp reads the table of settings.
-target_include_directories(granular_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+# The engine's private headers too: test_setting_specs.cpp reads the table of settings.
+target_link_libraries(granular_engine_tests PRIVATE granular_engine granular_engine_internal GTest::gtest_main)
 target_compile_definitions(granular_engine_tests PRIVATE
   GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANULAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -29,6 +28,14 @@ if(NOT GRANULAR_THREAD_TESTS_ONLY)
                    "--gtest_filter=Collision*:ClosedForm*:Conservation*:EnergyLedger*:Walls*:WallPressure*:PeriodicSeam*:Guard*:Determinism*:Sweep*:Observables*:-Conservation.UndampedEnergyBoundedWithoutDrift:EnergyLedger.CorrectedBeatsHalfStepAndOrders")
   set_tests_properties(engine.baseline_path PROPERTIES ENVIRONMENT GRANULAR_VECTOR_PATH=baseline TIMEOUT 1800)
 endif()
+
+# The layers (docs/architecture.md): with the flags the build gives each layer's
+# sources, an include of a layer above, or of another layer's private header from
+# a program, does not compile.
+add_test(NAME engine.layers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
+                 ${CMAKE_BINARY_DIR}/compile_commands.json ${PROJECT_SOURCE_DIR} ${GRANULAR_LAYERS})
+set_tests_properties(engine.layers PROPERTIES TIMEOUT 600)
 
 # Command-line tests: the real binary, its messages and exit codes.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)

@@ -1,5 +1,5 @@
 // moduli() and modes(): a State's elastic moduli by linear response and its
-// vibrational modes (engine/include/granular/moduli.hpp, spectrum.hpp), made
+// vibrational modes (engine/include/analysis/granular/moduli.hpp, spectrum.hpp), made
 // from the State's own copy of the configuration.
 #include <fmt/format.h>
 

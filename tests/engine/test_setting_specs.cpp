@@ -1,4 +1,4 @@
-// The table of settings (engine/src/setting_specs.cpp): every key is the path of
+// The table of settings (engine/src/setup/setting_specs.cpp): every key is the path of
 // its field, every own rule refuses a value outside it by name and takes the
 // default, and the live table and the reference come from it.
 #include <gtest/gtest.h>

@@ -21,9 +21,9 @@
 
 #include "granular/contact_law.hpp"
 #include "granular/contact_onset.hpp"
+#include "granular/damping_velocity.hpp"
 #include "granular/forces.hpp"
 #include "granular/neighbour_list.hpp"
-#include "granular/settings.hpp"
 #include "granular/state.hpp"
 #include "granular/walls.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "granular/settings.hpp"
+#include "granular/damping_velocity.hpp"
 
 namespace granular {
 

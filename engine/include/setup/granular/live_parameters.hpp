@@ -10,7 +10,7 @@
 // (label, unit, scale, the range allowed now), the script verb `set KEY VALUE`
 // takes the same keys, and LiveStatus carries one LiveValue per entry.
 //
-// The table is built from the settings' specs (engine/src/setting_specs.cpp): a
+// The table is built from the settings' specs (engine/src/setup/setting_specs.cpp): a
 // setting becomes live with `.live_as({label, kind, world, range})` in its entry
 // (docs/contributing.md); if it changes the world's law or step, `world = true`.
 #pragma once

@@ -15,6 +15,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "granular/contact_onset.hpp"
+#include "granular/damping_velocity.hpp"
+#include "granular/enum_names.hpp"
+
 namespace granular {
 
 // Limits stated once: the scene file's reader, Settings::validate, the messages and
@@ -23,19 +27,8 @@ inline constexpr int kMaxGrains = 10'000'000;  // grains.count
 inline constexpr int kMaxThreads = 256;        // engine.threads, --threads
 
 enum class Boundary { RoughWalls, Periodic };
-// Which velocity the dashpot sees when the force at t + dt is evaluated
-// (docs/physics.md, Time stepping).
-enum class DampingVelocity {
-  HalfStep,   // v(t + dt/2): LAMMPS fix nve + gran/hooke; first order in the dashpot
-  Predicted,  // v(t + dt/2) + a(t) dt/2: second order, one force pass
-  Corrected,  // Predicted, then one corrector pass with v(t + dt): two force passes
-};
-// When a contact's force begins and ends within a step (docs/physics.md, "A
-// contact that begins within a step"; contact_onset.hpp).
-enum class ContactOnset {
-  Step,      // at the step it is first seen: LAMMPS's; first order in e_n
-  Crossing,  // from the moment its overlap crosses zero: second order
-};
+// DampingVelocity: granular/damping_velocity.hpp (the core step reads it).
+// ContactOnset: granular/contact_onset.hpp (the core step reads it).
 enum class CompressionMode { Jump, Affine };
 enum class StepUnit { PackingFraction, WallDisplacement };
 enum class MassRule { Area, SeedLinear };
@@ -168,29 +161,12 @@ struct Settings {
 // Each enum's values listed once, in the enum's order, with the word a scene file
 // uses and a label for people: to_string, the scene parser and writer, the
 // messages ("allowed: ..."), `run --format`, the checkpoint's range checks and
-// the GUI's choices all read these tables.
-template <class E>
-struct EnumName {
-  E value;
-  const char* name;   // in scene files, e.g. "dashpot-fire"
-  const char* label;  // for people, e.g. "dashpot then FIRE"
-};
-
-template <class E>
-inline constexpr std::span<const EnumName<E>> enum_names{};
-
+// the GUI's choices all read these tables (the lookups: granular/enum_names.hpp;
+// DampingVelocity's and ContactOnset's tables are beside them in
+// damping_velocity.hpp and contact_onset.hpp).
 inline constexpr EnumName<Boundary> kBoundaryNames[] = {
     {Boundary::RoughWalls, "walls", "rough walls"},
     {Boundary::Periodic, "periodic", "periodic"},
-};
-inline constexpr EnumName<DampingVelocity> kDampingVelocityNames[] = {
-    {DampingVelocity::HalfStep, "half-step", "half-step (LAMMPS)"},
-    {DampingVelocity::Predicted, "predicted", "predicted"},
-    {DampingVelocity::Corrected, "corrected", "corrected"},
-};
-inline constexpr EnumName<ContactOnset> kContactOnsetNames[] = {
-    {ContactOnset::Step, "step", "at the step (LAMMPS)"},
-    {ContactOnset::Crossing, "crossing", "from the crossing"},
 };
 inline constexpr EnumName<CompressionMode> kCompressionModeNames[] = {
     {CompressionMode::Jump, "jump", "jump (seed)"},
@@ -220,10 +196,6 @@ inline constexpr EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
 template <>
 inline constexpr std::span<const EnumName<Boundary>> enum_names<Boundary>{kBoundaryNames};
 template <>
-inline constexpr std::span<const EnumName<DampingVelocity>> enum_names<DampingVelocity>{kDampingVelocityNames};
-template <>
-inline constexpr std::span<const EnumName<ContactOnset>> enum_names<ContactOnset>{kContactOnsetNames};
-template <>
 inline constexpr std::span<const EnumName<CompressionMode>> enum_names<CompressionMode>{kCompressionModeNames};
 template <>
 inline constexpr std::span<const EnumName<StepUnit>> enum_names<StepUnit>{kStepUnitNames};
@@ -235,33 +207,6 @@ template <>
 inline constexpr std::span<const EnumName<RestCriterion>> enum_names<RestCriterion>{kRestCriterionNames};
 template <>
 inline constexpr std::span<const EnumName<TrajectoryFormat>> enum_names<TrajectoryFormat>{kTrajectoryFormatNames};
-
-template <class E>
-concept NamedEnum = std::is_enum_v<E> && !enum_names<E>.empty();
-
-// The scene file's word for a value; "unknown" for a value outside the table.
-template <NamedEnum E>
-constexpr const char* to_string(E value) {
-  for (const EnumName<E>& n : enum_names<E>)
-    if (n.value == value) return n.name;
-  return "unknown";
-}
-
-// The value a scene file's word names, if any.
-template <NamedEnum E>
-constexpr std::optional<E> enum_from_name(std::string_view name) {
-  for (const EnumName<E>& n : enum_names<E>)
-    if (name == n.name) return n.value;
-  return std::nullopt;
-}
-
-// Whether an integer (a checkpoint's, a cast's) is one of the enum's values.
-template <NamedEnum E>
-constexpr bool is_enum_value(long long v) {
-  for (const EnumName<E>& n : enum_names<E>)
-    if (static_cast<long long>(n.value) == v) return true;
-  return false;
-}
 
 // The names as messages list them: "a" or "b"; "a", "b" or "c" (each in double quotes).
 std::string quoted_name_list(const std::vector<std::string_view>& names);
