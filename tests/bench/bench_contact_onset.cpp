@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.hpp"
-#include "granular/dense_packing.hpp"
-#include "granular/dilute_gas.hpp"
 #include "granular/world.hpp"
+#include "bench_common.hpp"
+#include "dense_packing.hpp"
+#include "dilute_gas.hpp"
 
 namespace {
 

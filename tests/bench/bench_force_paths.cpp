@@ -24,12 +24,12 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.hpp"
-#include "granular/dense_packing.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/vector_path.hpp"
 #include "granular/world.hpp"
+#include "bench_common.hpp"
+#include "dense_packing.hpp"
 
 namespace {
 

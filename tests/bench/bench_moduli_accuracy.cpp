@@ -14,12 +14,12 @@
 #include <fstream>
 #include <string>
 
-#include "bench_common.hpp"
 #include "granular/experiment.hpp"
-#include "granular/finite_strain.hpp"
 #include "granular/jamming.hpp"
 #include "granular/mechanics.hpp"
 #include "granular/presets.hpp"
+#include "bench_common.hpp"
+#include "finite_strain.hpp"
 
 using namespace granular;
 

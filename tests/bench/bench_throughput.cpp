@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
-#include "granular/dense_packing.hpp"
+#include "dense_packing.hpp"
 
 namespace {
 

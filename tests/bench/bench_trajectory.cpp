@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.hpp"
 #include "granular/atomic_file.hpp"
-#include "granular/dense_packing.hpp"
 #include "granular/trajectory.hpp"
+#include "bench_common.hpp"
+#include "dense_packing.hpp"
 
 namespace {
 

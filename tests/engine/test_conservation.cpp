@@ -15,9 +15,9 @@
 
 #include "granular/forces.hpp"
 #include "granular/neighbour_list.hpp"
-#include "granular/radii.hpp"
 #include "granular/walls.hpp"
 #include "granular/world.hpp"
+#include "radii.hpp"
 
 namespace {
 

@@ -15,8 +15,8 @@
 #include "granular/checkpoint.hpp"
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
-#include "granular/input_file.hpp"
 #include "granular/scene_file.hpp"
+#include "input_file.hpp"
 
 namespace {
 

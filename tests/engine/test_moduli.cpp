@@ -11,11 +11,11 @@
 
 #include <cmath>
 
-#include "granular/finite_strain.hpp"
 #include "granular/jamming.hpp"
 #include "granular/mechanics.hpp"
 #include "granular/moduli.hpp"
 #include "granular/observables.hpp"
+#include "finite_strain.hpp"
 #include "mechanics_fixtures.hpp"
 
 namespace {

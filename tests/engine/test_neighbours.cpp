@@ -20,8 +20,8 @@
 
 #include "granular/forces.hpp"
 #include "granular/neighbour_list.hpp"
-#include "granular/radii.hpp"
 #include "granular/walls.hpp"
+#include "radii.hpp"
 
 namespace {
 

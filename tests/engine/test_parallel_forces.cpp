@@ -6,9 +6,9 @@
 #include <optional>
 #include <random>
 
-#include "granular/dense_packing.hpp"
 #include "granular/fire.hpp"
 #include "granular/world.hpp"
+#include "dense_packing.hpp"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include <cstring>
 #include <vector>
 
-#include "granular/radii.hpp"
+#include "radii.hpp"
 
 namespace {
 

@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "granular/dense_packing.hpp"
 #include "granular/error.hpp"
 #include "granular/trajectory.hpp"
+#include "dense_packing.hpp"
 
 namespace granular {
 namespace {

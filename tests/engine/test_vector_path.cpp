@@ -9,11 +9,11 @@
 #include <random>
 #include <string>
 
-#include "granular/dense_packing.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
 #include "granular/vector_path.hpp"
 #include "granular/world.hpp"
+#include "dense_packing.hpp"
 
 namespace {
 

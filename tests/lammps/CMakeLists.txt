@@ -16,7 +16,7 @@ if(NOT GRANULAR_MPIRUN_EXECUTABLE)
 endif()
 
 add_executable(granular_lammps_tests test_lammps.cpp)
-target_link_libraries(granular_lammps_tests PRIVATE granular_engine GTest::gtest_main)
+target_link_libraries(granular_lammps_tests PRIVATE granular_engine granular_engine_internal GTest::gtest_main)  # user_text.hpp
 target_compile_definitions(granular_lammps_tests PRIVATE
   GRANULAR_LMP="${GRANULAR_LMP_EXECUTABLE}"
   GRANULAR_MPIRUN="${GRANULAR_MPIRUN_EXECUTABLE}"

@@ -31,7 +31,7 @@
 #include "granular/lammps_export.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/presets.hpp"
-#include "granular/user_text.hpp"
+#include "user_text.hpp"
 #include "lammps_script_model.hpp"
 
 #ifndef GRANULAR_LMP

@@ -1,4 +1,4 @@
-#include "granular/dilute_gas.hpp"
+#include "dilute_gas.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "granular/spatial_order.hpp"
+#include "spatial_order.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,8 +14,8 @@
 
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
-#include "granular/input_file.hpp"
 #include "granular/scene_file.hpp"
+#include "input_file.hpp"
 #include "setting_specs.hpp"
 
 namespace granular {

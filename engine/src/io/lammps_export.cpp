@@ -38,7 +38,7 @@
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/scene_builder.hpp"
-#include "granular/user_text.hpp"
+#include "user_text.hpp"
 
 namespace granular {
 namespace {

@@ -1,10 +1,10 @@
-#include "granular/dense_packing.hpp"
+#include "dense_packing.hpp"
 
 #include <cmath>
 
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
-#include "granular/spatial_order.hpp"
+#include "spatial_order.hpp"
 
 namespace granular {
 namespace {

@@ -1,4 +1,4 @@
-#include "granular/finite_strain.hpp"
+#include "finite_strain.hpp"
 
 #include <fmt/format.h>
 

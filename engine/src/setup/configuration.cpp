@@ -23,7 +23,7 @@
 
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
-#include "granular/input_file.hpp"
+#include "input_file.hpp"
 #include "text.hpp"
 
 namespace granular {

@@ -1,4 +1,4 @@
-#include "granular/input_file.hpp"
+#include "input_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

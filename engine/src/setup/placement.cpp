@@ -1,4 +1,4 @@
-#include "granular/placement.hpp"
+#include "placement.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 
 #include "granular/error.hpp"
 #include "granular/neighbour_list.hpp"
-#include "granular/spatial_order.hpp"
+#include "spatial_order.hpp"
 
 namespace granular {
 

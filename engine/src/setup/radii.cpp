@@ -1,4 +1,4 @@
-#include "granular/radii.hpp"
+#include "radii.hpp"
 
 #include <cmath>
 #include <random>

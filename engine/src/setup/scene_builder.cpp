@@ -13,9 +13,9 @@
 
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
-#include "granular/placement.hpp"
-#include "granular/radii.hpp"
 #include "granular/walls.hpp"
+#include "placement.hpp"
+#include "radii.hpp"
 
 namespace granular {
 

@@ -20,8 +20,8 @@
 #include <toml++/toml.h>
 
 #include "granular/error.hpp"
-#include "granular/input_file.hpp"
-#include "granular/user_text.hpp"
+#include "input_file.hpp"
+#include "user_text.hpp"
 #include "setting_specs.hpp"
 #include "text.hpp"
 

@@ -1,4 +1,4 @@
-#include "granular/user_text.hpp"
+#include "user_text.hpp"
 
 #include <fmt/format.h>
 

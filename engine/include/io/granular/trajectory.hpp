@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "granular/settings.hpp"
+#include "granular/trajectory_format.hpp"
 #include "granular/trajectory_formats.hpp"
 #include "granular/trajectory_frame.hpp"
 

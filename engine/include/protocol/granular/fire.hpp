@@ -55,7 +55,7 @@
 
 #include <cmath>
 
-#include "granular/settings.hpp"
+#include "granular/fire_parameters.hpp"
 #include "granular/stability.hpp"
 #include "granular/world.hpp"
 

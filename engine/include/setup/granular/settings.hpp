@@ -18,6 +18,8 @@
 #include "granular/contact_onset.hpp"
 #include "granular/damping_velocity.hpp"
 #include "granular/enum_names.hpp"
+#include "granular/fire_parameters.hpp"
+#include "granular/trajectory_format.hpp"
 
 namespace granular {
 
@@ -85,22 +87,7 @@ struct BoxSettings {
   double aspect = 1.0;        // unused: must be 1 (setting_specs.cpp says why)
 };
 
-// FIRE's parameters: the values of FIRE 2.0 (Guenole, Noehring, Vaid, Houlle, Xie,
-// Prakash & Bitzek, Comput. Mater. Sci. 175, 109584, 2020), which refines Bitzek,
-// Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201, 2006. fire.hpp says what
-// each does.
-struct FireParameters {
-  int n_min = 20;             // steps with P = F.v > 0 before dt may grow; also the initial delay
-  double f_inc = 1.1;         // dt growth
-  double f_dec = 0.5;         // dt cut when P <= 0
-  double alpha_start = 0.25;  // mixing after a reset
-  double f_alpha = 0.99;      // mixing decay
-  double dt_max_factor = 10;  // dt_max = dt_max_factor * the scene's dt
-  double dt_min_factor = 0.02;  // dt_min = dt_min_factor * the scene's dt
-
-  // Every problem, each naming protocol.fire.<key>, the value and the fix.
-  std::vector<std::string> validate() const;
-};
+// FireParameters: granular/fire_parameters.hpp (fire.hpp reads them).
 
 struct ProtocolSettings {
   CompressionMode mode = CompressionMode::Jump;
@@ -120,8 +107,7 @@ struct ProtocolSettings {
   FireParameters fire;  // used when relaxation is Fire or DashpotFire
 };
 
-// The file format of trajectory frames (trajectory_formats.hpp).
-enum class TrajectoryFormat { ExtXyz, Vtk };
+// TrajectoryFormat: granular/trajectory_format.hpp (trajectory.hpp reads it).
 
 struct OutputSettings {
   std::string csv = "granular.csv";  // one row per relaxed state
@@ -162,8 +148,8 @@ struct Settings {
 // uses and a label for people: to_string, the scene parser and writer, the
 // messages ("allowed: ..."), `run --format`, the checkpoint's range checks and
 // the GUI's choices all read these tables (the lookups: granular/enum_names.hpp;
-// DampingVelocity's and ContactOnset's tables are beside them in
-// damping_velocity.hpp and contact_onset.hpp).
+// the tables of DampingVelocity, ContactOnset and TrajectoryFormat are beside
+// them in damping_velocity.hpp, contact_onset.hpp and trajectory_format.hpp).
 inline constexpr EnumName<Boundary> kBoundaryNames[] = {
     {Boundary::RoughWalls, "walls", "rough walls"},
     {Boundary::Periodic, "periodic", "periodic"},
@@ -189,10 +175,6 @@ inline constexpr EnumName<RestCriterion> kRestCriterionNames[] = {
     {RestCriterion::Certified, "certified", "certified"},
     {RestCriterion::Kinetic, "kinetic", "kinetic"},
 };
-inline constexpr EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
-    {TrajectoryFormat::ExtXyz, "extxyz", "extxyz"},
-    {TrajectoryFormat::Vtk, "vtk", "vtk"},
-};
 template <>
 inline constexpr std::span<const EnumName<Boundary>> enum_names<Boundary>{kBoundaryNames};
 template <>
@@ -205,8 +187,6 @@ template <>
 inline constexpr std::span<const EnumName<Relaxation>> enum_names<Relaxation>{kRelaxationNames};
 template <>
 inline constexpr std::span<const EnumName<RestCriterion>> enum_names<RestCriterion>{kRestCriterionNames};
-template <>
-inline constexpr std::span<const EnumName<TrajectoryFormat>> enum_names<TrajectoryFormat>{kTrajectoryFormatNames};
 
 // The names as messages list them: "a" or "b"; "a", "b" or "c" (each in double quotes).
 std::string quoted_name_list(const std::vector<std::string_view>& names);
