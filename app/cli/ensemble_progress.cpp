@@ -1,7 +1,6 @@
 #include "ensemble_progress.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,13 +15,11 @@ bool same(const EnsembleMember& a, const EnsembleMember& b) { return a.seed == b
 EnsembleProgress::EnsembleProgress(bool enabled, std::size_t members, const std::vector<MemberResult>& done,
                                    const std::vector<EnsembleMember>& todo, int jobs)
     : enabled_(enabled),
-      tty_(isatty(STDERR_FILENO) == 1),
       members_(members),
       done_(done.size()),
       jobs_(std::max(1, jobs)),
       todo_(todo),
-      t0_(std::chrono::steady_clock::now()),
-      last_draw_(t0_) {
+      t0_(std::chrono::steady_clock::now()) {
   for (const MemberResult& r : done) {
     auto& [total, count] = seconds_by_size_[r.grains];
     total += r.seconds, ++count;
@@ -75,12 +72,11 @@ void EnsembleProgress::finished(const MemberResult& r) {
   started_at_.erase({r.member.seed, r.member.grains});
   auto& [total, count] = seconds_by_size_[r.grains];
   total += r.seconds, ++count;
-  if (line_open_) std::fputs("\r\033[K", stderr);
+  line_.clear();
   std::fprintf(stderr, "granular: ensemble: %zu/%zu done: seed %llu, N %d: nu_J = %.5f, Z_c = %.3f, beta = %.3g, "
                "psi = %.3g (%.1f s)\n",
                done_, members_, static_cast<unsigned long long>(r.member.seed), r.grains, r.nu_j, r.z_c,
                r.beta.exponent, r.psi.exponent, r.seconds);
-  line_open_ = false;
   draw_locked(true);
 }
 
@@ -91,36 +87,28 @@ void EnsembleProgress::tick() {
 }
 
 void EnsembleProgress::draw_locked(bool force) {
-  if (!tty_) {
+  if (!line_.tty()) {
     std::fflush(stderr);
     return;
   }
+  if (!line_.due(std::chrono::milliseconds(250), force)) return;
   const auto now = std::chrono::steady_clock::now();
-  if (!force && now - last_draw_ < std::chrono::milliseconds(250)) return;
-  last_draw_ = now;
-  constexpr int kWidth = 24;
   const double f = members_ ? static_cast<double>(done_) / static_cast<double>(members_) : 1.0;
-  const int filled = static_cast<int>(f * kWidth + 0.5);
-  std::string bar(static_cast<std::size_t>(filled), '#');
-  bar.append(static_cast<std::size_t>(kWidth - filled), '.');
   std::string running;
   for (const EnsembleMember& m : running_)
     running += fmt::format("{}seed {} N {}", running.empty() ? "" : ", ", m.seed, m.grains);
   const double elapsed = std::chrono::duration<double>(now - t0_).count();
   const double left = seconds_left_locked();
   const std::string eta = std::isnan(left) ? "" : ", about " + duration(left) + " left";
-  std::fprintf(stderr, "\r[%s] %zu/%zu members  %s%s  %s%s\033[K", bar.c_str(), done_, members_,
-               running.empty() ? "" : "running: ", running.c_str(), duration(elapsed).c_str(), eta.c_str());
-  std::fflush(stderr);
-  line_open_ = true;
+  line_.draw(fmt::format("[{}] {}/{} members  {}{}  {}{}", progress_bar(f, 24), done_, members_,
+                         running.empty() ? "" : "running: ", running, duration(elapsed), eta));
 }
 
 void EnsembleProgress::finish() {
   if (!enabled_) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (tty_ && line_open_) std::fputc('\n', stderr);
+  line_.end();
   std::fflush(stderr);
-  line_open_ = false;
 }
 
 }  // namespace granular::app

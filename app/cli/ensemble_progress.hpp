@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "granular/ensemble.hpp"
+#include "progress.hpp"
 
 namespace granular::app {
 
@@ -37,14 +38,14 @@ class EnsembleProgress {
   void draw_locked(bool force);
   double seconds_left_locked() const;  // NaN while a size has no finished member
 
-  bool enabled_, tty_;
+  bool enabled_;
+  StatusLine line_;
   std::size_t members_, done_ = 0;
   int jobs_;
   std::vector<EnsembleMember> todo_, running_;
   std::map<int, std::pair<double, int>> seconds_by_size_;  // total, count
   std::map<std::pair<std::uint64_t, int>, std::chrono::steady_clock::time_point> started_at_;
-  std::chrono::steady_clock::time_point t0_, last_draw_;
-  bool line_open_ = false;
+  std::chrono::steady_clock::time_point t0_;
   std::mutex mutex_;
 };
 

@@ -13,14 +13,47 @@
 
 namespace granular::app {
 
+std::string progress_bar(double fraction, int width) {
+  const int filled = static_cast<int>(fraction * width + 0.5);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(width - filled), '.');
+  return bar;
+}
+
+StatusLine::StatusLine() : tty_(isatty(STDERR_FILENO) == 1), last_draw_(std::chrono::steady_clock::now()) {}
+
+bool StatusLine::due(std::chrono::milliseconds interval, bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && now - last_draw_ < interval) return false;
+  last_draw_ = now;
+  return true;
+}
+
+void StatusLine::draw(const std::string& text) {
+  std::fprintf(stderr, "\r%s\033[K", text.c_str());
+  std::fflush(stderr);
+  open_ = true;
+}
+
+void StatusLine::clear() {
+  if (open_) std::fputs("\r\033[K", stderr);
+  open_ = false;
+}
+
+void StatusLine::end() {
+  if (open_) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  open_ = false;
+}
+
 Progress::Progress(bool enabled, const Experiment& e)
     : enabled_(enabled),
-      tty_(isatty(STDERR_FILENO) == 1),
       nu_start_(e.settings().protocol.nu_start),
       nu_end_(e.settings().protocol.nu_end),
       first_step_(e.world().steps()),
-      t0_(std::chrono::steady_clock::now()),
-      last_draw_(t0_) {}
+      t0_(std::chrono::steady_clock::now()) {}
 
 double Progress::steps_per_second(long long steps) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
@@ -29,13 +62,12 @@ double Progress::steps_per_second(long long steps) {
 
 void Progress::update(const Experiment& e, long long rows_written, double z, double relaxed_nu, bool recorded) {
   if (!enabled_) return;
-  const auto now = std::chrono::steady_clock::now();
   const double nu = e.nu();
   const long long steps = e.world().steps();
   const bool relaxed = !std::isnan(relaxed_nu);
   const std::string zs = z >= 0 ? fmt::format("{:.3f}", z) : "-";
   const char* zbuf = zs.c_str();
-  if (!tty_) {
+  if (!line_.tty()) {
     if (relaxed && recorded) {
       std::fprintf(stderr, "granular: relaxed  nu = %.4f  Z = %s  rows = %lld  steps = %lld  %.3g steps/s\n",
                    relaxed_nu, zbuf, rows_written, steps, steps_per_second(steps));
@@ -50,26 +82,17 @@ void Progress::update(const Experiment& e, long long rows_written, double z, dou
     return;
   }
   // Redraw at every recorded state, otherwise at most ten times a second.
-  if (!(relaxed && recorded) && now - last_draw_ < std::chrono::milliseconds(100)) return;
-  last_draw_ = now;
-  constexpr int kWidth = 30;
+  if (!line_.due(std::chrono::milliseconds(100), relaxed && recorded)) return;
   const double span = nu_end_ - nu_start_;
   const double f = span > 0 ? std::clamp((nu - nu_start_) / span, 0.0, 1.0) : 1.0;
-  const int filled = static_cast<int>(f * kWidth + 0.5);
-  std::string bar(static_cast<std::size_t>(filled), '#');
-  bar.append(static_cast<std::size_t>(kWidth - filled), '.');
-  std::fprintf(stderr, "\r[%s] nu %.4f (%.2f-%.2f)  Z %s  rows %lld  %.3g steps/s\033[K", bar.c_str(), nu, nu_start_,
-               nu_end_, zbuf, rows_written, steps_per_second(steps));
-  std::fflush(stderr);
-  line_open_ = true;
+  char text[512];
+  std::snprintf(text, sizeof text, "[%s] nu %.4f (%.2f-%.2f)  Z %s  rows %lld  %.3g steps/s",
+                progress_bar(f, 30).c_str(), nu, nu_start_, nu_end_, zbuf, rows_written, steps_per_second(steps));
+  line_.draw(text);
 }
 
 void Progress::finish() {
-  if (enabled_ && tty_ && line_open_) {
-    std::fputc('\n', stderr);
-    std::fflush(stderr);
-  }
-  line_open_ = false;
+  if (enabled_) line_.end();
 }
 
 }  // namespace granular::app

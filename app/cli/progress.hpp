@@ -6,12 +6,35 @@
 #pragma once
 
 #include <chrono>
+#include <string>
 
 namespace granular {
 class Experiment;
 }
 
 namespace granular::app {
+
+// The progress bar both displays draw (a sweep's, Progress; an ensemble's,
+// EnsembleProgress): `width` cells, '#' for the part done and '.' for the rest.
+std::string progress_bar(double fraction, int width);
+
+// One line of stderr redrawn in place on a terminal (\r, the text, erase to the
+// end of the line), which other messages must end or clear first.
+class StatusLine {
+ public:
+  StatusLine();
+  bool tty() const { return tty_; }
+  // Whether to redraw now: when forced, or `interval` after the last redraw.
+  bool due(std::chrono::milliseconds interval, bool force);
+  void draw(const std::string& text);
+  void clear();  // erases the line, so that a message can take its place
+  void end();    // ends the line, so that messages go below it
+  bool open() const { return open_; }
+
+ private:
+  bool tty_, open_ = false;
+  std::chrono::steady_clock::time_point last_draw_;
+};
 
 class Progress {
  public:
@@ -27,11 +50,12 @@ class Progress {
  private:
   double steps_per_second(long long steps);
 
-  bool enabled_, tty_;
-  bool line_open_ = false, approach_said_ = false;
+  bool enabled_;
+  StatusLine line_;
+  bool approach_said_ = false;
   double nu_start_, nu_end_;
   long long first_step_;
-  std::chrono::steady_clock::time_point t0_, last_draw_;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 }  // namespace granular::app

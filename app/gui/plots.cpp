@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/ticks.hpp"
+
 namespace granular::gui {
 namespace {
 
@@ -121,13 +123,7 @@ std::vector<double> nice_ticks(double lo, double hi, bool log, int target) {
     for (int e = a; e <= b; e += stride) ticks.push_back(e);
     return ticks;
   }
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  const double step = (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
-    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
-  return ticks;
+  return render::linear_ticks(lo, hi, target);  // the headless plots' rule (render/ticks.hpp)
 }
 
 void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {

@@ -7,8 +7,8 @@
 
 namespace granular::render {
 
-double tick_step(double span) {
-  const double raw = span / 5.0;
+double tick_step(double span, int target) {
+  const double raw = span / target;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double f = raw / mag;
   return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
@@ -21,10 +21,10 @@ std::string tick_label(double v, double step) {
   return fmt::format("{:.2g}", v);
 }
 
-std::vector<double> linear_ticks(double lo, double hi) {
+std::vector<double> linear_ticks(double lo, double hi, int target) {
   std::vector<double> t;
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return t;
-  const double step = tick_step(hi - lo);
+  const double step = tick_step(hi - lo, target);
   // Whole multiples, computed from the index so that 0.1 + 0.2 never shows as 0.30000000000000004.
   for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0) t.push_back(k * step);
   return t;
