@@ -240,11 +240,17 @@ std::optional<fs::path> interrupted_run_folder(const std::string& checkpoint, co
   return folder;
 }
 
-int run_sweep(const RunOptions& o) {
-  g_signal.store(0);
-  install_signal_handlers();
+// What a sweep runs and where it writes: the scene's, or the checkpoint's, with
+// the outputs the options name.
+struct SweepPlan {
+  std::optional<Checkpoint> from;
+  Settings settings;
+  OutputSettings output;
+  std::string checkpoint_path;
+};
 
-  // ---- the scene, fresh or from a checkpoint ----
+// An exit code when the options cannot go together, else none.
+std::optional<int> refuse_options(const RunOptions& o) {
   if (o.resume.empty() && o.scene.empty()) {
     std::cerr << "granular: error: give a SCENE (a scene .toml file or a preset: " << join(preset_names(), ", ")
               << "), or --resume CHECKPOINT to continue an interrupted run.\n";
@@ -255,32 +261,37 @@ int run_sweep(const RunOptions& o) {
                  "--threads (a changed scene, or another thread count, could not continue the same run).\n";
     return kExitUsage;
   }
-  std::optional<Checkpoint> from;
-  Settings settings;
-  OutputSettings output;
-  try {
-    if (!o.resume.empty()) {
-      from = read_checkpoint(o.resume);
-      settings = from->settings;
-      output = from->output;
-      if (const auto folder = interrupted_run_folder(o.resume, output.csv)) {
-        for (std::string* p : {&output.csv, &output.dump, &output.trajectory})
-          if (!p->empty() && fs::path(*p).is_relative()) *p = (*folder / *p).lexically_normal().string();
-        if (!o.quiet && o.out.empty())
-          std::cerr << "granular: resuming in another folder: the rows go on in " << output.csv
-                    << ", where the interrupted run wrote them\n";
-      }
-    } else {
-      std::vector<std::string> sets = o.sets;
-      if (o.threads > 0) sets.push_back("engine.threads=" + std::to_string(o.threads));
-      settings = resolve_scene(o.scene, sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
-      output = settings.output;
+  return std::nullopt;
+}
+
+// The scene, fresh or from a checkpoint. Throws Error.
+SweepPlan read_plan(const RunOptions& o) {
+  SweepPlan p;
+  if (!o.resume.empty()) {
+    p.from = read_checkpoint(o.resume);
+    p.settings = p.from->settings;
+    p.output = p.from->output;
+    if (const auto folder = interrupted_run_folder(o.resume, p.output.csv)) {
+      for (std::string* path : {&p.output.csv, &p.output.dump, &p.output.trajectory})
+        if (!path->empty() && fs::path(*path).is_relative()) *path = (*folder / *path).lexically_normal().string();
+      if (!o.quiet && o.out.empty())
+        std::cerr << "granular: resuming in another folder: the rows go on in " << p.output.csv
+                  << ", where the interrupted run wrote them\n";
     }
-  } catch (const Error& e) {
-    print_error(e.what());
-    return e.exit_code();
+  } else {
+    std::vector<std::string> sets = o.sets;
+    if (o.threads > 0) sets.push_back("engine.threads=" + std::to_string(o.threads));
+    p.settings = resolve_scene(o.scene, sets, o.has_seed ? std::optional<std::uint64_t>(o.seed) : std::nullopt);
+    p.output = p.settings.output;
   }
-  if (!from) {  // a checkpoint's paths were checked when its run began
+  return p;
+}
+
+// The outputs as the options change the scene's; an exit code when a scene's own
+// output lies outside the folder or a trajectory option has no folder.
+std::optional<int> apply_output_options(const RunOptions& o, SweepPlan& p) {
+  OutputSettings& output = p.output;
+  if (!p.from) {  // a checkpoint's paths were checked when its run began
     const std::pair<const char*, std::pair<std::string, std::string>> from_scene[] = {
         {"output.csv", {o.out.empty() ? output.csv : "", "--out CSV"}},
         {"output.dump", {o.dump.empty() ? output.dump : "", "--dump CSV"}},
@@ -302,172 +313,185 @@ int run_sweep(const RunOptions& o) {
                  "its folder too, --trajectory DIR.\n";
     return kExitUsage;
   }
-  settings.output = output;
-  const std::string checkpoint_path = !o.checkpoint.empty() ? o.checkpoint : output.csv + ".ckpt";
+  p.settings.output = output;
+  p.checkpoint_path = !o.checkpoint.empty() ? o.checkpoint : output.csv + ".ckpt";
+  return std::nullopt;
+}
 
-  // ---- every output writable before the first step ----
-  {
-    // No output over an input or another output (issue 31, item 3). The checkpoint
-    // resumed from may be written again: it was read whole.
-    std::vector<FileRole> files = scene_inputs(o.scene, settings);
-    files.push_back({"--out (the results CSV)", output.csv, true});
-    files.push_back({"--dump (the final configuration)", output.dump, true});
-    std::vector<FileRole> with_resumed = files;
-    with_resumed.push_back({"the checkpoint resumed from", o.resume, false});
-    files.push_back({"--checkpoint (the checkpoint)", checkpoint_path, true});
-    for (const auto& set : {files, with_resumed})
-      if (const std::string why = same_file_problem(set); !why.empty()) {
-        print_error(why);
-        return kExitUsage;
-      }
-    struct Target {
-      const char *what, *option;
-      std::string path;
-      bool needs_folder;
-    };
-    for (const Target& t : {Target{"the results CSV", "--out CSV (or output.csv in the scene)", output.csv, false},
-                            Target{"the final configuration", "--dump CSV (or output.dump in the scene)", output.dump, true},
-                            Target{"the checkpoint", "--checkpoint PATH", checkpoint_path, true}}) {
-      if (t.path.empty()) continue;
-      const std::string why = output_problem(t.path, t.needs_folder);
-      if (!why.empty()) {
-        std::cerr << "granular: error: cannot write " << t.what << " '" << t.path << "': " << why
-                  << ". Create the folder or fix its permissions, or choose another path with " << t.option << ".\n";
-        return static_cast<int>(ErrorKind::Output);
-      }
+// An exit code unless every output may be written, before the first step.
+std::optional<int> refuse_outputs(const RunOptions& o, const SweepPlan& p) {
+  const OutputSettings& output = p.output;
+  // No output over an input or another output (issue 31, item 3). The checkpoint
+  // resumed from may be written again: it was read whole.
+  std::vector<FileRole> files = scene_inputs(o.scene, p.settings);
+  files.push_back({"--out (the results CSV)", output.csv, true});
+  files.push_back({"--dump (the final configuration)", output.dump, true});
+  std::vector<FileRole> with_resumed = files;
+  with_resumed.push_back({"the checkpoint resumed from", o.resume, false});
+  files.push_back({"--checkpoint (the checkpoint)", p.checkpoint_path, true});
+  for (const auto& set : {files, with_resumed})
+    if (const std::string why = same_file_problem(set); !why.empty()) {
+      print_error(why);
+      return kExitUsage;
+    }
+  struct Target {
+    const char *what, *option;
+    std::string path;
+    bool needs_folder;
+  };
+  for (const Target& t : {Target{"the results CSV", "--out CSV (or output.csv in the scene)", output.csv, false},
+                          Target{"the final configuration", "--dump CSV (or output.dump in the scene)", output.dump, true},
+                          Target{"the checkpoint", "--checkpoint PATH", p.checkpoint_path, true}}) {
+    if (t.path.empty()) continue;
+    const std::string why = output_problem(t.path, t.needs_folder);
+    if (!why.empty()) {
+      std::cerr << "granular: error: cannot write " << t.what << " '" << t.path << "': " << why
+                << ". Create the folder or fix its permissions, or choose another path with " << t.option << ".\n";
+      return static_cast<int>(ErrorKind::Output);
     }
   }
+  return std::nullopt;
+}
 
-  // ---- the results CSV, locked before the setup ----
-  std::optional<ResultsFile> csv;
-  try {
-    csv.emplace(output.csv);
-  } catch (const Error& err) {
-    print_error(err.what());
-    return err.exit_code();
-  }
-  if (csv->created()) g_unbegun_csv = csv->path().c_str();
-
-  // ---- the trajectory folder, checked before the setup ----
-  std::unique_ptr<TrajectoryWriter> trajectory;
-  if (!output.trajectory.empty()) {
-    try {
-      trajectory = std::make_unique<TrajectoryWriter>(output.trajectory, output.trajectory_format,
-                                                      from ? from->counters.steps : -1);
-    } catch (const Error& err) {
-      print_error(err.what());
-      return err.exit_code();
-    }
-  }
-  const long long frame_every = trajectory ? output.trajectory_every : 0;
-
-  // ---- the experiment ----
-  std::unique_ptr<Experiment> e;
-  if (!o.quiet && !from && settings.grains.initial_configuration.empty() && settings.grains.count >= 100'000)
-    std::cerr << "granular: placing " << settings.grains.count << " grains (Ctrl-C stops at once)\n";
+// The experiment, built or resumed while a signal ends the program at once (and
+// removes the results CSV it has not begun). Throws Error.
+std::unique_ptr<Experiment> set_up_experiment(const RunOptions& o, const SweepPlan& p) {
+  if (!o.quiet && !p.from && p.settings.grains.initial_configuration.empty() && p.settings.grains.count >= 100'000)
+    std::cerr << "granular: placing " << p.settings.grains.count << " grains (Ctrl-C stops at once)\n";
   g_setting_up.store(true);
   if (g_signal.load() != 0) exit_during_setup();  // a signal came before the flag was up
-  try {
-    if (from) {
-      e = resume(*from);
-    } else {
-      e = std::make_unique<Experiment>(settings);
+  struct SetUpOver {  // also when the set-up throws
+    ~SetUpOver() {
+      g_setting_up.store(false);
+      g_unbegun_csv = nullptr;
     }
-  } catch (const Error& err) {
-    g_setting_up.store(false);
-    g_unbegun_csv = nullptr;
-    print_error(err.what());
-    return err.exit_code();
+  } over;
+  if (p.from) return resume(*p.from);
+  return std::make_unique<Experiment>(p.settings);
+}
+
+// A signal or --stop-after-steps: the frames so far and a checkpoint on disk, and
+// how to go on.
+int stop_with_checkpoint(const SweepPlan& p, int sig, Experiment& e, const ResultsFile& csv,
+                         TrajectoryWriter* trajectory) {
+  if (sig != 0 && e.world().state().size() >= 100'000)  // a large state takes a moment to save
+    std::cerr << "granular: stopping: saving the checkpoint of " << e.world().state().size() << " particles\n";
+  // Every frame up to this step on disk first; a frame that could not be
+  // written does not cost the checkpoint.
+  if (trajectory) {
+    try {
+      trajectory->finish();
+    } catch (const Error& err) {
+      print_error(err.what());
+    }
   }
-  g_setting_up.store(false);
-  g_unbegun_csv = nullptr;
+  write_checkpoint(p.checkpoint_path, make_checkpoint(e, p.output));
+  const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
+                    : sig != 0      ? "interrupted (Ctrl-C)"
+                                    : "stopped by --stop-after-steps (as if Ctrl-C)";
+  std::cerr << "granular: " << why << " at step " << e.world().steps() << ", nu = " << fixed4(e.nu()) << ".\n"
+            << "granular: checkpoint written to " << p.checkpoint_path << "; the " << csv.rows()
+            << " rows so far are in " << p.output.csv << ".\n"
+            << "granular: to continue: granular run --resume " << shell_quote(p.checkpoint_path) << "\n";
+  return kExitInterrupted;
+}
+
+// The nu of the last relaxed state: the row's, or during the unrecorded approach
+// the grid point the walls are at (progress says the approach once); NaN inside
+// a relaxation.
+double relaxed_nu(const Experiment& e, const std::vector<Measurement>& rows) {
+  if (!rows.empty()) return rows.back().nu;
+  if (e.settings().protocol.step_unit == StepUnit::PackingFraction && e.protocol_state().grid_index < 0)
+    return e.nu();
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// The sweep from where the experiment is to its end, a row per relaxed state
+// written as it is recorded, then the final configuration and the report.
+// Throws Error.
+int sweep(const RunOptions& o, const SweepPlan& p, Experiment& e, ResultsFile& csv, TrajectoryWriter* trajectory) {
+  const OutputSettings& output = p.output;
+  const long long frame_every = trajectory ? output.trajectory_every : 0;
+  csv.begin();
+  csv.line(results_header());
+  for (const Measurement& m : e.rows()) csv.line(results_row(m));  // a resumed run rewrites its rows
+  Progress progress(!o.quiet, e);
+  double last_z = e.rows().empty() ? -1.0 : e.rows().back().z;
+  const long long first_step = e.world().steps();
+  bool stop_requested = false;
+  // The first frame of a fresh trajectory: the state the sweep starts from.
+  if (frame_every > 0 && !p.from) trajectory->write_frame(capture_frame(e.world(), false), false);
+
+  while (!e.done()) {
+    const long long done_here = e.world().steps() - first_step;
+    if (o.stop_after_steps >= 0 && done_here >= o.stop_after_steps) stop_requested = true;
+    const int sig = g_signal.load(std::memory_order_relaxed);
+    if (sig != 0 || stop_requested) {
+      progress.finish();
+      return stop_with_checkpoint(p, sig, e, csv, trajectory);
+    }
+    long long slice = std::clamp(kSliceParticleSteps / std::max(1, e.world().state().size()), 1LL, kSliceSteps);
+    if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
+    if (frame_every > 0) slice = std::min(slice, frame_every - e.world().steps() % frame_every);
+    // Each row goes to the file as it is recorded, so a divergence later in the
+    // slice loses none of them.
+    const std::vector<Measurement> rows = e.advance(slice, [&](const Measurement& m, const World& w) {
+      csv.line(results_row(m));
+      last_z = m.z;
+      if (!trajectory) return;
+      if (frame_every == 0) trajectory->write_frame(capture_frame(w, true), true);
+      else trajectory->write_network(capture_frame(w, true));
+    });
+    if (frame_every > 0 && e.world().steps() % frame_every == 0)
+      trajectory->write_frame(capture_frame(e.world(), false), false);
+    progress.update(e, csv.rows(), last_z, relaxed_nu(e, rows), !rows.empty());
+  }
+  progress.finish();
+
+  if (!output.dump.empty()) write_configuration(output.dump, e.world().state());
+  if (trajectory) trajectory->finish();
+  if (!o.quiet) {
+    std::cerr << "granular: " << csv.rows() << " rows written to " << output.csv;
+    if (!output.dump.empty()) std::cerr << "; final configuration in " << output.dump;
+    if (trajectory)
+      std::cerr << "; " << trajectory->frames() << " trajectory frames and " << trajectory->networks()
+                << " force networks in " << trajectory->dir();
+    std::cerr << "\n";
+  }
+  NuCOptions nopt;
+  nopt.periodic = e.settings().box.boundary == Boundary::Periodic;
+  std::cout << estimate_nu_c(e.rows(), nopt).summary << "\n";
+  return kExitOk;
+}
+
+// `granular run`. An Error before the sweep is its message and exit code
+// (guarded(), front_door.hpp); one during it also says where the rows are.
+int run_sweep(const RunOptions& o) {
+  g_signal.store(0);
+  install_signal_handlers();
+  if (const auto refused = refuse_options(o)) return *refused;
+  SweepPlan p = read_plan(o);
+  if (const auto refused = apply_output_options(o, p)) return *refused;
+  if (const auto refused = refuse_outputs(o, p)) return *refused;
+
+  ResultsFile csv(p.output.csv);  // locked before the setup
+  if (csv.created()) g_unbegun_csv = csv.path().c_str();
+  std::unique_ptr<TrajectoryWriter> trajectory;  // its folder checked before the setup too
+  if (!p.output.trajectory.empty())
+    trajectory = std::make_unique<TrajectoryWriter>(p.output.trajectory, p.output.trajectory_format,
+                                                    p.from ? p.from->counters.steps : -1);
+  const std::unique_ptr<Experiment> e = set_up_experiment(o, p);
   for (const std::string& w : e->warnings()) std::cerr << "granular: warning: " << w << "\n";
-  if (from && !o.quiet)
+  if (p.from && !o.quiet)
     std::cerr << "granular: resuming '" << e->settings().name << "' from " << o.resume << " at step "
               << e->world().steps() << " (nu = " << fixed4(e->nu()) << ", " << e->rows().size() << " rows so far)\n";
 
-  // ---- the loop ----
   try {
-    csv->begin();
-    csv->line(results_header());
-    for (const Measurement& m : e->rows()) csv->line(results_row(m));  // a resumed run rewrites its rows
-    Progress progress(!o.quiet, *e);
-    double last_z = e->rows().empty() ? -1.0 : e->rows().back().z;
-    const long long first_step = e->world().steps();
-    bool stop_requested = false;
-    // The first frame of a fresh trajectory: the state the sweep starts from.
-    if (frame_every > 0 && !from) trajectory->write_frame(capture_frame(e->world(), false), false);
-
-    while (!e->done()) {
-      const long long done_here = e->world().steps() - first_step;
-      if (o.stop_after_steps >= 0 && done_here >= o.stop_after_steps) stop_requested = true;
-      const int sig = g_signal.load(std::memory_order_relaxed);
-      if (sig != 0 || stop_requested) {
-        progress.finish();
-        if (sig != 0 && e->world().state().size() >= 100'000)  // a large state takes a moment to save
-          std::cerr << "granular: stopping: saving the checkpoint of " << e->world().state().size() << " particles\n";
-        // Every frame up to this step on disk first; a frame that could not be
-        // written does not cost the checkpoint.
-        if (trajectory) {
-          try {
-            trajectory->finish();
-          } catch (const Error& err) {
-            print_error(err.what());
-          }
-        }
-        write_checkpoint(checkpoint_path, make_checkpoint(*e, output));
-        const char* why = sig == SIGTERM  ? "terminated (SIGTERM)"
-                          : sig != 0      ? "interrupted (Ctrl-C)"
-                                          : "stopped by --stop-after-steps (as if Ctrl-C)";
-        std::cerr << "granular: " << why << " at step " << e->world().steps() << ", nu = " << fixed4(e->nu()) << ".\n"
-                  << "granular: checkpoint written to " << checkpoint_path << "; the " << csv->rows()
-                  << " rows so far are in " << output.csv << ".\n"
-                  << "granular: to continue: granular run --resume " << shell_quote(checkpoint_path) << "\n";
-        return kExitInterrupted;
-      }
-      long long slice =
-          std::clamp(kSliceParticleSteps / std::max(1, e->world().state().size()), 1LL, kSliceSteps);
-      if (o.stop_after_steps >= 0) slice = std::min(slice, o.stop_after_steps - done_here);
-      if (frame_every > 0) slice = std::min(slice, frame_every - e->world().steps() % frame_every);
-      // Each row goes to the file as it is recorded, so a divergence later in the
-      // slice loses none of them.
-      const std::vector<Measurement> rows = e->advance(slice, [&](const Measurement& m, const World& w) {
-        csv->line(results_row(m));
-        last_z = m.z;
-        if (!trajectory) return;
-        if (frame_every == 0) trajectory->write_frame(capture_frame(w, true), true);
-        else trajectory->write_network(capture_frame(w, true));
-      });
-      if (frame_every > 0 && e->world().steps() % frame_every == 0)
-        trajectory->write_frame(capture_frame(e->world(), false), false);
-      // The nu of the last relaxed state: the row's, or during the unrecorded
-      // approach the grid point the walls are at (progress says the approach once).
-      double relaxed_nu = std::numeric_limits<double>::quiet_NaN();
-      if (!rows.empty()) relaxed_nu = rows.back().nu;
-      else if (e->settings().protocol.step_unit == StepUnit::PackingFraction && e->protocol_state().grid_index < 0)
-        relaxed_nu = e->nu();
-      progress.update(*e, csv->rows(), last_z, relaxed_nu, !rows.empty());
-    }
-    progress.finish();
-
-    if (!output.dump.empty()) write_configuration(output.dump, e->world().state());
-    if (trajectory) trajectory->finish();
-    if (!o.quiet) {
-      std::cerr << "granular: " << csv->rows() << " rows written to " << output.csv;
-      if (!output.dump.empty()) std::cerr << "; final configuration in " << output.dump;
-      if (trajectory)
-        std::cerr << "; " << trajectory->frames() << " trajectory frames and " << trajectory->networks()
-                  << " force networks in " << trajectory->dir();
-      std::cerr << "\n";
-    }
-    NuCOptions nopt;
-    nopt.periodic = e->settings().box.boundary == Boundary::Periodic;
-    std::cout << estimate_nu_c(e->rows(), nopt).summary << "\n";
-    return kExitOk;
+    return sweep(o, p, *e, csv, trajectory.get());
   } catch (const Error& err) {
     print_error(err.what());
     if (err.kind() == ErrorKind::Divergence || err.kind() == ErrorKind::Relaxation)
-      std::cerr << "granular: error: the " << e->rows().size() << " rows recorded before are in " << output.csv
+      std::cerr << "granular: error: the " << e->rows().size() << " rows recorded before are in " << p.output.csv
                 << ".\n";
     return err.exit_code();
   }
