@@ -7,7 +7,9 @@
 // grains placed as a run places them) it runs N plain MD steps: the walls held,
 // no compression, no relaxation; the same N steps from the same state R times. It
 // prints grain-steps per second (the median) and the share of each phase of the
-// step (World::profile), and writes one CSV row per repeat; an untimed warm-up of
+// step (World::profile), then the neighbour-list rebuilds and the cost of one
+// (added at the end: the line before them is as it was), and writes one CSV row
+// per repeat; an untimed warm-up of
 // up to 100 steps comes first. Timing is wall-clock
 // on a machine that should be otherwise idle: the command says how many cores it
 // saw and how many threads it used.
@@ -128,13 +130,13 @@ int run_bench(const BenchArgs& a) {
   if (!a.csv.empty()) {
     std::ostringstream out;
     out << "scene,repeat,threads,grains,particles,steps,seconds,grain_steps_per_s,integrate_s,neighbours_s,forces_s,"
-           "walls_s,observables_s,vector_path\n";
+           "walls_s,observables_s,vector_path,neighbour_builds\n";
     for (std::size_t r = 0; r < rows.size(); ++r) {
       const StepProfile& p = rows[r].profile;
-      out << fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", settings.name, r + 1,
+      out << fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", settings.name, r + 1,
                          threads, grains, particles, a.steps, rows[r].seconds,
                          grains * static_cast<double>(a.steps) / rows[r].seconds, p.integrate, p.neighbours, p.forces,
-                         p.walls, p.observables, vector_path_name(active_vector_path()));
+                         p.walls, p.observables, vector_path_name(active_vector_path()), p.neighbour_builds);
     }
     write_file_atomically(a.csv, out.str(), "free some disk space or choose another path with --csv", "the bench CSV");
   }
@@ -147,13 +149,18 @@ int run_bench(const BenchArgs& a) {
   });
   const StepProfile& p = mid.profile;
   const double total = p.total() > 0 ? p.total() : 1.0;
+  // Added at the end of the line, so that what reads the line before it still does.
+  const std::string rebuilds =
+      p.neighbour_builds > 0 ? fmt::format("; neighbour list rebuilt {} times, {:.3g} ms each", p.neighbour_builds,
+                                           1e3 * p.neighbours / static_cast<double>(p.neighbour_builds))
+                             : "";
   std::cout << fmt::format("{:.4g} grain-steps/s ({:.1f} ns per grain-step; median of {} x {} steps, {} thread{}): "
                            "forces {:.0f} %, neighbours {:.0f} %, integrate {:.0f} %, walls {:.0f} %, observables "
-                           "{:.0f} %\n",
+                           "{:.0f} %{}\n",
                            grains * static_cast<double>(a.steps) / med, 1e9 * med / (grains * static_cast<double>(a.steps)),
                            a.repeat, a.steps, threads, threads == 1 ? "" : "s", 100 * p.forces / total,
                            100 * p.neighbours / total, 100 * p.integrate / total, 100 * p.walls / total,
-                           100 * p.observables / total);
+                           100 * p.observables / total, rebuilds);
   return kExitOk;
 }
 
@@ -174,7 +181,8 @@ void register_bench_command(CLI::App& app, Selected& selected) {
                                          "(default 3)")
       ->type_name("R")
       ->check(whole_number_in(1, 1000, "repeats", "--repeat 3"), "R");
-  sub->add_option("--csv", a->csv, "One row per repeat: threads, grains, steps, seconds, grain_steps_per_s, phases")
+  sub->add_option("--csv", a->csv, "One row per repeat: threads, grains, steps, seconds, grain_steps_per_s, phases, "
+                                     "neighbour-list rebuilds")
       ->type_name("FILE");
   sub->add_flag("-q,--quiet", a->quiet, "No description of the bench on stderr");
   sub->footer(std::string(kExitCodeHelp));

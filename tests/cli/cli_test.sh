@@ -1009,7 +1009,10 @@ json.dump(j, open(p, 'w'))"
     GRANULAR_VECTOR_PATH=baseline g bench seed --steps 20 --repeat 1 --csv base.csv
     expect_rc 0
     expect_err "vector path baseline (GRANULAR_VECTOR_PATH)"
-    [[ $(tail -n 1 base.csv | awk -F, '{ print $NF }') == baseline ]] || fail "base.csv: $(cat base.csv)"
+    # Columns by name: neighbour_builds came after vector_path.
+    [[ $(awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) if ($c == "vector_path") k = c } NR == 2 { print $k }' base.csv) == baseline ]] ||
+      fail "base.csv: $(cat base.csv)"
+    head -n 1 base.csv | grep -q ',neighbour_builds$' || fail "base.csv header: $(head -n 1 base.csv)"
     GRANULAR_VECTOR_PATH=avx9 g bench seed --steps 20 --repeat 1 --quiet
     expect_rc 0
     expect_err "GRANULAR_VECTOR_PATH=avx9 is not a vector path; using"

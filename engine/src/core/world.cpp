@@ -264,7 +264,9 @@ double World::kinetic_sum() const {
 
 void World::update_neighbours() {
   PhaseTimer timer(profile_.neighbours);
-  if (list_.needs_rebuild(max_drift2_)) list_.build(s_, box_, settings_.skin, pool());
+  if (!list_.needs_rebuild(max_drift2_)) return;
+  list_.build(s_, box_, settings_.skin, pool());
+  ++profile_.neighbour_builds;
 }
 
 void World::compute_forces() {

@@ -32,6 +32,9 @@ namespace granular {
 struct StepProfile {  // seconds spent per phase, summed over `steps`
   double integrate = 0, neighbours = 0, forces = 0, walls = 0, observables = 0;
   long long steps = 0;
+  // Rebuilds of the neighbour list within those steps (not the ones after a wall
+  // or box move): neighbours / neighbour_builds is what one rebuild costs.
+  long long neighbour_builds = 0;
   double total() const { return integrate + neighbours + forces + walls + observables; }
 };
 
