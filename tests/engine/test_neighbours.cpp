@@ -20,6 +20,7 @@
 
 #include "granular/forces.hpp"
 #include "granular/neighbour_list.hpp"
+#include "granular/thread_pool.hpp"
 #include "granular/walls.hpp"
 #include "radii.hpp"
 
@@ -41,6 +42,30 @@ struct Config {
   Box box;
 };
 
+// n free grains of draw_radii(seed) at uniform positions, overlaps allowed, in a
+// box of the given height (walls: the rows at 0 and height + 1, not added here).
+void scatter(State& s, Box& box, int n, double height, std::uint64_t seed, std::mt19937_64& gen) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  granular::RadiusDistribution rd;
+  rd.seed = seed;
+  const std::vector<double> radii = granular::draw_radii(rd, n);
+  s.resize(n);
+  s.n_free = n;
+  if (box.periodic_y) {
+    box.height = height;
+  } else {
+    box.y_bottom = 0.0;
+    box.y_top = height + 1.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    s.radius[i] = radii[i];
+    s.mass[i] = granular::grain_mass(radii[i], 0.5, granular::MassRule::Area);
+    s.inv_mass[i] = 1.0 / s.mass[i];
+    s.x[i] = u(gen) * box.width;
+    s.y[i] = box.periodic_y ? u(gen) * box.height : 0.5 + u(gen) * height;
+  }
+}
+
 // A random dense configuration. Free grains: uniform positions, overlaps
 // allowed, plus a few on the engine's cell edges and at the period's ends.
 Config random_config(int index) {
@@ -57,25 +82,8 @@ Config random_config(int index) {
   const double height = 4.0 + 6.0 * u(gen);
   const double nu = 0.7 + 0.3 * u(gen);
   const int n = std::max(10, static_cast<int>(box.width * height * nu / (3.14159265358979 * 0.26)));
-  granular::RadiusDistribution rd;
-  rd.seed = 77 + index;
-  const std::vector<double> radii = granular::draw_radii(rd, n);
   State& s = c.s;
-  s.resize(n);
-  s.n_free = n;
-  if (box.periodic_y) {
-    box.height = height;
-  } else {
-    box.y_bottom = 0.0;
-    box.y_top = height + 1.0;
-  }
-  for (int i = 0; i < n; ++i) {
-    s.radius[i] = radii[i];
-    s.mass[i] = granular::grain_mass(radii[i], 0.5, granular::MassRule::Area);
-    s.inv_mass[i] = 1.0 / s.mass[i];
-    s.x[i] = u(gen) * box.width;
-    s.y[i] = box.periodic_y ? u(gen) * box.height : 0.5 + u(gen) * height;
-  }
+  scatter(s, box, n, height, 77 + index, gen);
   // The engine's cell grid (neighbour_list.cpp): cells of at least 2 r_max + skin.
   double r_max = s.radius.maxCoeff();
   if (!box.periodic_y) r_max = std::max(r_max, box.wall_radius);
@@ -233,6 +241,68 @@ TEST(NeighbourList, StaysValidForMovesBelowHalfTheSkin) {
     EXPECT_TRUE(list.needs_rebuild(s, c.box));
   }
   EXPECT_GT(moved_across_seam, 20);
+}
+
+// A list of more than NeighbourList::kParallelGrains free grains, built on one
+// thread and on two, then rebuilt in the same object after every grain moved by
+// up to two skins (cells refilled, allocations reused): both builds give the
+// brute-force list, CSR for CSR, with rough walls and in a periodic box, across
+// the seams. The pairs in reach and their order (partners ascending) define the
+// list, so equal arrays are what keeps the force sums' order, and the bits.
+TEST(NeighbourList, LargeListOnTwoThreadsAndRebuiltMatchesBruteForce) {
+  granular::ThreadPool pool(2);
+  for (const bool periodic : {false, true}) {
+    SCOPED_TRACE(periodic ? "periodic" : "walls");
+    std::mt19937_64 gen(periodic ? 11 : 12);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Box box;
+    box.periodic_y = periodic;
+    box.width = 150.0;
+    const double height = 100.0;
+    const int n = NeighbourList::kParallelGrains + 1500;  // nu about 0.9, overlapping
+    State s;
+    scatter(s, box, n, height, periodic ? 5 : 6, gen);
+    if (!periodic) granular::append_wall_rows(s, box, 1.0, 1.0);
+    auto csr = [](const State& st, const Box& b) {
+      std::vector<int> start{0}, partner;
+      for (int i = 0; i < st.n_free; ++i) {
+        for (int j = i + 1; j < st.size(); ++j) {
+          const double reach = st.radius[i] + st.radius[j] + kSkin;
+          if (separation(st, b, i, j).r2 < reach * reach) partner.push_back(j);
+        }
+        start.push_back(static_cast<int>(partner.size()));
+      }
+      return std::make_pair(start, partner);
+    };
+    NeighbourList serial, threaded;
+    for (int round = 0; round < 2; ++round) {
+      SCOPED_TRACE("round " + std::to_string(round));
+      serial.build(s, box, kSkin);
+      threaded.build(s, box, kSkin, &pool);
+      const auto [start, partner] = csr(s, box);
+      EXPECT_EQ(serial.start(), start);
+      EXPECT_EQ(serial.partner(), partner);
+      EXPECT_EQ(threaded.start(), start);
+      EXPECT_EQ(threaded.partner(), partner);
+      long long seam = 0, wall = 0;
+      for (int i = 0; i < n; ++i)
+        for (int m = start[i]; m < start[i + 1]; ++m) {
+          const int j = partner[m];
+          seam += std::abs(s.x[i] - s.x[j]) > 0.5 * box.width ||
+                  (periodic && std::abs(s.y[i] - s.y[j]) > 0.5 * box.height);
+          wall += j >= n;
+        }
+      EXPECT_GT(seam, 100);
+      if (!periodic) {
+        EXPECT_GT(wall, 100);
+      }
+      for (int i = 0; i < n; ++i) {  // a move of up to two skins: other pairs next round
+        s.x[i] = wrap(s.x[i] + 2.0 * kSkin * (2.0 * u(gen) - 1.0), box.width);
+        const double y = s.y[i] + 2.0 * kSkin * (2.0 * u(gen) - 1.0);
+        s.y[i] = periodic ? wrap(y, box.height) : std::clamp(y, 0.5, height + 0.5);
+      }
+    }
+  }
 }
 
 // The boundary of needs_rebuild is skin/2 in the minimum image, for a move

@@ -56,11 +56,12 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
     ++cell_start_[c + 1];
   }
   for (int c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(static_cast<std::size_t>(n));
-  {
-    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
-  }
+  // Each cell's particles in ascending index (the fill goes in index order), with
+  // their positions and radii beside them: the search below reads a cell as one
+  // contiguous run instead of gathering from three arrays.
+  items_.resize(static_cast<std::size_t>(n));
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) items_[fill_[cell_of_[i]]++] = {s.x[i], s.y[i], s.radius[i], i};
 
   // The partners of grains [begin, end) into out, each grain's count into
   // start_[i + 1] (made offsets below). Every grain on its own, so ranges listed
@@ -68,50 +69,109 @@ void NeighbourList::build(const State& s, const Box& box, double skin, ThreadPoo
   // Lees-Edwards: a row of cells across the y seam is seen shifted by shear_x, so
   // there the stencil takes the five columns around the shifted one.
   const int seam_shift = box.lees_edwards ? static_cast<int>(std::floor(box.shear_x / cx)) : 0;
+  const bool periodic_y = box.periodic_y, lees_edwards = box.lees_edwards;
+  const double H = box.height;
+  // Fewer than 3 cells along a periodic axis (the stencil would visit a cell
+  // twice) or a sheared seam: the stencil is built with modulos and deduplicated.
+  const bool general = lees_edwards || nx < 3 || (periodic_y && ny < 3);
   auto list_range = [&](int begin, int end, std::vector<int>& out) {
-    int stencil[15];
+    const Item* const items = items_.data();
+    const int* const cs = cell_start_.data();
+    const int* const cell_of = cell_of_.data();
+    const double* const px = s.x.data();
+    const double* const py = s.y.data();
+    const double* const pr = s.radius.data();
+    std::vector<int> found(64);
+    // The stencil as runs of cells [from, to): a row's cells are adjacent in
+    // items_, so the 3 x 3 cells around are three runs (two more at the seam).
+    int run_from[15], run_to[15];
+    int n_runs = 0, stencil_of = -1;
+    const double half_w = 0.5 * W, half_h = 0.5 * H;
     for (int i = begin; i < end; ++i) {
-      const int c = cell_of_[i];
-      const int ix = c % nx, iy = c / nx;
-      int n_stencil = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        int jy = iy + dy;
-        int x_from = ix - 1, x_to = ix + 1;
-        if (box.lees_edwards && (jy < 0 || jy >= ny)) {
-          const int shift = jy < 0 ? seam_shift : -seam_shift;  // below the seam: images sit shear_x to the left
-          x_from = ix + shift - 2, x_to = ix + shift + 2;
-        }
-        if (box.periodic_y) {
-          jy = (jy + ny) % ny;
-        } else if (jy < 0 || jy >= ny) {
-          continue;
-        }
-        for (int jx0 = x_from; jx0 <= x_to; ++jx0) {
-          const int jx = ((jx0 % nx) + nx) % nx;
-          const int cc = jy * nx + jx;
-          if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
-        }
-      }
-      const std::size_t first = out.size();
-      const double xi = s.x[i], yi = s.y[i], ri = s.radius[i];
-      for (int k = 0; k < n_stencil; ++k) {
-        const int cc = stencil[k];
-        for (int m = cell_start_[cc]; m < cell_start_[cc + 1]; ++m) {
-          const int j = cell_items_[m];
-          if (j <= i) continue;
-          double ddx = xi - s.x[j], ddy = yi - s.y[j];
-          if (box.lees_edwards) {
-            sheared_separation(box, ddx, ddy);
-          } else {
-            ddx = minimum_image(ddx, W);
-            if (box.periodic_y) ddy = minimum_image(ddy, box.height);
+      const int c = cell_of[i];
+      if (c != stencil_of) {  // consecutive grains mostly share a cell (spatial_order.hpp)
+        stencil_of = c;
+        n_runs = 0;
+        const int ix = c % nx, iy = c / nx;
+        if (!general) {
+          // At least 3 cells along each periodic axis, no shear: the 3 x 3 cells
+          // around are distinct, wrapped by a compare (integer division was
+          // what this loop cost most on dilute scenes).
+          for (int dy = -1; dy <= 1; ++dy) {
+            int jy = iy + dy;
+            if (jy < 0 || jy >= ny) {
+              if (!periodic_y) continue;
+              jy = jy < 0 ? ny - 1 : 0;
+            }
+            const int row = jy * nx;
+            if (ix == 0) {
+              run_from[n_runs] = row + nx - 1, run_to[n_runs++] = row + nx;
+              run_from[n_runs] = row, run_to[n_runs++] = row + 2;
+            } else if (ix == nx - 1) {
+              run_from[n_runs] = row + nx - 2, run_to[n_runs++] = row + nx;
+              run_from[n_runs] = row, run_to[n_runs++] = row + 1;
+            } else {
+              run_from[n_runs] = row + ix - 1, run_to[n_runs++] = row + ix + 2;
+            }
           }
-          const double reach = ri + s.radius[j] + skin;
-          if (ddx * ddx + ddy * ddy < reach * reach) out.push_back(j);
+        } else {
+          int stencil[15], n_stencil = 0;
+          for (int dy = -1; dy <= 1; ++dy) {
+            int jy = iy + dy;
+            int x_from = ix - 1, x_to = ix + 1;
+            if (lees_edwards && (jy < 0 || jy >= ny)) {
+              const int shift = jy < 0 ? seam_shift : -seam_shift;  // below the seam: images sit shear_x to the left
+              x_from = ix + shift - 2, x_to = ix + shift + 2;
+            }
+            if (periodic_y) {
+              jy = (jy + ny) % ny;
+            } else if (jy < 0 || jy >= ny) {
+              continue;
+            }
+            for (int jx0 = x_from; jx0 <= x_to; ++jx0) {
+              const int jx = ((jx0 % nx) + nx) % nx;
+              const int cc = jy * nx + jx;
+              if (std::find(stencil, stencil + n_stencil, cc) == stencil + n_stencil) stencil[n_stencil++] = cc;
+            }
+          }
+          for (int k = 0; k < n_stencil; ++k) run_from[n_runs] = stencil[k], run_to[n_runs++] = stencil[k] + 1;
         }
       }
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
-      start_[i + 1] = static_cast<int>(out.size() - first);
+      // Into found[] (room for every particle of the stencil) through a plain
+      // pointer, without a branch on the outcome: which partners are in reach
+      // follows no pattern, and push_back's tests and mispredicted branches were
+      // most of this loop's time.
+      int candidates = 0;
+      for (int k = 0; k < n_runs; ++k) candidates += cs[run_to[k]] - cs[run_from[k]];
+      if (static_cast<int>(found.size()) < candidates) found.resize(static_cast<std::size_t>(candidates));
+      int* const f = found.data();
+      int count = 0;
+      const double xi = px[i], yi = py[i], ri = pr[i];
+      for (int k = 0; k < n_runs; ++k) {
+        const int hi = cs[run_to[k]];
+        for (int m = cs[run_from[k]]; m < hi; ++m) {
+          const Item& it = items[m];
+          double ddx = xi - it.x, ddy = yi - it.y;
+          if (lees_edwards) {
+            sheared_separation(box, ddx, ddy);
+          } else {  // minimum_image, as selects
+            ddx = ddx > half_w ? ddx - W : (ddx < -half_w ? ddx + W : ddx);
+            if (periodic_y) ddy = ddy > half_h ? ddy - H : (ddy < -half_h ? ddy + H : ddy);
+          }
+          const double reach = ri + it.radius + skin;
+          f[count] = it.index;
+          count += (it.index > i) & (ddx * ddx + ddy * ddy < reach * reach);
+        }
+      }
+      // Partners by index (a handful: insertion sort).
+      for (int a = 1; a < count; ++a) {
+        const int v = f[a];
+        int b = a;
+        for (; b > 0 && f[b - 1] > v; --b) f[b] = f[b - 1];
+        f[b] = v;
+      }
+      out.insert(out.end(), f, f + count);
+      start_[i + 1] = count;
     }
   };
 

@@ -8,6 +8,11 @@
 // excludes every wall-wall pair. Distances use the minimum image in x (and in y for
 // a periodic box): no image particles are ever made.
 //
+// A build files the particles by cell with their positions beside them, so that
+// the search reads each row of a grain's 3 x 3 cells as one run, and keeps the
+// pairs in reach without a branch on the outcome (mispredictions were most of a
+// build's time); the pairs, and their order, are a brute force's.
+//
 // Partners of each grain are sorted by index. That makes the force sums' order
 // independent of when the list was built (pairs that do not touch add exactly
 // 0.0), so a run resumed from a checkpoint, which rebuilds the list at another
@@ -46,7 +51,12 @@ class NeighbourList {
 
  private:
   std::vector<int> start_, partner_;
-  std::vector<int> cell_start_, cell_items_, cell_of_;
+  struct Item {  // a particle as filed in its cell
+    double x, y, radius;
+    int index;
+  };
+  std::vector<int> cell_start_, cell_of_, fill_;
+  std::vector<Item> items_;  // by cell: particles of cell c at [cell_start_[c], cell_start_[c + 1])
   std::vector<std::vector<int>> chunks_;  // a parallel build's per-thread lists
   Eigen::ArrayXd x0_, y0_;
   double skin_ = 0.0;
