@@ -32,7 +32,8 @@ def main():
         pts = sorted((int(r["particles"]), float(r["ns_per_particle_step"])) for r in t if r["threads"] == threads)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"granular, {threads} thread(s)")
     if args.lammps:
-        lam = rows(args.lammps)
+        # bench_lammps's suite: its dense periodic scene is bench_throughput's.
+        lam = [r for r in rows(args.lammps) if r.get("scene", "compressed") == "compressed"]
         machine = lam[0].get("machine", "") if lam else ""
         for key, label in (("lammps_particle_steps_per_second", "LAMMPS serial"),
                            ("lammps_np_particle_steps_per_second", "LAMMPS, 2 MPI ranks")):

@@ -168,7 +168,7 @@ def block_throughput(c):
     tp = os.path.join(c.out, "throughput.csv")
     lm = os.path.join(c.out, "lammps.csv")
     sh([os.path.join(c.bench, "bench_throughput"), "--csv", tp])
-    sh([os.path.join(c.bench, "bench_lammps"), "--csv", lm])
+    sh([os.path.join(c.bench, "bench_lammps"), "--csv", lm, "--work", os.path.join(c.out, "lammps_work")])
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_throughput.py"), tp, lm, "--out",
         os.path.join(ROOT, "assets", "readme", "throughput.png")])
     t = rows(tp)
@@ -187,14 +187,7 @@ def block_throughput(c):
     lines += ["", "From %d to %d particles the time per particle-step grows %.2fx (one thread). Memory is the growth "
               "of the resident set over building the packing and its World, per particle (at 10^3 the program's fixed "
               "pages dominate)." % (small, big, by[small][1] / by[big][1])]
-    lines += ["", "Against LAMMPS on the same scene, both timed in one run (`bench_lammps`), particle-steps per second:",
-              "", "| N | granular, 1 thread | LAMMPS serial | ratio | granular, {0} threads | LAMMPS, {0} ranks | ratio |"
-              .format(l[0]["lammps_np"] if l else "2"), "|---|---|---|---|---|---|---|"]
-    for r in l:
-        lines.append("| %s | %.3g | %.3g | %.2fx | %.3g | %.3g | %.2fx |" % (
-            r["particles"], float(r["engine_particle_steps_per_second"]), float(r["lammps_particle_steps_per_second"]),
-            float(r["ratio_engine_to_lammps"]), float(r["engine_np_particle_steps_per_second"]),
-            float(r["lammps_np_particle_steps_per_second"]), float(r["ratio_engine_np_to_lammps_np"])))
+    lines += suite_table(l)
     lines.append("")
     lines.append("(%s)" % machine())
     return "\n".join(lines) + "\n"
@@ -287,6 +280,65 @@ def accuracy_body(path):
     lines += ["", "`bench_accuracy --scene seed --scene periodic --csv accuracy.csv`%s (%s; one engine thread)." % (
         ", " + total[0][2:].strip() if total else "", machine())]
     return "\n".join(lines) + "\n"
+
+
+def suite_table(l):
+    """bench_lammps's suite: each scene and size against LAMMPS, the phase shares
+    and rebuilds beside each ratio, then the issue's targets met or missed and the
+    roofline they are measured against."""
+    if not l:
+        return []
+    np_ = l[0]["lammps_np"]
+    f = lambda r, k: float(r[k])
+    lines = ["", "Against LAMMPS over a suite of scenes (`bench_lammps`: the same state handed to both, %s steps, "
+             "median of %s interleaved rounds), particle-steps per second; phases and neighbour-list rebuilds of our "
+             "step beside each ratio:" % (l[0]["steps"], l[0]["repeats"]), "",
+             "| scene | N | granular, 1 thread | LAMMPS serial | ratio | forces / neighbours / integrate | rebuilds, ms "
+             "each | granular, {0} threads | LAMMPS, {0} ranks | ratio | neighbours ({0} threads) | load |".format(np_),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in l:
+        lines.append("| %s | %s | %.3g | %.3g | %.2fx | %.0f / %.0f / %.0f %% | %s, %.3g | %.3g | %.3g | %.2fx | %.0f %% | "
+                     "%.1f |" % (
+                         r["scene"], r["particles"], f(r, "engine_particle_steps_per_second"),
+                         f(r, "lammps_particle_steps_per_second"), f(r, "ratio_engine_to_lammps"),
+                         100 * f(r, "forces"), 100 * f(r, "neighbours"), 100 * f(r, "integrate"),
+                         r["neighbour_builds"], f(r, "ms_per_build"), f(r, "engine_np_particle_steps_per_second"),
+                         f(r, "lammps_np_particle_steps_per_second"), f(r, "ratio_engine_np_to_lammps_np"),
+                         100 * f(r, "neighbours_np"), f(r, "load_1min_median")))
+
+    def verdict(value, target, higher=True):
+        ratio = value / target if higher else target / value
+        return "met by %.0f %%" % (100 * (ratio - 1)) if ratio >= 1 else "missed by %.0f %%" % (100 * (1 - ratio))
+
+    def share_verdict(share, most):
+        return "%.0f %%, %s" % (100 * share, "met" if share <= most else "over by %.0f points" % (100 * (share - most)))
+
+    lines += ["", "Issue 29's targets (>= 3.5x LAMMPS serial on 1 thread, >= 3x LAMMPS on %s ranks with %s threads, "
+              "neighbours <= 12 %% of the step on 1 thread, <= 200 bytes a particle), and the roofline: bytes and flops "
+              "a grain-step (counted from what the step's passes read and write, `bench_lammps.cpp`) against the "
+              "machine's triad bandwidth (%.1f GB/s on 1 thread, %.1f GB/s on 2) and peak (%.1f Gflop/s a core, "
+              "multiply + add):" % (np_, np_, f(l[0], "stream_bytes_per_second") / 1e9,
+                                    f(l[0], "stream_np_bytes_per_second") / 1e9, f(l[0], "peak_flops_per_second") / 1e9),
+              "", "| scene | N | 1 thread vs serial | %s threads vs %s ranks | neighbours | memory, bytes a particle | "
+              "bytes, flops a grain-step | roofline, ns | measured, ns | of the roofline | 3.5x needs, ns (bytes at "
+              "the triad's bandwidth) |" % (np_, np_),
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in l:
+        ns = 1e9 / f(r, "engine_particle_steps_per_second")
+        need = ns * f(r, "ratio_engine_to_lammps") / 3.5
+        lines.append("| %s | %s | %s | %s | %s | %.0f, %s | %.0f, %.0f | %.1f | %.1f | %.0f %% | %.1f (%.0f) |" % (
+            r["scene"], r["particles"], verdict(f(r, "ratio_engine_to_lammps"), 3.5),
+            verdict(f(r, "ratio_engine_np_to_lammps_np"), 3.0),
+            share_verdict(f(r, "neighbours"), 0.12), f(r, "bytes_per_particle"),
+            verdict(f(r, "bytes_per_particle"), 200, higher=False), f(r, "bytes_per_grain_step"),
+            f(r, "flops_per_grain_step"), f(r, "roofline_ns_per_grain_step"), ns,
+            100 * f(r, "roofline_ns_per_grain_step") / ns, need, need * 1e-9 * f(r, "stream_bytes_per_second")))
+    loads = [f(r, "load_1min_max") for r in l]
+    lines += ["", "The load column is the median 1-minute load average over a row's rounds (at most %.1f): the two "
+              "cores were shared, and each side of a ratio ran in the same rounds. Memory is the heap a World holds "
+              "after a few steps, per particle (the first table's counts the benchmark's own copy of the packing "
+              "too)." % max(loads)]
+    return lines
 
 
 def block_accuracy(c):
