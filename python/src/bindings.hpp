@@ -64,13 +64,14 @@ struct PyState {
   std::vector<Contact> contacts;
   Measurement measurement;
   std::string scene_name;
+  double force_floor = 0.0;  // its scene's protocol.force_floor: the load a moduli polish calls none
 
   // The engine's State again (a copy): for files, pictures, a new World.
   State core() const;
   World rebuild() const;  // the world in this state, forces as they were
 };
 // `m` is the measurement of w's state (a sweep's row), or measured here.
-PyState capture(const World& w, const Measurement& m, const std::string& scene_name);
+PyState capture(const World& w, const Measurement& m, const Settings& settings);
 PyState capture(const World& w, const Settings& settings);
 
 // ---- slices ----

@@ -26,6 +26,7 @@ py::dict moduli(const PyState& p, const std::string& solver_name, double rest_to
   MechanicsOptions o;
   o.solver = solver_of(solver_name);
   o.rest_tolerance = rest_tolerance;
+  o.force_floor = p.force_floor;  // as granular moduli takes the scene's
   o.modes = 0;
   Mechanics mech;
   {
@@ -100,7 +101,8 @@ void bind_moduli(py::module_& m) {
   m.def("moduli", &moduli, py::arg("state"), py::kw_only(), py::arg("solver") = "auto",
         py::arg("rest_tolerance") = MechanicsOptions{}.rest_tolerance,
         "Elastic moduli of a state at rest by linear response with the non-affine correction, measured (as granular "
-        "moduli does) on a copy relaxed on by FIRE to a force balance of rest_tolerance (0: as it is): periodic B, "
+        "moduli does) on a copy relaxed on by FIRE to a force balance of rest_tolerance (0: as it is), the state's "
+        "scene's protocol.force_floor the least load: periodic B, "
         "G_simple, G_pure (and their affine parts), between walls the wall's normal and tangential stiffness per "
         "unit length; negative_modes, singular and a note say when a value is 0, NaN or from an unstable state");
   m.def("modes", &modes, py::arg("state"), py::kw_only(), py::arg("count") = py::none(), py::arg("vectors") = false,

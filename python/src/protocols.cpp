@@ -69,9 +69,9 @@ class PyRun {
     std::lock_guard<std::mutex> lock(busy_);
     run_in_slices([&] {
       if (!ready_.empty() || experiment_->done()) return true;
-      const std::string& name = experiment_->settings().name;
+      const Settings& settings = experiment_->settings();
       experiment_->advance(slice_steps(experiment_->world().state().size()),
-                           [&](const Measurement& m, const World& w) { ready_.push_back(capture(w, m, name)); });
+                           [&](const Measurement& m, const World& w) { ready_.push_back(capture(w, m, settings)); });
       return !ready_.empty() || experiment_->done();
     });
     if (ready_.empty()) throw py::stop_iteration();
@@ -121,7 +121,7 @@ py::tuple jam(const py::object& scene, double tolerance, std::optional<std::pair
     finder = std::make_unique<JammingFinder>(settings, e->stability(), e->world(), opt);
   }
   run_in_slices([&] { return finder->advance(4096); });
-  PyState at = capture(finder->jammed_state(), finder->at_jamming(), settings.name);
+  PyState at = capture(finder->jammed_state(), finder->at_jamming(), settings);
   return py::make_tuple(finder->nu_j(), at);
 }
 

@@ -37,7 +37,7 @@ State PyState::core() const {
 
 World PyState::rebuild() const { return World(core(), box, world, counters); }
 
-PyState capture(const World& w, const Measurement& m, const std::string& scene_name) {
+PyState capture(const World& w, const Measurement& m, const Settings& settings) {
   PyState p;
   const State& s = w.state();
   const int n = s.size();
@@ -63,14 +63,15 @@ PyState capture(const World& w, const Measurement& m, const std::string& scene_n
   p.rattlers.assign(n, 0);
   for (int i = 0; i < s.n_free; ++i) p.rattlers[i] = r.is_rattler[i] ? 1 : 0;
   p.measurement = m;
-  p.scene_name = scene_name;
+  p.scene_name = settings.name;
+  p.force_floor = settings.protocol.force_floor;
   return p;
 }
 
 PyState capture(const World& w, const Settings& settings) {
   Measurement m = measure(w, settings.box.bulk_margin, rest_tolerance(settings.protocol));
   m.step = w.steps();
-  return capture(w, m, settings.name);
+  return capture(w, m, settings);
 }
 
 namespace {

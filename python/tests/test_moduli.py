@@ -38,3 +38,16 @@ def test_lowest_modes_are_the_full_spectrum_s(compressed):
     assert np.allclose(low["omega2"], full["omega2"][:5], rtol=1e-8)
     assert low["displacements"].shape == (2 * len(low["grains"]), 5)
     assert ((low["participation"] > 0) & (low["participation"] <= 1)).all()
+
+
+def test_moduli_take_the_scenes_force_floor(compressed):
+    """The polish measures the force balance against the scene's
+    protocol.force_floor where the contact forces are below it: a floor of 0.5
+    (the contact forces here are ~1e-2) needs fewer FIRE steps to 1e-7 than the
+    default floor does, and measures the same moduli."""
+    default = granular.moduli(compressed)
+    floored = granular.World(granular.Scene("periodic", **{"protocol.force_floor": 0.5}), state=compressed).state
+    m = granular.moduli(floored)
+    assert 0 < m["polish_steps"] < default["polish_steps"]
+    assert m["bulk"] == pytest.approx(default["bulk"], rel=1e-2)
+    assert m["shear_pure"] == pytest.approx(default["shear_pure"], rel=1e-2)
