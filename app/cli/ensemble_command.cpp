@@ -948,7 +948,7 @@ int run_ensemble(const EnsembleArgs& a) {
 void register_ensemble_command(CLI::App& app, Selected& selected) {
   auto a = std::make_shared<EnsembleArgs>();
   auto* sub = app.add_subcommand(
-      "ensemble", "Many seeds (and sizes) of a scene, each measured from its own nu_J; resumable (ensemble.hpp)");
+      "ensemble", "Many seeds (and sizes) of a scene, each measured from its own nu_J; resumable (docs/ensembles.md)");
   auto* scene = sub->add_option("SCENE", a->scene,
                                 "A scene file (.toml) or a preset name (not with --member or --merge, which read it "
                                 "from DIR)");
