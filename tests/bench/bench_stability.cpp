@@ -17,6 +17,9 @@
 //             validation's largest dt)
 //   validated one trial of 5 S steps at 0.999 x the dt scene validation allows
 //             (stability_bound), each damping velocity: must not fail
+// The dt and validated rows are repeated with time.contact_onset = "crossing" on
+// the damping velocities that claim second order with it (corrected; predicted
+// too without --quick): its onset impulse must not shrink the envelope.
 // and then each preset's whole sweep at that dt (sweep_at_bound rows).
 // A geometric scan (ratio 1.25) finds the first unstable value; bisection then
 // narrows [last stable, first unstable] to 1% (dt, gamma) or 2% (others). A trial
@@ -40,8 +43,11 @@
 // the preset's dt and at the largest dt validation allows for gamma = 0; then
 // cyclic unrelaxed 1% affine compression and expansion at gamma = 1, 2000 steps
 // each, at the same two dt (the ledger residual's change against the gross work
-// done, |W| summed over the moves). --long-dt X (repeatable) runs both at X times
-// 2 sqrt(m_ij_min/k_n) instead. A run the guard stops is reported as DIVERGED.
+// done, |W| summed over the moves), once as the preset steps and once with the
+// corrected damping velocity and contact_onset = "crossing" (the onset impulses
+// are booked in the ledger: its residual must stay as small). --long-dt X
+// (repeatable) runs them at X times 2 sqrt(m_ij_min/k_n) instead. A run the
+// guard stops is reported as DIVERGED.
 //
 // Trace (--trace): E, E / E_min, E_k and the dissipated energy each step of one
 // trial, to see how a failure starts.
@@ -67,6 +73,7 @@
 
 namespace {
 
+using granular::ContactOnset;
 using granular::DampingVelocity;
 using granular::Error;
 using granular::ErrorKind;
@@ -341,27 +348,42 @@ void envelope_of(const Captured& c, long long steps, bool quick, std::FILE* f, c
     write_row(f, r, machine);
   };
   char cond[128];
+  // Contacts integrated from their crossing: only a dashpot sees the onset, and
+  // only the schemes that claim second order with it.
+  std::vector<DampingVelocity> crossing = {DampingVelocity::Corrected};
+  if (!quick) crossing.insert(crossing.begin(), DampingVelocity::Predicted);
+  auto label = [](DampingVelocity d, ContactOnset o) {
+    return o == ContactOnset::Crossing ? std::string(scheme_name(d)) + ", crossing onset" : std::string(scheme_name(d));
+  };
+  auto dt_row = [&](DampingVelocity d, ContactOnset onset, double g) {
+    Row r;
+    r.parameter = "dt", r.damping = label(d, onset), r.unit = "x 2sqrt(m_ij_min/k_n)", r.scale = c.pair_bound;
+    std::snprintf(cond, sizeof cond, "gamma_n = %g", g);
+    r.conditions = cond;
+    r.harmonic = 2.0 / c.omega_max / c.pair_bound;
+    r.env = find_envelope(
+        [&](double dt) {
+          return trial(base,
+                       [&](World& w) {
+                         w.set_dt(dt), w.set_gamma(g), w.set_damping_velocity(d), w.set_contact_onset(onset);
+                       },
+                       std::max<long long>(steps, 4000));
+        },
+        0.25 * c.pair_bound, 4.0 * c.pair_bound, 0.01);
+    emit(r);
+    // The same in units of t_col of the smallest pair.
+    Row t = r;
+    t.parameter = "dt/t_col", t.unit = "x t_col_min", t.scale = c.t_col_min, t.harmonic = 2.0 / c.omega_max / c.t_col_min;
+    write_row(f, t, machine);
+  };
   // dt, undamped and damped.
   for (DampingVelocity d : schemes)
     for (double g : {0.0, g0}) {
       if (g == 0.0 && d != DampingVelocity::HalfStep) continue;  // without a dashpot the schemes are one
-      Row r;
-      r.parameter = "dt", r.damping = scheme_name(d), r.unit = "x 2sqrt(m_ij_min/k_n)", r.scale = c.pair_bound;
-      std::snprintf(cond, sizeof cond, "gamma_n = %g", g);
-      r.conditions = cond;
-      r.harmonic = 2.0 / c.omega_max / c.pair_bound;
-      r.env = find_envelope(
-          [&](double dt) {
-            return trial(base, [&](World& w) { w.set_dt(dt), w.set_gamma(g), w.set_damping_velocity(d); },
-                         std::max<long long>(steps, 4000));
-          },
-          0.25 * c.pair_bound, 4.0 * c.pair_bound, 0.01);
-      emit(r);
-      // The same in units of t_col of the smallest pair.
-      Row t = r;
-      t.parameter = "dt/t_col", t.unit = "x t_col_min", t.scale = c.t_col_min, t.harmonic = 2.0 / c.omega_max / c.t_col_min;
-      write_row(f, t, machine);
+      dt_row(d, ContactOnset::Step, g);
     }
+  if (g0 != 0.0)
+    for (DampingVelocity d : crossing) dt_row(d, ContactOnset::Crossing, g0);
   // gamma at the preset's dt.
   for (DampingVelocity d : schemes) {
     Row r;
@@ -397,16 +419,23 @@ void envelope_of(const Captured& c, long long steps, bool quick, std::FILE* f, c
     n.env.first_unstable = dnu(r.env.first_unstable);
     write_row(f, n, machine);
   }
-  // The bound scene validation enforces, for each damping velocity: a long trial
-  // (5 x S steps) just below it must stay stable.
-  for (DampingVelocity d : schemes) {
+  // The bound scene validation enforces, for each damping velocity (and onset):
+  // a long trial (5 x S steps) just below it must stay stable.
+  std::vector<std::pair<DampingVelocity, ContactOnset>> validated;
+  for (DampingVelocity d : schemes) validated.emplace_back(d, ContactOnset::Step);
+  if (g0 != 0.0)
+    for (DampingVelocity d : crossing) validated.emplace_back(d, ContactOnset::Crossing);
+  for (const auto& [d, onset] : validated) {
     const double m_ij_min = std::pow(c.pair_bound / 2.0, 2) * base.settings().law.k_n;
     const double dt = 0.999 * granular::stability_bound(base.settings().law.k_n, g0, m_ij_min, d);
     Row r;
-    r.parameter = "validated", r.damping = scheme_name(d), r.unit = "x 2sqrt(m_ij_min/k_n)", r.scale = c.pair_bound;
+    r.parameter = "validated", r.damping = label(d, onset), r.unit = "x 2sqrt(m_ij_min/k_n)", r.scale = c.pair_bound;
     std::snprintf(cond, sizeof cond, "dt = 0.999 dt_max = %.4g, gamma_n = %g, %lld steps", dt, g0, 5 * steps);
     r.conditions = cond;
-    const Outcome o = trial(base, [&](World& w) { w.set_dt(dt), w.set_damping_velocity(d); }, 5 * steps);
+    const DampingVelocity dv = d;
+    const ContactOnset on = onset;
+    const Outcome o = trial(base, [&](World& w) { w.set_dt(dt), w.set_damping_velocity(dv), w.set_contact_onset(on); },
+                            5 * steps);
     std::snprintf(cond, sizeof cond, "dt = 0.999 dt_max = %.4g, gamma_n = %g, %lld steps, max E/E_min %.4f", dt, g0,
                   5 * steps, o.max_rise);
     r.conditions = cond;
@@ -555,38 +584,44 @@ int long_runs(long long steps, const std::vector<double>& dt_factors, const std:
   // followed by 2000 steps, until `steps` steps have run.
   std::vector<double> damped_dts = {c.world.settings().dt, c.validated_dt * 0.999};
   if (!dt_factors.empty()) damped_dts = dts;
-  for (double dt : damped_dts) {
-    World w = c.world;
-    w.set_dt(dt);
-    const double w_start = w.ledger().external_work, r_start = w.ledger().residual();
-    double gross = 0.0, max_res = 0.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    long long k = 0;
-    for (int cycle = 0; k < steps; ++cycle) {
-      const double before = w.ledger().external_work;
-      w.scale_affine(1.0, cycle % 2 == 0 ? 0.99 : 1.0 / 0.99);
-      gross += std::abs(w.ledger().external_work - before);
-      try {
-        for (int j = 0; j < 2000 && k < steps; ++j, ++k) {
-          w.step();
-          max_res = std::max(max_res, std::abs(w.ledger().residual() - r_start));
+  for (ContactOnset onset : {ContactOnset::Step, ContactOnset::Crossing}) {
+    for (double dt : damped_dts) {
+      World w = c.world;
+      w.set_dt(dt);
+      const bool crossing = onset == ContactOnset::Crossing;
+      if (crossing) w.set_damping_velocity(DampingVelocity::Corrected), w.set_contact_onset(onset);
+      const double w_start = w.ledger().external_work, r_start = w.ledger().residual();
+      double gross = 0.0, max_res = 0.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      long long k = 0;
+      for (int cycle = 0; k < steps; ++cycle) {
+        const double before = w.ledger().external_work;
+        w.scale_affine(1.0, cycle % 2 == 0 ? 0.99 : 1.0 / 0.99);
+        gross += std::abs(w.ledger().external_work - before);
+        try {
+          for (int j = 0; j < 2000 && k < steps; ++j, ++k) {
+            w.step();
+            max_res = std::max(max_res, std::abs(w.ledger().residual() - r_start));
+          }
+        } catch (const Error& e) {
+          std::printf("[long] gamma = %g, dt = %.4g: DIVERGED at step %lld: %.200s\n", w.settings().law.gamma_n, dt, k,
+                      e.what());
+          break;
         }
-      } catch (const Error& e) {
-        std::printf("[long] gamma = %g, dt = %.4g: DIVERGED at step %lld: %.200s\n", w.settings().law.gamma_n, dt, k,
-                    e.what());
-        break;
       }
+      const double secs = seconds_since(t0);
+      const double fin = std::abs(w.ledger().residual() - r_start);
+      std::printf("[long] gamma = %g, dt = %.4g (%.3f x 2sqrt(m/k)), %lld steps, cyclic 1%% strain%s, in %.1f s: "
+                  "gross work %.4g (net %.3g), max |residual| / gross work %.3e, final %.3e (beta dt = %.3e)\n",
+                  w.settings().law.gamma_n, dt, dt / c.pair_bound, steps, crossing ? ", corrected, crossing onset" : "",
+                  secs, gross,
+                  w.ledger().external_work - w_start, max_res / gross, fin / gross, 0.5 * w.settings().law.gamma_n * dt);
+      std::fprintf(f, "%s,%g,%.6g,%.4f,%lld,%.3f,,,,,%.6g,%.4e,%.4e,%lld,%s\n",
+                   crossing ? "damped_cyclic_crossing" : "damped_cyclic", w.settings().law.gamma_n, dt,
+                   dt / c.pair_bound, steps, secs, gross, max_res / gross, fin / gross, w.neighbours().builds(),
+                   csv_quote(machine).c_str());
+      std::fflush(f);
     }
-    const double secs = seconds_since(t0);
-    const double fin = std::abs(w.ledger().residual() - r_start);
-    std::printf("[long] gamma = %g, dt = %.4g (%.3f x 2sqrt(m/k)), %lld steps, cyclic 1%% strain, in %.1f s: gross "
-                "work %.4g (net %.3g), max |residual| / gross work %.3e, final %.3e (beta dt = %.3e)\n",
-                w.settings().law.gamma_n, dt, dt / c.pair_bound, steps, secs, gross,
-                w.ledger().external_work - w_start, max_res / gross, fin / gross, 0.5 * w.settings().law.gamma_n * dt);
-    std::fprintf(f, "damped_cyclic,%g,%.6g,%.4f,%lld,%.3f,,,,,%.6g,%.4e,%.4e,%lld,%s\n", w.settings().law.gamma_n, dt,
-                 dt / c.pair_bound, steps, secs, gross, max_res / gross, fin / gross, w.neighbours().builds(),
-                 csv_quote(machine).c_str());
-    std::fflush(f);
   }
   std::fclose(f);
   return 0;
