@@ -167,12 +167,20 @@ def block_front(c):
 def block_throughput(c):
     tp = os.path.join(c.out, "throughput.csv")
     lm = os.path.join(c.out, "lammps.csv")
+    huge = os.path.join(c.out, "throughput_1e7.csv")
     sh([os.path.join(c.bench, "bench_throughput"), "--csv", tp])
+    # 10^7 grains on their own: the packing alone takes gigabytes, so it is not
+    # held beside the others; 20 steps a round.
+    sh([os.path.join(c.bench, "bench_throughput"), "--csv", huge, "--sizes", "10000000", "--repeats", "3"])
     sh([os.path.join(c.bench, "bench_lammps"), "--csv", lm, "--work", os.path.join(c.out, "lammps_work")])
+    # 10^6 grains with fewer steps and rounds (bench_lammps.cpp says why).
+    lm6 = os.path.join(c.out, "lammps_1e6.csv")
+    sh([os.path.join(c.bench, "bench_lammps"), "--csv", lm6, "--sizes", "1000000", "--steps", "100", "--repeats", "3",
+        "--work", os.path.join(c.out, "lammps_work")])
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_throughput.py"), tp, lm, "--out",
         os.path.join(ROOT, "assets", "readme", "throughput.png")])
-    t = rows(tp)
-    l = rows(lm)
+    t = rows(tp) + rows(huge)
+    l = rows(lm) + rows(lm6)
     by, memory = {}, {}
     for r in t:
         by.setdefault(int(r["particles"]), {})[int(r["threads"])] = float(r["particle_steps_per_second"])
@@ -186,7 +194,8 @@ def block_throughput(c):
     small, big = min(by), max(by)
     lines += ["", "From %d to %d particles the time per particle-step grows %.2fx (one thread). Memory is the growth "
               "of the resident set over building the packing and its World, per particle (at 10^3 the program's fixed "
-              "pages dominate)." % (small, big, by[small][1] / by[big][1])]
+              "pages dominate); at %d particles that is %.1f GB. The largest size is run on its own, three rounds "
+              "of 20 steps." % (small, big, by[small][1] / by[big][1], big, big * memory[big] / 1e9)]
     lines += suite_table(l)
     lines.append("")
     lines.append("(%s)" % machine())
@@ -290,9 +299,14 @@ def suite_table(l):
         return []
     np_ = l[0]["lammps_np"]
     f = lambda r, k: float(r[k])
-    lines = ["", "Against LAMMPS over a suite of scenes (`bench_lammps`: the same state handed to both, %s steps, "
-             "median of %s interleaved rounds), particle-steps per second; phases and neighbour-list rebuilds of our "
-             "step beside each ratio:" % (l[0]["steps"], l[0]["repeats"]), "",
+    runs = []
+    for r in l:
+        run = "%s steps, median of %s interleaved rounds" % (r["steps"], r["repeats"])
+        if not runs or runs[-1][1] != run:
+            runs.append((r["particles"], run))
+    how = "; ".join(run if k == 0 else "from %s grains on %s" % (n, run) for k, (n, run) in enumerate(runs))
+    lines = ["", "Against LAMMPS over a suite of scenes (`bench_lammps`: the same state handed to both, %s), "
+             "particle-steps per second; phases and neighbour-list rebuilds of our step beside each ratio:" % how, "",
              "| scene | N | granular, 1 thread | LAMMPS serial | ratio | forces / neighbours / integrate | rebuilds, ms "
              "each | granular, {0} threads | LAMMPS, {0} ranks | ratio | neighbours ({0} threads) | load |".format(np_),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -380,7 +394,8 @@ def block_long_runs(c):
             name = "γ_n = 0, heated to E_k = 1e-3 a grain"
         else:
             what = "ledger residual / gross work %s" % r["final_residual_over_gross_work"]
-            name = "γ_n = %s, cyclic 1%% strain every 2000 steps" % r["gamma_n"]
+            name = "γ_n = %s, cyclic 1%% strain every 2000 steps%s" % (
+                r["gamma_n"], ", corrected, crossing onset" if r["run"] == "damped_cyclic_crossing" else "")
         lines.append("| %s | %s | %d | %s |" % (name, r["dt_over_pair_bound"], abs(steps), what))
     lines += ["", "The seed preset's relaxed state at ν = 0.85; `bench_stability --long 10000000 %s` (%s)."
               % (" ".join("--long-dt " + x for x in factors), machine())]
@@ -730,6 +745,33 @@ def block_cluster_costs(c):
             "idle)" % machine()]
     return "\n".join(out) + "\n"
 
+def block_python_speed(c):
+    """What calling the engine from Python costs: python/bench/bench_python.py."""
+    path = os.path.join(c.out, "bench_python.csv")
+    env = dict(os.environ, PYTHONPATH=os.path.join(c.build, "python"), PYTHONDONTWRITEBYTECODE="1")
+    sh(["/usr/bin/python3", os.path.join(ROOT, "python", "bench", "bench_python.py"), c.bin, "--runs", "7", "--out",
+        path], env=env)
+    r = {x["what"]: x for x in rows(path)}
+    get = lambda prefix: next(x for w, x in r.items() if w.startswith(prefix))
+    sec = lambda prefix: float(get(prefix)["median_s"])
+    pos = get("State.positions read")
+    copy = get("World.state")
+    n = pos["what"].split(", ")[1].split()[0]
+    out = ["| what | median | target |", "| --- | --- | --- |",
+           "| teaching sweep, `granular run teaching` (the process) | %.2f s CPU, %.2f s wall | |" % (
+               sec("teaching sweep, granular run (process), CPU"), sec("teaching sweep, granular run (process), wall")),
+           "| teaching sweep, `list(granular.run(\"teaching\"))` | %.2f s CPU (%.2f of the CLI), %.2f s wall (%.2f) | "
+           "at most 1.05 |" % (sec("teaching sweep, granular.run (in process), CPU"),
+                               float(get("teaching sweep, granular.run (in process), CPU")["ratio"]),
+                               sec("teaching sweep, granular.run (in process), wall"),
+                               float(get("teaching sweep, granular.run (in process), wall")["ratio"])),
+           "| `State.positions` of a %s-particle state | %.2f us (a view) | under 1 ms |" % (n, 1e6 * float(pos["median_s"])),
+           "| `World.state` of that world: the one copy, and `measure()` | %.2f s | |" % float(copy["median_s"]),
+           "", "`PYTHONPATH=build/release/python /usr/bin/python3 python/bench/bench_python.py build/release/app/granular "
+           "--runs 7`: medians of 7 alternating runs (%s)." % machine()]
+    return "\n".join(out) + "\n"
+
+
 BLOCKS = {
     "machine": block_machine, "runs": block_runs, "jam": block_jam, "certified": block_certified,
     "ensemble": block_ensemble, "ensemble_sizes": block_ensemble_sizes,
@@ -739,7 +781,7 @@ BLOCKS = {
     "gui_mechanics": block_gui_mechanics, "pictures": block_pictures,
     "trajectory": block_trajectory, "bench": block_bench, "vector_paths": block_vector_paths, "force_paths": block_force_paths, "soak": block_soak,
     "moduli": block_moduli, "moduli_speed": block_moduli_speed, "moduli_accuracy": block_moduli_accuracy,
-    "cluster_costs": block_cluster_costs,
+    "cluster_costs": block_cluster_costs, "python_speed": block_python_speed,
     "scene_reference": block_scene_reference,
 }
 # Run only when named in --only (30 minutes of the GUI under random events).
