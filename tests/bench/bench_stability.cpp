@@ -53,6 +53,7 @@
 // trial, to see how a failure starts.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -308,7 +309,7 @@ void write_row(std::FILE* f, const Row& r, const std::string& machine) {
   const Outcome& o = r.env.at_unstable;
   const long long lag = o.detect >= 0 && o.first_bad >= 0 ? o.detect - o.first_bad : 0;
   std::fprintf(f, "%s,%.4f,%.3f,%s,%s,%s,%.6g,%.6g,%s,%.6g,%.6g,%.6g,%s,%lld,%lld,%lld,%d,%s,%s\n", r.preset.c_str(),
-               r.nu, r.z, r.parameter.c_str(), r.damping.c_str(), csv_quote(r.conditions).c_str(),
+               r.nu, r.z, r.parameter.c_str(), csv_quote(r.damping).c_str(), csv_quote(r.conditions).c_str(),
                r.env.last_stable, r.env.found ? r.env.first_unstable : NAN, r.unit.c_str(), r.env.last_stable / r.scale,
                r.env.found ? r.env.first_unstable / r.scale : NAN, r.harmonic, r.env.found ? o.kind.c_str() : "none",
                o.detect, o.first_bad, lag, r.env.trials, csv_quote(machine).c_str(),
@@ -382,8 +383,12 @@ void envelope_of(const Captured& c, long long steps, bool quick, std::FILE* f, c
       if (g == 0.0 && d != DampingVelocity::HalfStep) continue;  // without a dashpot the schemes are one
       dt_row(d, ContactOnset::Step, g);
     }
+  // Each crossing row beside its scheme's step-onset row, so that the onset alone differs.
   if (g0 != 0.0)
-    for (DampingVelocity d : crossing) dt_row(d, ContactOnset::Crossing, g0);
+    for (DampingVelocity d : crossing) {
+      if (std::find(schemes.begin(), schemes.end(), d) == schemes.end()) dt_row(d, ContactOnset::Step, g0);
+      dt_row(d, ContactOnset::Crossing, g0);
+    }
   // gamma at the preset's dt.
   for (DampingVelocity d : schemes) {
     Row r;
