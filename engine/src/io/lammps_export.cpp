@@ -226,7 +226,7 @@ std::string internal_constant(const std::string& name, const std::string& value,
 // free grains rescaled about the bottom row with the top row (affine, as
 // World::scale_affine), or the top row alone (jump, World::move_top_wall).
 // `affine_if`: a LAMMPS condition for affine in jump mode ("" = never).
-void walls_move(std::ostringstream& in, const Settings& settings, const std::string& affine_if) {
+void walls_move(std::ostream& in, const Settings& settings, const std::string& affine_if) {
   in << set_internal("sy", "(v_y_top_k-v_y_bottom)/(bound(top,ymax)-v_y_bottom)");
   if (settings.protocol.mode == CompressionMode::Affine) {
     in << "set             group free y v_y_affine\n";
@@ -236,12 +236,9 @@ void walls_move(std::ostringstream& in, const Settings& settings, const std::str
   in << "set             group top y $(v_y_top_k:%.17g)\n";
 }
 
-std::string input_script(const Settings& settings, const State& s, const Box& box, const WorldSettings& world,
-                         const LammpsExportOptions& o, const LammpsExport& e, bool has_masses,
-                         long long min_relax_steps) {
-  const bool periodic = box.periodic_y;
-  std::ostringstream in;
-  in << header(settings, s, o, e, periodic);
+// ---- the input script's sections, in script order ----
+
+void particles(std::ostream& in, bool periodic, bool has_masses) {
   in << "\n# ---- the particles ----\n"
         "units           lj\n"
         "atom_style      sphere\n"
@@ -258,7 +255,9 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
           "set             group exact_mass mass v_exact_mass\n";
   in << "group           free type 1\n";
   if (!periodic) in << "group           bottom type 2\ngroup           top type 3\n";
+}
 
+void contact_law(std::ostream& in, const WorldSettings& world, const LammpsExport& e, bool periodic) {
   in << "\n# ---- the contact law and the integrator ----\n";
   const ContactLaw& law = world.law;
   if (e.pair_style == "gran/hooke") {
@@ -278,12 +277,28 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
         "fix             integrate free nve\n"
         "fix             plane all enforce2d\n"
      << "timestep        " << g17(world.dt) << "\n";
+}
 
+// The expressions that the measurement defines and the protocol computes and records with.
+struct Measures {
+  std::string height;            // the packing height (Box::packing_height)
+  std::string nu;                // the packing fraction
+  std::string pressure_columns;  // relaxed.granular.csv's pressure columns
+  std::string pressure_values;   // and their values, with every digit
+};
+
+// The mean kinetic energy per free grain, and the target nu_k of grid step k
+// (Experiment::nu_of_grid).
+const char* const kKeMean = "c_ke_free/v_n_free";
+const char* const kNuK = "(v_nu_start+v_k*v_nu_step)";
+
+Measures measures(std::ostream& in, const State& s, const Box& box, const LammpsExportOptions& o, bool periodic) {
   // Numbers the protocol computes with are internal-style (full double precision,
   // see set_internal); equal-style ones are for thermo output and messages.
   const double free_area = std::acos(-1.0) * s.radius.head(s.n_free).square().sum();
-  const std::string height = periodic ? "ly" : "(bound(top,ymax)-v_y_bottom-2*v_wall_radius)";
-  const std::string nu = "v_free_area/(lx*" + height + ")";
+  Measures m;
+  m.height = periodic ? "ly" : "(bound(top,ymax)-v_y_bottom-2*v_wall_radius)";
+  m.nu = "v_free_area/(lx*" + m.height + ")";
   in << "\n# ---- what is measured (physics.md) ----\n"
      << internal_constant("free_area", g17(free_area), "pi sum R^2 of the free grains")
      << internal_constant("n_free", std::to_string(s.n_free));
@@ -292,40 +307,44 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
        << internal_constant("y_bottom", g17(box.y_bottom), "centre line of the bottom row; the top row's is bound(top,ymax)");
   in << "compute         ke_free free ke\n"
         "variable        ke_mean equal c_ke_free/v_n_free   # mean kinetic energy per free grain\n"
-     << "variable        height equal " << height
+     << "variable        height equal " << m.height
      << (periodic ? "\n" : "   # between the rows' centre lines, less one wall diameter\n")
-     << "variable        nu equal " << nu << "\n"
+     << "variable        nu equal " << m.nu << "\n"
      << "compute         contacts all contact/atom\n"
         "compute         contact_sum free reduce sum c_contacts\n"
         "variable        Z equal c_contact_sum/v_n_free   # free-wall contacts once, free-free twice\n";
-  std::string pressure_columns, pressure_values, pressure_thermo;
+  std::string pressure_thermo;
   if (periodic) {
     in << "compute         virial all pressure NULL virial\n"
           "variable        P_virial equal c_virial   # (sigma_xx + sigma_yy) / 2 of the contacts\n";
-    pressure_columns = "P_virial";
-    pressure_values = "$(c_virial:%.17g)";
+    m.pressure_columns = "P_virial";
+    m.pressure_values = "$(c_virial:%.17g)";
     pressure_thermo = " v_P_virial";
   } else {
     in << "variable        P_top equal fcm(top,y)/lx   # wall force per unit length\n"
           "variable        P_bottom equal -fcm(bottom,y)/lx\n";
-    pressure_columns = "P_top,P_bottom";
-    pressure_values = "$(fcm(top,y)/lx:%.17g),$(-fcm(bottom,y)/lx:%.17g)";
+    m.pressure_columns = "P_top,P_bottom";
+    m.pressure_values = "$(fcm(top,y)/lx:%.17g),$(-fcm(bottom,y)/lx:%.17g)";
     pressure_thermo = " v_P_top v_P_bottom";
   }
   in << "thermo_style    custom step time v_nu v_ke_mean v_Z" << pressure_thermo << "\n"
      << "thermo_modify   norm no\n"
      << "thermo          " << std::max<long long>(0, o.thermo_every) << "\n";
+  return m;
+}
 
-  if (o.run_steps > 0) {
-    in << "\n# ---- a plain run from the state: no protocol moves ----\n";
-    if (o.dump_every > 0)
-      in << "dump            positions all custom " << o.dump_every << " dump.granular id type x y vx vy\n"
-         << "dump_modify     positions format float %.17g sort id\n";
-    in << "run             " << o.run_steps << "\n";
-    return in.str();
-  }
+void plain_run(std::ostream& in, const LammpsExportOptions& o) {
+  in << "\n# ---- a plain run from the state: no protocol moves ----\n";
+  if (o.dump_every > 0)
+    in << "dump            positions all custom " << o.dump_every << " dump.granular id type x y vx vy\n"
+       << "dump_modify     positions format float %.17g sort id\n";
+  in << "run             " << o.run_steps << "\n";
+}
 
-  const ProtocolSettings& p = settings.protocol;
+// The protocol's constants, the CSV's header row, the grid index, the relaxation's
+// halt and the compression's variables.
+void protocol_setup(std::ostream& in, const ProtocolSettings& p, const State& s, long long min_relax_steps,
+                    const Measures& m, bool periodic) {
   const bool grid = p.step_unit == StepUnit::PackingFraction;
   in << "\n# ---- the protocol ----\n"
      << internal_constant("nu_start", g17(p.nu_start)) << internal_constant("nu_end", g17(p.nu_end))
@@ -335,18 +354,16 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
                           "steps: the slowest pair's collision time; never relaxed sooner")
      << internal_constant("max_relax", std::to_string(p.max_relax_steps))
      << "variable        row equal 0\n"
-     << "print           \"index,grid_index,step,time,nu,height,E_k,ke_mean,Z," << pressure_columns
+     << "print           \"index,grid_index,step,time,nu,height,E_k,ke_mean,Z," << m.pressure_columns
      << "\" file relaxed.granular.csv screen no\n";
-  const std::string ke_mean = "c_ke_free/v_n_free";
-  const std::string nu_k = "(v_nu_start+v_k*v_nu_step)";  // Experiment::nu_of_grid
   if (grid) {
-    in << "variable        k equal $(floor((" << nu << "-v_nu_start)/v_nu_step))   # grid index; k < 0: the approach\n"
-       << "variable        relaxed equal \"elapsed >= v_min_relax && (v_k < 0 || " << ke_mean
+    in << "variable        k equal $(floor((" << m.nu << "-v_nu_start)/v_nu_step))   # grid index; k < 0: the approach\n"
+       << "variable        relaxed equal \"elapsed >= v_min_relax && (v_k < 0 || " << kKeMean
        << " <= v_threshold)\"\n";
   } else {
     in << "variable        k equal -1\n"
        << internal_constant("r_max", g17(s.radius.head(s.n_free).maxCoeff()), "largest free grain")
-       << "variable        relaxed equal \"elapsed >= v_min_relax && " << ke_mean << " <= v_threshold\"\n";
+       << "variable        relaxed equal \"elapsed >= v_min_relax && " << kKeMean << " <= v_threshold\"\n";
   }
   in << "fix             relax free halt 1 v_relaxed == 1 error continue message no\n";
   if (!periodic)
@@ -354,15 +371,19 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
        << "variable        y_affine atom v_y_bottom+(y-v_y_bottom)*v_sy   # World::scale_affine\n";
   else
     in << internal_constant("s", "1");
+}
 
-  if (grid) {
+// The loop's head: the compression to the next grid point, or one wall step down
+// (jumped over on the first pass, which relaxes the placement as it is).
+void protocol_compression(std::ostream& in, const Settings& settings, const Measures& m, bool periodic) {
+  if (settings.protocol.step_unit == StepUnit::PackingFraction) {
     in << "\nlabel           grid_step\n"
           "variable        k equal ${k}+1\n";
     if (periodic) {
-      in << set_internal("s", "sqrt(" + nu + "/" + nu_k + ")", "isotropic: both periods shrink by s")
+      in << set_internal("s", "sqrt(" + m.nu + "/" + kNuK + ")", "isotropic: both periods shrink by s")
          << "change_box      all x final 0 $(lx*v_s:%.17g) y final 0 $(ly*v_s:%.17g) remap units box\n";
     } else {
-      in << set_internal("y_top_k", "v_y_bottom+v_free_area/(lx*" + nu_k + ")+2*v_wall_radius",
+      in << set_internal("y_top_k", std::string("v_y_bottom+v_free_area/(lx*") + kNuK + ")+2*v_wall_radius",
                          "H_k = A_free / (W nu_k)");
       // The approach (k <= 0 after the increment) is always affine.
       walls_move(in, settings, "${k} <= 0");
@@ -370,21 +391,26 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
   } else {
     in << "jump            SELF relax\n"
           "\nlabel           compress\n"
-       << set_internal("y_top_k", "v_y_bottom+(" + height + "-v_nu_step)+2*v_wall_radius", "one step down");
+       << set_internal("y_top_k", "v_y_bottom+(" + m.height + "-v_nu_step)+2*v_wall_radius", "one step down");
     walls_move(in, settings, "");
     in << "label           relax\n";
   }
+}
+
+// The relaxation (an error when it does not reach the threshold in max_relax
+// steps, from the first grid point on) and the record of a relaxed state.
+void protocol_relax_and_record(std::ostream& in, const Measures& m, bool grid) {
   in << "balance         1.05 shift xy 10 1.05\n"
         "run             ${max_relax}\n"
         "if              \""
-     << (grid ? "${k} >= 0 && " : "") << "$(" << ke_mean
+     << (grid ? "${k} >= 0 && " : "") << "$(" << kKeMean
      << " > v_threshold)\" then &\n"
         "                \"print 'granular: error: the relaxation did not reach threshold = ${threshold} within "
         "max_relax = ${max_relax} steps at nu = $(v_nu:%.6f); raise max_relax or the threshold'\" &\n"
         "                \"quit 6\"\n";
   // Record: `run 0` makes the contact count current (the next run's setup does the
   // same force pass after the compression anyway).
-  const std::string record_if = grid ? "${k} >= 0" : "$(" + nu + " >= v_nu_start-1e-12)";
+  const std::string record_if = grid ? "${k} >= 0" : "$(" + m.nu + " >= v_nu_start-1e-12)";
   in << "if              \"" << record_if << "\" then \"jump SELF record\"\n"
      << "jump            SELF next\n"
         "label           record\n"
@@ -393,21 +419,45 @@ std::string input_script(const Settings& settings, const State& s, const Box& bo
         "print           \"granular: relaxed state ${row}: nu = $(v_nu:%.6f), step $(step), E_k/N = $(v_ke_mean:%.3e), "
         "Z = $(v_Z:%.4f)\"\n"
         "print           \"$(v_row-1),${k},$(step),$(time:%.17g),$("
-     << nu << ":%.17g),$(" << height << ":%.17g),$(c_ke_free:%.17g),$(" << ke_mean
-     << ":%.17g),$(c_contact_sum/v_n_free:%.17g)," << pressure_values << "\" append relaxed.granular.csv screen no\n"
-     << "label           next\n";
+     << m.nu << ":%.17g),$(" << m.height << ":%.17g),$(c_ke_free:%.17g),$(" << kKeMean
+     << ":%.17g),$(c_contact_sum/v_n_free:%.17g)," << m.pressure_values << "\" append relaxed.granular.csv screen no\n";
+}
+
+// The loop's tail: on to the next compression, or done.
+void protocol_next(std::ostream& in, const Measures& m, bool grid) {
+  in << "label           next\n";
   if (grid) {
     // Experiment::at_end: stop when the next grid point would lie beyond nu_end.
     in << "if              \"$((v_nu_start+(v_k+1)*v_nu_step) > v_nu_end+1e-6*v_nu_step)\" then \"jump SELF done\"\n"
        << "jump            SELF grid_step\n";
   } else {
-    in << "if              \"$(" << nu << " >= v_nu_end)\" then \"jump SELF done\"\n"
-       << "if              \"$(" << height << "-v_nu_step <= 2*v_r_max)\" then \"jump SELF done\"\n"
+    in << "if              \"$(" << m.nu << " >= v_nu_end)\" then \"jump SELF done\"\n"
+       << "if              \"$(" << m.height << "-v_nu_step <= 2*v_r_max)\" then \"jump SELF done\"\n"
        << "jump            SELF compress\n";
   }
   in << "\nlabel           done\n"
         "print           \"granular: protocol done at nu = $(v_nu:%.6f) after $(step) steps, ${row} relaxed states in "
         "relaxed.granular.csv\"\n";
+}
+
+std::string input_script(const Settings& settings, const State& s, const Box& box, const WorldSettings& world,
+                         const LammpsExportOptions& o, const LammpsExport& e, bool has_masses,
+                         long long min_relax_steps) {
+  const bool periodic = box.periodic_y;
+  std::ostringstream in;
+  in << header(settings, s, o, e, periodic);
+  particles(in, periodic, has_masses);
+  contact_law(in, world, e, periodic);
+  const Measures m = measures(in, s, box, o, periodic);
+  if (o.run_steps > 0) {
+    plain_run(in, o);
+    return in.str();
+  }
+  const bool grid = settings.protocol.step_unit == StepUnit::PackingFraction;
+  protocol_setup(in, settings.protocol, s, min_relax_steps, m, periodic);
+  protocol_compression(in, settings, m, periodic);
+  protocol_relax_and_record(in, m, grid);
+  protocol_next(in, m, grid);
   return in.str();
 }
 
