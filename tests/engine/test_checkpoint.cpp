@@ -314,6 +314,108 @@ TEST(Checkpoint, ChangedWorldSettingsAreRefusedOnResume) {
   }
 }
 
+// The bytes with one section's body edited, its length, the payload length and
+// the checksum made to match: a file as an older (or a forging) writer made it.
+std::string with_section(const std::string& bytes, const std::string& tag, void (*edit)(std::string&)) {
+  constexpr std::size_t kHeader = 24;
+  auto le64 = [](const char* p) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+    return v;
+  };
+  auto put64 = [](std::string& out, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  std::string payload;
+  for (std::size_t pos = kHeader; pos < bytes.size() - 8;) {
+    const std::string t = bytes.substr(pos, 4);
+    const auto n = static_cast<std::size_t>(le64(bytes.data() + pos + 4));
+    std::string body = bytes.substr(pos + 12, n);
+    if (t == tag) edit(body);
+    payload += t;
+    put64(payload, body.size());
+    payload += body;
+    pos += 12 + n;
+  }
+  std::string out = bytes.substr(0, 16);
+  put64(out, payload.size());
+  out += payload;
+  put64(out, checkpoint_checksum(payload.data(), payload.size()));
+  return out;
+}
+
+// The first k strings of a body (each a uint64 length and its bytes).
+void keep_strings(std::string& body, int k) {
+  std::size_t pos = 0;
+  for (int i = 0; i < k; ++i) {
+    std::uint64_t n = 0;
+    for (int b = 0; b < 8; ++b) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(body[pos + b])) << (8 * b);
+    pos += 8 + static_cast<std::size_t>(n);
+  }
+  body.resize(pos);
+}
+
+// Files from before a group of fields was added (checkpoint.hpp: [names],
+// [trajectory], [contact onset]) read with the group's defaults.
+TEST(Checkpoint, OlderFilesWithoutTheAddedGroupsRead) {
+  Checkpoint c = sample();
+  c.output.trajectory = "frames";
+  c.output.trajectory_format = TrajectoryFormat::Vtk;
+  c.output.trajectory_every = 50;
+  c.world.contact_onset = ContactOnset::Crossing;
+  const std::string now = serialize_checkpoint(c);
+  // Which groups a file read back with: their values, or the defaults.
+  const auto expect_groups = [&c](const Checkpoint& back, bool names, bool trajectory, bool onset) {
+    EXPECT_EQ(back.raw_strings, names);
+    const OutputSettings defaults;
+    const OutputSettings& want = trajectory ? c.output : defaults;
+    EXPECT_EQ(back.output.trajectory, want.trajectory);
+    EXPECT_EQ(back.output.trajectory_format, want.trajectory_format);
+    EXPECT_EQ(back.output.trajectory_every, want.trajectory_every);
+    EXPECT_EQ(back.world.contact_onset, onset ? ContactOnset::Crossing : ContactOnset::Step);
+  };
+  expect_groups(parse_checkpoint(now, "now.ckpt"), true, true, true);
+  const auto cut_onset = [](std::string& b) { b.resize(b.size() - 8); };
+  expect_groups(parse_checkpoint(with_section(now, "WRLD", cut_onset), "old.ckpt"), true, true, false);
+  expect_groups(parse_checkpoint(with_section(now, "OUTP", [](std::string& b) { keep_strings(b, 4); }), "old.ckpt"),
+                true, false, true);
+  const Checkpoint first = parse_checkpoint(
+      with_section(with_section(now, "OUTP", [](std::string& b) { keep_strings(b, 2); }), "WRLD", cut_onset),
+      "first.ckpt");
+  expect_groups(first, false, false, false);
+  EXPECT_EQ(first.settings.name, c.settings.name);  // from the scene's TOML
+  EXPECT_EQ(first.output.csv, c.output.csv);
+  expect_state_bits(c.state, first.state);
+  expect_rows_bits(c.rows, first.rows);
+  // A file written before trajectories and contact onsets, kept in the fuzz corpus.
+  std::ifstream f(std::string(GRANULAR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/seed_one_row.ckpt",
+                  std::ios::binary);
+  ASSERT_TRUE(f) << "the corpus file";
+  const std::string old((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const Checkpoint corpus = parse_checkpoint(old, "seed_one_row.ckpt");
+  expect_groups(corpus, true, false, false);
+  EXPECT_EQ(corpus.rows.size(), 1u);
+  EXPECT_EQ(serialize_checkpoint(parse_checkpoint(serialize_checkpoint(corpus), "again")),
+            serialize_checkpoint(corpus));
+}
+
+// An added group is absent or whole: a section that ends inside one is damaged.
+TEST(Checkpoint, AnAddedGroupCutShortIsAnInputError) {
+  const std::string now = serialize_checkpoint(sample());
+  for (const auto& [bytes, what] :
+       {std::pair{with_section(now, "OUTP", [](std::string& b) { keep_strings(b, 3); }), "[names] cut"},
+        std::pair{with_section(now, "OUTP", [](std::string& b) { keep_strings(b, 5); }), "[trajectory] cut"},
+        std::pair{with_section(now, "WRLD", [](std::string& b) { b.resize(b.size() - 4); }), "[contact onset] cut"}}) {
+    try {
+      parse_checkpoint(bytes, "cut.ckpt");
+      ADD_FAILURE() << what << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Input) << what;
+      EXPECT_NE(std::string(e.what()).find("ends early"), std::string::npos) << what << ": " << e.what();
+    }
+  }
+}
+
 TEST(Checkpoint, TruncatedFileIsAnInputError) {
   const std::string bytes = serialize_checkpoint(sample());
   for (std::size_t len : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{23}, std::size_t{40},

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <sstream>
 #include <system_error>
+#include <type_traits>
 
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
@@ -24,12 +25,28 @@ namespace {
 constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'C', 'K', 'P', 'T'};
 constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8;
 const long long kRowFields = static_cast<long long>(measurement_fields().size());
-const char* const kSections[] = {"SCEN", "OUTP", "WRLD", "STAT", "BOX_", "CNTR", "PROT", "ROWS"};
-constexpr unsigned kSectionCount = sizeof kSections / sizeof kSections[0];
 
 // Every Measurement field is 8 bytes and in the table (measurement.hpp); this
 // catches a field added to the struct but not to the table.
 static_assert(sizeof(Measurement) == 28 * 8, "Measurement changed: update measurement_fields() and kCheckpointVersion");
+
+// One particle's record in STAT: a double from each of these columns, then its kind byte.
+constexpr Eigen::ArrayXd State::*kParticleColumns[] = {&State::x,  &State::y,  &State::vx,     &State::vy,
+                                                        &State::fx, &State::fy, &State::radius, &State::mass,
+                                                        &State::inv_mass};
+constexpr std::uint64_t kParticleRecordBytes = std::size(kParticleColumns) * sizeof(double) + sizeof(GrainKind);
+static_assert(kParticleRecordBytes == 9 * 8 + 1, "STAT's particle record changed: bump kCheckpointVersion");
+
+// How version 2 grew: fields are only ever added at the end of a section, a group
+// at a time, and every file is written with all of them. A reader that finds the
+// section ended where a group begins has a file from before the group and keeps its
+// defaults (so do the later groups of that section); a group that begins must be
+// whole. The groups, oldest first, and the change that added each:
+enum class Added {
+  Names,         // OUTP: name, grains.initial_configuration as bytes (issue 11: names that are not UTF-8)
+  Trajectory,    // OUTP: trajectory folder, format, interval (issue 14: output.trajectory)
+  ContactOnset,  // WRLD: contact onset (issue 28: time.contact_onset)
+};
 
 // ---- writing: explicit little-endian bytes, whatever the host ----
 class Writer {
@@ -40,31 +57,110 @@ class Writer {
   void u64(std::uint64_t v) {
     for (int i = 0; i < 8; ++i) buf_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
   }
-  void i64(long long v) { u64(static_cast<std::uint64_t>(v)); }
-  void f64(double v) {
+  void raw(const char* p, std::size_t n) { buf_.append(p, n); }
+  std::string& bytes() { return buf_; }
+
+  // The fields of a section (the section functions below): the same calls as
+  // Reader's. A field's type picks its encoding; a bool is an int64 0 or 1.
+  void field(long long v) { u64(static_cast<std::uint64_t>(v)); }
+  void field(double v) {
     std::uint64_t bits;
     std::memcpy(&bits, &v, 8);
     u64(bits);
   }
-  void str(const std::string& s) {
+  void field(bool v) { field(v ? 1LL : 0LL); }
+  void field(const std::string& s) {
     u64(s.size());
     buf_.append(s);
   }
-  void raw(const char* p, std::size_t n) { buf_.append(p, n); }
-  void array(const Eigen::ArrayXd& a) {
-    for (Eigen::Index i = 0; i < a.size(); ++i) f64(a[i]);
+  template <class... T>
+  void fields(const T&... v) {
+    (field(v), ...);
   }
-  std::string& bytes() { return buf_; }
+  template <class E>
+  void enumeration(E v, const char* /*what*/) {
+    field(static_cast<long long>(v));
+  }
+  void column(const Eigen::ArrayXd& a) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) field(a[i]);
+  }
+  void grain_kind(GrainKind k, std::size_t /*particle*/) { buf_.push_back(static_cast<char>(k)); }
+  static bool has(Added) { return true; }
+  template <class Message>
+  static void require(bool, Message&&) {}
 
  private:
   std::string buf_;
 };
+
+// Whether a stored integer is one of E's values.
+template <class E>
+bool known_value(long long v) {
+  if constexpr (NamedEnum<E>) {
+    return is_enum_value<E>(v);
+  } else {
+    static_assert(std::is_same_v<E, RelaxPhase>, "name the values of this enum");
+    return v == static_cast<long long>(RelaxPhase::Dashpot) || v == static_cast<long long>(RelaxPhase::Fire);
+  }
+}
 
 // ---- reading: every read bounds-checked; a short read is a truncated section ----
 class Reader {
  public:
   Reader(const char* p, std::size_t n, const std::string& source, const std::string& section)
       : p_(p), n_(n), source_(source), section_(section) {}
+  std::size_t left() const { return n_ - pos_; }
+  void finish() const {
+    if (pos_ != n_) fail("section " + section_ + " is " + std::to_string(n_) + " bytes but its content ends after " + std::to_string(pos_));
+  }
+  [[noreturn]] void fail(const std::string& what) const;
+
+  // The fields of a section: the same calls as Writer's, each value checked where
+  // a file could hold one that no run writes.
+  void field(long long& v) { v = static_cast<long long>(u64()); }
+  void field(double& v) {
+    const std::uint64_t bits = u64();
+    std::memcpy(&v, &bits, 8);
+  }
+  void field(bool& v) {
+    long long i = 0;
+    field(i);
+    v = i != 0;
+  }
+  void field(std::string& s) {
+    const std::uint64_t len = u64();
+    need(len);
+    s.assign(p_ + pos_, static_cast<std::size_t>(len));
+    pos_ += static_cast<std::size_t>(len);
+  }
+  template <class... T>
+  void fields(T&... v) {
+    (field(v), ...);
+  }
+  template <class E>
+  void enumeration(E& v, const char* what) {
+    long long i = 0;
+    field(i);
+    if (!known_value<E>(i)) fail("section " + section_ + " has an unknown " + what + " " + std::to_string(i));
+    v = static_cast<E>(i);
+  }
+  void column(Eigen::ArrayXd& a) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) field(a[i]);
+  }
+  void grain_kind(GrainKind& k, std::size_t particle) {
+    need(1);
+    const auto b = static_cast<unsigned char>(p_[pos_++]);
+    if (b > 2) fail("section " + section_ + ": particle " + std::to_string(particle) + " has an unknown kind " + std::to_string(b));
+    k = static_cast<GrainKind>(b);
+  }
+  // Added: present unless the section has ended (an older file).
+  bool has(Added) const { return left() > 0; }
+  template <class Message>
+  void require(bool ok, Message&& message) const {
+    if (!ok) fail(message());
+  }
+
+ private:
   std::uint64_t u64() {
     need(8);
     std::uint64_t v = 0;
@@ -72,34 +168,6 @@ class Reader {
     pos_ += 8;
     return v;
   }
-  long long i64() { return static_cast<long long>(u64()); }
-  double f64() {
-    const std::uint64_t bits = u64();
-    double v;
-    std::memcpy(&v, &bits, 8);
-    return v;
-  }
-  std::string str() {
-    const std::uint64_t len = u64();
-    need(len);
-    std::string s(p_ + pos_, static_cast<std::size_t>(len));
-    pos_ += static_cast<std::size_t>(len);
-    return s;
-  }
-  unsigned char byte() {
-    need(1);
-    return static_cast<unsigned char>(p_[pos_++]);
-  }
-  void array(Eigen::ArrayXd& a) {
-    for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = f64();
-  }
-  std::size_t left() const { return n_ - pos_; }
-  void finish() const {
-    if (pos_ != n_) fail("section " + section_ + " is " + std::to_string(n_) + " bytes but its content ends after " + std::to_string(pos_));
-  }
-  [[noreturn]] void fail(const std::string& what) const;
-
- private:
   void need(std::uint64_t k) const {
     if (k > n_ - pos_)
       fail("section " + section_ + " ends early (needs " + std::to_string(k) + " more bytes at offset " +
@@ -111,6 +179,9 @@ class Reader {
   std::string section_;
 };
 
+template <class IO>
+constexpr bool kReads = std::is_same_v<std::remove_cvref_t<IO>, Reader>;
+
 const char* kFix =
     "The file is truncated or corrupt (or not a checkpoint): use another checkpoint, or run the scene again from "
     "the start.";
@@ -120,24 +191,6 @@ const char* kFix =
 }
 
 void Reader::fail(const std::string& what) const { corrupt(source_, what); }
-
-// Every Measurement field in the table's order (measurement.hpp): a field added
-// there is saved without another edit here (but the version must be bumped).
-void write_row(Writer& w, const Measurement& m) {
-  for (const MeasurementField& f : measurement_fields()) {
-    if (f.real) w.f64(m.*f.real);
-    else w.i64(m.*f.integer);
-  }
-}
-
-Measurement read_row(Reader& r) {
-  Measurement m;
-  for (const MeasurementField& f : measurement_fields()) {
-    if (f.real) m.*f.real = r.f64();
-    else m.*f.integer = r.i64();
-  }
-  return m;
-}
 
 // The string with every byte that does not start or continue a valid UTF-8
 // sequence replaced by '?': what TOML can hold of a name that is not UTF-8.
@@ -168,214 +221,133 @@ std::string utf8_or_marked(const std::string& s) {
   return out;
 }
 
-std::string section_body(const Checkpoint& c, int which) {
-  Writer w;
-  switch (which) {
-    case 0:
-      w.str(c.scene_toml);
-      break;
-    case 1:
-      w.str(c.output.csv);
-      w.str(c.output.dump);
-      w.str(c.settings.name);
-      w.str(c.settings.grains.initial_configuration);
-      w.str(c.output.trajectory);
-      w.i64(static_cast<long long>(c.output.trajectory_format));
-      w.i64(c.output.trajectory_every);
-      break;
-    case 2:
-      w.f64(c.world.dt);
-      w.f64(c.world.law.k_n);
-      w.f64(c.world.law.gamma_n);
-      w.i64(c.world.law.non_attractive ? 1 : 0);
-      w.i64(static_cast<long long>(c.world.damping));
-      w.f64(c.world.skin);
-      w.i64(static_cast<long long>(c.world.contact_onset));
-      break;
-    case 3: {
-      const State& s = c.state;
-      w.i64(s.size());
-      w.i64(s.n_free);
-      for (const Eigen::ArrayXd* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.radius, &s.mass, &s.inv_mass})
-        w.array(*a);
-      for (GrainKind k : s.kind) w.raw(reinterpret_cast<const char*>(&k), 1);
-      break;
-    }
-    case 4:
-      w.i64(c.box.periodic_y ? 1 : 0);
-      w.f64(c.box.width);
-      w.f64(c.box.height);
-      w.f64(c.box.y_bottom);
-      w.f64(c.box.y_top);
-      w.f64(c.box.wall_radius);
-      break;
-    case 5:
-      w.f64(c.counters.time);
-      w.i64(c.counters.steps);
-      w.f64(c.counters.ledger.initial);
-      w.f64(c.counters.ledger.external_work);
-      w.f64(c.counters.ledger.dissipated);
-      w.f64(c.counters.ledger.kinetic);
-      w.f64(c.counters.ledger.potential);
-      w.f64(c.counters.last_dissipation);
-      break;
-    case 6: {
-      w.i64(c.protocol.grid_index);
-      w.i64(c.protocol.relax_steps);
-      w.i64(c.protocol.rows_recorded);
-      w.i64(c.protocol.done ? 1 : 0);
-      w.i64(c.protocol.direction);
-      w.i64(c.protocol.holding ? 1 : 0);
-      const Relaxer::Progress& r = c.protocol.relaxer;
-      w.i64(static_cast<long long>(r.phase));
-      w.i64(r.next_check);
-      w.i64(r.interval);
-      w.f64(r.force_scale);
-      w.f64(r.fire.dt);
-      w.f64(r.fire.dt_max);
-      w.f64(r.fire.dt_min);
-      w.f64(r.fire.alpha);
-      w.i64(r.fire.positive_steps);
-      w.i64(r.fire.resets);
-      w.i64(r.fire.steps);
-      w.f64(r.fire.since_reset);
-      break;
-    }
-    case 7:
-      w.i64(static_cast<long long>(c.rows.size()));
-      w.i64(kRowFields);
-      for (const Measurement& m : c.rows) write_row(w, m);
-      break;
+// ---- the sections: each lists its fields once, in file order, as calls on an IO
+// that is a Writer when saving and a Reader when loading, so the two directions
+// cannot disagree on a field's place or type. `c` is const when writing. ----
+
+constexpr auto kSceneSection = [](auto& io, auto& c) { io.field(c.scene_toml); };
+
+constexpr auto kOutputSection = [](auto& io, auto& c) {
+  io.fields(c.output.csv, c.output.dump);
+  if (!io.has(Added::Names)) return;
+  io.fields(c.settings.name, c.settings.grains.initial_configuration);
+  if constexpr (kReads<decltype(io)>) c.raw_strings = true;
+  if (!io.has(Added::Trajectory)) return;
+  io.field(c.output.trajectory);
+  io.enumeration(c.output.trajectory_format, "trajectory format");
+  io.field(c.output.trajectory_every);
+  io.require(c.output.trajectory_every >= 0, [&] {
+    return "section OUTP has a negative trajectory interval " + std::to_string(c.output.trajectory_every);
+  });
+};
+
+constexpr auto kWorldSection = [](auto& io, auto& c) {
+  auto& w = c.world;
+  io.fields(w.dt, w.law.k_n, w.law.gamma_n, w.law.non_attractive);
+  io.enumeration(w.damping, "damping velocity");
+  io.field(w.skin);
+  if (!io.has(Added::ContactOnset)) return;
+  io.enumeration(w.contact_onset, "contact onset");
+};
+
+constexpr auto kStateSection = [](auto& io, auto& c) {
+  auto& s = c.state;
+  long long n = s.size(), n_free = s.n_free;
+  io.fields(n, n_free);
+  if constexpr (kReads<decltype(io)>) {
+    // Check the counts against the bytes before allocating.
+    const std::size_t left = io.left();
+    io.require(n >= 0 && n_free >= 0 && n_free <= n && left % kParticleRecordBytes == 0 &&
+                   static_cast<unsigned long long>(n) == left / kParticleRecordBytes,
+               [&] {
+                 return "section STAT holds " + std::to_string(left) + " bytes of particle data, which does not fit " +
+                        std::to_string(n) + " particles (" + std::to_string(n_free) + " free)";
+               });
+    s.resize(static_cast<int>(n));
+    s.n_free = static_cast<int>(n_free);
+    s.kind.resize(static_cast<std::size_t>(n));
   }
-  return std::move(w.bytes());
+  for (const auto column : kParticleColumns) io.column(s.*column);
+  for (std::size_t i = 0; i < s.kind.size(); ++i) {
+    io.grain_kind(s.kind[i], i);
+    const bool free = s.kind[i] == GrainKind::Free;
+    io.require(free == (static_cast<long long>(i) < n_free), [&] {
+      return "section STAT: particle " + std::to_string(i) + " is " + (free ? "free" : "a wall particle") +
+             ", but free grains must come first (" + std::to_string(n_free) + " of them)";
+    });
+  }
+};
+
+constexpr auto kBoxSection = [](auto& io, auto& c) {
+  auto& b = c.box;
+  io.fields(b.periodic_y, b.width, b.height, b.y_bottom, b.y_top, b.wall_radius);
+};
+
+constexpr auto kCountersSection = [](auto& io, auto& c) {
+  auto& k = c.counters;
+  io.fields(k.time, k.steps, k.ledger.initial, k.ledger.external_work, k.ledger.dissipated, k.ledger.kinetic,
+            k.ledger.potential, k.last_dissipation);
+};
+
+constexpr auto kProtocolSection = [](auto& io, auto& c) {
+  auto& p = c.protocol;
+  io.fields(p.grid_index, p.relax_steps, p.rows_recorded, p.done, p.direction);
+  io.require(p.direction == 1 || p.direction == -1, [&] {
+    return "section PROT has a sweep direction of " + std::to_string(p.direction) + " (must be 1 or -1)";
+  });
+  io.field(p.holding);
+  auto& r = p.relaxer;
+  io.enumeration(r.phase, "relaxation phase");
+  io.fields(r.next_check, r.interval, r.force_scale, r.fire.dt, r.fire.dt_max, r.fire.dt_min, r.fire.alpha,
+            r.fire.positive_steps, r.fire.resets, r.fire.steps, r.fire.since_reset);
+};
+
+// Every Measurement field in the table's order (measurement.hpp): a field added
+// there is saved without another edit here (but the version must be bumped).
+constexpr auto kRowsSection = [](auto& io, auto& c) {
+  long long count = static_cast<long long>(c.rows.size()), per_row = kRowFields;
+  io.fields(count, per_row);
+  if constexpr (kReads<decltype(io)>) {
+    io.require(per_row == kRowFields, [&] {
+      return "section ROWS has " + std::to_string(per_row) + " fields per row, this version reads " +
+             std::to_string(kRowFields);
+    });
+    // Divide, not multiply: a huge count would wrap the product round to the size (a fuzzer found one).
+    const unsigned long long row_bytes = static_cast<unsigned long long>(kRowFields) * 8ULL;
+    const std::size_t left = io.left();
+    io.require(count >= 0 && left % row_bytes == 0 && static_cast<unsigned long long>(count) == left / row_bytes,
+               [&] {
+                 return "section ROWS holds " + std::to_string(left) + " bytes, which does not fit " +
+                        std::to_string(count) + " rows";
+               });
+    c.rows.resize(static_cast<std::size_t>(count));
+  }
+  for (auto& m : c.rows)
+    for (const MeasurementField& f : measurement_fields()) {
+      if (f.real) io.field(m.*f.real);
+      else io.field(m.*f.integer);
+    }
+};
+
+// The file's sections in file order: a tag and the one field list that both
+// directions run.
+struct Section {
+  const char* tag;  // 4 ASCII bytes
+  void (*write)(Writer&, const Checkpoint&);
+  void (*read)(Reader&, Checkpoint&);
+};
+
+template <const auto& Fields>
+constexpr Section section(const char* tag) {
+  return {tag, [](Writer& w, const Checkpoint& c) { Fields(w, c); }, [](Reader& r, Checkpoint& c) { Fields(r, c); }};
 }
 
-void read_section(Checkpoint& c, int which, Reader& r, const std::string& source) {
-  switch (which) {
-    case 0:
-      c.scene_toml = r.str();
-      break;
-    case 1:
-      c.output.csv = r.str();
-      c.output.dump = r.str();
-      if (r.left() > 0) {  // absent from the first version 2 files
-        c.settings.name = r.str();
-        c.settings.grains.initial_configuration = r.str();
-        c.raw_strings = true;
-      }
-      if (r.left() > 0) {  // absent before trajectories
-        c.output.trajectory = r.str();
-        const long long format = r.i64();
-        if (!is_enum_value<TrajectoryFormat>(format))
-          r.fail("section OUTP has an unknown trajectory format " + std::to_string(format));
-        c.output.trajectory_format = static_cast<TrajectoryFormat>(format);
-        c.output.trajectory_every = r.i64();
-        if (c.output.trajectory_every < 0)
-          r.fail("section OUTP has a negative trajectory interval " + std::to_string(c.output.trajectory_every));
-      }
-      break;
-    case 2: {
-      c.world.dt = r.f64();
-      c.world.law.k_n = r.f64();
-      c.world.law.gamma_n = r.f64();
-      c.world.law.non_attractive = r.i64() != 0;
-      const long long d = r.i64();
-      if (!is_enum_value<DampingVelocity>(d))
-        r.fail("section WRLD has an unknown damping velocity " + std::to_string(d));
-      c.world.damping = static_cast<DampingVelocity>(d);
-      c.world.skin = r.f64();
-      if (r.left() > 0) {  // absent before time.contact_onset
-        const long long o = r.i64();
-        if (o < 0 || o > static_cast<long long>(ContactOnset::Crossing))
-          r.fail("section WRLD has an unknown contact onset " + std::to_string(o));
-        c.world.contact_onset = static_cast<ContactOnset>(o);
-      }
-      break;
-    }
-    case 3: {
-      const long long n = r.i64(), n_free = r.i64();
-      // 9 arrays of doubles and one of bytes per particle: check before allocating.
-      if (n < 0 || n_free < 0 || n_free > n || r.left() % 73ULL != 0 || static_cast<unsigned long long>(n) != r.left() / 73ULL)
-        r.fail("section STAT holds " + std::to_string(r.left()) + " bytes of particle data, which does not fit " +
-               std::to_string(n) + " particles (" + std::to_string(n_free) + " free)");
-      State& s = c.state;
-      s.resize(static_cast<int>(n));
-      s.n_free = static_cast<int>(n_free);
-      for (Eigen::ArrayXd* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.radius, &s.mass, &s.inv_mass}) r.array(*a);
-      s.kind.resize(static_cast<std::size_t>(n));
-      for (long long i = 0; i < n; ++i) {
-        const unsigned char k = r.byte();
-        if (k > 2) r.fail("section STAT: particle " + std::to_string(i) + " has an unknown kind " + std::to_string(k));
-        s.kind[static_cast<std::size_t>(i)] = static_cast<GrainKind>(k);
-        if ((k == 0) != (i < n_free))
-          r.fail("section STAT: particle " + std::to_string(i) + " is " + (k == 0 ? "free" : "a wall particle") +
-                 ", but free grains must come first (" + std::to_string(n_free) + " of them)");
-      }
-      break;
-    }
-    case 4:
-      c.box.periodic_y = r.i64() != 0;
-      c.box.width = r.f64();
-      c.box.height = r.f64();
-      c.box.y_bottom = r.f64();
-      c.box.y_top = r.f64();
-      c.box.wall_radius = r.f64();
-      break;
-    case 5:
-      c.counters.time = r.f64();
-      c.counters.steps = r.i64();
-      c.counters.ledger.initial = r.f64();
-      c.counters.ledger.external_work = r.f64();
-      c.counters.ledger.dissipated = r.f64();
-      c.counters.ledger.kinetic = r.f64();
-      c.counters.ledger.potential = r.f64();
-      c.counters.last_dissipation = r.f64();
-      break;
-    case 6: {
-      c.protocol.grid_index = r.i64();
-      c.protocol.relax_steps = r.i64();
-      c.protocol.rows_recorded = r.i64();
-      c.protocol.done = r.i64() != 0;
-      c.protocol.direction = r.i64();
-      if (c.protocol.direction != 1 && c.protocol.direction != -1)
-        r.fail("section PROT has a sweep direction of " + std::to_string(c.protocol.direction) + " (must be 1 or -1)");
-      c.protocol.holding = r.i64() != 0;
-      Relaxer::Progress& p = c.protocol.relaxer;
-      const long long phase = r.i64();
-      if (phase != static_cast<long long>(RelaxPhase::Dashpot) && phase != static_cast<long long>(RelaxPhase::Fire))
-        r.fail("section PROT has an unknown relaxation phase " + std::to_string(phase));
-      p.phase = static_cast<RelaxPhase>(phase);
-      p.next_check = r.i64();
-      p.interval = r.i64();
-      p.force_scale = r.f64();
-      p.fire.dt = r.f64();
-      p.fire.dt_max = r.f64();
-      p.fire.dt_min = r.f64();
-      p.fire.alpha = r.f64();
-      p.fire.positive_steps = r.i64();
-      p.fire.resets = r.i64();
-      p.fire.steps = r.i64();
-      p.fire.since_reset = r.f64();
-      break;
-    }
-    case 7: {
-      const long long count = r.i64(), fields = r.i64();
-      if (fields != kRowFields)
-        r.fail("section ROWS has " + std::to_string(fields) + " fields per row, this version reads " +
-               std::to_string(kRowFields));
-      // Divide, not multiply: a huge count would wrap the product round to the size (a fuzzer found one).
-      const unsigned long long row_bytes = static_cast<unsigned long long>(kRowFields) * 8ULL;
-      if (count < 0 || r.left() % row_bytes != 0 || static_cast<unsigned long long>(count) != r.left() / row_bytes)
-        r.fail("section ROWS holds " + std::to_string(r.left()) + " bytes, which does not fit " +
-               std::to_string(count) + " rows");
-      c.rows.reserve(static_cast<std::size_t>(count));
-      for (long long i = 0; i < count; ++i) c.rows.push_back(read_row(r));
-      break;
-    }
-  }
-  r.finish();
-  (void)source;
-}
+constexpr Section kSections[] = {
+    section<kSceneSection>("SCEN"),    section<kOutputSection>("OUTP"),   section<kWorldSection>("WRLD"),
+    section<kStateSection>("STAT"),    section<kBoxSection>("BOX_"),      section<kCountersSection>("CNTR"),
+    section<kProtocolSection>("PROT"), section<kRowsSection>("ROWS"),
+};
+constexpr unsigned kSectionCount = std::size(kSections);
 
 std::uint32_t le32(const char* p) {
   std::uint32_t v = 0;
@@ -433,11 +405,12 @@ Checkpoint make_checkpoint(const Experiment& e, const OutputSettings& output) {
 
 std::string serialize_checkpoint(const Checkpoint& c) {
   Writer payload;
-  for (unsigned i = 0; i < kSectionCount; ++i) {
-    const std::string body = section_body(c, static_cast<int>(i));
-    payload.raw(kSections[i], 4);
-    payload.u64(body.size());
-    payload.raw(body.data(), body.size());
+  for (const Section& section : kSections) {
+    Writer body;
+    section.write(body, c);
+    payload.raw(section.tag, 4);
+    payload.u64(body.bytes().size());
+    payload.raw(body.bytes().data(), body.bytes().size());
   }
   const std::string& p = payload.bytes();
   Writer file;
@@ -478,18 +451,20 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
 
   Checkpoint c;
   std::size_t pos = 0;
-  for (unsigned i = 0; i < kSectionCount; ++i) {
-    if (length - pos < 12) corrupt(source, std::string("section ") + kSections[i] + " is missing (the data ends)");
-    if (std::memcmp(payload + pos, kSections[i], 4) != 0)
-      corrupt(source, "expected section " + std::string(kSections[i]) + " at offset " + std::to_string(kHeaderBytes + pos) +
+  for (const Section& section : kSections) {
+    const std::string tag = section.tag;
+    if (length - pos < 12) corrupt(source, "section " + tag + " is missing (the data ends)");
+    if (std::memcmp(payload + pos, section.tag, 4) != 0)
+      corrupt(source, "expected section " + tag + " at offset " + std::to_string(kHeaderBytes + pos) +
                           ", found '" + std::string(payload + pos, 4) + "'");
     const std::uint64_t n = le64(payload + pos + 4);
     pos += 12;
     if (n > length - pos)
-      corrupt(source, "section " + std::string(kSections[i]) + " announces " + std::to_string(n) + " bytes, only " +
+      corrupt(source, "section " + tag + " announces " + std::to_string(n) + " bytes, only " +
                           std::to_string(length - pos) + " are left");
-    Reader r(payload + pos, static_cast<std::size_t>(n), source, kSections[i]);
-    read_section(c, static_cast<int>(i), r, source);
+    Reader r(payload + pos, static_cast<std::size_t>(n), source, tag);
+    section.read(r, c);
+    r.finish();
     pos += static_cast<std::size_t>(n);
   }
   if (pos != length) corrupt(source, std::to_string(length - pos) + " unexpected bytes after the last section");

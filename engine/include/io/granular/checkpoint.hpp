@@ -15,15 +15,15 @@
 //   payload               sections, each: tag (4 ASCII bytes), length (uint64),
 //                         body of that many bytes; in this order:
 //     SCEN  the effective scene as TOML (scene_to_toml), string
-//     OUTP  results CSV path, dump path, then the scene's name and
+//     OUTP  results CSV path, dump path, then [names] the scene's name and
 //           grains.initial_configuration; strings, the bytes as given. SCEN is TOML,
 //           which holds only UTF-8: a legal file name such as Latin-1 "r\xe9sultats"
 //           is written there with '?' for each byte that is not UTF-8, and these
-//           four are the truth (a version 2 file without the last two reads as before);
-//           then the trajectory folder (string), format (0 extxyz, 1 vtk) and
-//           interval in steps (0: recorded states), absent from older files
-//     WRLD  dt, k_n, gamma_n, non_attractive, damping velocity, skin: the live
-//           world settings, re-derived from SCEN on resume and checked against these
+//           four are the truth; then [trajectory] the trajectory folder (string),
+//           format (0 extxyz, 1 vtk) and interval in steps (0: recorded states)
+//     WRLD  dt, k_n, gamma_n, non_attractive, damping velocity, skin, then
+//           [contact onset] time.contact_onset (0 step, 1 crossing): the live world
+//           settings, re-derived from SCEN on resume and checked against these
 //     STAT  n, n_free, then x, y, vx, vy, fx, fy, radius, mass, inv_mass (n doubles
 //           each), then kind (n bytes: 0 free, 1 bottom, 2 top)
 //     BOX_  periodic_y, width, height, y_bottom, y_top, wall_radius
@@ -38,6 +38,11 @@
 //           measurement_fields() order (integers as int64, the rest as doubles)
 //   checksum              uint64, FNV-1a-64 over the payload bytes
 // A string is its byte length (uint64) and its bytes.
+// The groups in [brackets] came after the first version 2 files, each at the end
+// of its section: [names] with names that are not UTF-8, [trajectory] with
+// output.trajectory, [contact onset] with time.contact_onset. They are always
+// written; a file whose section ends where a group begins is older and reads with
+// the group's defaults (checkpoint.cpp, Added).
 #pragma once
 
 #include <cstddef>
