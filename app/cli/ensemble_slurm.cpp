@@ -87,7 +87,8 @@ std::string array_list(const std::vector<std::size_t>& v) {
   for (std::size_t i = 0; i < v.size();) {
     std::size_t j = i;
     while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
-    out += (out.empty() ? "" : ",") + (j > i ? fmt::format("{}-{}", v[i], v[j]) : std::to_string(v[i]));
+    if (!out.empty()) out += ',';
+    out += j > i ? fmt::format("{}-{}", v[i], v[j]) : std::to_string(v[i]);
     i = j + 1;
   }
   return out;
