@@ -93,3 +93,31 @@ TEST(Unjamming, DirectionIsInTheCheckpoint) {
   EXPECT_EQ(resumed->rows().back().nu, e.rows().back().nu);
   EXPECT_EQ(resumed->rows().back().potential, e.rows().back().potential);
 }
+
+// A live change refused says first what was changed (#30 item 14: gamma_n = 100
+// was refused in six lines that began with "time.dt = ... cannot be stable"):
+// the dashpot's bound at the running step, in a few lines; a refused dt still
+// names dt; the old values stay.
+TEST(LiveChange, ARefusalLeadsWithTheKeyChanged) {
+  Experiment e(load_preset("seed", {"protocol.nu_start=0.80", "protocol.nu_end=0.80"}));
+  e.set_parameter("time.dt", 0.005);
+  const double gamma = e.settings().contact.gamma_n;
+  try {
+    e.set_parameter("contact.gamma_n", 100.0);
+    ADD_FAILURE() << "gamma_n = 100 accepted at dt = 0.005";
+  } catch (const Error& x) {
+    const std::string m = x.what();
+    EXPECT_EQ(m.rfind("contact.gamma_n = 100 ", 0), 0u) << m;
+    EXPECT_NE(m.find("time.dt = 0.005"), std::string::npos) << m;
+    EXPECT_NE(m.find("contact.gamma_n <= "), std::string::npos) << m;
+    EXPECT_LT(m.size(), 220u) << m;
+  }
+  EXPECT_EQ(e.settings().contact.gamma_n, gamma);
+  try {
+    e.set_parameter("time.dt", 5.0);
+    ADD_FAILURE() << "dt = 5 accepted";
+  } catch (const Error& x) {
+    EXPECT_EQ(std::string(x.what()).rfind("time.dt = 5", 0), 0u) << x.what();
+  }
+  EXPECT_EQ(e.settings().time.dt, 0.005);
+}

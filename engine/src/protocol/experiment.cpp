@@ -109,7 +109,7 @@ void Experiment::set_parameter(std::string_view key, double value) {
   Settings next = settings_;
   if (p->world && next.time.dt == 0.0) next.time.dt = world_->settings().dt;
   p->set(next, value);
-  const std::vector<std::string> problems = validate_running(next, stability_);
+  const std::vector<std::string> problems = validate_running(next, stability_, key);
   if (!problems.empty()) throw Error(ErrorKind::Scene, problems);
   settings_ = next;
   if (p->world) {

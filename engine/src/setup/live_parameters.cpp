@@ -1,5 +1,8 @@
 #include "granular/live_parameters.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 
 #include "granular/contact_law.hpp"
 #include "setting_specs.hpp"
@@ -50,15 +53,31 @@ std::vector<LiveValue> live_values(const LiveContext& context) {
   return out;
 }
 
-std::vector<std::string> validate_running(const Settings& s, const StabilityInfo& stability) {
+std::vector<std::string> validate_running(const Settings& s, const StabilityInfo& stability, std::string_view changed) {
   std::vector<std::string> problems = s.validate();
-  if (!problems.empty()) return problems;
-  const double t_col = collision_time(s.contact.k_n, s.contact.gamma_n, stability.m_ij_min);
-  const double dt = s.time.dt > 0.0 ? s.time.dt : s.time.dt_fraction * t_col;
-  const StabilityInfo now = stability_info(stability.m_ij_min, stability.m_ij_max, s.contact.k_n, s.contact.gamma_n,
-                                           dt, s.time.damping_velocity);
-  if (std::string why = stability_problem(now, s.contact.gamma_n, s.time.damping_velocity); !why.empty())
-    problems.push_back(std::move(why));
+  if (problems.empty()) {
+    const double t_col = collision_time(s.contact.k_n, s.contact.gamma_n, stability.m_ij_min);
+    const double dt = s.time.dt > 0.0 ? s.time.dt : s.time.dt_fraction * t_col;
+    const StabilityInfo now = stability_info(stability.m_ij_min, stability.m_ij_max, s.contact.k_n, s.contact.gamma_n,
+                                             dt, s.time.damping_velocity);
+    std::string why = stability_problem(now, s.contact.gamma_n, s.time.damping_velocity);
+    // A dashpot raised past what the running step allows: the bound on gamma_n
+    // at this dt, not the dt bound for the new gamma_n (#30 item 14: gamma_n =
+    // 100 was refused in six lines that began with time.dt).
+    if (changed == "contact.gamma_n" && !why.empty() && why.starts_with("time.dt") && now.gamma_max > 0.0)
+      why = fmt::format("contact.gamma_n = {:.6g} is too strong a dashpot for the running time.dt = {:.4g}: at this "
+                        "step use contact.gamma_n <= {:.4g} (the seed uses 1 and 1.5), or lower time.dt first.",
+                        s.contact.gamma_n, dt, 0.999 * now.gamma_max);
+    if (!why.empty()) problems.push_back(std::move(why));
+  }
+  if (problems.empty() || changed.empty()) return problems;
+  // The key the user changed leads; a problem it caused elsewhere says so first.
+  std::stable_partition(problems.begin(), problems.end(), [&](const std::string& p) { return p.starts_with(changed); });
+  if (!problems.front().starts_with(changed)) {
+    const LiveParameter* p = find_live_parameter(changed);
+    problems.front() = p ? fmt::format("{} = {:.6g} refused: {}", changed, p->get(s), problems.front())
+                         : fmt::format("{} refused: {}", changed, problems.front());
+  }
   return problems;
 }
 

@@ -67,7 +67,9 @@ std::vector<LiveValue> live_values(const LiveContext& context);
 
 // Every problem of running `s` (Settings::validate, then the stability bound for
 // its law and step against the scene's pairs), each naming the key, the value and
-// the fix. Empty: it may run.
-std::vector<std::string> validate_running(const Settings& s, const StabilityInfo& stability);
+// the fix. Empty: it may run. `changed`, the key a live change set, leads the
+// first problem (the stability bound then told as that key's bound).
+std::vector<std::string> validate_running(const Settings& s, const StabilityInfo& stability,
+                                          std::string_view changed = {});
 
 }  // namespace granular
