@@ -41,24 +41,26 @@ void range(const PlotAxis& axis, const std::vector<double>& values, bool bars_fr
   if (std::isfinite(axis.hi)) hi = axis.hi;
 }
 
-// A log axis over less than a decade has at most one power of ten (or 2 or 5
-// times one): it gets the linear axis's ticks instead.
-bool narrow(bool log, double lo, double hi) { return log && std::log10(hi / lo) < 1.0; }
-
-std::vector<double> ticks(bool log, bool whole, double lo, double hi) {
-  if (log && !narrow(log, lo, hi)) return log_ticks(lo, hi);
-  std::vector<double> t = linear_ticks(lo, hi);
-  if (log) std::erase_if(t, [](double v) { return !(v > 0); });
-  if (whole && tick_step(hi - lo) < 1) {
-    t.clear();
-    for (double v = std::ceil(lo); v <= hi; v += 1) t.push_back(v);
+// An axis's ticks by the one rule (ticks.hpp) in the room the frame gives: y
+// labels a line tall, kept within the area's height (clear of the x labels
+// below it); x labels as wide as their characters, free to stand out to the
+// picture's margins.
+std::vector<AxisTick> frame_ticks(const PlotFrame& f, bool y, double width) {
+  const double k = f.font_scale, adv = kAdvance * k;
+  const double m = std::max(6.0, std::round(0.03 * std::min<double>(width, f.height)));
+  AxisRoom room;
+  if (y) {
+    room.length = f.area.height();
+    room.extent = [k](const std::string&) { return 13.0 * k; };
+    room.gap = 2 * k;
+    return axis_ticks(f.y_lo, f.y_hi, f.log_y, room, f.whole_y);
   }
-  return t;
-}
-
-std::string label(bool log, bool whole, double v, double lo, double hi) {
-  if (whole && !log && tick_step(hi - lo) < 1) return fmt::format("{}", static_cast<long long>(std::lround(v)));
-  return log && !narrow(log, lo, hi) ? log_tick_label(v) : tick_label(v, tick_step(hi - lo));
+  room.length = f.area.width();
+  room.extent = [adv](const std::string& s) { return chars(s) * adv; };
+  room.gap = 2 * adv;
+  room.overhang_lo = std::max(0.0, f.area.x0 - m);
+  room.overhang_hi = std::max(0.0, width - m - f.area.x1);
+  return axis_ticks(f.x_lo, f.x_hi, f.log_x, room, f.whole_x);
 }
 
 // Liang-Barsky: the part of the segment inside r; false when none.
@@ -129,11 +131,14 @@ PlotFrame plot_frame(const PlotSpec& spec, int width, int height) {
   if (!spec.title.empty()) top -= line;
   top -= static_cast<double>(f.legend_rows.size()) * line;
   if (!spec.y.label.empty()) top -= line;
-  double y_label_chars = 0;
-  for (double v : ticks(f.log_y, f.whole_y, f.y_lo, f.y_hi)) y_label_chars = std::max(y_label_chars, chars(label(f.log_y, f.whole_y, v, f.y_lo, f.y_hi)));
   const double bottom = m + static_cast<double>(spec.notes.size()) * line + (spec.x.label.empty() ? 0 : line) + line + 4 * k;
-  f.area = {std::round(m + y_label_chars * adv + 8 * k), std::round(bottom), std::round(w - m - 3.5 * adv),
-            std::round(top - 0.6 * line)};
+  f.height = height;
+  f.area = {0, std::round(bottom), 1, std::round(top - 0.6 * line)};  // the height first: the y labels depend on it
+  if (f.area.y1 <= f.area.y0 + 1) f.area.y1 = f.area.y0 + 1;
+  double y_label_chars = 0;
+  for (const AxisTick& t : frame_ticks(f, true, w)) y_label_chars = std::max(y_label_chars, chars(t.label));
+  f.area.x0 = std::round(m + y_label_chars * adv + 8 * k);
+  f.area.x1 = std::round(w - m - 3.5 * adv);
   if (f.area.x1 <= f.area.x0 + 1) f.area.x1 = f.area.x0 + 1;
   if (f.area.y1 <= f.area.y0 + 1) f.area.y1 = f.area.y0 + 1;
   return f;
@@ -157,13 +162,13 @@ DrawList build_plot(const PlotSpec& spec, const Style& st, int width, int height
 
   // The area, its grid at the ticks, and the bars (under everything else).
   paint.rect(list.background, a.x0, a.y0, a.x1, a.y1, st.cell);
-  const std::vector<double> xt = ticks(f.log_x, f.whole_x, f.x_lo, f.x_hi), yt = ticks(f.log_y, f.whole_y, f.y_lo, f.y_hi);
-  for (double v : xt) {
-    const double px = std::round(f.to_pixel(v, f.log_y ? f.y_lo : 0.0)[0]);
+  const std::vector<AxisTick> xt = frame_ticks(f, false, width), yt = frame_ticks(f, true, width);
+  for (const AxisTick& t : xt) {
+    const double px = std::round(a.x0 + t.at);
     paint.rect(list.background, px - 0.5 * k, a.y0, px + 0.5 * k, a.y1, grid);
   }
-  for (double v : yt) {
-    const double py = std::round(f.to_pixel(f.log_x ? f.x_lo : 0.0, v)[1]);
+  for (const AxisTick& t : yt) {
+    const double py = std::round(a.y0 + t.at);
     paint.rect(list.background, a.x0, py - 0.5 * k, a.x1, py + 0.5 * k, grid);
   }
   for (const PlotSeries& s : spec.series) {
@@ -226,17 +231,17 @@ DrawList build_plot(const PlotSpec& spec, const Style& st, int width, int height
   paint.rect(a.x0 - t, a.y1, a.x1 + t, a.y1 + t, st.outline);
   paint.rect(a.x0 - t, a.y0, a.x0, a.y1, st.outline);
   paint.rect(a.x1, a.y0, a.x1 + t, a.y1, st.outline);
-  for (double v : xt) {
-    const double px = std::round(f.to_pixel(v, f.log_y ? f.y_lo : 0.0)[0]);
+  for (const AxisTick& t : xt) {
+    const double px = std::round(a.x0 + t.at);
     paint.rect(px - 0.5 * k, a.y0, px + 0.5 * k, a.y0 + 5 * k, st.outline);
-    const std::string text = label(f.log_x, f.whole_x, v, f.x_lo, f.x_hi);
-    paint.text(text, px - 0.5 * chars(text) * adv, a.y0 - 3 * k, st.text);
+    if (!t.label.empty()) paint.text(t.label, std::round(a.x0 + t.label_from), a.y0 - 3 * k, st.text);
   }
-  for (double v : yt) {
-    const double py = std::round(f.to_pixel(f.log_x ? f.x_lo : 0.0, v)[1]);
+  for (const AxisTick& t : yt) {
+    const double py = std::round(a.y0 + t.at);
     paint.rect(a.x0, py - 0.5 * k, a.x0 + 5 * k, py + 0.5 * k, st.outline);
-    const std::string text = label(f.log_y, f.whole_y, v, f.y_lo, f.y_hi);
-    paint.text(text, a.x0 - 5 * k - chars(text) * adv, py + std::round(6.5 * k), st.text);
+    // The label's box from label_from up: text is placed by its top.
+    if (!t.label.empty())
+      paint.text(t.label, a.x0 - 5 * k - chars(t.label) * adv, std::round(a.y0 + t.label_from + 13.0 * k), st.text);
   }
 
   // Title, legend, the axes' labels and the notes.

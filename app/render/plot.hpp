@@ -54,6 +54,7 @@ struct PlotFrame {
   bool log_x = false, log_y = false;
   bool whole_x = false, whole_y = false;
   int font_scale = 1;
+  int height = 0;  // the picture's
   std::vector<std::vector<int>> legend_rows;  // indices of the labelled series, a row each line
   // NaN for a value a log axis cannot show (<= 0).
   std::array<double, 2> to_pixel(double x, double y) const;

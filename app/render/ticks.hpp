@@ -2,6 +2,7 @@
 // times a power of ten) and labels with as many decimals as the step needs.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,37 @@ std::string tick_label(double v, double step);
 
 // The ticks of a linear axis over [lo, hi]: multiples of tick_step(hi - lo, target).
 std::vector<double> linear_ticks(double lo, double hi, int target = 5);
-// The ticks of a logarithmic axis over [lo, hi] (both > 0): the powers of ten,
-// and 2 and 5 times them too when the range spans less than three decades.
-std::vector<double> log_ticks(double lo, double hi);
 // A label for a log tick: "1e-3", "2e-3", "0.1", "1", "10", "1e5".
 std::string log_tick_label(double v);
+
+// Room for an axis's labels: its length in pixels, a label's length along it
+// (its width on a horizontal axis, a line's height on a vertical one), the
+// least gap between two labels, and how far a label may stand past each end.
+struct AxisRoom {
+  double length = 0;
+  std::function<double(const std::string&)> extent;
+  double gap = 0;
+  double overhang_lo = 0, overhang_hi = 0;
+};
+
+struct AxisTick {
+  double value = 0;
+  double at = 0;          // pixels from the axis's low end
+  std::string label;      // empty: a tick without a label
+  double label_from = 0;  // the label's box along the axis: [label_from, label_from + extent(label))
+};
+
+// The one rule for the ticks of every plot, the GUI's and the headless ones'.
+// Linear: multiples of tick_step, as many as fit (5 down to 2 steps). Log: a tick
+// at every decade, and 2 and 5 times them between when all their labels fit;
+// else every decade's tick with the labels of every k-th; an axis with less than
+// two decades' ticks takes linear ones (placed logarithmically). A label is
+// centred on its tick, moved inside the room at the ends; no two labels overlap
+// (one that would is left off, its tick kept). whole: a count's axis, whole numbers only.
+std::vector<AxisTick> axis_ticks(double lo, double hi, bool log, const AxisRoom& room, bool whole = false);
+
+// Places the labels of ticks whose `at` is set: centred, moved inside the room;
+// a label that would overlap the one before it is emptied. True if none was.
+bool place_labels(std::vector<AxisTick>& ticks, const AxisRoom& room);
 
 }  // namespace granular::render

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "render/ensemble_plots.hpp"
 #include "render/plot.hpp"
@@ -20,15 +21,11 @@ using granular::render::testing::at;
 using granular::render::testing::close;
 using granular::render::testing::rgb;
 
-TEST(Ticks, LogAxesTickPowersOfTenAndTwoAndFiveOnShortRanges) {
-  EXPECT_EQ(log_ticks(0.5, 2000), (std::vector<double>{1, 10, 100, 1000}));  // > 3 decades
-  const std::vector<double> t = log_ticks(1e-4, 3e-2);
-  ASSERT_EQ(t.size(), 8u);
-  EXPECT_DOUBLE_EQ(t[0], 1e-4);
-  EXPECT_DOUBLE_EQ(t[1], 2e-4);
-  EXPECT_DOUBLE_EQ(t[2], 5e-4);
-  EXPECT_DOUBLE_EQ(t[7], 2e-2);
-  EXPECT_TRUE(log_ticks(-1, 10).empty());
+TEST(Ticks, LogTickLabels) {
+  AxisRoom room;
+  room.length = 500;
+  room.extent = [](const std::string& t) { return 7.0 * t.size(); };
+  EXPECT_TRUE(axis_ticks(-1, 10, true, room).empty());
   EXPECT_EQ(log_tick_label(1e-4), "1e-4");
   EXPECT_EQ(log_tick_label(5e-3), "5e-3");
   EXPECT_EQ(log_tick_label(0.2), "0.2");
@@ -49,6 +46,79 @@ TEST(Ticks, LinearTicksAreWholeMultiplesOfANiceStep) {
   }
   EXPECT_EQ(tick_label(0.81, step), "0.81");
   EXPECT_EQ(tick_label(0.0, step), "0");
+}
+
+// The one tick rule (axis_ticks) on axes of every length the GUI and the PNGs
+// have: the labels' boxes, measured as the monospaced font draws them (7 px a
+// character across, 13 px a line), never overlap and stay in the room; every
+// decade in a log range is ticked; 2 and 5 between come when they fit; an axis
+// with room for two labels has two (#30 item 9: the Z_rf - 4 plot had no y
+// labels and one x label, the E_k time axis ran "1.4e+04" into "1.6e+04").
+TEST(Ticks, LabelsNeverOverlapAndEveryDecadeIsTicked) {
+  const std::vector<std::pair<double, double>> logs = {{1e-4, 3e-2}, {0.05, 0.8}, {1e-6, 1e2}, {0.3, 0.45},
+                                                       {2e-3, 5e-3}, {1.2e-3, 0.6}, {3e-5, 0.2}, {0.9, 1.1e4}};
+  const std::vector<std::pair<double, double>> linears = {{0.76, 0.9}, {0, 1.18e-5}, {12000, 17500}, {-0.002, 0.003},
+                                                          {0.8021, 0.8437}, {0, 1e6}};
+  for (bool across : {true, false}) {
+    AxisRoom room;
+    room.extent = across ? std::function<double(const std::string&)>([](const std::string& t) { return 7.0 * t.size(); })
+                         : std::function<double(const std::string&)>([](const std::string&) { return 13.0; });
+    room.gap = 4;
+    room.overhang_lo = across ? 20 : 0;
+    for (double length : {40.0, 60.0, 84.0, 150.0, 260.0, 500.0, 1000.0}) {
+      room.length = length;
+      auto check = [&](double lo, double hi, bool log) {
+        SCOPED_TRACE(::testing::Message() << (log ? "log " : "linear ") << lo << " .. " << hi << ", " << length
+                                          << " px " << (across ? "across" : "up"));
+        const std::vector<AxisTick> t = axis_ticks(lo, hi, log, room);
+        double end = -1e300, widest = 0;
+        int labels = 0;
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          EXPECT_GE(t[i].at, -1e-9);
+          EXPECT_LE(t[i].at, length + 1e-9);
+          if (i > 0) {
+            EXPECT_GT(t[i].value, t[i - 1].value);
+          }
+          if (t[i].label.empty()) continue;
+          const double e = room.extent(t[i].label);
+          widest = std::max(widest, e);
+          EXPECT_GE(t[i].label_from, end + room.gap - 1e-9) << "label " << t[i].label << " overlaps the one before";
+          EXPECT_GE(t[i].label_from, -room.overhang_lo - 1e-9) << t[i].label;
+          EXPECT_LE(t[i].label_from + e, length + room.overhang_hi + 1e-9) << t[i].label;
+          EXPECT_LE(std::abs(t[i].label_from + 0.5 * e - t[i].at), 0.5 * e + 1e-9) << "label off its tick";
+          end = t[i].label_from + e;
+          ++labels;
+        }
+        if (log)
+          for (int k = static_cast<int>(std::floor(std::log10(lo))); k <= static_cast<int>(std::ceil(std::log10(hi))); ++k) {
+            const double d = std::pow(10.0, k);
+            if (d >= lo && d <= hi) {
+              EXPECT_TRUE(std::any_of(t.begin(), t.end(), [&](const AxisTick& a) { return std::abs(a.value / d - 1) < 1e-9; }))
+                  << "no tick at " << d;
+            }
+          }
+        if (length >= 4 * (across ? 7.0 * 6 : 13.0) + 3 * room.gap) {
+          EXPECT_GE(labels, 2) << "room for two labels";
+        }
+        return t;
+      };
+      for (const auto& [lo, hi] : logs) check(lo, hi, true);
+      for (const auto& [lo, hi] : linears) check(lo, hi, false);
+      if (across && length == 1000.0) {
+        const std::vector<AxisTick> t = check(1e-4, 3e-2, true);  // room: 2 and 5 between the decades
+        for (double v : {2e-4, 5e-4, 2e-3, 5e-3})
+          EXPECT_TRUE(std::any_of(t.begin(), t.end(), [&](const AxisTick& a) {
+            return std::abs(a.value / v - 1) < 1e-9 && !a.label.empty();
+          })) << v;
+        const std::vector<AxisTick> time = check(12000, 17500, false);
+        for (const AxisTick& a : time) {
+          if (!a.label.empty()) {
+            EXPECT_EQ(a.label.find('e'), std::string::npos) << a.label;  // 14000, not 1.4e+04
+          }
+        }
+      }
+    }
+  }
 }
 
 PlotSpec log_log_spec() {
