@@ -137,7 +137,12 @@ Layout fit(const Snapshot& s, const RenderOptions& o, int width, int height) {
   }
   double right = w - margin;
   const double bar_w = 12.0 * k, label_w = 9.0 * kGlyphAdvance * k, gap = 7.0 * k;
-  if (o.colour_bar) right -= margin + bar_w + gap + label_w;
+  // Every colouring has its legend: grains coloured by their net force get a
+  // bar of their own beside the contacts' (#30 item 10: its scale was only in
+  // the caption, the one bar showing contact |F|).
+  const int bars = o.colour_bar ? (o.color_by == ColorBy::Force ? 2 : 1) : 0;
+  const double bar_group = margin + bar_w + gap + label_w;
+  right -= bars * bar_group;
   L.cell_region = {margin, margin, std::max(margin + 1.0, right), std::max(margin + 1.0, top)};
 
   L.cell_x0 = 0;
@@ -160,7 +165,7 @@ Layout fit(const Snapshot& s, const RenderOptions& o, int width, int height) {
     // title; cell and bar together are centred.
     const double cx0 = (L.cell_x0 - L.view.origin_x) * L.view.scale;
     const double cx1 = (L.cell_x1 - L.view.origin_x) * L.view.scale;
-    const double group = (cx1 - cx0) + margin + bar_w + gap + label_w;
+    const double group = (cx1 - cx0) + bars * bar_group;
     const double shift = std::round(std::max(margin, 0.5 * (w - group)) - cx0);
     L.view.origin_x -= shift / L.view.scale;
     L.cell_region.x0 += shift;
@@ -169,6 +174,10 @@ Layout fit(const Snapshot& s, const RenderOptions& o, int width, int height) {
     const double cy1 = (L.cell_y1 - L.view.origin_y) * L.view.scale;
     const double x0 = std::round(cx1 + shift + margin);
     L.colour_bar = {x0, std::round(cy0), x0 + bar_w, std::round(std::max(cy0 + 1.0, cy1 - 2.2 * line))};
+    if (bars == 2) {
+      const double g0 = std::round(x0 + bar_group);
+      L.grain_bar = {g0, L.colour_bar.y0, g0 + bar_w, L.colour_bar.y1};
+    }
   }
   return L;
 }
@@ -323,34 +332,49 @@ class Builder {
   }
 
   void colour_bar() {
-    const PixelRect& bar = list_.layout.colour_bar;
     // Photoelastic grains are their own force scale: no contacts, no colour bar.
-    if (!o_.colour_bar || bar.height() <= 2 || o_.color_by == ColorBy::Photoelastic) return;
-    const double k = list_.layout.font_scale, line = font_.line_height();
-    // The part of the map the contacts use (Style::colormap_floor up).
+    if (!o_.colour_bar || o_.color_by == ColorBy::Photoelastic) return;
+    // The contacts: the part of the map they use (Style::colormap_floor up).
     const int first = static_cast<int>(std::lround(st_.colormap_floor * (Colormap::kEntries - 1)));
+    std::string title = "|F|";
+    if (o_.force_scale.mode == ForceScale::Mode::Percentile) title += fmt::format(" (p{:g})", o_.force_scale.value);
+    draw_bar(list_.layout.colour_bar, first, false, force_scale_, title);
+    // The grains' net force: the whole map, dimmed as the grains are.
+    if (o_.color_by == ColorBy::Force) draw_bar(list_.layout.grain_bar, 0, true, max_force_sum_, "net |F|");
+  }
+
+  // A colour bar from map entry `first` up (dimmed to 3/4: the grains' colours),
+  // ticks at nice values from 0 and one at `scale` itself (the top), the title above.
+  void draw_bar(const PixelRect& bar, int first, bool dimmed, double scale, const std::string& title) {
+    if (bar.height() <= 2) return;
+    const double k = list_.layout.font_scale, line = font_.line_height();
     const int entries = Colormap::kEntries - first;
     for (int i = 0; i < entries; ++i) {
       const double y0 = bar.y0 + bar.height() * i / entries;
       const double y1 = bar.y0 + bar.height() * (i + 1) / entries;
-      paint_.rect(bar.x0, y0, bar.x1, y1, cmap_.entries()[first + i]);
+      Rgb8 c = cmap_.entries()[first + i];
+      if (dimmed)
+        c = {static_cast<std::uint8_t>(c.r * 3 / 4), static_cast<std::uint8_t>(c.g * 3 / 4),
+             static_cast<std::uint8_t>(c.b * 3 / 4)};
+      paint_.rect(bar.x0, y0, bar.x1, y1, c);
     }
-    // Ticks at nice values, and one at the scale itself (the top of the bar).
-    const double step = tick_step(force_scale_);
     std::vector<std::pair<double, std::string>> ticks;
-    for (int i = 0; i * step <= force_scale_ * (1 + 1e-9); ++i) ticks.emplace_back(i * step, tick_label(i * step, step));
-    const double px_per_force = bar.height() / force_scale_;
-    if (!ticks.empty() && (force_scale_ - ticks.back().first) * px_per_force < 1.1 * line) ticks.pop_back();
-    ticks.emplace_back(force_scale_, fmt::format("{:.3g}", force_scale_));
+    if (scale > 0) {
+      const double step = tick_step(scale);
+      for (int i = 0; i * step <= scale * (1 + 1e-9); ++i) ticks.emplace_back(i * step, tick_label(i * step, step));
+      const double px_per_unit = bar.height() / scale;
+      if (!ticks.empty() && (scale - ticks.back().first) * px_per_unit < 1.1 * line) ticks.pop_back();
+      ticks.emplace_back(scale, fmt::format("{:.3g}", scale));
+    } else {
+      ticks.emplace_back(0.0, "0");  // no force yet: the bar's foot only
+    }
     for (const auto& [value, label] : ticks) {
-      const double y = std::round(bar.y0 + value * px_per_force);
+      const double y = std::round(bar.y0 + (scale > 0 ? value / scale : 0.0) * bar.height());
       // A notch across the bar, and the label clear of it (a dash beside a number reads as a minus).
       if (y - bar.y0 > 2 * k && bar.y1 - y > 2 * k)  // the ends need none
         paint_.rect(bar.x0, y - std::floor(k / 2), bar.x1, y - std::floor(k / 2) + k, st_.background, 200);
       paint_.text(label, bar.x1 + 5 * k, y + std::round(0.5 * line), st_.text);
     }
-    std::string title = "|F|";
-    if (o_.force_scale.mode == ForceScale::Mode::Percentile) title += fmt::format(" (p{:g})", o_.force_scale.value);
     paint_.text(title, bar.x0, bar.y1 + 2.0 * line, st_.text);
   }
 
@@ -398,7 +422,7 @@ class Builder {
                               static_cast<double>(st_.photo_fringes), force_scale_),
                   x, top, st_.text);
     } else {
-      paint_.text(fmt::format("grains by |net contact force|, colour map 0 to {:.3g} (dimmed)",
+      paint_.text(fmt::format("grains by |net contact force| (the bar net |F|, 0 to {:.3g}); contacts by |F|",
                               static_cast<double>(max_force_sum_)),
                   x, top, st_.text);
     }

@@ -110,7 +110,8 @@ struct Layout {
   int font_scale = 1;         // text is 13 * font_scale pixels
   PixelRect text_band;        // the text line(s), at the top
   std::vector<std::string> text_lines;  // the status line, wrapped to the picture's width
-  PixelRect colour_bar;       // the bar itself (labels to its right)
+  PixelRect colour_bar;       // the bar itself (labels to its right): the contacts' |F|
+  PixelRect grain_bar;        // the grains' |net force| bar, right of it (ColorBy::Force only; else empty)
   PixelRect cell_region;      // what the cell is fitted into
   View view;                  // fits the cell (walls included) into cell_region
   // The cell in world units: x in [0, width), y over the wall grains or the period.

@@ -292,6 +292,31 @@ TEST(RenderPixels, TextLineAndColourBarAreDrawn) {
   EXPECT_NE(status_line(hand_made()).find("p = 0.0123"), std::string::npos);
 }
 
+// Every colouring has its legend (#30 item 10): grains coloured by their net
+// force get their own bar, right of the contacts', from the map's foot to its
+// top dimmed as the grains are; the contacts' bar keeps its floor. Other
+// colourings have the one bar.
+TEST(RenderPixels, NetForceColouringHasItsOwnColourBar) {
+  Headless h(kW, kH);
+  RenderOptions o = fixed_scale(1.0);
+  o.color_by = ColorBy::Force;
+  const Picture p = draw(h, hand_made(), o);
+  const PixelRect& contacts = p.layout.colour_bar;
+  const PixelRect& grains = p.layout.grain_bar;
+  ASSERT_GT(grains.height(), 50);
+  EXPECT_GT(grains.x0, contacts.x1 + 20) << "the two bars and their labels side by side";
+  EXPECT_EQ(grains.y0, contacts.y0);
+  const double xm = 0.5 * (grains.x0 + grains.x1);
+  auto dim = [](std::array<int, 3> c) { return std::array<int, 3>{c[0] * 3 / 4, c[1] * 3 / 4, c[2] * 3 / 4}; };
+  EXPECT_TRUE(close(at(p.img, xm, grains.y0 + 0.5), dim(csv_colour("viridis", 0)), 1)) << "the foot: no net force";
+  EXPECT_TRUE(close(at(p.img, xm, grains.y1 - 0.5), dim(csv_colour("viridis", 255)), 1)) << "the top: the largest";
+  EXPECT_TRUE(close(at(p.img, 0.5 * (contacts.x0 + contacts.x1), contacts.y1 - 0.5), csv_colour("viridis", 255), 1))
+      << "the contacts' bar as before";
+  EXPECT_LT(grains.x1 + 9 * 7, kW) << "the grain bar's labels inside the picture";
+  o.color_by = ColorBy::Contacts;
+  EXPECT_EQ(draw(h, hand_made(), o).layout.grain_bar.height(), 0);
+}
+
 TEST(RenderPixels, InstancesOffTheViewAreCulled) {
   Headless h(kW, kH);
   const Snapshot s = synthetic_packing(2000, false, 7);
