@@ -49,6 +49,16 @@ render::Image read_window(const render::GlApi& gl, int width, int height) {
   return render::to_image(read_window_bgra(gl, width, height));
 }
 
+// A scene that is a file is named by its absolute path, so that the preferences
+// find it from any folder (#30 item 13: a relative last scene was "no such file"
+// from another folder, and the GUI fell back to the seed); a preset by its name.
+std::string scene_key(const std::string& name) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(name, ec)) return name;
+  const std::filesystem::path abs = std::filesystem::absolute(name, ec);
+  return ec ? name : abs.lexically_normal().string();
+}
+
 }  // namespace
 
 GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& options, Preferences prefs)
@@ -68,6 +78,7 @@ GuiApp::GuiApp(GLFWwindow* window, const render::GlApi& gl, const GuiOptions& op
     scene_name_ = "seed";
     settings_ = load_preset("seed");
   }
+  scene_name_ = scene_key(scene_name_);
   edit_ = settings_;
   path_ = std::filesystem::exists(scene_name_) ? scene_name_ : "my-scene.toml";
   lesson_on_ = options.lesson;
@@ -163,6 +174,7 @@ void GuiApp::frame() {
 
   widgets_.clear();
   plot_titles_.clear();
+  drawn_plots().clear();
   process_keys();
   draw_drawing();
   draw_mode_arrows();
@@ -364,7 +376,22 @@ void GuiApp::handle_mouse() {
     }
   }
   if (hover_ >= 0 && poke_grain_ < 0) {
-    ImGui::BeginTooltip();
+    // Beside the pointer, inside the drawing: to its left or above it where the
+    // right or bottom edge is near (#30 item 14: ImGui's tooltip spilled onto the
+    // panel). Placed from its size in the last frame, which is nearly this one's.
+    const Rect& d = regions_.drawing;
+    const ImVec2 m = io.MousePos, size = grain_tip_size_;
+    const float gap = 16.0f * regions_.scale;
+    float x = m.x + gap, y = m.y + gap;
+    if (x + size.x > d.x + d.w) x = m.x - gap - size.x;
+    if (y + size.y > d.y + d.h) y = m.y - gap - size.y;
+    x = std::clamp(x, d.x, std::max(d.x, d.x + d.w - size.x));
+    y = std::clamp(y, d.y, std::max(d.y, d.y + d.h - size.y));
+    ImGui::SetNextWindowPos({x, y}, ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(0.92f);
+    ImGui::Begin("##grain", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
     ImGui::Text("grain %d (%s)", hover_,
                 s.kind[hover_] == GrainKind::Free ? "free" : s.kind[hover_] == GrainKind::Top ? "top wall" : "bottom wall");
     ImGui::Text("radius %.4f x0", s.radius[hover_]);
@@ -373,7 +400,9 @@ void GuiApp::handle_mouse() {
     if (hover_ < static_cast<int>(s.rattler.size()))
       ImGui::Text("%s", s.rattler[hover_] ? "rattler (held by nothing)" : "on the rigid backbone");
     if (hover_ < s.n_free) ImGui::TextDisabled("drag to pull it");
-    ImGui::EndTooltip();
+    grain_tip_size_ = ImGui::GetWindowSize();
+    widgets_["grain_tip"] = Rect{ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, grain_tip_size_.x, grain_tip_size_.y};
+    ImGui::End();
   }
 }
 
@@ -416,7 +445,10 @@ void GuiApp::draw_annotation() {
       const bool most = st->poke_force >= 0.999 * st->poke.max_force;
       const std::string text = fmt::format("pull {:.2g} k_n x0{}, grain moved {:.3f} x0", st->poke_force,
                                            most ? " (the most)" : "", poke_moved_);
-      const ImVec2 at{b.x + 10, b.y - 10}, size = ImGui::CalcTextSize(text.c_str());
+      const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+      const Rect& d = regions_.drawing;  // beside the cursor, inside the drawing (not over the panel)
+      const ImVec2 at{b.x + 10 + size.x + 4 > d.x + d.w ? std::max(d.x + 4, b.x - 10 - size.x) : b.x + 10,
+                      std::clamp(b.y - 10, d.y + 2, std::max(d.y + 2, d.y + d.h - size.y - 2))};
       // On a box of its own: over the contacts and the colour bar it must still read.
       dl->AddRectFilled({at.x - 4, at.y - 2}, {at.x + size.x + 4, at.y + size.y + 2}, IM_COL32(20, 24, 40, 225), 4.0f);
       dl->AddText(at, IM_COL32(255, 255, 255, 255), text.c_str());
@@ -523,15 +555,25 @@ void GuiApp::apply_scene_edits() {
                      s.grains.radii.seed));
 }
 
-void GuiApp::load_named(const std::string& name) {
+void GuiApp::load_named(const std::string& typed) {
+  // A relative name not found here is looked for in the output folder, where Save writes.
+  std::string name = typed;
+  std::error_code ec;
+  if (std::filesystem::path(typed).is_relative() && !std::filesystem::exists(typed, ec)) {
+    try {
+      const std::filesystem::path there = std::filesystem::path(output_folder()) / typed;
+      if (std::filesystem::is_regular_file(there, ec)) name = there.string();
+    } catch (const std::exception&) {
+      // No output folder: the name as typed, refused below if it is nothing.
+    }
+  }
   try {
     const Settings s = load_scene_or_preset(name, {});
-    scene_name_ = name;
+    scene_name_ = scene_key(name);
     reset(s);
     load_error_.clear();
-    const bool file = std::filesystem::exists(name);
-    notice("loaded " + (file ? std::filesystem::absolute(name).lexically_normal().string() : "preset " + name) +
-           " (" + std::to_string(s.grains.count) + " grains)");
+    const bool file = scene_name_ != name || std::filesystem::exists(name, ec);
+    notice("loaded " + (file ? scene_name_ : "preset " + name) + " (" + std::to_string(s.grains.count) + " grains)");
   } catch (const Error& e) {
     load_error_ = e.what();
   }
@@ -547,8 +589,15 @@ void GuiApp::export_frame() {
 
 // Saving never loses what was there: the old file is kept as .bak, and the new
 // one is written aside and renamed over.
+// A relative name goes into the output folder, beside the screenshots (#30 item
+// 13: it went to whatever folder the GUI was started from).
 void GuiApp::save_scene() {
-  const std::string path = path_;
+  std::string path = path_;
+  try {
+    if (std::filesystem::path(path).is_relative()) path = (std::filesystem::path(output_folder()) / path).string();
+  } catch (const std::exception& e) {
+    return notice(e.what());
+  }
   const Settings s = status() ? status()->settings : settings_;  // live changes included
   std::error_code ec;
   if (std::filesystem::exists(path, ec))
@@ -558,8 +607,8 @@ void GuiApp::save_scene() {
   } catch (const Error& e) {
     return notice(e.what());
   }
-  notice("saved " + std::filesystem::absolute(path).lexically_normal().string() +
-         " (the previous file, if any, kept as .bak)");
+  path_ = std::filesystem::absolute(path).lexically_normal().string();
+  notice("saved " + path_ + " (the previous file, if any, kept as .bak)");
 }
 
 void GuiApp::toggle_recording() {
@@ -722,6 +771,22 @@ void GuiApp::write_state(const std::string& path) const {
   for (const auto& [name, r] : widgets_) w[name] = rect(r);
   j["widgets"] = w;
   j["plots"] = plot_titles_;
+  j["panel_scroll_max"] = panel_scroll_max_;
+  nlohmann::json boxes;
+  for (const auto& [id, p] : drawn_plots()) {
+    auto labels = [](const auto& list) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& [text, b] : list) a.push_back({{"text", text}, {"box", {b[0], b[1], b[2], b[3]}}});
+      return a;
+    };
+    nlohmann::json series = nlohmann::json::array();
+    for (const DrawnPlot::Shown& q : p.series)
+      series.push_back({{"label", q.label}, {"hollow", q.hollow}, {"points", q.points},
+                        {"rgba", {q.colour & 0xFF, (q.colour >> 8) & 0xFF, (q.colour >> 16) & 0xFF, q.colour >> 24}}});
+    boxes[id] = {{"area", {p.area[0], p.area[1], p.area[2], p.area[3]}}, {"x_labels", labels(p.x_labels)},
+                 {"y_labels", labels(p.y_labels)}, {"marker_labels", labels(p.marker_labels)}, {"series", series}};
+  }
+  j["plot_boxes"] = boxes;
   j["markers"] = markers_shown_;
   j["status_items"] = status_items_;
   if (frame_) j["time"] = frame_->snapshot.time;
@@ -733,6 +798,7 @@ void GuiApp::write_state(const std::string& path) const {
     j["running"] = st->running;          // the engine's own word
     j["shown_running"] = shown_running();  // what the Play/Pause button says
     j["results_columns"] = results_columns_;
+    j["results_scroll"] = {results_scroll_[0], results_scroll_[1]};
     j["done"] = st->done;
     j["message"] = st->message;
     j["steps"] = st->steps;

@@ -151,6 +151,7 @@ class GuiApp {
   bool show_contacts_ = true, show_walls_ = true, backbone_ = false;
   double zoom_ = 1.0, pan_x_ = 0.0, pan_y_ = 0.0;
   int hover_ = -1;
+  ImVec2 grain_tip_size_{0, 0};  // the hovered grain's numbers as last drawn
   std::optional<SnapshotContact> selected_;
   void follow_selection();  // the selected contact as it is in the snapshot now
   // Poke: the grain held by the mouse, pulled by a bounded spring (World's Poke).
@@ -181,6 +182,9 @@ class GuiApp {
   bool plots_from_nu_j_ = false;
   std::string path_;  // the scene file the Scene section loads and saves
   int results_columns_ = 0;  // columns of the Results table as last drawn (0: closed), for the tests' state
+  bool results_open_ = false;
+  float panel_scroll_max_ = 0;  // how far the panel scrolls (0: all of it in view), as last drawn  // the Results section was open in the last frame
+  std::array<float, 2> results_scroll_{};  // the table's scroll and its most, as last drawn
   std::string load_error_, render_error_, notice_;
   long long notice_serial_ = 0;
   std::array<std::string, 7> message_keys_;  // each message slot's text as last drawn (section_messages)

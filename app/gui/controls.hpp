@@ -21,16 +21,34 @@ namespace granular::gui {
 // display format's precision ("%.4g": 1e-4), so everything below that sat at
 // the left end and 1e-14 ... 1e-4 could only be typed (#30 item 1). Returns true
 // when the value changed; the item is the slider (IsItemActive and the like).
-// lo > 0 and hi > lo, else a plain linear slider.
-bool log_slider(const char* label, double* value, double lo, double hi, const std::string& text);
+// lo > 0 and hi > lo, else a plain linear slider. `refused` (if given) gets,
+// as the input box closes, what was typed when it dropped some of it (below);
+// the value is then left as it was and false returned.
+bool log_slider(const char* label, double* value, double lo, double hi, const std::string& text,
+                std::string* refused = nullptr);
+
+// A slider typed into (Ctrl+click) keeps only a number's characters: ImGui drops
+// any other as it is typed, so "abc" and Enter left the value as it was without a
+// word (#30 item 14). watch_typing just before the slider `label` is drawn keeps
+// what is typed into its input box while it is open; typed_refusal just after
+// it returns, in the frame the box closes, what was typed if some of it was
+// dropped (the entry is then not to be applied), else "".
+void watch_typing(const char* label);
+std::string typed_refusal(const char* label);
+// The sentence the message box shows for it: the control, what was typed, what it takes.
+std::string refusal_text(const std::string& control, const std::string& typed, double lo, double hi,
+                         const std::string& unit);
 
 class LiveControls {
  public:
   using Send = std::function<void(const std::string& key, double value)>;
   using Note = std::function<void(const std::string& key)>;
+  using Refuse = std::function<void(const std::string& message)>;
   // Draws one control per value; `send` gets each committed change, `note` is
-  // called after each control is drawn (the app records where it is).
-  void draw(const std::vector<LiveValue>& values, const Send& send, const Note& note = {});
+  // called after each control is drawn (the app records where it is), `refuse`
+  // with a sentence when typed text was not a number (refusal_text).
+  void draw(const std::vector<LiveValue>& values, const Send& send, const Note& note = {},
+            const Refuse& refuse = {});
   // Each slider's frame (the track, without its label) as last drawn: x, y, w, h
   // in screen pixels, for the X-event tests that drag along it.
   const std::map<std::string, std::array<float, 4>>& frames() const { return frames_; }

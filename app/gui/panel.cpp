@@ -79,9 +79,13 @@ void GuiApp::draw_panel() {
   const Rect& r = regions_.panel;
   ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
   ImGui::SetNextWindowSize({r.w, r.h}, ImGuiCond_Always);
+  // The scrollbar's room is always kept: a panel whose content width changed as
+  // the scrollbar came and went rewrapped the button row (#30 item 12: Record,
+  // Find nu_J and Lesson dropped 21 px when a section opened).
   ImGui::Begin("granular", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoSavedSettings);
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysVerticalScrollbar);
+  panel_scroll_max_ = ImGui::GetScrollMaxY();
   section_messages();
   section_run();
   if (lesson_on_) section_lesson();
@@ -319,7 +323,11 @@ void GuiApp::section_lesson() {
   note("lesson_text");
   ImGui::SetNextItemWidth(-ImGui::CalcTextSize("relaxation threshold").x - ImGui::GetStyle().ItemInnerSpacing.x);
   float pace = static_cast<float>(lesson_pace_);
-  if (ImGui::SliderFloat("seconds per state", &pace, 0.0f, 10.0f, "%.1f s")) lesson_pace_ = pace;
+  watch_typing("seconds per state");
+  const bool moved = ImGui::SliderFloat("seconds per state", &pace, 0.0f, 10.0f, "%.1f s");
+  if (const std::string dropped = typed_refusal("seconds per state"); !dropped.empty())
+    notice(refusal_text("seconds per state (the lesson's pace)", dropped, 0, 10, "s"));
+  else if (moved) lesson_pace_ = pace;
   if (ImGui::IsItemDeactivatedAfterEdit()) send_lesson();
   note("lesson_pace");
   if (ImGui::IsItemHovered())
@@ -334,7 +342,7 @@ void GuiApp::section_live() {
   if (!ImGui::CollapsingHeader("Live settings", ImGuiTreeNodeFlags_DefaultOpen) || !st) return;
   controls_.draw(
       st->parameters, [&](const std::string& key, double value) { sim_->post(command::SetParameter{key, value}); },
-      [&](const std::string& key) { note(key); });
+      [&](const std::string& key) { note(key); }, [&](const std::string& message) { notice(message); });
   for (const auto& [key, f] : controls_.frames()) widgets_[key + ".frame"] = Rect{f[0], f[1], f[2], f[3]};
   bool max_speed = st->target_real_time_factor <= 0;
   if (ImGui::Checkbox("as fast as possible", &max_speed)) sim_->post(command::SetSpeed{max_speed ? 0.0 : speed_});
@@ -343,9 +351,10 @@ void GuiApp::section_live() {
     const double lo = 0.1, hi = 1e5;
     const ImVec2 at = ImGui::GetCursorScreenPos();
     widgets_["speed.frame"] = Rect{at.x, at.y, ImGui::CalcItemWidth(), ImGui::GetFrameHeight()};
-    if (log_slider("real-time factor", &speed_, lo, hi, fmt::format("{:.3g}", speed_)) ||
-        ImGui::IsItemDeactivatedAfterEdit())
-      sim_->post(command::SetSpeed{speed_});
+    std::string dropped;
+    const bool moved = log_slider("real-time factor", &speed_, lo, hi, fmt::format("{:.3g}", speed_), &dropped);
+    if (!dropped.empty()) notice(refusal_text("real-time factor", dropped, lo, hi, ""));
+    else if (moved || ImGui::IsItemDeactivatedAfterEdit()) sim_->post(command::SetSpeed{speed_});
   }
 }
 
@@ -397,8 +406,10 @@ void GuiApp::section_drawing() {
     const double lo = 1e-6, hi = 10.0;
     const ImVec2 at = ImGui::GetCursorScreenPos();
     widgets_["force_scale.frame"] = Rect{at.x, at.y, ImGui::CalcItemWidth(), ImGui::GetFrameHeight()};
+    std::string dropped;
     log_slider("force scale", &render_options_.force_scale.value, lo, hi,
-               fmt::format("{:.3g} k_n x0", render_options_.force_scale.value));
+               fmt::format("{:.3g} k_n x0", render_options_.force_scale.value), &dropped);
+    if (!dropped.empty()) notice(refusal_text("force scale", dropped, lo, hi, "k_n x0"));
   }
   int by = static_cast<int>(render_options_.color_by);
   if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0photoelastic\0"))
@@ -415,7 +426,9 @@ void GuiApp::section_drawing() {
 
 void GuiApp::section_plots() {
   const LiveStatus* st = status();
-  if (!ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen) || !st) return;
+  const bool open = ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen);
+  note("plots_header");
+  if (!open || !st) return;
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
   auto emphasis = [&](Watch w, ImU32 c) { return lesson_on_ && watch == w ? IM_COL32(255, 220, 80, 255) : c; };
@@ -423,14 +436,20 @@ void GuiApp::section_plots() {
   markers_shown_.clear();
   for (const Marker& m : marks) markers_shown_.push_back(m.label);
   const double nu_j = st->jam.nu_j;
-  if (!std::isnan(nu_j)) ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
+  if (!std::isnan(nu_j)) {
+    ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
+    note("plots_from_nu_j");
+  }
   const bool from_j = plots_from_nu_j_ && !std::isnan(nu_j);
 
   Series z{{}, {}, emphasis(Watch::Z, IM_COL32(120, 190, 255, 255)), "Z"};
   Series zrf{{}, {}, emphasis(Watch::ZRattlerFree, IM_COL32(255, 170, 60, 255)), "Z rattler-free"};
-  Series z_down{{}, {}, IM_COL32(120, 190, 255, 140), "Z, decompressing", true};
+  // The way back down in rings of their own colour, as bright as the way up (#30
+  // item 14: paler dots of the same colour were lost among the compression's).
+  const ImU32 down_colour = IM_COL32(255, 110, 200, 255);
+  Series z_down{{}, {}, down_colour, "Z, decompressing", true, true};
   Series p{{}, {}, emphasis(Watch::Pressure, IM_COL32(140, 220, 140, 255)), periodic ? "P (virial)" : "P (walls)"};
-  Series p_down{{}, {}, IM_COL32(140, 220, 140, 140), "decompressing", true};
+  Series p_down{{}, {}, down_colour, "decompressing", true, true};
   Series residual{{}, {}, IM_COL32(220, 140, 220, 255), "ledger residual"};
   for (const Measurement& m : st->rows) {
     const double x = from_j ? m.nu - nu_j : m.nu;
@@ -490,6 +509,7 @@ void GuiApp::section_plots() {
   ks.h_line = st->settings.protocol.relaxation_threshold;
   ks.h_line_label = "relaxation threshold";
   line_plot(ks, {ke});
+  note("ke_plot");
   line_plot(plot_spec("ledger_plot", 70, "nu (packing fraction)", "ledger residual (k_n x0^2)"), {residual});
 }
 
@@ -521,17 +541,26 @@ void GuiApp::section_results() {
   const LiveStatus* st = status();
   const bool open = ImGui::CollapsingHeader("Results");
   note("results_header");
+  // Opened: the table comes into view at its first row, so no one wheels the
+  // panel to find it (#30 item 14: it opened below the fold, and a wheel over
+  // the table scrolls the table, not the panel, down to its last row).
+  const bool opened = open && !results_open_;
+  results_open_ = open;
   if (!open || !st) return;
   const std::vector<MeasurementField>& fields = measurement_fields();
   ImGui::Text("%zu rows (the results CSV's columns; scroll sideways)", st->rows.size());
   const ImGuiTableFlags flags = ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
   if (!ImGui::BeginTable("results", static_cast<int>(fields.size()), flags,
-                         {0, 10.0f * ImGui::GetTextLineHeightWithSpacing()}))
+                         {0, 10.0f * ImGui::GetTextLineHeightWithSpacing()})) {
+    if (opened) ImGui::SetScrollHereY(1.0f);  // below the fold, so not drawn: bring it up
     return;
+  }
   ImGui::TableSetupScrollFreeze(2, 1);  // index and grid_index stay in view
   for (const MeasurementField& f : fields) ImGui::TableSetupColumn(f.name);
   ImGui::TableHeadersRow();
+  if (opened) ImGui::SetScrollY(0.0f);  // the table's own scroll: its first rows
+  results_scroll_ = {ImGui::GetScrollY(), ImGui::GetScrollMaxY()};
   ImGuiListClipper clipper;
   clipper.Begin(static_cast<int>(st->rows.size()));
   while (clipper.Step())
@@ -544,6 +573,7 @@ void GuiApp::section_results() {
     }
   ImGui::EndTable();
   note("results");
+  if (opened) ImGui::SetScrollHereY(1.0f);  // the panel's: the table's bottom at the panel's
   results_columns_ = static_cast<int>(fields.size());
 }
 

@@ -14,12 +14,6 @@ constexpr ImU32 kAxis = IM_COL32(120, 120, 132, 255);
 constexpr ImU32 kText = IM_COL32(175, 175, 185, 255);
 constexpr ImU32 kGrid = IM_COL32(60, 60, 70, 255);
 
-std::string tick_text(double v, bool log) {
-  if (log) return fmt::format("1e{}", std::lround(v));
-  if (v == 0) return "0";
-  return fmt::format("{:.4g}", v);
-}
-
 struct Frame {
   ImVec2 p0, p1;    // the data area
   double x0, x1, y0, y1;  // in axis units (log10 for a log axis)
@@ -34,13 +28,17 @@ struct Frame {
   }
 };
 
-// The title line, the box, ticks and titles; returns the data area's frame.
+std::array<float, 4> box(ImVec2 at, ImVec2 size) { return {at.x, at.y, size.x, size.y}; }
+
+// The title line, the markers' labels, the box, ticks and titles; returns the data area's frame.
 Frame axes(const PlotSpec& spec, double x0, double x1, double y0, double y1, const std::vector<Series>* legend) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float line = ImGui::GetTextLineHeight();
   const float width = ImGui::GetContentRegionAvail().x;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton(spec.id, ImVec2(std::max(width, 50.0f), spec.height + 3.4f * line));
+  DrawnPlot& drawn = drawn_plots()[spec.id];
+  drawn = DrawnPlot{};
   // Title and legend above the data: on one line when both fit, else the legend
   // on the next (the plot is drawn a line lower, within the same height).
   dl->AddText(origin, kText, spec.y_title.c_str());
@@ -58,37 +56,50 @@ Frame axes(const PlotSpec& spec, double x0, double x1, double y0, double y1, con
       dl->AddText({x, y}, it->colour, it->label.c_str());
     }
   }
+  // A line for each marker's label between the legend and the data, so that no
+  // label lies on a curve (#30 item 9); the data is that much shorter, the plot
+  // as tall as ever.
+  const float marker_lines = static_cast<float>(spec.markers.size());
   const float label_w = ImGui::CalcTextSize("-0.0000").x;
-  const float top = origin.y + (own_line ? 2 : 1) * line + 2;
+  const float top = origin.y + (own_line ? 2 : 1) * line + 2 + marker_lines * line;
   Frame f;
   f.p0 = {origin.x + label_w + 6, top};
-  f.p1 = {origin.x + width - 4, top + spec.height - (own_line ? line : 0)};
+  f.p1 = {origin.x + width - 4, std::max(top + 2 * line, top + spec.height - (own_line ? line : 0) - marker_lines * line)};
   f.log_x = spec.log_x, f.log_y = spec.log_y;
   f.x0 = x0, f.x1 = x1, f.y0 = y0, f.y1 = y1;
+  drawn.area = {f.p0.x, f.p0.y, f.p1.x - f.p0.x, f.p1.y - f.p0.y};
   dl->AddRectFilled(f.p0, f.p1, IM_COL32(20, 20, 24, 255));
-  for (double t : nice_ticks(y0, y1, spec.log_y)) {
-    const float y = f.p1.y - static_cast<float>((t - y0) / (y1 - y0)) * (f.p1.y - f.p0.y);
+  auto value = [](double t, bool log) { return log ? std::pow(10.0, t) : t; };
+  // The one tick rule (render/ticks.hpp); the labels never overlap, nor leave the
+  // area's side of the plot (y: within its height, clear of the x labels below).
+  render::AxisRoom yroom;
+  yroom.length = f.p1.y - f.p0.y;
+  yroom.extent = [line](const std::string&) { return static_cast<double>(line); };
+  yroom.gap = 1;
+  for (const render::AxisTick& t : render::axis_ticks(value(y0, spec.log_y), value(y1, spec.log_y), spec.log_y, yroom)) {
+    const float y = f.p1.y - static_cast<float>(t.at);
     dl->AddLine({f.p0.x, y}, {f.p1.x, y}, kGrid);
     dl->AddLine({f.p0.x - 4, y}, {f.p0.x, y}, kAxis);
-    const std::string s = tick_text(t, spec.log_y);
-    dl->AddText({f.p0.x - 6 - ImGui::CalcTextSize(s.c_str()).x, y - 0.5f * line}, kText, s.c_str());
+    if (t.label.empty()) continue;
+    const ImVec2 size = ImGui::CalcTextSize(t.label.c_str());
+    const ImVec2 at{f.p0.x - 6 - size.x, f.p1.y - static_cast<float>(t.label_from) - line};
+    dl->AddText(at, kText, t.label.c_str());
+    drawn.y_labels.emplace_back(t.label, box(at, size));
   }
-  // As many x ticks as fit with room between their labels (a narrow panel at
-  // 800 x 600 ran "0.760.780.8" together).
-  std::vector<double> xticks = nice_ticks(x0, x1, spec.log_x);
-  for (int target = 4; target >= 2; --target) {
-    float widest = 0;
-    for (double t : xticks) widest = std::max(widest, ImGui::CalcTextSize(tick_text(t, spec.log_x).c_str()).x);
-    if (static_cast<float>(xticks.size()) * (widest + ImGui::CalcTextSize("  ").x) <= f.p1.x - f.p0.x) break;
-    xticks = nice_ticks(x0, x1, spec.log_x, target);
-  }
-  for (double t : xticks) {
-    const float x = f.p0.x + static_cast<float>((t - x0) / (x1 - x0)) * (f.p1.x - f.p0.x);
+  render::AxisRoom xroom;
+  xroom.length = f.p1.x - f.p0.x;
+  xroom.extent = [](const std::string& s) { return static_cast<double>(ImGui::CalcTextSize(s.c_str()).x); };
+  xroom.gap = ImGui::CalcTextSize("  ").x;
+  xroom.overhang_lo = label_w;  // under the y labels
+  for (const render::AxisTick& t : render::axis_ticks(value(x0, spec.log_x), value(x1, spec.log_x), spec.log_x, xroom)) {
+    const float x = f.p0.x + static_cast<float>(t.at);
     dl->AddLine({x, f.p0.y}, {x, f.p1.y}, kGrid);
     dl->AddLine({x, f.p1.y}, {x, f.p1.y + 4}, kAxis);
-    const std::string s = tick_text(t, spec.log_x);
-    const float tw = ImGui::CalcTextSize(s.c_str()).x;
-    dl->AddText({std::clamp(x - 0.5f * tw, f.p0.x - label_w, f.p1.x - tw), f.p1.y + 4}, kText, s.c_str());
+    if (t.label.empty()) continue;
+    const ImVec2 size = ImGui::CalcTextSize(t.label.c_str());
+    const ImVec2 at{f.p0.x + static_cast<float>(t.label_from), f.p1.y + 4};
+    dl->AddText(at, kText, t.label.c_str());
+    drawn.x_labels.emplace_back(t.label, box(at, size));
   }
   dl->AddRect(f.p0, f.p1, kAxis);
   const float xt = ImGui::CalcTextSize(spec.x_title.c_str()).x;
@@ -96,34 +107,36 @@ Frame axes(const PlotSpec& spec, double x0, double x1, double y0, double y1, con
   return f;
 }
 
+// Each marker a dashed line over the data, its label on a line of its own above
+// the data (axes() left the room), beside the line, never wrapped.
 void markers(const PlotSpec& spec, const Frame& f) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  float label_y = f.p0.y + 2;
+  const float line = ImGui::GetTextLineHeight();
+  float label_y = f.p0.y - static_cast<float>(spec.markers.size()) * line;
+  DrawnPlot& drawn = drawn_plots()[spec.id];
   for (const Marker& m : spec.markers) {
     const float x = f.px(m.x);
+    const float y = label_y;
+    label_y += line;
     if (!(x >= f.p0.x && x <= f.p1.x)) continue;
-    for (float y = f.p0.y; y < f.p1.y; y += 6) dl->AddLine({x, y}, {x, std::min(y + 3, f.p1.y)}, m.colour, 1.5f);
-    // Whole label on one side of the line, inside the box: never wrapped.
-    const float w = ImGui::CalcTextSize(m.label.c_str()).x;
-    const float lx = x + 3 + w < f.p1.x ? x + 3 : x - 3 - w;
-    dl->AddRectFilled({lx - 1, label_y}, {lx + w + 1, label_y + ImGui::GetTextLineHeight()}, IM_COL32(20, 20, 24, 200));
-    dl->AddText({lx, label_y}, m.colour, m.label.c_str());
-    label_y += ImGui::GetTextLineHeight();
+    for (float yy = f.p0.y; yy < f.p1.y; yy += 6) dl->AddLine({x, yy}, {x, std::min(yy + 3, f.p1.y)}, m.colour, 1.5f);
+    const ImVec2 size = ImGui::CalcTextSize(m.label.c_str());
+    const float lx = x + 3 + size.x < f.p1.x ? x + 3 : std::max(f.p0.x - 6, x - 3 - size.x);
+    dl->AddText({lx, y}, m.colour, m.label.c_str());
+    drawn.marker_labels.emplace_back(m.label, box({lx, y}, size));
   }
+}
+
+void record_series(const PlotSpec& spec, const std::vector<Series>& series) {
+  DrawnPlot& drawn = drawn_plots()[spec.id];
+  for (const Series& s : series) drawn.series.push_back({s.label, s.colour, s.hollow, static_cast<int>(s.x.size())});
 }
 
 }  // namespace
 
-std::vector<double> nice_ticks(double lo, double hi, bool log, int target) {
-  std::vector<double> ticks;
-  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
-  if (log) {  // lo, hi are exponents already
-    const int a = static_cast<int>(std::ceil(lo - 1e-9)), b = static_cast<int>(std::floor(hi + 1e-9));
-    const int stride = std::max(1, (b - a + 1 + target - 1) / target);
-    for (int e = a; e <= b; e += stride) ticks.push_back(e);
-    return ticks;
-  }
-  return render::linear_ticks(lo, hi, target);  // the headless plots' rule (render/ticks.hpp)
+std::map<std::string, DrawnPlot>& drawn_plots() {
+  static std::map<std::string, DrawnPlot> plots;
+  return plots;
 }
 
 void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
@@ -152,7 +165,9 @@ void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
   const double xpad = x1 - x0 < 1e-12 ? 0.5 : 0.03 * (x1 - x0);
   const double ypad = y1 - y0 < 1e-12 ? 0.5 : 0.06 * (y1 - y0);
   const Frame f = axes(spec, x0 - xpad, x1 + xpad, y0 - ypad, y1 + ypad, &series);
+  record_series(spec, series);
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float scale = ImGui::GetFontSize() / 13.0f;  // the points grow with the text (HiDPI)
   dl->PushClipRect(f.p0, f.p1, true);
   if (spec.h_line && (!spec.log_y || *spec.h_line > 0)) {
     const float y = f.py(*spec.h_line);
@@ -180,7 +195,8 @@ void line_plot(const PlotSpec& spec, const std::vector<Series>& series) {
       }
       const ImVec2 p{f.px(s.x[i]), f.py(s.y[i])};
       if (have_prev && !s.points_only) dl->AddLine(prev, p, s.colour, 1.5f);
-      dl->AddCircleFilled(p, 2.2f, s.colour);
+      if (s.hollow) dl->AddCircle(p, 3.4f * scale, s.colour, 12, 1.6f * scale);
+      else dl->AddCircleFilled(p, 2.2f * scale, s.colour);
       prev = p, have_prev = true;
       const float d = std::hypot(p.x - mouse.x, p.y - mouse.y);
       if (hover && d < near_d) near_d = d, near_s = &s, near_i = i;

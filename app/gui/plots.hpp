@@ -1,11 +1,15 @@
 // Line plots and a histogram drawn with ImGui's draw list (Debian 12 has no
-// ImPlot): ticks at round values (decades on a log axis), axis titles with units
-// outside the data, labelled vertical markers (nu_c, nu_J), a legend above the
-// data, and a read-out of the point under the mouse.
+// ImPlot): ticks by the one rule the headless plots have too (render/ticks.hpp:
+// decades, and 2 and 5 between, on a log axis; labels that never overlap), axis
+// titles with units outside the data, labelled vertical markers (nu_c, nu_J) whose
+// labels stand above the data, a legend above that, and a read-out of the point
+// under the mouse.
 #pragma once
 
 #include <imgui.h>
 
+#include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -18,11 +22,12 @@ struct Series {
   ImU32 colour = IM_COL32(255, 255, 255, 255);
   std::string label;
   bool points_only = false;
+  bool hollow = false;  // rings, not dots: the decompression branch, told apart from the compression's
 };
 
 struct Marker {
   double x = 0;
-  std::string label;  // shown at the top of the line
+  std::string label;  // above the data, beside the line
   ImU32 colour = IM_COL32(240, 200, 60, 230);
 };
 
@@ -44,8 +49,19 @@ void line_plot(const PlotSpec& spec, const std::vector<Series>& series);
 void histogram_plot(const PlotSpec& spec, const std::vector<double>& edges, const std::vector<double>& heights,
                     ImU32 colour);
 
-// Round tick values covering [lo, hi]: 1, 2 or 5 times a power of ten apart, or
-// the decades of a log axis (exponents). Exposed for tests.
-std::vector<double> nice_ticks(double lo, double hi, bool log, int target = 5);
+// What the plots drew where in this frame, by id, for the tests' state (the X-event
+// tests measure the labels' boxes): the data area and each box x, y, w, h.
+struct DrawnPlot {
+  std::array<float, 4> area{};
+  std::vector<std::pair<std::string, std::array<float, 4>>> x_labels, y_labels, marker_labels;
+  struct Shown {
+    std::string label;
+    ImU32 colour;
+    bool hollow;
+    int points;
+  };
+  std::vector<Shown> series;
+};
+std::map<std::string, DrawnPlot>& drawn_plots();  // the app clears it each frame
 
 }  // namespace granular::gui

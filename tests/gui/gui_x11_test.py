@@ -63,7 +63,7 @@ class Session:
                         GRANULAR_OUTPUT_DIR=self.out, GRANULAR_GUI_STATE=self.state_path)
         self.env.update(env_extra or {})
         self.log = open(os.path.join(self.tmp, "gui.log"), "w")
-        self.proc = subprocess.Popen([BINARY, "gui", scene, *args], env=self.env, stdout=self.log,
+        self.proc = subprocess.Popen([BINARY, "gui", *([scene] if scene else []), *args], env=self.env, stdout=self.log,
                                      stderr=subprocess.STDOUT, cwd=self.tmp)
         self.wait(lambda s: s.get("frames", 0) >= 5 and "widgets" in s, 60, "the window to come up")
         self.window = self.xdo("search", "--sync", "--onlyvisible", "--pid", str(self.proc.pid)).split()[0]
@@ -1348,6 +1348,247 @@ def case_log_sliders_map_right(s):
                     "the force scale at %d %%: %.4g (got %s)" % (frac * 100, want, s.state()["force_scale"]))
 
 
+# ---------------------------------------------------------------- issue 30, second pass
+
+
+def case_results_table_opens_at_top(s):
+    """#30 item 14: the Results table, opened, comes into view by itself at its first
+    row (it opened below the fold, and the wheel that brought it up, once over it,
+    scrolled the table to its last row)."""
+    st = s.wait(lambda st: st.get("done") and st["rows"] >= 8, 60, "the sweep to finish")
+    st = scroll_into_view(s, "results_header")
+    s.click("results_header", state=st)
+    s.frames(4)
+    st = s.state()
+    panel = st["regions"]["panel"]
+    check("results" in st["widgets"], "the Results table is not drawn")
+    x, y, w, h = st["widgets"]["results"]
+    check(y >= panel[1] - 0.5 and y + h <= panel[1] + panel[3] + 0.5,
+          "the table %s is not in the panel's view %s after opening" % ([x, y, w, h], panel))
+    scroll, most = st["results_scroll"]
+    check(most > 0, "the table does not scroll: %d rows fit (%s)" % (st["rows"], st["results_scroll"]))
+    check(scroll == 0, "the table opened scrolled to %.0f of %.0f px, not at its first row" % (scroll, most))
+    s.screenshot()
+
+
+def case_typed_junk_said(s):
+    """#30 item 14: letters typed into a slider's box are dropped by it; the message box
+    says so, naming the control and what it takes, and the value stays."""
+    before = s.state()["parameters"]["time.dt"]
+    s.type_value("time.dt", "abc")
+    st = s.wait(lambda st: "is not a number" in st["notice"], 5, "a word on 'abc'")
+    check("dt (time step) (time.dt)" in st["notice"] and '"abc"' in st["notice"] and "It takes " in st["notice"],
+          "the message: %r" % st["notice"])
+    check(st["parameters"]["time.dt"] == before, "dt changed to %s" % st["parameters"]["time.dt"])
+    st = in_box(s, "notice", "the word on 'abc'")
+    s.screenshot()
+    # A number still goes through, and says nothing.
+    s.type_value("time.dt", "0.005")
+    s.wait(lambda st: abs(st["parameters"]["time.dt"] - 0.005) < 1e-12, 5, "dt = 0.005")
+    # The real-time factor's slider too.
+    s.click("max_speed")
+    s.wait(lambda st: "speed.frame" in st["widgets"], 10, "the real-time factor's slider")
+    x, y, w, h = s.state()["widgets"]["speed.frame"]
+    s.click(at=(x + w / 2, y + h / 2), ctrl=True)
+    s.wait(lambda st: st.get("text_input"), 5, "the real-time factor's input box")
+    s.xdo("key", "ctrl+a")
+    s.frames(2)
+    s.xdo("type", "--delay", "30", "--", "fast")
+    s.xdo("key", "Return")
+    s.wait(lambda st: "real-time factor" in st["notice"] and '"fast"' in st["notice"], 5, "a word on 'fast'")
+
+
+def in_box(s, name, what):
+    """The widget `name` is inside the message box, from its first line."""
+    s.frames(3)
+    st = s.state()
+    bx, by, bw, bh = st["widgets"]["messages"]
+    x, y, w, h = st["widgets"][name]
+    check(by - 0.5 <= y and y + 13 <= by + bh + 0.5 and x + w <= bx + bw + 0.5,
+          "%s: %s at %s, the box at %s" % (what, name, [x, y, w, h], [bx, by, bw, bh]))
+    return st
+
+
+def case_refusal_leads_with_key(s):
+    """#30 item 14: gamma_n = 100, typed, is refused by a message that begins with
+    gamma_n and says its bound at the running dt, in a few lines (it began with dt
+    and ran six lines)."""
+    s.type_value("contact.gamma_n", "100")
+    st = s.wait(lambda st: st["message"] != "", 5, "the refusal")
+    m = st["message"]
+    check(m.startswith("contact.gamma_n = 100 "), "the refusal begins %r" % m[:80])
+    check("contact.gamma_n <= " in m and len(m) < 300, "the refusal (%d characters): %r" % (len(m), m))
+    check(st["parameters"]["contact.gamma_n"] < 100, "gamma_n was applied")
+    s.screenshot()
+
+
+def case_grain_tip_in_drawing(s):
+    """#30 item 14: the hovered grain's numbers stay inside the drawing, beside a grain
+    at the cell's right edge and at its bottom right (ImGui's tooltip spilled onto
+    the panel)."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep")
+    v, cell, d = st["view"], st["cell"], st["regions"]["drawing"]
+    k = v["fb_scale"]
+
+    def screen(wx, wy):
+        return (d[0] + (wx - v["origin"][0]) * v["scale"] / k, d[1] + d[3] - (wy - v["origin"][1]) * v["scale"] / k)
+
+    for name, wy in (("the right edge", 0.5 * (cell[2] + cell[3])), ("the bottom right", cell[2] + 1.2)):
+        found = None
+        for dx in (0.3, 0.5, 0.7, 0.9, 1.1):
+            x, y = screen(cell[0] - dx, wy)
+            s.move(x, y)
+            s.frames(2)
+            st = s.state()
+            if st["hover"] >= 0 and "grain_tip" in st["widgets"]:
+                found = st
+                break
+        check(found, "no grain's numbers at %s of the cell" % name)
+        tx, ty, tw, th = found["widgets"]["grain_tip"]
+        check(tw > 50 and th > 30, "the grain's numbers are %gx%g" % (tw, th))
+        check(tx >= d[0] - 0.5 and ty >= d[1] - 0.5 and tx + tw <= d[0] + d[2] + 0.5 and ty + th <= d[1] + d[3] + 0.5,
+              "at %s the grain's numbers %s leave the drawing %s" % (name, [tx, ty, tw, th], d))
+        s.screenshot()
+
+
+def case_decompression_points_seen(s):
+    """#30 item 14: the decompression's points on the Z plot are seen: rings of a colour
+    of their own, opaque, drawn (they were paler dots of the compression's colour)."""
+    st = s.wait(lambda st: st.get("done"), 60, "the sweep")
+    s.click("reverse")
+
+    def down_points(st):
+        for q in st.get("plot_boxes", {}).get("z_plot", {}).get("series", []):
+            if q["label"] == "Z, decompressing":
+                return q
+        return None
+
+    st = s.wait(lambda st: st["direction"] == -1 and (down_points(st) or {}).get("points", 0) >= 3, 60,
+                "three decompressed states")
+    s.tap("space", 30)  # pause: the plot holds still for the picture
+    s.frames(4)
+    st = s.state()
+    q, up = down_points(st), [q for q in st["plot_boxes"]["z_plot"]["series"] if q["label"] == "Z"][0]
+    check(q["hollow"] and q["rgba"][3] == 255, "the decompression's points: %s" % q)
+    rgb = q["rgba"][:3]
+    check(sum(abs(a - b) for a, b in zip(rgb, up["rgba"][:3])) > 150, "the same colour as the compression's: %s, %s" %
+          (rgb, up["rgba"]))
+    img = s.screenshot()
+    x, y, w, h = [int(v) for v in st["plot_boxes"]["z_plot"]["area"]]
+    px = img.load()
+    seen = sum(1 for xx in range(x, x + w) for yy in range(y, y + h)
+               if sum(abs(a - b) for a, b in zip(px[xx, yy], rgb)) < 60)
+    check(seen >= 12 * q["points"], "%d pixels of the decompression's colour for %d points" % (seen, q["points"]))
+
+
+def overlaps(a, b):
+    return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+
+def labels_read(st, what, log_ids=()):
+    """Every plot's labels: no two overlap, none leaves the plot's width, the markers'
+    labels stand off the data; the log plots named have two labels on each axis."""
+    for pid, p in st["plot_boxes"].items():
+        boxes = [("x " + l["text"], l["box"]) for l in p["x_labels"]] + \
+                [("y " + l["text"], l["box"]) for l in p["y_labels"]] + \
+                [("marker " + l["text"], l["box"]) for l in p["marker_labels"]]
+        for i, (na, a) in enumerate(boxes):
+            for nb, b in boxes[i + 1:]:
+                check(not overlaps(a, b), "%s, %s: %r %s overlaps %r %s" % (what, pid, na, a, nb, b))
+        area = p["area"]
+        for l in p["marker_labels"]:
+            check(not overlaps(l["box"], area), "%s, %s: the marker label %r lies on the data" % (what, pid, l["text"]))
+        for l in p["x_labels"]:
+            check(l["box"][0] + l["box"][2] <= area[0] + area[2] + 4.5, "%s, %s: %r past the plot" % (what, pid, l["text"]))
+        if pid in log_ids:
+            check(len(p["x_labels"]) >= 2 and len(p["y_labels"]) >= 2, "%s, %s on log axes: x labels %s, y labels %s" %
+                  (what, pid, [l["text"] for l in p["x_labels"]], [l["text"] for l in p["y_labels"]]))
+
+
+def case_plot_labels_read(s):
+    """#30 item 9: after Find nu_J, the log-log plots of Z_rf - 4 and P against
+    nu - nu_J have labels on both axes (the Z plot had no y labels and one x label),
+    no two labels of a plot overlap (the E_k time axis ran "1.4e+04" into
+    "1.6e+04"), and nu_c and nu_J are labelled above the data, not on the curves;
+    at 1600x900 and at 800x600."""
+    st = s.wait(lambda st: st.get("done"), 90, "the sweep")
+    s.click("find_nu_j")
+    st = s.wait(lambda st: not st["jam_running"] and st["nu_j"] is not None, 120, "nu_J found")
+    check(st["nu_j"] < st["nu"] - 0.02, "nu_J %s: too few states above it up to %s" % (st["nu_j"], st["nu"]))
+    st = scroll_into_view(s, "z_plot")
+    s.frames(3)
+    labels_read(s.state(), "linear, 1600x900")
+    check(any("nu_J" in l["text"] for l in s.state()["plot_boxes"]["z_plot"]["marker_labels"]), "no nu_J label")
+    s.screenshot()
+    st = scroll_into_view(s, "plots_from_nu_j")
+    s.click("plots_from_nu_j", state=st)
+    for w, h in ((1600, 900), (800, 600)):
+        s.xdo("windowsize", "--sync", s.window, str(w), str(h))
+        s.wait(lambda st: st["window"] == [w, h], 10, "%dx%d" % (w, h))
+        for pid in ("z_plot", "p_plot", "ke_plot"):
+            scroll_into_view(s, pid)
+            s.frames(3)
+            st = s.state()
+            check("Z_rf - 4" in " ".join(st["plots"]), "not the log-log plots: %s" % st["plots"])
+            labels_read(st, "log-log, %dx%d" % (w, h), log_ids=("z_plot", "p_plot"))
+            if pid != "ke_plot":
+                print("%s at %dx%d: x %s, y %s" % (pid, w, h, [l["text"] for l in st["plot_boxes"][pid]["x_labels"]],
+                                                  [l["text"] for l in st["plot_boxes"][pid]["y_labels"]]))
+            s.screenshot()
+
+
+def case_controls_stay_when_scrollbar_appears(s):
+    """#30 item 12: the panel's scrollbar coming (a section opened) moves no control
+    and rewraps no button row (Record, Find nu_J and Lesson dropped 21 px)."""
+    s.click("plots_header")  # closed: the panel fits, no scrollbar
+    st = s.wait(lambda st: st["panel_scroll_max"] == 0, 10, "the panel without a scrollbar")
+    s.frames(3)
+    before = s.state()["widgets"]
+    s.click("plots_header")
+    st = s.wait(lambda st: st["panel_scroll_max"] > 0, 10, "the panel scrolling with the plots open")
+    s.frames(3)
+    st = s.state()
+    for name in ("play", "step", "reset", "screenshot", "export_frame", "record", "find_nu_j", "lesson", "time.dt",
+                 "contact.gamma_n", "max_speed", "scene_header"):
+        check(st["widgets"][name] == before[name], "%s moved when the scrollbar came: %s -> %s" %
+              (name, before[name], st["widgets"][name]))
+
+
+def case_scene_saved_in_output_folder(s):
+    """#30 item 13: Save puts a scene named without a folder into the output folder (the
+    screenshots'), says where; Load finds it there; the last scene is kept as an
+    absolute path, which a launch from another folder opens (it was relative: "no
+    such file", and the seed instead)."""
+    s.click("scene_header")
+    s.type_text("file", "my-demo.toml")
+    s.click("save")
+    st = s.wait(lambda st: st["notice"].startswith("saved "), 10, "the save")
+    want = os.path.join(s.out, "my-demo.toml")
+    check(st["notice"].split()[1] == want and os.path.isfile(want), "saved: %r, not %s" % (st["notice"], want))
+    check(not os.path.exists(os.path.join(s.tmp, "my-demo.toml")), "saved into the folder the GUI started in")
+    s.type_text("file", "my-demo.toml")
+    s.click("load")
+    st = s.wait(lambda st: st["notice"].startswith("loaded "), 10, "the load")
+    check(st["notice"].startswith("loaded " + want) and st["scene"] == want, "loaded: %r, scene %r" %
+          (st["notice"], st["scene"]))
+    s.xdo("key", "ctrl+q")
+    s.finish(0)
+    prefs = open(os.path.join(s.config, "granular", "gui.toml")).read()
+    check(("last_scene = '%s'" % want) in prefs or ('last_scene = "%s"' % want) in prefs, "gui.toml: " + prefs)
+    # From another folder, with no scene named: the last one, by its absolute path.
+    again = Session()
+    try:
+        os.makedirs(os.path.join(again.config, "granular"), exist_ok=True)
+        shutil.copy(os.path.join(s.config, "granular", "gui.toml"), os.path.join(again.config, "granular", "gui.toml"))
+        again.start(None, ("--paused",))
+        st = again.wait(lambda st: st["frames"] > 5, 10, "the second start")
+        check(st["scene"] == want and st["load_error"] == "", "opened %r (%r)" % (st["scene"], st["load_error"]))
+        again.xdo("key", "ctrl+q")
+        again.finish(0)
+    finally:
+        again.close()
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -1386,6 +1627,14 @@ CASES = {
     "log_sliders_map_right": ("seed", ("--paused",)),
     "ensemble_window_fits": ("seed", ("--paused",)),
     "messages_in_sight": ("seed", ("--set", "protocol.nu_start=0.86", "--set", "protocol.nu_end=0.87")),
+    "results_table_opens_at_top": ("seed", ("--set", "protocol.nu_start=0.76", "--set", "protocol.nu_end=0.88")),
+    "typed_junk_said": ("seed", ("--paused",)),
+    "refusal_leads_with_key": ("seed", ("--paused", "--set", "time.dt=0.005")),
+    "grain_tip_in_drawing": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.85")),
+    "decompression_points_seen": ("seed", ("--set", "protocol.nu_start=0.80", "--set", "protocol.nu_end=0.88")),
+    "plot_labels_read": ("seed", ("--set", "protocol.nu_start=0.80", "--set", "protocol.nu_end=0.90")),
+    "controls_stay_when_scrollbar_appears": ("seed", ("--paused",)),
+    "scene_saved_in_output_folder": ("seed", ("--paused",)),
 }
 
 
