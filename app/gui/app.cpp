@@ -835,6 +835,14 @@ void GuiApp::write_state(const std::string& path) const {
     j["parameters"] = p;
     j["ranges"] = ranges;  // what each control offers now
     j["force_scale"] = render_options_.force_scale.value;
+    j["color_by"] = render::to_string(render_options_.color_by);
+    // The drawing's colour bars in screen pixels (the draw list's are GL's, y up, in framebuffer pixels).
+    auto bar = [&](const render::PixelRect& b) {
+      const double k = fb_scale();
+      const Rect& d = regions_.drawing;
+      return nlohmann::json::array({d.x + b.x0 / k, d.y + d.h - b.y1 / k, b.width() / k, b.height() / k});
+    };
+    j["colour_bars"] = {{"contacts", bar(list_.layout.colour_bar)}, {"grains", bar(list_.layout.grain_bar)}};
     j["speed"] = speed_;
     // The Mechanics section as shown (NaN becomes null).
     const MechanicsStatus& ms = st->mechanics;

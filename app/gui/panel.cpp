@@ -411,9 +411,17 @@ void GuiApp::section_drawing() {
                fmt::format("{:.3g} k_n x0", render_options_.force_scale.value), &dropped);
     if (!dropped.empty()) notice(refusal_text("force scale", dropped, lo, hi, "k_n x0"));
   }
-  int by = static_cast<int>(render_options_.color_by);
-  if (ImGui::Combo("grain colour", &by, "plain\0contact count\0rattlers\0net force\0photoelastic\0"))
-    render_options_.color_by = static_cast<render::ColorBy>(by);
+  // Each choice noted, so that the X-event tests pick one as a person does.
+  static const char* const colourings[] = {"plain", "contact count", "rattlers", "net force", "photoelastic"};
+  const int by = static_cast<int>(render_options_.color_by);
+  if (ImGui::BeginCombo("grain colour", colourings[by])) {
+    for (int k = 0; k < 5; ++k) {
+      if (ImGui::Selectable(colourings[k], k == by)) render_options_.color_by = static_cast<render::ColorBy>(k);
+      note(std::string("grain_colour.") + colourings[k]);
+    }
+    ImGui::EndCombo();
+  }
+  note("grain_colour");
   ImGui::Checkbox("contacts", &show_contacts_);
   ImGui::SameLine();
   ImGui::Checkbox("walls", &show_walls_);

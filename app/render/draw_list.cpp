@@ -422,9 +422,7 @@ class Builder {
                               static_cast<double>(st_.photo_fringes), force_scale_),
                   x, top, st_.text);
     } else {
-      paint_.text(fmt::format("grains by |net contact force| (the bar net |F|, 0 to {:.3g}); contacts by |F|",
-                              static_cast<double>(max_force_sum_)),
-                  x, top, st_.text);
+      paint_.text("grains by |net contact force|: the bar net |F|", x, top, st_.text);  // its scale is on the bar
     }
   }
 

@@ -30,7 +30,8 @@ set(GRANULAR_GUI_X11_CASES
   destroyed_while_recording poke_rigid_holds poke_loose_yields contact_click_selects
   scene_edits_say_what window_size_kept_on_close
   results_table_opens_at_top typed_junk_said refusal_leads_with_key grain_tip_in_drawing
-  decompression_points_seen plot_labels_read controls_stay_when_scrollbar_appears scene_saved_in_output_folder)
+  decompression_points_seen plot_labels_read controls_stay_when_scrollbar_appears scene_saved_in_output_folder
+  net_force_has_its_bar)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>

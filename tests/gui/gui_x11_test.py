@@ -1589,6 +1589,49 @@ def case_scene_saved_in_output_folder(s):
         again.close()
 
 
+def case_net_force_has_its_bar(s):
+    """#30 item 10: grains coloured by net force, picked in the Drawing section as a
+    person does, get a colour bar of their own beside the contacts' (the one bar
+    showed contact |F|; the grains' scale was only in a caption): the map dimmed as
+    the grains are, from its foot to its top, inside the drawing at 1600x900 and
+    at 800x600."""
+    s.wait(lambda st: st.get("done"), 60, "the sweep")
+    st = scroll_into_view(s, "drawing_header")
+    s.click("drawing_header", state=st)
+    st = scroll_into_view(s, "grain_colour")
+    s.click("grain_colour", state=st)
+    s.wait(lambda st: "grain_colour.net force" in st["widgets"], 10, "the grain colour's choices")
+    s.frames(3)  # the list is placed once it has been measured, a frame after it opens
+    s.click("grain_colour.net force")
+    s.wait(lambda st: st["color_by"] == "force", 10, "grains coloured by net force")
+    s.move(5, 5)  # off the grains: no hover mark
+    viridis_top, viridis_foot = (253, 231, 37), (68, 1, 84)
+    for w, h in ((1600, 900), (800, 600)):
+        s.xdo("windowsize", "--sync", s.window, str(w), str(h))
+        s.wait(lambda st: st["window"] == [w, h], 10, "%dx%d" % (w, h))
+        s.frames(4)
+        st = s.state()
+        img = s.screenshot()
+        px, d = img.load(), st["regions"]["drawing"]
+        gx, gy, gw, gh = st["colour_bars"]["grains"]
+        cx, cy, cw, ch = st["colour_bars"]["contacts"]
+        check(gh > 50 and gx > cx + cw + 20, "at %dx%d the bars: contacts %s, grains %s" %
+              (w, h, st["colour_bars"]["contacts"], st["colour_bars"]["grains"]))
+        check(gx + gw + 50 <= d[0] + d[2], "at %dx%d the grains' bar %s leaves no room for its labels in %s" %
+              (w, h, st["colour_bars"]["grains"], d))
+        mid = int(gx + gw / 2)
+
+        def near(p, c, tol=12):
+            return all(abs(a - b) <= tol for a, b in zip(p, c))
+        dim = lambda c: tuple(v * 3 // 4 for v in c)
+        check(near(px[mid, int(gy + 2)], dim(viridis_top)), "at %dx%d the grains' bar's top is %s, not %s" %
+              (w, h, px[mid, int(gy + 2)], dim(viridis_top)))
+        check(near(px[mid, int(gy + gh - 3)], dim(viridis_foot)), "at %dx%d the grains' bar's foot is %s, not %s" %
+              (w, h, px[mid, int(gy + gh - 3)], dim(viridis_foot)))
+        check(near(px[int(cx + cw / 2), int(cy + 2)], viridis_top), "the contacts' bar's top is %s" %
+              (px[int(cx + cw / 2), int(cy + 2)],))
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -1635,6 +1678,7 @@ CASES = {
     "plot_labels_read": ("seed", ("--set", "protocol.nu_start=0.80", "--set", "protocol.nu_end=0.90")),
     "controls_stay_when_scrollbar_appears": ("seed", ("--paused",)),
     "scene_saved_in_output_folder": ("seed", ("--paused",)),
+    "net_force_has_its_bar": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.85")),
 }
 
 
