@@ -45,10 +45,33 @@ class Session:
         os.makedirs(os.path.join(self.config, "granular"))
 
     def start(self, scene, args=(), screen="1600x900", window=None, env_extra=None):
-        """Xvfb, then the GUI on it; close() stops whatever of it started."""
+        """Xvfb, then the GUI on it; close() stops whatever of it started. On a
+        loaded machine where other suites start X servers too, a server has
+        reported its display and then refused the GUI ("no display"): such a
+        server is replaced, up to three tries, before the case fails."""
         if window:
             with open(os.path.join(self.config, "granular", "gui.toml"), "w") as f:
                 f.write("window_width = %d\nwindow_height = %d\nlast_scene = \"seed\"\n" % window)
+        for attempt in range(3):
+            self.start_xvfb(screen)
+            self.env.update(env_extra or {})
+            self.log = open(os.path.join(self.tmp, "gui.log"), "w")
+            self.proc = subprocess.Popen([BINARY, "gui", *([scene] if scene else []), *args], env=self.env,
+                                         stdout=self.log, stderr=subprocess.STDOUT, cwd=self.tmp)
+            try:
+                self.wait(lambda s: s.get("frames", 0) >= 5 and "widgets" in s, 60, "the window to come up")
+                break
+            except Fail:
+                if attempt == 2 or self.proc.poll() is None or "no display" not in self.logtext():
+                    raise
+                print("the X server of try %d refused the GUI; a new one" % (attempt + 1), flush=True)
+                self.log.close()
+                self.xvfb.terminate()
+                self.xvfb.wait()
+        self.window = self.xdo("search", "--sync", "--onlyvisible", "--pid", str(self.proc.pid)).split()[0]
+        self.xdo("windowfocus", "--sync", self.window)
+
+    def start_xvfb(self, screen):
         r, w = os.pipe()
         self.xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", screen + "x24", "-nolisten", "tcp"],
                                      pass_fds=(w,), stderr=subprocess.DEVNULL)
@@ -61,13 +84,6 @@ class Session:
         os.close(r)
         self.env = dict(os.environ, DISPLAY=":" + number.decode().strip(), XDG_CONFIG_HOME=self.config,
                         GRANULAR_OUTPUT_DIR=self.out, GRANULAR_GUI_STATE=self.state_path)
-        self.env.update(env_extra or {})
-        self.log = open(os.path.join(self.tmp, "gui.log"), "w")
-        self.proc = subprocess.Popen([BINARY, "gui", *([scene] if scene else []), *args], env=self.env, stdout=self.log,
-                                     stderr=subprocess.STDOUT, cwd=self.tmp)
-        self.wait(lambda s: s.get("frames", 0) >= 5 and "widgets" in s, 60, "the window to come up")
-        self.window = self.xdo("search", "--sync", "--onlyvisible", "--pid", str(self.proc.pid)).split()[0]
-        self.xdo("windowfocus", "--sync", self.window)
 
     # --- reading
     def state(self):
@@ -1260,10 +1276,11 @@ def case_record_again_at_once(s):
     first = s.wait(recording_to, 5, "recording")
     time.sleep(1.0)
     s.move(*s.widget("record"))
-    for _ in range(2):  # Stop and Record, a frame apart
+    for _ in range(2):  # Stop and Record as a brisk double click: 0.15 s and a frame apart
         s.xdo("mousedown", "1")
         time.sleep(0.03)
         s.xdo("mouseup", "1")
+        time.sleep(0.15)
         s.frames(1)
     st = s.wait(lambda st: recording_to(st) not in (False, recording_to(first)), 10, "the second recording")
     print("the second recording began with: " + st["notice"])
