@@ -35,11 +35,15 @@ const Frame* wait_for_frame(SimulationThread& sim, Pred pred, std::chrono::milli
   return nullptr;
 }
 
+// A flood of commands (two a millisecond) must not starve the frames. The loop
+// ends on the frames it waits for, not on a count of iterations: under a
+// sanitizer on a loaded machine 300 iterations gave the engine 9 frames' time.
 TEST(SimulationThread, FramesAdvanceWhileCommandsArrive) {
   SimulationThread sim(load_preset("seed"));
   long long last_serial = 0, last_steps = -1;
   int frames = 0;
-  for (int i = 0; i < 300; ++i) {
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  for (int i = 0; frames <= 20 && std::chrono::steady_clock::now() < end; ++i) {
     sim.post(command::SetParameter{"contact.gamma_n", i % 2 ? 1.0 : 1.5});
     sim.post(command::SetParameter{"protocol.relaxation_threshold", 1e-6 * (1 + i % 3)});
     sim.request_frame();
