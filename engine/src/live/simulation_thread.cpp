@@ -19,6 +19,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kSliceSeconds = 0.005;   // engine work between looks at the queue
+// The steps that would have taken kSliceSeconds, had `ran` steps taken `wall`.
+long long slice_for(double ran, double wall) {
+  return std::clamp<long long>(std::llround(ran * kSliceSeconds / wall), 1, 1'000'000);
+}
 constexpr std::size_t kHistoryCap = 4000;  // kinetic-energy samples kept for the plot
 // The largest packing the Mechanics measure by themselves: 2000 grains take
 // 0.1-0.25 s (live_mechanics.hpp), 10^4 about 2 s; 10^5 would hold the worker
@@ -528,7 +532,7 @@ void SimulationThread::run_slice(long long& slice, double& measured_sps) {
   const double wall = seconds(t1 - t0);
   const long long ran = w.steps() - steps0;
   if (wall > 0 && ran > 0) {
-    slice = std::clamp<long long>(std::llround(static_cast<double>(ran) * kSliceSeconds / wall), 1, 1'000'000);
+    slice = slice_for(static_cast<double>(ran), wall);
     measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(ran) / wall);
   }
   status_.steps_per_second = measured_sps;
@@ -593,7 +597,7 @@ void SimulationThread::loop() {
       const auto t1 = Clock::now();
       const double wall = seconds(t1 - t0);
       if (wall > 0) {
-        slice = std::clamp<long long>(std::llround(static_cast<double>(slice) * kSliceSeconds / wall), 1, 1'000'000);
+        slice = slice_for(static_cast<double>(slice), wall);
         measured_sps = 0.8 * measured_sps + 0.2 * (static_cast<double>(w.steps() - steps0) / wall);
       }
       status_.steps_per_second = measured_sps;
@@ -604,13 +608,13 @@ void SimulationThread::loop() {
       const auto t0 = Clock::now();
       advance_jamming(jam_slice);
       const double wall = seconds(Clock::now() - t0);
-      if (wall > 0) jam_slice = std::clamp<long long>(std::llround(jam_slice * kSliceSeconds / wall), 1, 1'000'000);
+      if (wall > 0) jam_slice = slice_for(static_cast<double>(jam_slice), wall);
       dirty = true;
     } else if (edge_finder_) {
       const auto t0 = Clock::now();
       advance_edge(edge_slice_);
       const double wall = seconds(Clock::now() - t0);
-      if (wall > 0) edge_slice_ = std::clamp<long long>(std::llround(edge_slice_ * kSliceSeconds / wall), 1, 1'000'000);
+      if (wall > 0) edge_slice_ = slice_for(static_cast<double>(edge_slice_), wall);
       dirty = true;
     } else if (pace_hold) {
       // The lesson holds the state just recorded on screen, counting down; the

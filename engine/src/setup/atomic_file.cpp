@@ -12,6 +12,7 @@
 #include <random>
 
 #include "granular/error.hpp"
+#include "input_file.hpp"
 
 namespace granular {
 namespace {
@@ -19,15 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::size_t kBuffer = 1 << 20;
-
-const char* kind_of(mode_t m) {
-  if (S_ISDIR(m)) return "a folder";
-  if (S_ISCHR(m)) return "a character device";
-  if (S_ISBLK(m)) return "a block device";
-  if (S_ISFIFO(m)) return "a FIFO (named pipe)";
-  if (S_ISSOCK(m)) return "a socket";
-  return "not a regular file";
-}
 
 // The file a write to `path` replaces: a symbolic link's target (followed to the
 // end), else the path itself.
@@ -50,7 +42,7 @@ std::string target_problem(const std::string& path, const std::string& target) {
   if (::stat(target.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return "";
   const std::string shown = target == path ? "'" + path + "'" : "'" + path + "' (which leads to '" + target + "')";
   if (S_ISDIR(st.st_mode)) return shown + " is a folder";
-  return shown + " is " + kind_of(st.st_mode) +
+  return shown + " is " + file_kind(st.st_mode) +
          ", not a regular file: granular writes a file whole by renaming a new one over it, which would put a "
          "regular file in its place; give the path of a regular file";
 }

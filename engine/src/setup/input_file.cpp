@@ -10,9 +10,8 @@
 #include "granular/error.hpp"
 
 namespace granular {
-namespace {
 
-const char* kind_of(mode_t m) {
+const char* file_kind(mode_t m) {
   if (S_ISDIR(m)) return "a folder";
   if (S_ISCHR(m)) return "a character device";
   if (S_ISBLK(m)) return "a block device";
@@ -20,6 +19,8 @@ const char* kind_of(mode_t m) {
   if (S_ISSOCK(m)) return "a socket";
   return "not a regular file";
 }
+
+namespace {
 
 [[noreturn]] void refuse(const std::string& what, const std::string& path, const std::string& why,
                          const std::string& fix) {
@@ -40,7 +41,7 @@ int open_input_file(const std::string& path, const std::string& what, const std:
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
     refuse(what, path,
-           std::string("it is ") + kind_of(st.st_mode) +
+           std::string("it is ") + file_kind(st.st_mode) +
                ", not a regular file (a device or a FIFO may never end, or never begin); give the path of a file",
            "");
   }

@@ -9,6 +9,8 @@
 // input error, not the end of an empty file.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 
@@ -16,6 +18,10 @@ namespace granular {
 
 // Messages read "cannot read WHAT 'PATH': WHY" followed by `fix` as given (for
 // instance " (check the path)"). Throw Error(Input).
+
+// What a path that is not a regular file is ("a folder", "a FIFO (named pipe)", ...),
+// for the messages of readers and writers alike.
+const char* file_kind(mode_t m);
 
 // An open descriptor of the regular file `path` (the caller closes it).
 int open_input_file(const std::string& path, const std::string& what, const std::string& fix);
