@@ -170,7 +170,9 @@ void GuiApp::frame() {
   const ImGuiIO& io = ImGui::GetIO();
   float scale_x = 1, scale_y = 1;
   glfwGetWindowContentScale(window_, &scale_x, &scale_y);
-  regions_ = layout_regions(io.DisplaySize.x, io.DisplaySize.y, scale_x, ImGui::GetTextLineHeightWithSpacing());
+  regions_ = layout_regions(io.DisplaySize.x, io.DisplaySize.y, scale_x, ImGui::GetTextLineHeightWithSpacing(),
+                            plot_place_named(prefs_.plots).value_or(PlotPlace::Auto));
+  slider_places().clear();
 
   widgets_.clear();
   plot_titles_.clear();
@@ -181,6 +183,7 @@ void GuiApp::frame() {
   handle_mouse();
   draw_annotation();
   draw_panel();
+  draw_plot_window();
   draw_status_bar();
   {  // every frame: a window closed by its own button frees its textures on the next
     const Rect& d = regions_.drawing;
@@ -736,7 +739,19 @@ void GuiApp::write_state(const std::string& path) const {
   if (!window_lost()) glfwGetWindowSize(window_, &ww, &wh);
   j["window"] = {ww, wh};
   auto rect = [](const Rect& r) { return nlohmann::json::array({r.x, r.y, r.w, r.h}); };
-  j["regions"] = {{"drawing", rect(regions_.drawing)}, {"panel", rect(regions_.panel)}, {"status", rect(regions_.status)}};
+  j["regions"] = {{"drawing", rect(regions_.drawing)}, {"panel", rect(regions_.panel)}, {"status", rect(regions_.status)},
+                  {"plots", rect(regions_.plots)}};
+  j["plots_at"] = plot_place_name(regions_.plots_at);
+  j["compact"] = regions_.compact;
+  j["plot_window_scroll"] = plot_window_scroll_;
+  {
+    nlohmann::json places = nlohmann::json::object();
+    for (const auto& [label, p] : slider_places())
+      places[label] = {{"frame", {p.frame[0], p.frame[1], p.frame[2], p.frame[3]}},
+                       {"grab", {p.grab[0], p.grab[1], p.grab[2], p.grab[3]}},
+                       {"text", {p.text[0], p.text[1], p.text[2], p.text[3]}}, {"shown", p.shown}};
+    j["sliders"] = places;
+  }
   j["frames"] = frames_;
   j["fps"] = fps_;
   j["canvas_frames"] = canvas_frames_;

@@ -6,7 +6,7 @@
 // never touches the engine's state and never waits for it. Every control becomes
 // a Command: live parameters by their scene key (the engine's table,
 // live_parameters.hpp), settings that need a new experiment edited on a copy and
-// sent as a Reset. The window is three regions (layout.hpp) that resize together;
+// sent as a Reset. The window is regions (layout.hpp) that resize together;
 // messages have a fixed place at the top of the panel, so no control moves when
 // one appears. Keys are read as events (input.hpp). Errors from the engine arrive
 // in the frame's status: the engine is paused, the reason is shown, the GUI runs on.
@@ -76,6 +76,10 @@ class GuiApp {
   void section_scene();
   void section_drawing();
   void section_plots();
+  // The plots themselves: in the panel (section_plots) or in their own window
+  // docked under or beside the drawing (draw_plot_window), `columns` side by side.
+  void plots_body(float main_height, float small_height, int columns);
+  void draw_plot_window();
   void section_results();
   void section_ensemble();
   std::vector<Marker> nu_markers(bool with_nu_c) const;  // nu_c and nu_J on the plots, named
@@ -180,6 +184,7 @@ class GuiApp {
   long long pending_serial_ = 0;  // the frame that was newest when it was pressed
   double jam_tolerance_ = 1e-3;
   bool plots_from_nu_j_ = false;
+  std::array<float, 2> plot_window_scroll_{};  // the docked plots' scroll and its most, as last drawn
   std::string path_;  // the scene file the Scene section loads and saves
   int results_columns_ = 0;  // columns of the Results table as last drawn (0: closed), for the tests' state
   bool results_open_ = false;

@@ -27,6 +27,18 @@ namespace granular::gui {
 bool log_slider(const char* label, double* value, double lo, double hi, const std::string& text,
                 std::string* refused = nullptr);
 
+// Every slider here draws its number beside its grab, never under it (#30 item
+// 11: on a narrow track the grab sat on the number): in the wider free side of the
+// track, without its unit when the whole does not fit there, over the middle only
+// when neither does. Where each was drawn in this frame, by its visible label, for
+// the X-event tests: the track, the grab and the number's box (x, y, w, h), and
+// the text shown.
+struct SliderPlace {
+  std::array<float, 4> frame{}, grab{}, text{};
+  std::string shown;
+};
+std::map<std::string, SliderPlace>& slider_places();  // the app clears it each frame
+
 // A slider typed into (Ctrl+click) keeps only a number's characters: ImGui drops
 // any other as it is typed, so "abc" and Enter left the value as it was without a
 // word (#30 item 14). watch_typing just before the slider `label` is drawn keeps
@@ -49,6 +61,10 @@ class LiveControls {
   // with a sentence when typed text was not a number (refusal_text).
   void draw(const std::vector<LiveValue>& values, const Send& send, const Note& note = {},
             const Refuse& refuse = {});
+  // A narrow panel (a compact window) puts each label above its slider, which
+  // then takes the panel's width: beside it a 125-pixel track had no room for its
+  // number on either side of the grab.
+  void set_labels_above(bool above) { labels_above_ = above; }
   // Each slider's frame (the track, without its label) as last drawn: x, y, w, h
   // in screen pixels, for the X-event tests that drag along it.
   const std::map<std::string, std::array<float, 4>>& frames() const { return frames_; }
@@ -56,6 +72,7 @@ class LiveControls {
  private:
   std::map<std::string, std::array<float, 4>> frames_;
   std::map<std::string, double> editing_;  // the value under the hand, while a control is active
+  bool labels_above_ = false;
 };
 
 }  // namespace granular::gui

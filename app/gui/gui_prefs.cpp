@@ -11,6 +11,7 @@
 #include "granular/atomic_file.hpp"
 #include "granular/error.hpp"
 #include "granular/toml_guard.hpp"
+#include "gui/layout.hpp"
 
 namespace granular::gui {
 
@@ -37,18 +38,21 @@ Preferences load_preferences() {
     p.window_width = t["window_width"].value_or(p.window_width);
     p.window_height = t["window_height"].value_or(p.window_height);
     p.last_scene = t["last_scene"].value_or(p.last_scene);
+    p.plots = t["plots"].value_or(p.plots);
   } catch (const std::exception&) {
     // Missing or unreadable preferences: start from the defaults, say nothing.
   }
   if (p.window_width < 320 || p.window_width > 16384) p.window_width = 1600;
   if (p.window_height < 240 || p.window_height > 16384) p.window_height = 900;
+  if (!plot_place_named(p.plots)) p.plots = "auto";
   return p;
 }
 
 void save_preferences(const Preferences& p) {
   const std::string dir = config_dir();
   if (dir.empty()) return;
-  toml::table t{{"window_width", p.window_width}, {"window_height", p.window_height}, {"last_scene", p.last_scene}};
+  toml::table t{{"window_width", p.window_width}, {"window_height", p.window_height}, {"last_scene", p.last_scene},
+                 {"plots", p.plots}};
   std::ostringstream text;
   text << t << '\n';
   try {

@@ -10,6 +10,7 @@ namespace granular::gui {
 struct Preferences {
   int window_width = 1600, window_height = 900;
   std::string last_scene = "seed";  // a preset name or a scene file path
+  std::string plots = "auto";        // where the plots go: auto, panel, under, beside (layout.hpp)
 };
 
 std::string config_dir();  // created if missing; empty if it cannot be

@@ -1,8 +1,12 @@
-// The window as three regions that resize together: the drawing on the left, the
-// panel on the right, the status bar along the bottom. Pure arithmetic on the
-// window's size (ImGui units: screen pixels on X11) and the monitor's content
-// scale, so it is tested without a window.
+// The window as regions that resize together: the drawing on the left, the panel
+// on the right, the status bar along the bottom, and the plots in the panel or
+// docked under or beside the drawing. Pure arithmetic on the window's size (ImGui
+// units: screen pixels on X11) and the monitor's content scale, so it is tested
+// without a window (tests/gui/test_layout.cpp).
 #pragma once
+
+#include <optional>
+#include <string>
 
 namespace granular::gui {
 
@@ -11,15 +15,30 @@ struct Rect {
   bool contains(float px, float py) const { return px >= x && px < x + w && py >= y && py < y + h; }
 };
 
+// Where the plots go. Auto docks them under the drawing on a small window (a
+// projector's 800 x 600 or 1024 x 768), where in the panel they were a scroll away
+// from everything else, so the packing and its Z and P could not be seen together.
+enum class PlotPlace { Auto, Panel, Under, Beside };
+const char* plot_place_name(PlotPlace p);  // "auto", "panel", "under", "beside"
+std::optional<PlotPlace> plot_place_named(const std::string& name);
+
 struct Regions {
   Rect drawing, panel, status;
-  float scale = 1;  // the content scale the sizes were made for
+  Rect plots;                        // empty when the plots are in the panel
+  PlotPlace plots_at = PlotPlace::Panel;  // where they are (Auto resolved)
+  bool compact = false;              // a small window: the panel's controls packed tighter
+  int status_lines = 2;
+  float scale = 1;                   // the content scale the sizes were made for
 };
 
-// The panel is a third of the width, at least 300 and at most 520 units times the
-// content scale (and never more than 60% of the window); the status bar two text
-// lines tall. A window too small for both keeps the panel and the bar, the
-// drawing shrinking to nothing.
-Regions layout_regions(float window_w, float window_h, float content_scale, float line_height);
+// A window smaller than 1100 x 760 (times the content scale) is compact: Auto puts
+// the plots under the drawing and the status bar gets a third line. The panel is a
+// third of the width, at least 300 and at most 520 units times the content scale
+// (and never more than 60% of the window); the status bar two or three text lines
+// tall. Docked under, the plots take 40% of the drawing's height (at least 10
+// lines); beside, 40% of its width (at least 240 units). A window too small for
+// all keeps the panel and the bar, the drawing shrinking to nothing.
+Regions layout_regions(float window_w, float window_h, float content_scale, float line_height,
+                       PlotPlace place = PlotPlace::Auto);
 
 }  // namespace granular::gui

@@ -107,7 +107,8 @@ void GuiApp::draw_panel() {
 // refusal showed from its middle); the older ones are a scroll away.
 void GuiApp::section_messages() {
   const LiveStatus* st = status();
-  const float h = 5.2f * ImGui::GetTextLineHeightWithSpacing();
+  // A compact window keeps three lines of it: the newest is always at its top.
+  const float h = (regions_.compact ? 3.2f : 5.2f) * ImGui::GetTextLineHeightWithSpacing();
   ImGui::BeginChild("messages", {0, h}, true);
   ImGui::PushTextWrapPos(0);
   // Before each message's first item: whether it is new or changed since the last frame.
@@ -340,6 +341,7 @@ void GuiApp::section_lesson() {
 void GuiApp::section_live() {
   const LiveStatus* st = status();
   if (!ImGui::CollapsingHeader("Live settings", ImGuiTreeNodeFlags_DefaultOpen) || !st) return;
+  controls_.set_labels_above(regions_.panel.w < 420.0f * regions_.scale);
   controls_.draw(
       st->parameters, [&](const std::string& key, double value) { sim_->post(command::SetParameter{key, value}); },
       [&](const std::string& key) { note(key); }, [&](const std::string& message) { notice(message); });
@@ -436,7 +438,58 @@ void GuiApp::section_plots() {
   const LiveStatus* st = status();
   const bool open = ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen);
   note("plots_header");
-  if (!open || !st) return;
+  if (!open) return;
+  // Where they go; Auto docks them under the drawing on a small window (layout.hpp).
+  static const char* const places[] = {"auto (under the drawing on a small window)", "in this panel",
+                                       "under the drawing", "beside the drawing"};
+  int at = static_cast<int>(plot_place_named(prefs_.plots).value_or(PlotPlace::Auto));
+  if (ImGui::BeginCombo("plots##place", places[at])) {
+    for (int k = 0; k < 4; ++k) {
+      if (ImGui::Selectable(places[k], k == at)) prefs_.plots = plot_place_name(static_cast<PlotPlace>(k));
+      note(std::string("plots_place.") + plot_place_name(static_cast<PlotPlace>(k)));
+    }
+    ImGui::EndCombo();
+  }
+  note("plots_place");
+  if (!st) return;
+  if (regions_.plots_at != PlotPlace::Panel) {
+    ImGui::TextDisabled("shown %s the drawing", regions_.plots_at == PlotPlace::Under ? "under" : "beside");
+    return;
+  }
+  plots_body(110, 90, 1);
+}
+
+// Docked, the plots have a window of their own: side by side under the drawing
+// (as many as fit 220 units wide, Z and P first, the others a scroll down), or
+// stacked beside it with Z and P in view together.
+void GuiApp::draw_plot_window() {
+  const Rect& r = regions_.plots;
+  plot_window_scroll_ = {0, 0};
+  if (regions_.plots_at == PlotPlace::Panel || r.w < 2 || r.h < 2) return;
+  ImGui::SetNextWindowPos({r.x, r.y}, ImGuiCond_Always);
+  ImGui::SetNextWindowSize({r.w, r.h}, ImGuiCond_Always);
+  ImGui::Begin("plots", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_AlwaysVerticalScrollbar | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  widgets_["plot_window"] = r;
+  if (status()) {
+    const float line = ImGui::GetTextLineHeightWithSpacing();
+    const float avail = ImGui::GetContentRegionAvail().y;
+    const bool under = regions_.plots_at == PlotPlace::Under;
+    const int columns = under ? std::max(1, static_cast<int>(ImGui::GetContentRegionAvail().x / (220.0f * regions_.scale))) : 1;
+    // A plot is its data area plus 3.4 lines of titles and ticks (plots.cpp);
+    // under the drawing one row fills the window (a line kept for the nu_J
+    // checkbox), beside it two plots do.
+    const float rows_in_view = under ? 1.0f : 2.0f;
+    const float h = std::max(50.0f, (avail - line) / rows_in_view - 3.4f * line - 2 * ImGui::GetStyle().ItemSpacing.y);
+    plots_body(h, h, columns);
+  }
+  plot_window_scroll_ = {ImGui::GetScrollY(), ImGui::GetScrollMaxY()};
+  ImGui::End();
+}
+
+void GuiApp::plots_body(float main_height, float small_height, int columns) {
+  const LiveStatus* st = status();
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
   auto emphasis = [&](Watch w, ImU32 c) { return lesson_on_ && watch == w ? IM_COL32(255, 220, 80, 255) : c; };
@@ -473,14 +526,20 @@ void GuiApp::section_plots() {
     residual.x.push_back(m.nu), residual.y.push_back(m.ledger_residual);
   }
   const std::string nu_axis = from_j ? "nu - nu_J" : "nu (packing fraction)";
-  PlotSpec zs = plot_spec("z_plot", 110, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)");
+  const bool table = columns > 1 && ImGui::BeginTable("plot_grid", columns);
+  auto cell = [&] {
+    if (table) ImGui::TableNextColumn();
+  };
+  cell();
+  PlotSpec zs = plot_spec("z_plot", main_height, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)");
   zs.log_x = zs.log_y = from_j;
   if (!from_j) zs.markers = marks;
   if (from_j) z.label = "Z_rf - 4";
   line_plot(zs, from_j ? std::vector<Series>{z} : std::vector<Series>{z, zrf, z_down});
   note("z_plot");
   plot_titles_.push_back(zs.y_title);
-  PlotSpec ps = plot_spec("p_plot", 110, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)");
+  cell();
+  PlotSpec ps = plot_spec("p_plot", main_height, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)");
   ps.log_x = ps.log_y = from_j;
   if (!from_j) ps.markers = marks;
   line_plot(ps, {p, p_down});
@@ -504,7 +563,8 @@ void GuiApp::section_plots() {
         if (k >= 0 && k < bins) heights[k] += 1.0;
       }
     for (double& h : heights) h /= static_cast<double>(snap.contacts.size()) * (top / bins);
-    PlotSpec fs = plot_spec("f_plot", 90, "f / <f>", "P(f / <f>), contacts now");
+    cell();
+    PlotSpec fs = plot_spec("f_plot", small_height, "f / <f>", "P(f / <f>), contacts now");
     fs.log_y = true;
     histogram_plot(fs, edges, heights,
                    IM_COL32(200, 160, 255, 255));
@@ -512,13 +572,18 @@ void GuiApp::section_plots() {
 
   Series ke{{}, {}, IM_COL32(230, 230, 120, 255), "mean E_k per grain"};
   for (const auto& [t, e] : st->kinetic_history) ke.x.push_back(t), ke.y.push_back(e);
-  PlotSpec ks = plot_spec("ke_plot", 90, "time (t0)", "mean E_k per grain (k_n x0^2)");
+  cell();
+  PlotSpec ks = plot_spec("ke_plot", small_height, "time (t0)", "mean E_k per grain (k_n x0^2)");
   ks.log_y = true;
   ks.h_line = st->settings.protocol.relaxation_threshold;
   ks.h_line_label = "relaxation threshold";
   line_plot(ks, {ke});
   note("ke_plot");
-  line_plot(plot_spec("ledger_plot", 70, "nu (packing fraction)", "ledger residual (k_n x0^2)"), {residual});
+  cell();
+  line_plot(plot_spec("ledger_plot", std::min(70.0f, small_height), "nu (packing fraction)",
+                      "ledger residual (k_n x0^2)"),
+            {residual});
+  if (table) ImGui::EndTable();
 }
 
 // The plots' markers, each naming its estimate (#30 item 8: an unnamed nu_c
@@ -616,16 +681,20 @@ void GuiApp::draw_status_bar() {
   }
   const Snapshot& s = frame_->snapshot;
   const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
-  // In order of importance; what no longer fits the bar's width is left out.
+  // In order of importance; an item that no longer fits the bar's width goes on
+  // the next line while the group has one (a compact window's bar has three:
+  // two for these, one for the last state), else it and the rest are left out.
   const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
   bool first = true, full = false;
+  int lines_left = regions_.status_lines - 2;  // beyond the group's first
   status_items_.clear();
   auto item = [&](bool watched, const char* text) {
     if (full) return;
     const float w = ImGui::CalcTextSize(text).x;
     if (!first) {
-      if (ImGui::GetItemRectMax().x + 18 + w > right) return void(full = true);
-      ImGui::SameLine(0, 18);
+      if (ImGui::GetItemRectMax().x + 18 + w <= right) ImGui::SameLine(0, 18);
+      else if (lines_left > 0) --lines_left;
+      else return void(full = true);
     }
     first = false;
     status_items_.emplace_back(text);
@@ -656,7 +725,7 @@ void GuiApp::draw_status_bar() {
   if (!st->rows.empty()) {
     const Measurement& m = st->rows.back();
     ImGui::PushStyleColor(ImGuiCol_Text, m.at_rest ? ImVec4(0.75f, 0.75f, 0.8f, 1) : kRed);
-    first = true, full = false;
+    first = true, full = false, lines_left = 0;
     item(false, ("last state " + certificate_line(m)).c_str());
     ImGui::PopStyleColor();
   } else {

@@ -2,7 +2,8 @@
 # GUI's own pieces that need no window (frame_times).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(granular_gui_tests test_gui_smoke.cpp test_frame_times.cpp)
+add_executable(granular_gui_tests test_gui_smoke.cpp test_frame_times.cpp test_layout.cpp
+  ${PROJECT_SOURCE_DIR}/app/gui/layout.cpp)
 target_include_directories(granular_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(granular_gui_tests PRIVATE granular_render GTest::gtest_main)
 add_dependencies(granular_gui_tests granular)
@@ -31,7 +32,7 @@ set(GRANULAR_GUI_X11_CASES
   scene_edits_say_what window_size_kept_on_close
   results_table_opens_at_top typed_junk_said refusal_leads_with_key grain_tip_in_drawing
   decompression_points_seen plot_labels_read controls_stay_when_scrollbar_appears scene_saved_in_output_folder
-  net_force_has_its_bar)
+  net_force_has_its_bar projector_layout)
 foreach(case IN LISTS GRANULAR_GUI_X11_CASES)
   add_test(NAME gui.x11.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gui_x11_test.py $<TARGET_FILE:granular>

@@ -1649,6 +1649,105 @@ def case_net_force_has_its_bar(s):
               (px[int(cx + cw / 2), int(cy + 2)],))
 
 
+
+# ---------------------------------------------------------------- issue 30 item 11: a projector
+
+
+def inside(a, b, slack=1):
+    """Box a (x, y, w, h) lies within box b."""
+    return (a[0] >= b[0] - slack and a[1] >= b[1] - slack and a[0] + a[2] <= b[0] + b[2] + slack
+            and a[1] + a[3] <= b[1] + b[3] + slack)
+
+
+def numbers_clear_of_grabs(s, where):
+    """Every slider's number is inside its track and beside its grab, by the boxes
+    the GUI reports and by the pixels: on a screenshot the grab's colour is found
+    in no column of the number's box, and the grab is where the GUI says."""
+    st = s.state()
+    check(len(st["sliders"]) >= 5, "%s: sliders reported: %s" % (where, list(st["sliders"])))
+    img = s.screenshot()
+    px = img.load()
+    for label, p in st["sliders"].items():
+        f, g, t = p["frame"], p["grab"], p["text"]
+        check(inside(t, f), "%s: %s's number %r at %s runs out of its track %s" % (where, label, p["shown"], t, f))
+        check(t[0] + t[2] <= g[0] or t[0] >= g[0] + g[2],
+              "%s: %s's grab %s covers its number %r at %s" % (where, label, g, p["shown"], t))
+        y = int(f[1] + f[3] / 2)
+        grab_cols = [x for x in range(int(f[0]), int(f[0] + f[2])) if
+                     abs(px[x, y][0] - 61) < 30 and abs(px[x, y][1] - 133) < 30 and abs(px[x, y][2] - 224) < 30
+                     or abs(px[x, y][0] - 66) < 30 and abs(px[x, y][1] - 150) < 30 and abs(px[x, y][2] - 250) < 30]
+        check(grab_cols, "%s: no grab drawn in %s's track %s" % (where, label, f))
+        check(min(grab_cols) >= g[0] - 2 and max(grab_cols) <= g[0] + g[2] + 2,
+              "%s: %s's grab drawn at x %d-%d, reported %s" % (where, label, min(grab_cols), max(grab_cols), g))
+        check(not any(t[0] <= x < t[0] + t[2] for x in grab_cols),
+              "%s: %s's grab pixels fall in its number's box %s" % (where, label, t))
+
+
+def choose_plot_place(s, place):
+    """Open the Plots section's placement list and pick one, as a person does."""
+    st = scroll_into_view(s, "plots_place")
+    s.click("plots_place", state=st)
+    s.wait(lambda st: "plots_place." + place in st["widgets"], 10, "the plots' placements")
+    s.frames(3)  # the list is placed once it has been measured, a frame after it opens
+    s.click("plots_place." + place)
+
+
+def case_projector_layout(s):
+    """#30 item 11: at 800x600 the packing and its Z and P plots are in view
+    together (the plots docked under the drawing), no slider's grab covers its
+    number wherever it is dragged, and the status bar keeps the real-time factor on
+    a line of its own rather than cutting it. The plots can be put beside the
+    drawing or back in the panel, and the choice is kept; at 1600x900 auto keeps
+    them in the panel."""
+    s.xdo("windowsize", "--sync", s.window, "800", "600")
+    st = s.wait(lambda st: st["window"] == [800, 600] and st["plots_at"] == "under", 10, "800x600, plots under")
+    s.frames(3)
+    st = s.wait(lambda st: "z_plot" in st["widgets"] and "p_plot" in st["widgets"], 10, "the plots")
+    d, pl, panel = st["regions"]["drawing"], st["regions"]["plots"], st["regions"]["panel"]
+    check(st["compact"], "800x600 is not compact")
+    check(d[2] >= 300 and d[3] >= 250, "the drawing is only %s" % d)
+    check(d[1] + d[3] <= pl[1] + 1 and pl[0] + pl[2] <= panel[0] + 1, "plots %s overlap drawing %s or panel %s" % (pl, d, panel))
+    for name in ("z_plot", "p_plot"):
+        check(inside(st["widgets"][name], pl), "%s at %s is not in view in the plots' window %s" % (name, st["widgets"][name], pl))
+    check(st["plot_window_scroll"][0] == 0, "the plots' window opened scrolled: %s" % st["plot_window_scroll"])
+    # The status bar: every item there, none cut at the window's edge.
+    st = s.wait(lambda st: st["running"] or st["done"], 10, "a running sweep")
+    check(any(i.startswith("real-time") for i in st["status_items"]), "status items: %s" % st["status_items"])
+    numbers_clear_of_grabs(s, "800x600 as started")
+    s.tap("space", 30)
+    s.wait(lambda st: not st["running"], 10, "paused")
+    for frac in (0.0, 0.5, 1.0):
+        for key in LOG_KEYS:
+            st = s.state()
+            x, y, w, h = st["widgets"][key + ".frame"]
+            target = x - 40 if frac == 0 else x + w + 40 if frac == 1 else x + w / 2
+            press_at(s, x + w * 0.3, y + h / 2, target)
+        s.frames(3)
+        numbers_clear_of_grabs(s, "800x600, every slider dragged to %d %%" % (frac * 100))
+    # Beside the drawing, chosen in the Plots section; kept in the preferences.
+    choose_plot_place(s, "beside")
+    st = s.wait(lambda st: st["plots_at"] == "beside", 10, "the plots beside the drawing")
+    s.frames(3)
+    st = s.state()
+    d, pl = st["regions"]["drawing"], st["regions"]["plots"]
+    check(d[0] + d[2] <= pl[0] + 1 and pl[3] >= d[3] - 1, "beside: plots %s, drawing %s" % (pl, d))
+    for name in ("z_plot", "p_plot"):
+        check(inside(st["widgets"][name], pl), "beside: %s at %s not in view in %s" % (name, st["widgets"][name], pl))
+    s.screenshot()
+    # At 1600x900 auto keeps them in the panel, with the numbers clear there too.
+    choose_plot_place(s, "auto")
+    s.xdo("windowsize", "--sync", s.window, "1600", "900")
+    st = s.wait(lambda st: st["window"] == [1600, 900] and st["plots_at"] == "panel", 10, "1600x900, plots in the panel")
+    check(not st["compact"] and st["regions"]["plots"][2] == 0, "1600x900: %s" % st["regions"])
+    numbers_clear_of_grabs(s, "1600x900")
+    choose_plot_place(s, "beside")
+    s.wait(lambda st: st["plots_at"] == "beside", 10, "beside at 1600x900")
+    s.xdo("key", "ctrl+q")
+    s.finish(0)
+    prefs = open(os.path.join(s.config, "granular", "gui.toml")).read()
+    check("plots = 'beside'" in prefs or 'plots = "beside"' in prefs, "the choice was not kept: %s" % prefs)
+
+
 CASES = {
     "brisk_keys": ("teaching", ("--set", "protocol.relaxation=dashpot-fire", "--set", "protocol.step=0.002")),
     "quit_key": ("seed", ()),
@@ -1696,6 +1795,7 @@ CASES = {
     "controls_stay_when_scrollbar_appears": ("seed", ("--paused",)),
     "scene_saved_in_output_folder": ("seed", ("--paused",)),
     "net_force_has_its_bar": ("seed", ("--set", "protocol.nu_start=0.84", "--set", "protocol.nu_end=0.85")),
+    "projector_layout": ("teaching", ()),
 }
 
 
