@@ -104,8 +104,17 @@ int GuiApp::run() {
     if (glfwWindowShouldClose(window_)) glfwSetWindowShouldClose(window_, GLFW_FALSE), quit_ = true;
     if (quit_ && !finishing_before_quit()) break;
     // The size as it is now, kept for the preferences: a window destroyed from
-    // outside has none to read at the end (#30 item 14).
-    glfwGetWindowSize(window_, &window_w_, &window_h_);
+    // outside has none to read at the end (#30 item 14). Read on a window that
+    // has just been destroyed, GLFW returns what XGetWindowAttributes left in its
+    // unfilled struct (seen: the size the window opened with, so 1100 x 700 was
+    // saved as 1600 x 900 under load); the X error arrives inside that call, so
+    // the loss is known right after it.
+    {
+      int w = 0, h = 0;
+      glfwGetWindowSize(window_, &w, &h);
+      if (window_lost()) break;
+      window_w_ = w, window_h_ = h;
+    }
     int fb_w = 0, fb_h = 0;
     glfwGetFramebufferSize(window_, &fb_w, &fb_h);
     if (fb_w <= 0 || fb_h <= 0) {  // minimised: draw nothing, ask for nothing

@@ -440,8 +440,7 @@ void GuiApp::section_plots() {
   note("plots_header");
   if (!open) return;
   // Where they go; Auto docks them under the drawing on a small window (layout.hpp).
-  static const char* const places[] = {"auto (under the drawing on a small window)", "in this panel",
-                                       "under the drawing", "beside the drawing"};
+  static const char* const places[] = {"auto", "in this panel", "under the drawing", "beside the drawing"};
   int at = static_cast<int>(plot_place_named(prefs_.plots).value_or(PlotPlace::Auto));
   if (ImGui::BeginCombo("plots##place", places[at])) {
     for (int k = 0; k < 4; ++k) {
@@ -451,6 +450,9 @@ void GuiApp::section_plots() {
     ImGui::EndCombo();
   }
   note("plots_place");
+  if (ImGui::IsItemHovered())
+    wrapped_tooltip("Where the plots go. auto: under the drawing on a window smaller than 1100 x 760 (a "
+                    "projector), where in this panel they would be a scroll away from the packing; here otherwise.");
   if (!st) return;
   if (regions_.plots_at != PlotPlace::Panel) {
     ImGui::TextDisabled("shown %s the drawing", regions_.plots_at == PlotPlace::Under ? "under" : "beside");

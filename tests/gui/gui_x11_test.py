@@ -816,10 +816,15 @@ def arrow_pixels(img, d):
     return n
 
 
+PLOT_IDS = ("z_plot", "p_plot", "f_plot", "ke_plot", "ledger_plot", "plots_from_nu_j")
+
+
 def scroll_into_view(s, name):
-    """Wheel the panel until the control is inside it, as a person does."""
+    """Wheel the panel until the control is inside it, as a person does; a plot
+    docked by the drawing (a compact window), its own window."""
     st = s.state()
-    panel = st["regions"]["panel"]
+    docked = name in PLOT_IDS and st.get("plots_at", "panel") != "panel"
+    panel = st["regions"]["plots" if docked else "panel"]
     s.move(panel[0] + panel[2] / 2, panel[1] + panel[3] / 2)
     for _ in range(40):
         s.frames(2)
