@@ -724,11 +724,14 @@ void GuiApp::draw_status_bar() {
   item(false, fmt::format("{:.0f} fps", fps_).c_str());
   item(false, fmt::format("{:.3g} steps/s", st->steps_per_second).c_str());
   item(false, real_time_text(*st).c_str());
-  if (!st->rows.empty()) {
-    const Measurement& m = st->rows.back();
+  // The certificate of the state on screen: at the lesson's edge of rigidity the
+  // finder's state at nu_J, not the sweep's last row (on the teaching scene that
+  // row said isostatic excess +272 under a packing drawn a few contacts above).
+  if (st->edge.shown || !st->rows.empty()) {
+    const Measurement& m = st->edge.shown ? st->edge.at : st->rows.back();
     ImGui::PushStyleColor(ImGuiCol_Text, m.at_rest ? ImVec4(0.75f, 0.75f, 0.8f, 1) : kRed);
     first = true, full = false, lines_left = 0;
-    item(false, ("last state " + certificate_line(m)).c_str());
+    item(false, ((st->edge.shown ? "edge of rigidity " : "last state ") + certificate_line(m)).c_str());
     ImGui::PopStyleColor();
   } else {
     ImGui::TextDisabled("no state at rest recorded yet (%s)", st->phase.c_str());

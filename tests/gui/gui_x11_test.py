@@ -1160,6 +1160,10 @@ def case_lesson_reads_true(s):
     check(e["nu"] < grid["nu"] and abs(st["nu_j"] - e["nu"]) < 1e-12, "edge %s, grid %s, nu_J %s" %
           (e["nu"], grid["nu"], st["nu_j"]))
     check(abs(st["nu"] - e["nu"]) < 1e-12, "the screen's nu %s is not the edge's %s" % (st["nu"], e["nu"]))
+    # The status bar certifies the state drawn, the edge's, not the grid's last row.
+    cert = [i for i in st["status_items"] if i.startswith("edge of rigidity nu %.4f: at rest" % e["nu"])]
+    check(cert and ("isostatic excess %+d" % e["excess"]) in cert[0],
+          "the status bar's certificate is not the edge's (excess %s): %s" % (e["excess"], st["status_items"]))
     label = "%.4f" % e["nu"]
     check(label in st["annotation"] and label in st["lesson_now"], "the note does not say nu_J = %s: %r" %
           (label, st["annotation"]))
