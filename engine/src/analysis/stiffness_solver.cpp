@@ -8,10 +8,27 @@
 
 namespace granular {
 
+namespace {
+
+// A pivot at or below this fraction of the largest in magnitude: numerically singular.
+constexpr double kSingularPivot = 1e-12;
+
+#if GRANULAR_HAVE_CHOLMOD
+// CHOLMOD's LL^T succeeds on a positive-definite matrix however near singular,
+// so its pivots are checked as LDL^T's are: cholmod_rcond is the smallest
+// diagonal entry of L over the largest, squared for LL^T, that is the ratio of
+// LDL^T's smallest pivot to its largest. Eigen keeps the factor protected.
+struct CheckedLlt : Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
+  double pivot_ratio() { return m_cholmodFactor ? cholmod_rcond(m_cholmodFactor, &cholmod()) : 0.0; }
+};
+#endif
+
+}  // namespace
+
 struct SymmetricFactor::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
 #if GRANULAR_HAVE_CHOLMOD
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  CheckedLlt llt;
 #endif
   bool use_llt = false;
 };
@@ -36,6 +53,7 @@ void SymmetricFactor::compute(const Eigen::SparseMatrix<double>& a, ModuliSolver
       // square root of LDL^T's pivots.
       impl_->use_llt = true;
       ok_ = true;
+      singular_ = !(impl_->llt.pivot_ratio() > kSingularPivot);
       name_ = "CHOLMOD supernodal LL^T";
       return;
     }
@@ -54,7 +72,7 @@ void SymmetricFactor::compute(const Eigen::SparseMatrix<double>& a, ModuliSolver
   const double largest = d.size() ? d.cwiseAbs().maxCoeff() : 0.0;
   for (Eigen::Index k = 0; k < d.size(); ++k) {
     if (d[k] < 0.0) ++negative_;
-    if (std::fabs(d[k]) <= 1e-12 * largest) singular_ = true;
+    if (std::fabs(d[k]) <= kSingularPivot * largest) singular_ = true;
   }
 }
 
