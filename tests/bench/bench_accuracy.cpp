@@ -1,6 +1,9 @@
 // Run time against error (issue 28): what a relaxation path, a force tolerance and
 // a time step cost, and what they buy, on the protocols the program runs. One
 // engine thread; a run under a second is timed as the median of --repeats.
+// Run time is the process's CPU time: with one engine thread it is the wall time
+// on a quiet machine, and a busy neighbour does not inflate it (the teaching
+// scene's grid runs for about an hour, too long to keep a machine quiet for).
 //
 //   bench_accuracy [--csv PATH] [--part front|collisions]... [--scene NAME]...
 //                  [--quick] [--repeats R]
@@ -48,6 +51,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <string>
@@ -65,7 +69,19 @@
 namespace {
 
 using namespace granular;
-using Clock = std::chrono::steady_clock;
+struct CpuClock {
+  using duration = std::chrono::nanoseconds;
+  using rep = duration::rep;
+  using period = duration::period;
+  using time_point = std::chrono::time_point<CpuClock>;
+  static constexpr bool is_steady = true;
+  static time_point now() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return time_point(duration(static_cast<rep>(t.tv_sec) * 1000000000 + t.tv_nsec));
+  }
+};
+using Clock = CpuClock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -549,8 +565,8 @@ int main(int argc, char** argv) {
     }
   }
   const double total = seconds_since(t0);
-  std::fprintf(csv, "# total %.0f s\n", total);
+  std::fprintf(csv, "# total %.0f s of CPU\n", total);
   std::fclose(csv);
-  std::printf("\nwrote %s (%.0f s)\n", csv_path.c_str(), total);
+  std::printf("\nwrote %s (%.0f s of CPU)\n", csv_path.c_str(), total);
   return 0;
 }

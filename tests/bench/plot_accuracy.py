@@ -30,6 +30,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 PATHS = {"dashpot-fire": "tab:blue", "fire": "tab:orange", "dashpot": "tab:green"}
 SCHEMES = {"half-step": "tab:blue", "predicted": "tab:orange", "corrected": "tab:green"}
@@ -91,7 +92,15 @@ def panel(ax, rows, floor, spread, key, label, relative):
         if num(r, key) > 0:
             ax.axhline(num(r, key), color="grey", ls=":", lw=1)
     ax.set_xscale("log")
+    # Ticks at 1, 2 and 5 of each decade, labelled plainly: matplotlib's own minor
+    # labels on a range under a decade ran into each other ("3x10^-1 4x10^-1").
+    ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: "%g" % v))
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_yscale("log")
+    ax.yaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: "%g" % v))
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("sweep + jam run time (s)")
     ax.set_ylabel(label + (" (relative)" if relative else ""))
 

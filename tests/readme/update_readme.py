@@ -211,7 +211,7 @@ def accuracy_body(path):
     collisions."""
     data = rows(path)
     num = lambda r, k: float(r[k]) if r.get(k) not in (None, "", "nan") else float("nan")
-    lines = ["Whole certified sweeps plus `granular jam` (dnu = 1e-4), one thread, against each scene's reference "
+    lines = ["Whole certified sweeps plus `granular jam` (dnu = 1e-4), one thread (CPU seconds), against each scene's reference "
              "(its default path at a quarter of the default dt and a force tolerance 10^4 - 10^5 times the "
              "default's; err P: the largest relative |P - P_ref| over the states jammed in both). **Bold**: the "
              "defaults. The floor rows are the reference itself rerun with dt changed by -0.5 % and +0.5 %; the "
@@ -244,7 +244,7 @@ def accuracy_body(path):
             if is_default:
                 cells = ["**%s**" % x if x else x for x in cells]
             lines.append("| " + " | ".join(cells) + " |")
-        # Is the defaults' point on the front in nu_c and nu_J, and is its error above the floor?
+        # Is the defaults' point on the front in each quantity, and is its error above the floor?
         grid = [r for r in mine if r["part"] == "grid" and r["status"] == "ok"]
         floor = [r for r in mine if r["part"] == "floor"]
         d = next((r for r in grid if r["path"] == default_path and abs(num(r, "tolerance") - 1e-3) < 1e-12
@@ -252,9 +252,12 @@ def accuracy_body(path):
         if d:
             td = num(d, "sweep_s") + num(d, "jam_s")
             words = []
-            for key, name in (("err_nu_c", "nu_c"), ("err_nu_j", "nu_J")):
+            for key, name in (("err_nu_c", "nu_c"), ("err_nu_j", "nu_J"), ("err_z_rf", "Z_rf"), ("err_p", "P"),
+                              ("err_g", "G")):
                 e = num(d, key)
                 fl = max(num(r, key) for r in floor)
+                if e != e:
+                    continue
                 beaten = [r for r in grid if num(r, "sweep_s") + num(r, "jam_s") < td and num(r, key) < e]
                 if e <= fl:
                     verdict = "below the floor, so no setting is measurably more accurate"
@@ -264,6 +267,15 @@ def accuracy_body(path):
                 else:
                     verdict = "above the floor, on the front"
                 words.append("%s error %s (floor up to %s): %s" % (name, accuracy_cell(e), accuracy_cell(fl), verdict))
+            # On the front of all five at once: no faster setting closer in every quantity.
+            keys = ("err_nu_c", "err_nu_j", "err_z_rf", "err_p", "err_g")
+            better = [r for r in grid if num(r, "sweep_s") + num(r, "jam_s") < td
+                      and all(num(r, k) <= num(d, k) for k in keys if num(d, k) == num(d, k))]
+            words.append("in all five at once, %s" % (
+                "on the front: no faster setting is closer in every one" if not better else
+                "%d faster settings are closer in every one (%s)" % (
+                    len(better), ", ".join("%s %s t_col/%.0f" % (r["path"], r["tolerance"], 1 / num(r, "dt_fraction"))
+                                           for r in better))))
             verdicts.append("%s, defaults (%s, 1e-3, t_col/50, %.2f s): %s." % (scene, default_path, td, "; ".join(words)))
     lines += [""] + ["- " + v for v in verdicts]
     coll = [r for r in data if r["part"] == "collision"]
@@ -286,7 +298,8 @@ def accuracy_body(path):
             lines.append("| %s | %s | %s | %s |" % (scheme, onset, " | ".join("%.1e" % worst[n] for n in ns),
                                                   accuracy_cell(order)))
     total = [l for l in open(path) if l.startswith("# total")]
-    lines += ["", "`bench_accuracy --scene seed --scene periodic --csv accuracy.csv`%s (%s; one engine thread)." % (
+    lines += ["", "`bench_accuracy --scene seed --scene periodic --scene teaching --csv accuracy.csv`%s (%s; one "
+                  "engine thread, run time as CPU time)." % (
         ", " + total[0][2:].strip() if total else "", machine())]
     return "\n".join(lines) + "\n"
 
@@ -357,7 +370,8 @@ def suite_table(l):
 
 def block_accuracy(c):
     path = os.path.join(c.out, "accuracy.csv")
-    sh([os.path.join(c.bench, "bench_accuracy"), "--scene", "seed", "--scene", "periodic", "--csv", path])
+    sh([os.path.join(c.bench, "bench_accuracy"), "--scene", "seed", "--scene", "periodic", "--scene", "teaching",
+        "--csv", path])
     sh(["/usr/bin/python3", os.path.join(ROOT, "tests", "bench", "plot_accuracy.py"), path, "--out",
         os.path.join(ROOT, "assets", "readme", "accuracy_front.png")])
     return accuracy_body(path)
