@@ -9,6 +9,7 @@
 
 #include "render/colormap.hpp"
 #include "render/headless.hpp"
+#include "render/plot_draw_list.hpp"
 #include "render/png_io.hpp"
 
 namespace granular::render {

@@ -1,27 +1,27 @@
-// Plots as plain data, drawn by the renderer: the ensemble's log-log plots and
-// histograms (ensemble_plots.hpp) as PNGs, with the snapshot pictures' font,
-// colours and colour maps.
+// A plot as plain data: what it shows, not how. The one spec of every plot, the
+// GUI's (gui/plots.hpp) and the PNGs' (ensemble_plots.hpp, the CLI's D(omega)).
 //
-// Design note. A plot is built into a DrawList on the CPU, like a snapshot
-// (draw_list.hpp), and the Renderer only submits it: the axes, grid and bars are
-// rectangles, markers are strokes of no length (dots), lines and whiskers are
-// strokes, all clipped to the plot area here, and text is glyph quads. Everything that decides where a value
-// lands is plot_frame(), which the tests use to find a marker's pixel. The font
-// has ASCII, Latin-1 and the Greek nu, so labels spell "beta" and "psi".
+// Design note. A plot goes spec -> layout -> primitives -> painter. The layout
+// (plot_layout.hpp) places everything in a frame of given pixel size with the
+// painter's font metrics and turns it into rectangles, polylines, dots, rings
+// and text; a painter only draws those: the ImGui draw list in the GUI, the
+// renderer's draw list for a PNG (plot_draw_list.hpp). So both show the same
+// ticks, labels, legend and markers by the same rules.
 #pragma once
 
-#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "render/draw_list.hpp"
-#include "render/font.hpp"
+#include "render/colormap.hpp"
 
 namespace granular::render {
 
 struct PlotSeries {
-  enum class Kind { Markers, Line, Dashed, Bars };
+  // MarkedLine: a line through the points with a marker at each (a sweep's states).
+  enum class Kind { Markers, Line, Dashed, Bars, MarkedLine };
   Kind kind = Kind::Markers;
   std::string label;  // in the legend; "" keeps it out
   Rgb8 colour{230, 230, 235};
@@ -29,39 +29,42 @@ struct PlotSeries {
   // Markers: a whisker from low[i] to high[i] at x[i] (empty: none; NaN: none there).
   std::vector<double> low, high;
   double bar_width = 0.0;  // Bars: in x units, centred on x, from 0 to y
-  double radius = 4.0;     // Markers: pixels at font scale 1
+  double radius = 4.0;     // Markers, MarkedLine: pixels at a 13 px font
+  bool hollow = false;     // rings, not dots (a sweep's way back, told apart from the way up)
 };
 
 struct PlotAxis {
-  std::string label;
+  std::string label;  // with units, e.g. "nu (packing fraction)"
   bool log = false;
   double lo = NAN, hi = NAN;  // NaN: from the data (log: its values > 0 only)
   bool whole = false;         // a count: ticks at whole numbers only
+};
+
+// A vertical dashed line at x with its label on a line of its own above the
+// data, so that no label lies on a curve (nu_c, nu_J).
+struct PlotMarker {
+  double x = 0;
+  std::string label;
+  Rgb8 colour{240, 200, 60};
+};
+
+// A horizontal line across the data (a threshold), labelled at one end.
+struct PlotHLine {
+  double y = 0;
+  std::string label;
+  bool label_right = false;  // at the right end (the default: the left)
+  Rgb8 colour{220, 80, 80};
 };
 
 struct PlotSpec {
   std::string title;
   PlotAxis x, y;
   std::vector<PlotSeries> series;
+  std::vector<PlotMarker> markers;
+  std::optional<PlotHLine> h_line;
+  std::optional<std::pair<double, double>> x_span;  // always shown (a sweep's nu range), data beyond it too
   std::vector<std::string> notes;  // lines under the x axis's label
+  std::string empty_note;          // in the data area while no series has a point ("no data yet")
 };
-
-// Where values land in a width x height picture: the plot area in pixels (y up)
-// and the axes' ranges.
-struct PlotFrame {
-  PixelRect area;
-  double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
-  bool log_x = false, log_y = false;
-  bool whole_x = false, whole_y = false;
-  int font_scale = 1;
-  int height = 0;  // the picture's
-  std::vector<std::vector<int>> legend_rows;  // indices of the labelled series, a row each line
-  // NaN for a value a log axis cannot show (<= 0).
-  std::array<double, 2> to_pixel(double x, double y) const;
-};
-PlotFrame plot_frame(const PlotSpec& spec, int width, int height);
-
-// The draw list of a plot; the font is the renderer's at font_scale_for(width, height).
-DrawList build_plot(const PlotSpec& spec, const Style& style, int width, int height, const FontAtlas& font);
 
 }  // namespace granular::render

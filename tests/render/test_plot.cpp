@@ -1,15 +1,19 @@
-// Plots (plot.hpp) and the ensemble's plots (ensemble_plots.hpp): the ticks,
-// where a value lands, what the renderer draws there, and that the ensemble's
-// markers, whiskers and fit lines are its members' own numbers.
+// Plots (plot.hpp, plot_layout.hpp, plot_draw_list.hpp) and the ensemble's plots
+// (ensemble_plots.hpp): the ticks, where a value lands, what the renderer draws
+// there, and that the ensemble's markers, whiskers and fit lines are its
+// members' own numbers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <tuple>
+
+#include <fmt/format.h>
 
 #include "render/ensemble_plots.hpp"
-#include "render/plot.hpp"
+#include "render/plot_draw_list.hpp"
 #include "render/ticks.hpp"
 #include "render_test_util.hpp"
 
@@ -20,6 +24,16 @@ using namespace granular::render;
 using granular::render::testing::at;
 using granular::render::testing::close;
 using granular::render::testing::rgb;
+
+// A pixel of the picture at a layout's point (pixels from the top).
+std::array<int, 3> at_layout(const Image& img, const std::array<double, 2>& p) {
+  return at(img, p[0], img.height - p[1]);
+}
+
+PlotLayout png_layout(const PlotSpec& s, int w, int h) {
+  const FontAtlas font(font_scale_for(w, h));
+  return png_plot_layout(s, w, h, Style{}, font);
+}
 
 TEST(Ticks, LogTickLabels) {
   AxisRoom room;
@@ -130,17 +144,17 @@ PlotSpec log_log_spec() {
 }
 
 TEST(Plot, FrameMapsTheRangeOntoTheAreaLogarithmically) {
-  const PlotFrame f = plot_frame(log_log_spec(), 800, 600);
+  const PlotFrame f = png_layout(log_log_spec(), 800, 600).frame;
   const auto lo = f.to_pixel(1e-4, 1e-3), hi = f.to_pixel(1e-1, 1.0), mid = f.to_pixel(std::sqrt(1e-5), std::sqrt(1e-3));
-  EXPECT_NEAR(lo[0], f.area.x0, 1e-9);
-  EXPECT_NEAR(lo[1], f.area.y0, 1e-9);
-  EXPECT_NEAR(hi[0], f.area.x1, 1e-9);
-  EXPECT_NEAR(hi[1], f.area.y1, 1e-9);
-  EXPECT_NEAR(mid[0], 0.5 * (f.area.x0 + f.area.x1), 1e-9);
-  EXPECT_NEAR(mid[1], 0.5 * (f.area.y0 + f.area.y1), 1e-9);
+  EXPECT_NEAR(lo[0], f.area.x, 1e-9);
+  EXPECT_NEAR(lo[1], f.area.bottom(), 1e-9);  // y down: the low end at the bottom
+  EXPECT_NEAR(hi[0], f.area.right(), 1e-9);
+  EXPECT_NEAR(hi[1], f.area.y, 1e-9);
+  EXPECT_NEAR(mid[0], f.area.x + 0.5 * f.area.w, 1e-9);
+  EXPECT_NEAR(mid[1], f.area.y + 0.5 * f.area.h, 1e-9);
   EXPECT_TRUE(std::isnan(f.to_pixel(-1.0, 0.1)[0]));  // no logarithm
-  EXPECT_GT(f.area.width(), 600);  // the labels take a margin, not the picture
-  EXPECT_GT(f.area.height(), 400);
+  EXPECT_GT(f.area.w, 600);  // the labels take a margin, not the picture
+  EXPECT_GT(f.area.h, 400);
 }
 
 TEST(Plot, RangesFromTheDataHoldEveryPointAndBarsStartAtZero) {
@@ -151,13 +165,13 @@ TEST(Plot, RangesFromTheDataHoldEveryPointAndBarsStartAtZero) {
   m.low = {4, -3, 6};
   m.high = {6, -1, 9};
   s.series.push_back(m);
-  PlotFrame f = plot_frame(s, 640, 480);
+  PlotFrame f = png_layout(s, 640, 480).frame;
   EXPECT_LT(f.x_lo, 1);
   EXPECT_GT(f.x_hi, 3);
   EXPECT_LT(f.y_lo, -3);
   EXPECT_GT(f.y_hi, 9);
   s.y.log = true;  // only the values > 0 count
-  f = plot_frame(s, 640, 480);
+  f = png_layout(s, 640, 480).frame;
   EXPECT_GT(f.y_lo, 0);
   EXPECT_LT(f.y_lo, 4);
   EXPECT_GT(f.y_hi, 9);
@@ -168,7 +182,7 @@ TEST(Plot, RangesFromTheDataHoldEveryPointAndBarsStartAtZero) {
   bars.y = {2, 3};
   bars.bar_width = 0.01;
   b.series.push_back(bars);
-  f = plot_frame(b, 640, 480);
+  f = png_layout(b, 640, 480).frame;
   EXPECT_EQ(f.y_lo, 0.0);
   EXPECT_LE(f.x_lo, 0.805);
   EXPECT_GE(f.x_hi, 0.825);
@@ -192,16 +206,17 @@ TEST(RenderPixels, PlotMarkersLinesAndBarsLandWhereTheFrameSays) {
   line.y = {1e-3, 1e-3 * std::pow(1e3, 0.5)};  // slope 1/2 on these axes: through (10^-2.5, 10^-2.25)
   line.label = "a line";
   s.series = {line, marker};
-  const PlotFrame f = plot_frame(s, W, H);
-  const Image img = h.render(build_plot(s, h.renderer().style(), W, H, h.renderer().font(f.font_scale)));
+  const FontAtlas& font = h.renderer().font(font_scale_for(W, H));
+  const PlotFrame f = png_plot_layout(s, W, H, h.renderer().style(), font).frame;
+  const Image img = h.render(build_plot(s, h.renderer().style(), W, H, font));
 
   const auto pm = f.to_pixel(1e-3, 0.1);
-  EXPECT_TRUE(close(at(img, pm[0], pm[1]), rgb(red), 8)) << "the marker's centre";
+  EXPECT_TRUE(close(at_layout(img, pm), rgb(red), 8)) << "the marker's centre";
   const auto pl = f.to_pixel(std::pow(10.0, -2.5), std::pow(10.0, -2.25));
-  EXPECT_TRUE(close(at(img, pl[0], pl[1]), rgb(green), 40)) << "a point of the line between its ends";
-  const auto off = f.to_pixel(1e-2, 0.5);  // nothing drawn there
+  EXPECT_TRUE(close(at_layout(img, pl), rgb(green), 40)) << "a point of the line between its ends";
+  const auto off = f.to_pixel(3e-2, 0.3);  // nothing drawn there (no tick: no grid line)
   const Style st;
-  EXPECT_TRUE(close(at(img, off[0], off[1]), rgb(st.cell), 2)) << "the plot area elsewhere";
+  EXPECT_TRUE(close(at_layout(img, off), rgb(st.cell), 2)) << "the plot area elsewhere";
   EXPECT_TRUE(close(at(img, 2, 2), rgb(st.background), 2)) << "outside the area";
 
   PlotSpec b;
@@ -213,11 +228,133 @@ TEST(RenderPixels, PlotMarkersLinesAndBarsLandWhereTheFrameSays) {
   bars.bar_width = 0.8;
   b.series = {bars};
   b.y.whole = true;
-  const PlotFrame fb = plot_frame(b, W, H);
-  const Image bi = h.render(build_plot(b, h.renderer().style(), W, H, h.renderer().font(fb.font_scale)));
+  const PlotFrame fb = png_plot_layout(b, W, H, h.renderer().style(), font).frame;
+  const Image bi = h.render(build_plot(b, h.renderer().style(), W, H, font));
   const auto inside = fb.to_pixel(1.0, 2.5), above = fb.to_pixel(2.0, 2.0);
-  EXPECT_TRUE(close(at(bi, inside[0], inside[1]), rgb(blue), 2)) << "inside the tall bar";
-  EXPECT_FALSE(close(at(bi, above[0], above[1]), rgb(blue), 30)) << "above the short bar";
+  EXPECT_TRUE(close(at_layout(bi, inside), rgb(blue), 2)) << "inside the tall bar";
+  EXPECT_FALSE(close(at_layout(bi, above), rgb(blue), 30)) << "above the short bar";
+}
+
+// A spec with all of it: a title, log axes over several decades, a legend too
+// long for one line, markers, an h-line, notes.
+PlotSpec everything_spec() {
+  PlotSpec s;
+  s.title = "everything";
+  s.x = {"nu - nu_J", true};
+  s.y = {"Z_rf - 4 (contacts per grain)", true};
+  const Rgb8 colours[4] = {{120, 190, 255}, {255, 170, 60}, {255, 110, 200}, {140, 220, 140}};
+  for (int k = 0; k < 4; ++k) {
+    PlotSeries q;
+    q.kind = k == 2 ? PlotSeries::Kind::Markers : k == 3 ? PlotSeries::Kind::Dashed : PlotSeries::Kind::MarkedLine;
+    q.hollow = k == 2;
+    q.colour = colours[k];
+    q.label = fmt::format("series {} with a long label", k);
+    for (int i = 0; i <= 20; ++i) {
+      const double x = 1e-5 * std::pow(10.0, 0.2 * i);
+      q.x.push_back(x), q.y.push_back((k + 1) * 0.3 * std::pow(x, 0.5));
+    }
+    s.series.push_back(q);
+  }
+  s.markers = {{3e-4, "nu_c 0.8412 (onset + P fit)"}, {2e-2, "nu_J 0.8437 (bisection)", {120, 220, 255}}};
+  s.h_line = PlotHLine{1e-2, "threshold"};
+  s.notes = {"a note under the x axis"};
+  return s;
+}
+
+bool overlap(const PlotBox& a, const PlotBox& b) {
+  return a.x < b.right() && b.x < a.right() && a.y < b.bottom() && b.y < a.bottom();
+}
+
+// The layout's contract, for the GUI's font metrics (13 px lines, no row gap,
+// 7 px a character) and the PNG's at scale 2 (26 px lines, 14 px a character):
+// every text inside the frame, no two labels overlapping, the markers' labels
+// above the data, every decade on the log axes ticked, lines inside the data.
+TEST(PlotLayout, LabelsStayInTheFrameApartAndOffTheData) {
+  const PlotSpec spec = everything_spec();
+  PlotLook gui;
+  gui.text_width = [](std::string_view s) { return 7.0 * static_cast<double>(decode_utf8(s).size()); };
+  PlotLook png = gui;
+  png.line_height = 26, png.row_gap = 8, png.margin = 19, png.pen = 2, png.data_pen = 4, png.point_scale = 2;
+  png.text_width = [](std::string_view s) { return 14.0 * static_cast<double>(decode_utf8(s).size()); };
+  for (const auto& [look, w, h] : {std::tuple{gui, 560.0, 300.0}, std::tuple{png, 1920.0, 1080.0}}) {
+    SCOPED_TRACE(::testing::Message() << w << " x " << h);
+    const PlotLayout L = lay_out_plot(spec, w, h, look);
+    const PlotBox& a = L.frame.area;
+    EXPECT_GT(a.w, 0.5 * w);
+    EXPECT_GT(a.h, 0.3 * h);
+    std::vector<const PlotText*> labels;
+    for (const auto* role : {&L.x_labels, &L.y_labels, &L.marker_labels, &L.legend, &L.titles})
+      for (const PlotText& t : *role) labels.push_back(&t);
+    EXPECT_GE(L.x_labels.size(), 2u);
+    EXPECT_GE(L.y_labels.size(), 2u);
+    EXPECT_EQ(L.marker_labels.size(), 2u);
+    EXPECT_EQ(L.legend.size(), 4u);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const PlotBox& b = labels[i]->box;
+      EXPECT_TRUE(b.x >= 0 && b.y >= 0 && b.right() <= w && b.bottom() <= h) << labels[i]->text << " leaves the frame";
+      EXPECT_FALSE(overlap(b, a)) << labels[i]->text << " lies on the data";
+      for (std::size_t j = i + 1; j < labels.size(); ++j)
+        EXPECT_FALSE(overlap(b, labels[j]->box)) << labels[i]->text << " overlaps " << labels[j]->text;
+    }
+    for (const PlotText& t : L.marker_labels) EXPECT_LE(t.box.bottom(), a.y) << t.text << " is not above the data";
+    for (const PlotText& t : L.x_labels) EXPECT_GE(t.box.y, a.bottom()) << t.text;
+    for (const PlotText& t : L.y_labels) EXPECT_LE(t.box.right(), a.x) << t.text;
+    for (const auto& [lo, hi, role] : {std::tuple{L.frame.x_lo, L.frame.x_hi, &L.x_labels},
+                                       std::tuple{L.frame.y_lo, L.frame.y_hi, &L.y_labels}})
+      for (int k = static_cast<int>(std::ceil(std::log10(lo))); std::pow(10.0, k) <= hi; ++k) {
+        // a tick at every decade: its grid line (and a label, these axes have room)
+        const std::string label = log_tick_label(std::pow(10.0, k));
+        EXPECT_TRUE(std::any_of(role->begin(), role->end(), [&](const PlotText& t) { return t.text == label; }))
+            << "no label at 1e" << k;
+      }
+    for (const PlotPrimitive& p : L.primitives)
+      if (const auto* l = std::get_if<PlotPolyline>(&p))
+        for (const auto& q : l->points) {
+          const bool in_data = q[0] >= a.x - 1e-9 && q[0] <= a.right() + 1e-9 && q[1] >= a.y - 1e-9 && q[1] <= a.bottom() + 1e-9;
+          const bool in_legend = q[1] < a.y;  // the legend's swatches
+          EXPECT_TRUE(in_data || in_legend) << q[0] << ", " << q[1];
+        }
+  }
+}
+
+// Each primitive as a painter receives it, in words.
+struct RecordingPainter final : PlotPainter {
+  std::vector<std::string> calls;
+  void rect(const PlotRect& r) override { calls.push_back(fmt::format("rect {} {} {} {}", r.box.x, r.box.y, r.box.w, r.box.h)); }
+  void polyline(const PlotPolyline& l) override { calls.push_back(fmt::format("line {} {}", l.points.size(), l.width)); }
+  void dot(const PlotDot& d) override { calls.push_back(fmt::format("dot {} {} {}", d.x, d.y, d.radius)); }
+  void ring(const PlotRing& r) override { calls.push_back(fmt::format("ring {} {} {}", r.x, r.y, r.radius)); }
+  void text(const PlotText& t) override { calls.push_back("text " + t.text); }
+};
+
+// The one path: a painter sees the layout's primitives, all and in order, and
+// the PNG's draw list is made of exactly them (a quad a rectangle, a stroke a
+// segment or a dot, 16 a ring, a glyph a visible character); the GUI's painter
+// is handed the same by the same paint() (gui/plots.cpp).
+TEST(PlotLayout, PaintersReceiveTheLayoutsPrimitives) {
+  const PlotSpec spec = everything_spec();
+  const FontAtlas font(1);
+  const PlotLayout L = png_plot_layout(spec, 960, 640, Style{}, font);
+  RecordingPainter a, b;
+  paint(L, a);
+  paint(L, b);
+  EXPECT_EQ(a.calls, b.calls);
+  ASSERT_EQ(a.calls.size(), L.primitives.size());
+  std::size_t rects = 0, strokes = 0, glyphs = 0, dots = 0, rings = 0;
+  for (const PlotPrimitive& p : L.primitives) {
+    if (std::holds_alternative<PlotRect>(p)) ++rects;
+    if (const auto* l = std::get_if<PlotPolyline>(&p)) strokes += l->points.size() - 1;
+    if (std::holds_alternative<PlotDot>(p)) ++strokes, ++dots;
+    if (std::holds_alternative<PlotRing>(p)) strokes += 16, ++rings;
+    if (const auto* t = std::get_if<PlotText>(&p))
+      for (char32_t c : decode_utf8(t->text)) glyphs += c != U' ';
+  }
+  EXPECT_GT(dots, 0u);
+  EXPECT_GT(rings, 0u);
+  const DrawList list = plot_draw_list(L, font);
+  EXPECT_EQ(list.background.size() + list.overlay.size(), rects);
+  EXPECT_EQ(list.strokes.size(), strokes);
+  EXPECT_EQ(list.glyphs.size(), glyphs);
 }
 
 // D(omega)'s counts on the shared grid: linear below w_star (half the plateau
@@ -425,10 +562,10 @@ TEST(RenderPixels, EnsemblePlotPngsShowTheirMarkers) {
     EXPECT_GT(lit, 2000u) << p.file << " is nearly blank";
     const PlotSeries& s = p.spec.series[0];
     if (s.kind != PlotSeries::Kind::Markers) continue;
-    const PlotFrame f = plot_frame(p.spec, 640, 480);
+    const PlotFrame f = png_layout(p.spec, 640, 480).frame;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const auto q = f.to_pixel(s.x[i], s.y[i]);
-      EXPECT_TRUE(close(at(img, q[0], q[1]), rgb(s.colour), 60)) << p.file << " marker " << i;
+      EXPECT_TRUE(close(at_layout(img, q), rgb(s.colour), 60)) << p.file << " marker " << i;
     }
   }
 }
