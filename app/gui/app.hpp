@@ -82,7 +82,7 @@ class GuiApp {
   void draw_plot_window();
   void section_results();
   void section_ensemble();
-  std::vector<Marker> nu_markers(bool with_nu_c) const;  // nu_c and nu_J on the plots, named
+  std::vector<render::PlotMarker> nu_markers(bool with_nu_c) const;  // nu_c and nu_J on the plots, named
 
   // mechanics_view.cpp
   void section_mechanics();

@@ -254,16 +254,15 @@ void GuiApp::section_mechanics() {
     if (!mode_shown() && (mode_arrows_ || animate_))
       ImGui::TextDisabled(mechanics_stale() ? "the mode is not drawn: it belongs to the state measured, not to this one"
                                             : "the mode is drawn once the drawing shows the state measured");
-    Series part{{}, {}, IM_COL32(90, 230, 255, 255), "participation", false};
+    render::PlotSeries part = sweep_series("participation", IM_COL32(90, 230, 255, 255));
     for (int q = 0; q < count; ++q) part.x.push_back(q), part.y.push_back(sp.participation[q]);
-    PlotSpec ps;
-    ps.id = "mode_participation";
-    ps.height = 60;
-    ps.x_title = "mode (0: lowest omega)";
-    ps.y_title = "participation ratio of each mode";
-    line_plot(ps, {part});
+    render::PlotSpec ps;
+    ps.x.label = "mode (0: lowest omega)";
+    ps.y.label = "participation ratio of each mode";
+    ps.series = {part};
+    plot("mode_participation", 60, ps);
     note("mode_participation");
-    plot_titles_.push_back(ps.y_title);
+    plot_titles_.push_back(ps.y.label);
   }
 
   shear_plot("shear_plot", 90);
@@ -278,10 +277,10 @@ void GuiApp::shear_plot(const char* id, float height) {
   const MechanicsStatus& ms = st->mechanics;
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const bool watch = lesson_on_ && lesson_.chapter().watch == Watch::Shear;
-  Series up{{}, {}, IM_COL32(255, 150, 120, 255), periodic ? "G_simple" : "shear stiffness", false};
-  Series up_pure{{}, {}, IM_COL32(200, 140, 255, 255), "G_pure", false};
+  render::PlotSeries up = sweep_series(periodic ? "G_simple" : "shear stiffness", IM_COL32(255, 150, 120, 255));
+  render::PlotSeries up_pure = sweep_series("G_pure", IM_COL32(200, 140, 255, 255));
   // Decompressing is what chapter 4 watches: its own colour, joined, highlighted then.
-  Series down{{}, {}, watch ? IM_COL32(255, 220, 80, 255) : IM_COL32(120, 200, 255, 255), "decompressing", false};
+  render::PlotSeries down = sweep_series("decompressing", watch ? IM_COL32(255, 220, 80, 255) : IM_COL32(120, 200, 255, 255));
   for (const MechanicsPoint& p : ms.history) {
     const double g = p.backbone == 0 ? 0.0 : periodic ? p.shear_simple : p.wall_shear;  // no backbone: 0 by definition
     if (p.direction > 0) {
@@ -291,19 +290,17 @@ void GuiApp::shear_plot(const char* id, float height) {
       down.x.push_back(p.nu), down.y.push_back(g);
     }
   }
-  PlotSpec gs;
-  gs.id = id;
-  gs.height = height;
-  gs.x_title = "nu (packing fraction)";
-  gs.y_title = periodic ? "G, shear modulus (k_n)" : "wall shear stiffness (k_n / length)";
-  gs.h_line = 0.0;
-  gs.h_line_label = "0: not rigid";
-  gs.h_line_label_right = true;  // the loose states sit on the line at the left
+  render::PlotSpec gs;
+  gs.x.label = "nu (packing fraction)";
+  gs.y.label = periodic ? "G, shear modulus (k_n)" : "wall shear stiffness (k_n / length)";
+  gs.empty_note = "no data yet";
+  gs.h_line = render::PlotHLine{0.0, "0: not rigid", true};  // at the right: the loose states sit on the line at the left
   gs.x_span = std::make_pair(st->settings.protocol.nu_start, st->settings.protocol.nu_end);
   gs.markers = nu_markers(false);
-  line_plot(gs, periodic ? std::vector<Series>{up, up_pure, down} : std::vector<Series>{up, down});
+  gs.series = periodic ? std::vector<render::PlotSeries>{up, up_pure, down} : std::vector<render::PlotSeries>{up, down};
+  plot(id, height, gs);
   note(id);
-  plot_titles_.push_back(gs.y_title);
+  plot_titles_.push_back(gs.y.label);
 }
 
 // Called after the frame is on screen: the first frame showing a state's numbers

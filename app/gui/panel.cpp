@@ -59,12 +59,12 @@ void wrapped_tooltip(const std::string& text) {
   ImGui::EndTooltip();
 }
 
-PlotSpec plot_spec(const char* id, float height, std::string x_title, std::string y_title) {
-  PlotSpec p;
-  p.id = id;
-  p.height = height;
-  p.x_title = std::move(x_title);
-  p.y_title = std::move(y_title);
+// A sweep's plot: "no data yet" until it has a state.
+render::PlotSpec plot_spec(std::string x_title, std::string y_title, bool log = false) {
+  render::PlotSpec p;
+  p.x = {std::move(x_title), log};
+  p.y = {std::move(y_title), log};
+  p.empty_note = "no data yet";
   return p;
 }
 
@@ -495,9 +495,9 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
   const bool periodic = st->settings.box.boundary == Boundary::Periodic;
   const Watch watch = lesson_on_ ? lesson_.chapter().watch : Watch::Z;
   auto emphasis = [&](Watch w, ImU32 c) { return lesson_on_ && watch == w ? IM_COL32(255, 220, 80, 255) : c; };
-  std::vector<Marker> marks = nu_markers(true);
+  std::vector<render::PlotMarker> marks = nu_markers(true);
   markers_shown_.clear();
-  for (const Marker& m : marks) markers_shown_.push_back(m.label);
+  for (const render::PlotMarker& m : marks) markers_shown_.push_back(m.label);
   const double nu_j = st->jam.nu_j;
   if (!std::isnan(nu_j)) {
     ImGui::Checkbox("distance from nu_J, log-log", &plots_from_nu_j_);
@@ -505,15 +505,15 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
   }
   const bool from_j = plots_from_nu_j_ && !std::isnan(nu_j);
 
-  Series z{{}, {}, emphasis(Watch::Z, IM_COL32(120, 190, 255, 255)), "Z"};
-  Series zrf{{}, {}, emphasis(Watch::ZRattlerFree, IM_COL32(255, 170, 60, 255)), "Z rattler-free"};
+  render::PlotSeries z = sweep_series("Z", emphasis(Watch::Z, IM_COL32(120, 190, 255, 255)));
+  render::PlotSeries zrf = sweep_series("Z rattler-free", emphasis(Watch::ZRattlerFree, IM_COL32(255, 170, 60, 255)));
   // The way back down in rings of their own colour, as bright as the way up (#30
   // item 14: paler dots of the same colour were lost among the compression's).
   const ImU32 down_colour = IM_COL32(255, 110, 200, 255);
-  Series z_down{{}, {}, down_colour, "Z, decompressing", true, true};
-  Series p{{}, {}, emphasis(Watch::Pressure, IM_COL32(140, 220, 140, 255)), periodic ? "P (virial)" : "P (walls)"};
-  Series p_down{{}, {}, down_colour, "decompressing", true, true};
-  Series residual{{}, {}, IM_COL32(220, 140, 220, 255), "ledger residual"};
+  render::PlotSeries z_down = sweep_series("Z, decompressing", down_colour, true);
+  render::PlotSeries p = sweep_series(periodic ? "P (virial)" : "P (walls)", emphasis(Watch::Pressure, IM_COL32(140, 220, 140, 255)));
+  render::PlotSeries p_down = sweep_series("decompressing", down_colour, true);
+  render::PlotSeries residual = sweep_series("ledger residual", IM_COL32(220, 140, 220, 255));
   for (const Measurement& m : st->rows) {
     const double x = from_j ? m.nu - nu_j : m.nu;
     const double pressure = row_pressure(m, periodic);
@@ -533,20 +533,20 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
     if (table) ImGui::TableNextColumn();
   };
   cell();
-  PlotSpec zs = plot_spec("z_plot", main_height, nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)");
-  zs.log_x = zs.log_y = from_j;
+  render::PlotSpec zs = plot_spec(nu_axis, from_j ? "Z_rf - 4 (contacts per grain)" : "Z (contacts per grain)", from_j);
   if (!from_j) zs.markers = marks;
   if (from_j) z.label = "Z_rf - 4";
-  line_plot(zs, from_j ? std::vector<Series>{z} : std::vector<Series>{z, zrf, z_down});
+  zs.series = from_j ? std::vector<render::PlotSeries>{z} : std::vector<render::PlotSeries>{z, zrf, z_down};
+  plot("z_plot", main_height, zs);
   note("z_plot");
-  plot_titles_.push_back(zs.y_title);
+  plot_titles_.push_back(zs.y.label);
   cell();
-  PlotSpec ps = plot_spec("p_plot", main_height, nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)");
-  ps.log_x = ps.log_y = from_j;
+  render::PlotSpec ps = plot_spec(nu_axis, periodic ? "P, virial (k_n)" : "P on the walls (k_n)", from_j);
   if (!from_j) ps.markers = marks;
-  line_plot(ps, {p, p_down});
+  ps.series = {p, p_down};
+  plot("p_plot", main_height, ps);
   note("p_plot");
-  plot_titles_.push_back(ps.y_title);
+  plot_titles_.push_back(ps.y.label);
 
   // The contact forces now: P(f / <f>), log-linear (its exponential tail is the
   // classic signature of a jammed packing).
@@ -566,25 +566,32 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
       }
     for (double& h : heights) h /= static_cast<double>(snap.contacts.size()) * (top / bins);
     cell();
-    PlotSpec fs = plot_spec("f_plot", small_height, "f / <f>", "P(f / <f>), contacts now");
-    fs.log_y = true;
-    histogram_plot(fs, edges, heights,
-                   IM_COL32(200, 160, 255, 255));
+    render::PlotSpec fs = plot_spec("f / <f>", "P(f / <f>), contacts now");
+    fs.y.log = true;
+    fs.x.lo = edges.front(), fs.x.hi = edges.back();
+    fs.empty_note = "no contacts yet";
+    render::PlotSeries bars;
+    bars.kind = render::PlotSeries::Kind::Bars;
+    bars.colour = plot_colour(IM_COL32(200, 160, 255, 255));
+    bars.bar_width = top / bins;
+    for (int k = 0; k < bins; ++k) bars.x.push_back(0.5 * (edges[k] + edges[k + 1])), bars.y.push_back(heights[k]);
+    fs.series = {bars};
+    plot("f_plot", small_height, fs);
   }
 
-  Series ke{{}, {}, IM_COL32(230, 230, 120, 255), "mean E_k per grain"};
+  render::PlotSeries ke = sweep_series("mean E_k per grain", IM_COL32(230, 230, 120, 255));
   for (const auto& [t, e] : st->kinetic_history) ke.x.push_back(t), ke.y.push_back(e);
   cell();
-  PlotSpec ks = plot_spec("ke_plot", small_height, "time (t0)", "mean E_k per grain (k_n x0^2)");
-  ks.log_y = true;
-  ks.h_line = st->settings.protocol.relaxation_threshold;
-  ks.h_line_label = "relaxation threshold";
-  line_plot(ks, {ke});
+  render::PlotSpec ks = plot_spec("time (t0)", "mean E_k per grain (k_n x0^2)");
+  ks.y.log = true;
+  ks.h_line = render::PlotHLine{st->settings.protocol.relaxation_threshold, "relaxation threshold"};
+  ks.series = {ke};
+  plot("ke_plot", small_height, ks);
   note("ke_plot");
   cell();
-  line_plot(plot_spec("ledger_plot", std::min(70.0f, small_height), "nu (packing fraction)",
-                      "ledger residual (k_n x0^2)"),
-            {residual});
+  render::PlotSpec ls = plot_spec("nu (packing fraction)", "ledger residual (k_n x0^2)");
+  ls.series = {residual};
+  plot("ledger_plot", std::min(70.0f, small_height), ls);
   if (table) ImGui::EndTable();
 }
 
@@ -593,19 +600,19 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
 // lesson's note said 0.850). nu_c is the sweep's (nu_c.hpp: the onset bracket's
 // midpoint, with the pressure fit once it has states); nu_J the bisection's
 // (Find nu_J, or the lesson's edge of rigidity), the number the lesson's note says.
-std::vector<Marker> GuiApp::nu_markers(bool with_nu_c) const {
-  std::vector<Marker> marks;
+std::vector<render::PlotMarker> GuiApp::nu_markers(bool with_nu_c) const {
+  std::vector<render::PlotMarker> marks;
   const LiveStatus* st = status();
   if (!st) return marks;
   if (with_nu_c && st->rows.size() >= 2) {
     const NuCEstimate est = estimate_nu_c(st->rows, NuCOptions{st->settings.box.boundary == Boundary::Periodic});
     if (est.found) {
       const char* how = est.z_found && est.p_found ? "onset + P fit" : est.z_found ? "onset" : "P fit";
-      marks.push_back({est.nu_c, fmt::format("nu_c {:.4f} ({})", est.nu_c, how), IM_COL32(240, 200, 60, 230)});
+      marks.push_back({est.nu_c, fmt::format("nu_c {:.4f} ({})", est.nu_c, how), {240, 200, 60}});
     }
   }
   if (!std::isnan(st->jam.nu_j))
-    marks.push_back({st->jam.nu_j, fmt::format("nu_J {:.4f} (bisection)", st->jam.nu_j), IM_COL32(120, 220, 255, 230)});
+    marks.push_back({st->jam.nu_j, fmt::format("nu_J {:.4f} (bisection)", st->jam.nu_j), {120, 220, 255}});
   return marks;
 }
 

@@ -1,53 +1,33 @@
-// Line plots and a histogram drawn with ImGui's draw list (Debian 12 has no
-// ImPlot): ticks by the one rule the headless plots have too (render/ticks.hpp:
-// decades, and 2 and 5 between, on a log axis; labels that never overlap), axis
-// titles with units outside the data, labelled vertical markers (nu_c, nu_J) whose
-// labels stand above the data, a legend above that, and a read-out of the point
-// under the mouse.
+// The plots in the GUI (Debian 12 has no ImPlot): a render::PlotSpec laid out
+// by the one plot layout (render/plot_layout.hpp: the PNGs' too) with ImGui's
+// font, painted with ImGui's draw list, and a read-out of the point under the
+// mouse.
 #pragma once
 
 #include <imgui.h>
 
 #include <array>
 #include <map>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "render/plot.hpp"
+
 namespace granular::gui {
 
-struct Series {
-  std::vector<double> x, y;
-  ImU32 colour = IM_COL32(255, 255, 255, 255);
-  std::string label;
-  bool points_only = false;
-  bool hollow = false;  // rings, not dots: the decompression branch, told apart from the compression's
-};
+// An ImGui colour (its alpha dropped) as the plot spec's.
+inline render::Rgb8 plot_colour(ImU32 c) {
+  return {static_cast<std::uint8_t>(c & 0xFF), static_cast<std::uint8_t>((c >> 8) & 0xFF),
+          static_cast<std::uint8_t>((c >> 16) & 0xFF)};
+}
 
-struct Marker {
-  double x = 0;
-  std::string label;  // above the data, beside the line
-  ImU32 colour = IM_COL32(240, 200, 60, 230);
-};
+// A sweep's states: a line with a dot at each, or (hollow) rings alone.
+render::PlotSeries sweep_series(std::string label, ImU32 colour, bool hollow = false);
 
-struct PlotSpec {
-  const char* id = "plot";
-  float height = 140;
-  bool log_x = false, log_y = false;
-  std::string x_title, y_title;        // with units, e.g. "nu (packing fraction)"
-  std::vector<Marker> markers;         // vertical
-  std::optional<double> h_line;        // horizontal, e.g. the relaxation threshold
-  std::optional<std::pair<double, double>> x_span;  // always shown (the sweep's nu range), data beyond it too
-  std::string h_line_label;
-  bool h_line_label_right = false;     // at the right end of the line (default: the left)
-};
-
-void line_plot(const PlotSpec& spec, const std::vector<Series>& series);
-
-// Bars over [edges[k], edges[k+1]) with heights counts[k] (a density), log y.
-void histogram_plot(const PlotSpec& spec, const std::vector<double>& edges, const std::vector<double>& heights,
-                    ImU32 colour);
+// The plot as an item `height` tall for its data plus 3.4 lines of titles and
+// ticks, as wide as the window's content.
+void plot(const char* id, float height, const render::PlotSpec& spec);
 
 // What the plots drew where in this frame, by id, for the tests' state (the X-event
 // tests measure the labels' boxes): the data area and each box x, y, w, h.

@@ -318,7 +318,7 @@ class Builder {
 
   void point(const PlotSeries& q, double x, double y) {
     const double r = q.radius * look_.point_scale;
-    if (q.hollow) add(PlotRing{x, y, r, 0.47 * r, q.colour});
+    if (q.hollow) add(PlotRing{x, y, r, 0.38 * r, q.colour});
     else add(PlotDot{x, y, r, q.colour});
   }
 
