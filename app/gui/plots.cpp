@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/plot_layout.hpp"
-
 namespace granular::gui {
 namespace {
 
@@ -34,7 +32,9 @@ class DrawListPainter final : public render::PlotPainter {
   ImVec2 at(double x, double y) const { return {o_.x + static_cast<float>(x), o_.y + static_cast<float>(y)}; }
 };
 
-render::PlotLook gui_look() {
+}  // namespace
+
+render::PlotLook plot_look() {
   render::PlotLook look;
   look.line_height = ImGui::GetTextLineHeight();
   look.text_width = [](std::string_view s) {
@@ -45,6 +45,13 @@ render::PlotLook gui_look() {
   look.data_pen = 1.5 * look.pen;
   return look;
 }
+
+void paint_plot(ImDrawList* dl, ImVec2 origin, const render::PlotLayout& layout) {
+  DrawListPainter painter(dl, origin);
+  render::paint(layout, painter);
+}
+
+namespace {
 
 // The layout's boxes, on the screen, for the tests.
 void record(const char* id, const render::PlotSpec& spec, const render::PlotLayout& L, ImVec2 o) {
@@ -117,9 +124,8 @@ void plot(const char* id, float height, const render::PlotSpec& spec) {
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 size{std::max(ImGui::GetContentRegionAvail().x, 50.0f), height + 3.4f * line};
   ImGui::InvisibleButton(id, size);
-  const render::PlotLayout L = render::lay_out_plot(spec, size.x, size.y, gui_look());
-  DrawListPainter painter(ImGui::GetWindowDrawList(), origin);
-  render::paint(L, painter);
+  const render::PlotLayout L = render::lay_out_plot(spec, size.x, size.y, plot_look());
+  paint_plot(ImGui::GetWindowDrawList(), origin, L);
   record(id, spec, L, origin);
   if (!L.empty) hover(spec, L.frame, origin);
 }

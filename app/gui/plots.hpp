@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "render/plot.hpp"
+#include "render/plot_layout.hpp"
 
 namespace granular::gui {
 
@@ -24,6 +24,11 @@ inline render::Rgb8 plot_colour(ImU32 c) {
 
 // A sweep's states: a line with a dot at each, or (hollow) rings alone.
 render::PlotSeries sweep_series(std::string label, ImU32 colour, bool hollow = false);
+
+// ImGui's current font and the pens for it, as the layout takes them.
+render::PlotLook plot_look();
+// The layout's primitives into a draw list, its frame's top left at origin.
+void paint_plot(ImDrawList* dl, ImVec2 origin, const render::PlotLayout& layout);
 
 // The plot as an item `height` tall for its data plus 3.4 lines of titles and
 // ticks, as wide as the window's content.

@@ -2,10 +2,13 @@
 # GUI's own pieces that need no window (frame_times).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(granular_gui_tests test_gui_smoke.cpp test_frame_times.cpp test_layout.cpp
-  ${PROJECT_SOURCE_DIR}/app/gui/layout.cpp)
+# The plots need ImGui, not a window: a context alone (test_plots.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GRANULAR_GUI_TEST_IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_executable(granular_gui_tests test_gui_smoke.cpp test_frame_times.cpp test_layout.cpp test_plots.cpp
+  ${PROJECT_SOURCE_DIR}/app/gui/layout.cpp ${PROJECT_SOURCE_DIR}/app/gui/plots.cpp)
 target_include_directories(granular_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
-target_link_libraries(granular_gui_tests PRIVATE granular_render GTest::gtest_main)
+target_link_libraries(granular_gui_tests PRIVATE granular_render PkgConfig::GRANULAR_GUI_TEST_IMGUI GTest::gtest_main)
 add_dependencies(granular_gui_tests granular)
 target_compile_definitions(granular_gui_tests PRIVATE
   GRANULAR_BINARY="$<TARGET_FILE:granular>"
