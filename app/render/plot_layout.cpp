@@ -136,7 +136,6 @@ class Builder {
   std::vector<AxisTick> x_ticks_, y_ticks_;
   std::vector<std::vector<int>> legend_rows_;  // indices of the series, a row each
   bool legend_beside_y_title_ = false;
-  double head_top_ = 0;  // where the legend and titles start
 
   double tick() const { return std::round(0.3 * L_); }
   double gap() const { return std::max(1.0, std::round(0.15 * L_)); }
@@ -248,7 +247,6 @@ class Builder {
     const double m = look_.margin, W = out_.width, H = out_.height;
     legend_layout(W - 2 * m);
     double top = m;
-    head_top_ = top;
     if (!spec_.title.empty()) top += R_;
     if (!legend_beside_y_title_) top += static_cast<double>(legend_rows_.size()) * R_;
     if (!spec_.y.label.empty() || legend_beside_y_title_) top += R_;
@@ -393,7 +391,7 @@ class Builder {
     if (q.kind == K::Markers || q.kind == K::MarkedLine) point(small, x + 0.5 * w, mid);
   }
   void legend_row(const std::vector<int>& row, double y) {
-    double x = out_.width - look_.margin - legend_width(row);
+    double x = std::max(look_.margin, out_.width - look_.margin - legend_width(row));  // a row too wide runs off at the right
     for (int i : row) {
       const PlotSeries& q = spec_.series[static_cast<std::size_t>(i)];
       swatch(q, x, y + 0.5 * L_);
@@ -406,7 +404,7 @@ class Builder {
   void head_and_foot() {
     const PlotBox& a = out_.frame.area;
     const double m = look_.margin;
-    double y = head_top_;
+    double y = look_.margin;
     if (!spec_.title.empty()) text(&out_.titles, spec_.title, m, y, look_.text), y += R_;
     if (!legend_beside_y_title_)
       for (const std::vector<int>& row : legend_rows_) legend_row(row, y), y += R_;
