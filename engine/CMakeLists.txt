@@ -61,7 +61,7 @@ target_link_libraries(granular_core PUBLIC Eigen3::Eigen fmt::fmt)
 # setup: the settings and their specs, scene files, configurations, presets,
 # building a World from a scene.
 granular_layer(setup core ${GRANULAR_PRESETS_CPP})
-target_link_libraries(granular_setup PRIVATE granular_core_internal)  # spatial_order.hpp
+target_link_libraries(granular_setup PRIVATE granular_core_internal)  # spatial_order, neighbour_list, walls
 target_link_libraries(granular_setup PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(granular_setup PRIVATE TOML_EXCEPTIONS=1)
 
@@ -88,10 +88,11 @@ endif()
 
 # protocol: what moves a World from one state at rest to the next.
 granular_layer(protocol analysis)
-target_link_libraries(granular_protocol PRIVATE granular_core_internal)  # spatial_order.hpp
+target_link_libraries(granular_protocol PRIVATE granular_core_internal)  # spatial_order, thread_pool
 # io: files of results, trajectories, checkpoints, exports.
 granular_layer(io protocol)
 target_link_libraries(granular_io PRIVATE granular_setup_internal)  # setting_specs, text, input_file, user_text
+target_link_libraries(granular_io PRIVATE granular_core_internal)  # neighbour_list, forces (trajectory frames)
 # live: the engine on its own thread for the GUI.
 granular_layer(live io)
 

@@ -32,10 +32,10 @@
 #include "exit_codes.hpp"
 #include "front_door.hpp"
 #include "granular/atomic_file.hpp"
+#include "granular/build_info.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
-#include "granular/vector_path.hpp"
 
 namespace granular::app {
 namespace {
@@ -108,7 +108,7 @@ int run_bench(const BenchArgs& a) {
     std::cerr << fmt::format("granular: bench '{}': {} grains and {} wall particles, {} steps x {} repeats, {} thread{} "
                              "({} cores), dt = {:.6g}, vector path {} (GRANULAR_VECTOR_PATH)\n",
                              settings.name, grains, particles - grains, a.steps, a.repeat, threads,
-                             threads == 1 ? "" : "s", cores, start.settings().dt, vector_path_name(active_vector_path()));
+                             threads == 1 ? "" : "s", cores, start.settings().dt, vector_path_in_use());
 
   struct Row {
     double seconds;
@@ -136,7 +136,7 @@ int run_bench(const BenchArgs& a) {
       out << fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", settings.name, r + 1,
                          threads, grains, particles, a.steps, rows[r].seconds,
                          grains * static_cast<double>(a.steps) / rows[r].seconds, p.integrate, p.neighbours, p.forces,
-                         p.walls, p.observables, vector_path_name(active_vector_path()), p.neighbour_builds);
+                         p.walls, p.observables, vector_path_in_use(), p.neighbour_builds);
     }
     write_file_atomically(a.csv, out.str(), "free some disk space or choose another path with --csv", "the bench CSV");
   }

@@ -46,7 +46,6 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "granular/build_info.hpp"
-#include "granular/vector_path.hpp"
 #include "gui/gui_app.hpp"
 
 namespace {

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/measurement.hpp"
 #include "granular/settings.hpp"
 #include "granular/state.hpp"

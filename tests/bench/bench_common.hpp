@@ -10,7 +10,7 @@
 #include "granular/build_info.hpp"
 #include "granular/experiment.hpp"
 #include "granular/jamming.hpp"
-#include "granular/vector_path.hpp"
+#include "vector_path.hpp"
 
 namespace granular::bench {
 

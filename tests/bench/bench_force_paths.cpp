@@ -26,10 +26,12 @@
 
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
-#include "granular/vector_path.hpp"
 #include "granular/world.hpp"
 #include "bench_common.hpp"
 #include "dense_packing.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
+#include "vector_path.hpp"
 
 namespace {
 

@@ -46,11 +46,12 @@
 #include <thread>
 #include <vector>
 
-#include "bench_common.hpp"
 #include "granular/experiment.hpp"
 #include "granular/jamming.hpp"
 #include "granular/lammps_export.hpp"
 #include "granular/presets.hpp"
+#include "bench_common.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

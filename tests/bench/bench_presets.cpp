@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.hpp"
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
+#include "bench_common.hpp"
+#include "neighbour_list.hpp"
 
 int main(int argc, char** argv) {
   std::string csv = "bench_presets.csv";

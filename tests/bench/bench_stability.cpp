@@ -65,12 +65,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "bench_common.hpp"
 #include "granular/error.hpp"
 #include "granular/experiment.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
+#include "bench_common.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

@@ -21,6 +21,7 @@
 
 #include "bench_common.hpp"
 #include "dense_packing.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

@@ -38,8 +38,9 @@
 #include <string>
 
 #include "granular/contact_law.hpp"
-#include "granular/walls.hpp"
 #include "granular/world.hpp"
+#include "neighbour_list.hpp"
+#include "walls.hpp"
 
 namespace {
 

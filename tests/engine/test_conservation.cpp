@@ -13,11 +13,11 @@
 #include <cstdio>
 #include <random>
 
-#include "granular/forces.hpp"
-#include "granular/neighbour_list.hpp"
-#include "granular/walls.hpp"
 #include "granular/world.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
 #include "radii.hpp"
+#include "walls.hpp"
 
 namespace {
 

@@ -26,11 +26,11 @@
 #include <string>
 
 #include "granular/contact_law.hpp"
-#include "granular/vector_path.hpp"
-#include "granular/walls.hpp"
 #include "granular/world.hpp"
 #include "dense_packing.hpp"
 #include "dilute_gas.hpp"
+#include "vector_path.hpp"
+#include "walls.hpp"
 
 namespace {
 

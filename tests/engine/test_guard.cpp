@@ -27,7 +27,8 @@
 #include "granular/experiment.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
-#include "granular/walls.hpp"
+#include "neighbour_list.hpp"
+#include "walls.hpp"
 
 namespace {
 

@@ -18,11 +18,11 @@
 #include <set>
 #include <utility>
 
-#include "granular/forces.hpp"
-#include "granular/neighbour_list.hpp"
-#include "granular/thread_pool.hpp"
-#include "granular/walls.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
 #include "radii.hpp"
+#include "thread_pool.hpp"
+#include "walls.hpp"
 
 namespace {
 

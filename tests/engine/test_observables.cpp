@@ -21,7 +21,7 @@
 #include "granular/experiment.hpp"
 #include "granular/observables.hpp"
 #include "granular/presets.hpp"
-#include "granular/walls.hpp"
+#include "walls.hpp"
 
 namespace {
 

@@ -9,6 +9,8 @@
 #include "granular/fire.hpp"
 #include "granular/world.hpp"
 #include "dense_packing.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

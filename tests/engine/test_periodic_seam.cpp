@@ -7,9 +7,9 @@
 
 #include <cmath>
 
-#include "granular/forces.hpp"
-#include "granular/neighbour_list.hpp"
 #include "granular/world.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

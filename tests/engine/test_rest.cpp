@@ -30,7 +30,7 @@
 #include "granular/presets.hpp"
 #include "granular/relaxation.hpp"
 #include "granular/rest.hpp"
-#include "granular/walls.hpp"
+#include "walls.hpp"
 
 namespace {
 

@@ -25,6 +25,7 @@
 #include "granular/nu_c.hpp"
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
+#include "neighbour_list.hpp"
 
 namespace {
 

@@ -11,9 +11,11 @@
 
 #include "granular/presets.hpp"
 #include "granular/scene_builder.hpp"
-#include "granular/vector_path.hpp"
 #include "granular/world.hpp"
 #include "dense_packing.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
+#include "vector_path.hpp"
 
 namespace {
 

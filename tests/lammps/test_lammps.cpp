@@ -29,10 +29,10 @@
 
 #include "granular/experiment.hpp"
 #include "granular/lammps_export.hpp"
-#include "granular/neighbour_list.hpp"
 #include "granular/presets.hpp"
-#include "user_text.hpp"
 #include "lammps_script_model.hpp"
+#include "neighbour_list.hpp"
+#include "user_text.hpp"
 
 #ifndef GRANULAR_LMP
 #define GRANULAR_LMP ""

@@ -1,4 +1,4 @@
-#include "granular/contact_onset.hpp"
+#include "contact_onset.hpp"
 
 #include <algorithm>
 #include <cmath>

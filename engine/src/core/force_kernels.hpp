@@ -2,8 +2,8 @@
 // fx, fy. Private to the engine.
 #pragma once
 
-#include "granular/forces.hpp"
-#include "granular/vector_path.hpp"  // GRANULAR_X86_VECTOR_PATHS
+#include "forces.hpp"
+#include "vector_path.hpp"  // GRANULAR_X86_VECTOR_PATHS
 
 namespace granular::detail {
 

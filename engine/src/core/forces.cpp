@@ -1,11 +1,11 @@
-#include "granular/forces.hpp"
+#include "forces.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "force_kernels.hpp"
-#include "granular/vector_path.hpp"
+#include "vector_path.hpp"
 
 namespace granular {
 namespace {

@@ -1,4 +1,4 @@
-#include "granular/neighbour_list.hpp"
+#include "neighbour_list.hpp"
 
 #include <algorithm>
 #include <cmath>

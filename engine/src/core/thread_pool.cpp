@@ -1,4 +1,4 @@
-#include "granular/thread_pool.hpp"
+#include "thread_pool.hpp"
 
 #include <thread>
 

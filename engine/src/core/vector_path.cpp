@@ -1,4 +1,4 @@
-#include "granular/vector_path.hpp"
+#include "vector_path.hpp"
 
 #include <atomic>
 #include <cstdlib>
@@ -88,5 +88,7 @@ bool set_vector_path(VectorPath p) {
 }
 
 std::string vector_path_warning() { return choice().warning; }
+
+const char* vector_path_in_use() { return vector_path_name(active_vector_path()); }
 
 }  // namespace granular

@@ -1,4 +1,4 @@
-#include "granular/walls.hpp"
+#include "walls.hpp"
 
 #include <algorithm>
 #include <cmath>

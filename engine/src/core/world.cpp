@@ -7,10 +7,13 @@
 #include <cmath>
 #include <limits>
 
-#include "granular/contact_onset.hpp"
 #include "granular/error.hpp"
 #include "granular/stability.hpp"
-#include "granular/vector_path.hpp"
+#include "contact_onset.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
+#include "vector_path.hpp"
+#include "walls.hpp"
 
 namespace granular {
 namespace {
@@ -151,31 +154,60 @@ FirstHalfPart first_half_part(bool predicted, bool periodic_y, bool tracked, Vec
 
 }  // namespace
 
+// The step's private parts (world.hpp says why they are behind a pointer).
+struct World::Machinery {
+  NeighbourList list;
+  std::shared_ptr<ForceWorkspace> workspace;  // threads > 1 only; shared by copies
+  ForceKernelChoice kernel_choice;
+  ForceTotals totals;
+  std::vector<std::vector<OnsetImpulse>> onsets;  // contact_onset = Crossing: the crossings found in each grain part
+  ThreadPool* pool() const { return workspace ? workspace->pool.get() : nullptr; }
+};
+
+World::MachineryPtr::MachineryPtr() : p_(std::make_unique<Machinery>()) {}
+// A moved-from world holds none (it may only be assigned to or destroyed).
+World::MachineryPtr::MachineryPtr(const MachineryPtr& o)
+    : p_(o.p_ ? std::make_unique<Machinery>(*o.p_) : std::make_unique<Machinery>()) {}
+World::MachineryPtr::MachineryPtr(MachineryPtr&& o) noexcept = default;
+World::MachineryPtr& World::MachineryPtr::operator=(const MachineryPtr& o) {
+  if (this == &o) return *this;
+  if (!o.p_) p_ = std::make_unique<Machinery>();
+  else if (p_) *p_ = *o.p_;
+  else p_ = std::make_unique<Machinery>(*o.p_);
+  return *this;
+}
+World::MachineryPtr& World::MachineryPtr::operator=(MachineryPtr&& o) noexcept = default;
+World::MachineryPtr::~MachineryPtr() = default;
+
+const NeighbourList& World::neighbours() const { return m_->list; }
+ForceKernelChoice& World::force_kernel_choice() { return m_->kernel_choice; }
+std::vector<Contact> World::contacts() const { return find_contacts(s_, box_, m_->list, settings_.law); }
+
 World::World(State s, Box box, WorldSettings settings)
     : s_(std::move(s)), box_(box), settings_(settings) {
-  if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
-  list_.build(s_, box_, settings_.skin, pool());
-  totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
-  last_dissipation_ = totals_.dissipation;
+  if (settings_.threads > 1) m_->workspace = std::make_shared<ForceWorkspace>(settings_.threads);
+  m_->list.build(s_, box_, settings_.skin, m_->pool());
+  m_->totals = compute_contact_forces(s_, box_, m_->list, settings_.law, s_.vx, s_.vy, true);
+  last_dissipation_ = m_->totals.dissipation;
   kinetic_ = kinetic_sum();
   wall_load_ = granular::wall_load(s_);
   ledger_.kinetic = kinetic_;
-  ledger_.potential = totals_.potential;
+  ledger_.potential = m_->totals.potential;
   ledger_.initial = ledger_.total();
 }
 
 World::World(State s, Box box, WorldSettings settings, const Counters& restore)
     : s_(std::move(s)), box_(box), settings_(settings) {
-  if (settings_.threads > 1) workspace_ = std::make_shared<ForceWorkspace>(settings_.threads);
-  list_.build(s_, box_, settings_.skin, pool());
+  if (settings_.threads > 1) m_->workspace = std::make_shared<ForceWorkspace>(settings_.threads);
+  m_->list.build(s_, box_, settings_.skin, m_->pool());
   kinetic_ = kinetic_sum();
   wall_load_ = granular::wall_load(s_);
   time_ = restore.time;
   steps_ = restore.steps;
   ledger_ = restore.ledger;
   last_dissipation_ = restore.last_dissipation;
-  totals_.potential = ledger_.potential;  // what the next wall move books its work against
-  totals_.dissipation = last_dissipation_;
+  m_->totals.potential = ledger_.potential;  // what the next wall move books its work against
+  m_->totals.dissipation = last_dissipation_;
 }
 
 void World::step() { step(settings_.dt); }
@@ -212,14 +244,14 @@ void World::integrate_first_half() {
   // serial pass's numbers bit for bit.
   double* pvx = predicted ? damp_vx_.data() : nullptr;
   double* pvy = predicted ? damp_vy_.data() : nullptr;
-  const bool tracked = list_.valid() && list_.reference_x().size() == n;
+  const bool tracked = m_->list.valid() && m_->list.reference_x().size() == n;
   if (tracked && drift2_.size() != n) drift2_.resize(n);
   // A Lees-Edwards box keeps y unwrapped (state.hpp): the walls' pass wraps x alone.
   const bool wrap_y = box_.periodic_y && !box_.lees_edwards;
   const auto part = first_half_part(predicted, wrap_y, tracked, active_vector_path());
   auto run = [&](int begin, int end) {
     return part(s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), pvx, pvy, drift2_.data(), s_.fx.data(),
-                s_.fy.data(), s_.inv_mass.data(), list_.reference_x().data(), list_.reference_y().data(),
+                s_.fy.data(), s_.inv_mass.data(), m_->list.reference_x().data(), m_->list.reference_y().data(),
                 box_.width, box_.height, dt, h, begin, end);
   };
   double drift2 = 0.0;
@@ -235,12 +267,12 @@ void World::for_grain_ranges(Part&& part) {
 }
 
 // Threads only where a part is long enough to pay for waking the pool.
-int World::grain_parts() const { return pool() && s_.n_free >= kParallelGrains ? pool()->size() : 1; }
+int World::grain_parts() const { return m_->pool() && s_.n_free >= NeighbourList::kParallelGrains ? m_->pool()->size() : 1; }
 
 void World::for_grain_parts(const std::function<void(int, int, int)>& part) const {
   const int n = s_.n_free, parts = grain_parts();
   if (parts == 1) return part(0, 0, n);
-  pool()->run([&](int k) {
+  m_->pool()->run([&](int k) {
     part(k, static_cast<int>(static_cast<long long>(n) * k / parts),
          static_cast<int>(static_cast<long long>(n) * (k + 1) / parts));
   });
@@ -264,8 +296,8 @@ double World::kinetic_sum() const {
 
 void World::update_neighbours() {
   PhaseTimer timer(profile_.neighbours);
-  if (!list_.needs_rebuild(max_drift2_)) return;
-  list_.build(s_, box_, settings_.skin, pool());
+  if (!m_->list.needs_rebuild(max_drift2_)) return;
+  m_->list.build(s_, box_, settings_.skin, m_->pool());
   ++profile_.neighbour_builds;
 }
 
@@ -274,13 +306,13 @@ void World::compute_forces() {
   ContactLaw law = settings_.law;
   if (dashpot_suspended_) law.gamma_n = 0.0;  // set_dashpot_suspended: the springs alone
   // The faster of two kernels with the same bits, timed on this state now and then.
-  const ForceKernelKind kernel = kernel_choice_.next();
+  const ForceKernelKind kernel = m_->kernel_choice.next();
   const auto t0 = std::chrono::steady_clock::now();
   const bool half_step = settings_.damping == DampingVelocity::HalfStep;
-  totals_ = compute_contact_forces(s_, box_, list_, law, half_step ? s_.vx : damp_vx_, half_step ? s_.vy : damp_vy_,
-                                   settings_.ledger, workspace_.get(), kernel);
-  kernel_choice_.record(kernel, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  add_poke(totals_);
+  m_->totals = compute_contact_forces(s_, box_, m_->list, law, half_step ? s_.vx : damp_vx_, half_step ? s_.vy : damp_vy_,
+                                   settings_.ledger, m_->workspace.get(), kernel);
+  m_->kernel_choice.record(kernel, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  add_poke(m_->totals);
 }
 
 World::PokePull World::poke_pull() const {
@@ -326,7 +358,7 @@ void World::set_poke(const Poke& p) {
   ForceTotals added;
   add_poke(added);
   const double change = added.potential - before;
-  totals_.potential += change;
+  m_->totals.potential += change;
   ledger_.potential += change;
   ledger_.external_work += change;
 }
@@ -353,9 +385,9 @@ void World::integrate_second_half() {
   });
   if (settings_.damping == DampingVelocity::Corrected && settings_.law.gamma_n != 0.0 && !dashpot_suspended_) {
     // One corrector pass: the dashpot now sees v(t + dt) from the predictor.
-    totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, settings_.ledger, workspace_.get(),
-                                     kernel_choice_.chosen());
-    add_poke(totals_);
+    m_->totals = compute_contact_forces(s_, box_, m_->list, settings_.law, s_.vx, s_.vy, settings_.ledger, m_->workspace.get(),
+                                     m_->kernel_choice.chosen());
+    add_poke(m_->totals);
     s_.vx.head(n) = half_vx_ + h * s_.fx.head(n) * s_.inv_mass.head(n);
     s_.vy.head(n) = half_vy_ + h * s_.fy.head(n) * s_.inv_mass.head(n);
   }
@@ -367,13 +399,13 @@ void World::integrate_second_half() {
 // one thread.
 void World::correct_contact_onsets() {
   PhaseTimer timer(profile_.forces);
-  onsets_.resize(static_cast<std::size_t>(grain_parts()));
+  m_->onsets.resize(static_cast<std::size_t>(grain_parts()));
   for_grain_parts([&](int k, int begin, int end) {
-    onsets_[k].clear();
-    find_contact_crossings(s_, box_, list_, settings_.law, x_prev_, y_prev_, step_dt_, begin, end, onsets_[k]);
+    m_->onsets[k].clear();
+    find_contact_crossings(s_, box_, m_->list, settings_.law, x_prev_, y_prev_, step_dt_, begin, end, m_->onsets[k]);
   });
   onset_dissipation_ = 0.0;
-  for (const auto& part : onsets_) onset_dissipation_ += apply_onset_impulses(s_, part);
+  for (const auto& part : m_->onsets) onset_dissipation_ += apply_onset_impulses(s_, part);
 }
 
 // The divergence guard, part 1: grains through a wall (docs/physics.md, Boundaries).
@@ -415,14 +447,14 @@ void World::update_walls() {
     diverged(what, i);
   };
   const int n = s_.n_free;
-  if (list_.builds() != guard_.builds_seen) {
+  if (m_->list.builds() != guard_.builds_seen) {
     // One pass per build: the grains within one skin of a row (a grain past a
     // row is among them).
-    const double margin = list_.skin();
+    const double margin = m_->list.skin();
     guard_.near_wall.clear();
     for (int i = 0; i < n; ++i)
       if (s_.y[i] - yb < margin || yt - s_.y[i] < margin) guard_.near_wall.push_back(i);
-    guard_.builds_seen = list_.builds();
+    guard_.builds_seen = m_->list.builds();
   } else if (steps_ % settings_.containment_interval == 0 && n > 0 &&
              (s_.y.head(n).minCoeff() < yb || s_.y.head(n).maxCoeff() > yt)) {
     for (int i = 0; i < n; ++i) check(i);  // the backstop found one: name it
@@ -492,10 +524,10 @@ void World::update_observables() {
     guard_.work_seen = ledger_.external_work;
   }
   ledger_.kinetic = kinetic_;
-  ledger_.potential = totals_.potential;
-  ledger_.dissipated += 0.5 * step_dt_ * (last_dissipation_ + totals_.dissipation);
+  ledger_.potential = m_->totals.potential;
+  ledger_.dissipated += 0.5 * step_dt_ * (last_dissipation_ + m_->totals.dissipation);
   if (onsets_corrected()) ledger_.dissipated += onset_dissipation_;
-  last_dissipation_ = totals_.dissipation;
+  last_dissipation_ = m_->totals.dissipation;
   const double e = ledger_.total();
   const double w = guard_.omega0 * step_dt_;
   const double tol = std::clamp(8.0 * w * w, 0.1, 0.5);
@@ -573,15 +605,15 @@ void World::blend_velocities(double a, double b) {
 }
 
 void World::refresh_after_move() {
-  const double before = totals_.potential;
-  list_.build(s_, box_, settings_.skin, pool());
-  totals_ = compute_contact_forces(s_, box_, list_, settings_.law, s_.vx, s_.vy, true);
-  add_poke(totals_);
-  last_dissipation_ = totals_.dissipation;
+  const double before = m_->totals.potential;
+  m_->list.build(s_, box_, settings_.skin, m_->pool());
+  m_->totals = compute_contact_forces(s_, box_, m_->list, settings_.law, s_.vx, s_.vy, true);
+  add_poke(m_->totals);
+  last_dissipation_ = m_->totals.dissipation;
   wall_load_ = granular::wall_load(s_);
   // Positions jumped with velocities unchanged: the work done is the jump in E_p.
-  ledger_.external_work += totals_.potential - before;
-  ledger_.potential = totals_.potential;
+  ledger_.external_work += m_->totals.potential - before;
+  ledger_.potential = m_->totals.potential;
 }
 
 void World::move_top_wall(double y_top) {

@@ -2,9 +2,10 @@
 
 #include <cmath>
 
-#include "granular/neighbour_list.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/world.hpp"
+#include "forces.hpp"
+#include "neighbour_list.hpp"
 
 namespace granular {
 

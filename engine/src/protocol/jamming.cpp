@@ -10,6 +10,7 @@
 #include "granular/fire.hpp"
 #include "granular/nu_c.hpp"
 #include "granular/observables.hpp"
+#include "thread_pool.hpp"
 
 namespace granular {
 
@@ -102,6 +103,10 @@ JammingFinder::JammingFinder(const Settings& settings, const StabilityInfo& stab
   probe_ = std::max(probe_, low_index_);
   begin_trial(std::min(grid_point(probe_), options_.nu_high));
 }
+
+JammingFinder::~JammingFinder() = default;
+JammingFinder::JammingFinder(JammingFinder&&) = default;
+JammingFinder& JammingFinder::operator=(JammingFinder&&) = default;
 
 double JammingFinder::grid_point(long long k) const { return reference_nu_ + static_cast<double>(k) * options_.step; }
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "granular/error.hpp"
-#include "granular/neighbour_list.hpp"
+#include "neighbour_list.hpp"
 #include "spatial_order.hpp"
 
 namespace granular {

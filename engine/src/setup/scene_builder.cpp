@@ -13,9 +13,9 @@
 
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
-#include "granular/walls.hpp"
 #include "placement.hpp"
 #include "radii.hpp"
+#include "walls.hpp"
 
 namespace granular {
 

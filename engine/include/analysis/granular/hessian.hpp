@@ -18,7 +18,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/state.hpp"
 

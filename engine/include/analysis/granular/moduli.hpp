@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/hessian.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/state.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/measurement.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/rest.hpp"

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/state.hpp"
 
 namespace granular {

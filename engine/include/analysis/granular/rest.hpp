@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "granular/forces.hpp"
+#include "granular/contact.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/state.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "granular/damping_velocity.hpp"
+#include "granular/step_scheme.hpp"
 
 namespace granular {
 

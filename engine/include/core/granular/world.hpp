@@ -19,15 +19,25 @@
 #include <string>
 #include <vector>
 
+#include "granular/contact.hpp"
 #include "granular/contact_law.hpp"
-#include "granular/contact_onset.hpp"
-#include "granular/damping_velocity.hpp"
-#include "granular/forces.hpp"
-#include "granular/neighbour_list.hpp"
 #include "granular/state.hpp"
-#include "granular/walls.hpp"
+#include "granular/step_scheme.hpp"
 
 namespace granular {
+
+// The step's machinery is private to the core (beside its sources): a program
+// sees the World, never its neighbour list, force kernels or thread pool.
+class NeighbourList;       // neighbour_list.hpp
+class ForceKernelChoice;   // force_kernel_choice.hpp
+struct ForceTotals;        // forces.hpp
+
+// The load the grains put on the wall rows (walls.hpp measures it).
+struct WallLoad {
+  double top = 0.0;     // force the grains exert on the top wall, +y pushes it up
+  double bottom = 0.0;  // force on the bottom wall, +: pushed down
+  double top_x = 0.0;   // force the grains exert on the top wall along +x
+};
 
 struct StepProfile {  // seconds spent per phase, summed over `steps`
   double integrate = 0, neighbours = 0, forces = 0, walls = 0, observables = 0;
@@ -68,7 +78,7 @@ struct WorldSettings {
   ContactLaw law;
   double dt = 0.02;
   DampingVelocity damping = DampingVelocity::HalfStep;
-  ContactOnset contact_onset = ContactOnset::Step;  // contact_onset.hpp
+  ContactOnset contact_onset = ContactOnset::Step;  // step_scheme.hpp
   double skin = 0.3;           // Verlet-list skin, in x0
   bool ledger = true;          // energy sums in the force kernel (a few flops a contact)
   int containment_interval = 32;  // steps between wall-containment checks
@@ -144,11 +154,12 @@ class World {
 
   const State& state() const { return s_; }
   const Box& box() const { return box_; }
-  const NeighbourList& neighbours() const { return list_; }
+  // The Verlet list (neighbour_list.hpp: the engine's own code and its tests).
+  const NeighbourList& neighbours() const;
   const WorldSettings& settings() const { return settings_; }
   const StepProfile& profile() const { return profile_; }
   // The force kernel's choice (force_kernel_choice.hpp); benchmarks force one.
-  ForceKernelChoice& force_kernel_choice() { return kernel_choice_; }
+  ForceKernelChoice& force_kernel_choice();
   void reset_profile() { profile_ = {}; }
   const EnergyLedger& ledger() const { return ledger_; }
   const WallLoad& wall_load() const { return wall_load_; }
@@ -157,7 +168,7 @@ class World {
   double time() const { return time_; }
   long long steps() const { return steps_; }
   // The contacts now, computed on demand (observables, drawing).
-  std::vector<Contact> contacts() const { return find_contacts(s_, box_, list_, settings_.law); }
+  std::vector<Contact> contacts() const;
 
   Counters counters() const { return {time_, steps_, ledger_, last_dissipation_}; }
 
@@ -225,19 +236,34 @@ class World {
   State s_;
   Box box_;
   WorldSettings settings_;
-  NeighbourList list_;
-  std::shared_ptr<ForceWorkspace> workspace_;  // threads > 1 only; shared by copies
-  ForceKernelChoice kernel_choice_;
+  // What the step keeps of the core's private types (world.cpp): the neighbour
+  // list, the force workspace and kernel choice, the force totals, the onset
+  // buffers. Behind one pointer, so that this header includes none of their
+  // headers; the step takes it once per phase. A copy of the world copies it.
+  struct Machinery;
+  class MachineryPtr {
+   public:
+    MachineryPtr();
+    MachineryPtr(const MachineryPtr& o);
+    MachineryPtr(MachineryPtr&& o) noexcept;
+    MachineryPtr& operator=(const MachineryPtr& o);
+    MachineryPtr& operator=(MachineryPtr&& o) noexcept;
+    ~MachineryPtr();
+    Machinery& operator*() const { return *p_; }
+    Machinery* operator->() const { return p_.get(); }
+
+   private:
+    std::unique_ptr<Machinery> p_;
+  };
+  MachineryPtr m_;
   StepProfile profile_;
   EnergyLedger ledger_;
   WallLoad wall_load_;
-  ForceTotals totals_;
   Eigen::ArrayXd damp_vx_, damp_vy_;  // velocity the dashpot sees (Predicted, Corrected)
   Eigen::ArrayXd half_vx_, half_vy_;  // v(t + dt/2), kept for the corrector pass
-  // contact_onset = Crossing: the positions at the start of the step, the
-  // crossings found in each grain part, and the dashpot energy they add.
+  // contact_onset = Crossing: the positions at the start of the step, and the
+  // dashpot energy the crossings found (Machinery::onsets) add.
   Eigen::ArrayXd x_prev_, y_prev_;
-  std::vector<std::vector<OnsetImpulse>> onsets_;
   double onset_dissipation_ = 0.0;
   double kinetic_ = 0.0;
   double last_dissipation_ = 0.0;
@@ -246,11 +272,9 @@ class World {
   Eigen::ArrayXd drift2_;     // each grain's squared move since the list's build (scratch)
   double max_drift2_ = 0.0;  // largest squared move since the list's build (integrate_first_half)
   // The integration's parts (for_grain_parts), with part_max_[k] for part k's result.
-  static constexpr int kParallelGrains = NeighbourList::kParallelGrains;
   template <class Part>
   void for_grain_ranges(Part&& part);
   double kinetic_sum() const;  // E_k of the free grains (sums_over_grains)
-  ThreadPool* pool() const { return workspace_ ? workspace_->pool.get() : nullptr; }
   std::vector<double> part_max_;
   double step_dt_ = 0.0;            // dt of the step in progress (step(dt))
   bool dashpot_suspended_ = false;  // set_dashpot_suspended

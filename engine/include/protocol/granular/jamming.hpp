@@ -67,10 +67,11 @@
 #include "granular/relaxation.hpp"
 #include "granular/settings.hpp"
 #include "granular/stability.hpp"
-#include "granular/thread_pool.hpp"
 #include "granular/world.hpp"
 
 namespace granular {
+
+class ThreadPool;  // private to the core: the speculative trials' two threads
 
 // Scales w affinely to packing fraction nu = free_area / area (walls: y about
 // the bottom row with the top row, the height between the rows' surfaces; periodic:
@@ -121,6 +122,10 @@ class JammingFinder {
   // Throws Error(Scene) for bad options or a reference outside the window.
   JammingFinder(const Settings& settings, const StabilityInfo& stability, const World& reference,
                 const JamOptions& options);
+  // Out of line, where the thread pool is complete.
+  ~JammingFinder();
+  JammingFinder(JammingFinder&&);
+  JammingFinder& operator=(JammingFinder&&);
 
   // At most max_steps steps of relaxation; true when the search has ended.
   // Throws Error(Relaxation) when a trial does not reach rest, Error(Scene) when

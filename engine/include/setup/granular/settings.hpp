@@ -15,10 +15,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "granular/contact_onset.hpp"
-#include "granular/damping_velocity.hpp"
 #include "granular/enum_names.hpp"
 #include "granular/fire_parameters.hpp"
+#include "granular/step_scheme.hpp"
 #include "granular/trajectory_format.hpp"
 
 namespace granular {
@@ -29,8 +28,7 @@ inline constexpr int kMaxGrains = 10'000'000;  // grains.count
 inline constexpr int kMaxThreads = 256;        // engine.threads, --threads
 
 enum class Boundary { RoughWalls, Periodic };
-// DampingVelocity: granular/damping_velocity.hpp (the core step reads it).
-// ContactOnset: granular/contact_onset.hpp (the core step reads it).
+// DampingVelocity, ContactOnset: granular/step_scheme.hpp (the core step reads them).
 enum class CompressionMode { Jump, Affine };
 enum class StepUnit { PackingFraction, WallDisplacement };
 enum class MassRule { Area, SeedLinear };
@@ -149,7 +147,7 @@ struct Settings {
 // messages ("allowed: ..."), `run --format`, the checkpoint's range checks and
 // the GUI's choices all read these tables (the lookups: granular/enum_names.hpp;
 // the tables of DampingVelocity, ContactOnset and TrajectoryFormat are beside
-// them in damping_velocity.hpp, contact_onset.hpp and trajectory_format.hpp).
+// them in step_scheme.hpp and trajectory_format.hpp).
 inline constexpr EnumName<Boundary> kBoundaryNames[] = {
     {Boundary::RoughWalls, "walls", "rough walls"},
     {Boundary::Periodic, "periodic", "periodic"},

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "granular/state.hpp"
+#include "granular/world.hpp"  // WallLoad
 
 namespace granular {
 
@@ -20,11 +21,6 @@ void move_top_wall(State& s, Box& box, double y_top);
 // Moves the top row along x by dx (wrapped into the period).
 void shift_top_wall(State& s, const Box& box, double dx);
 
-struct WallLoad {
-  double top = 0.0;     // force the grains exert on the top wall, +y pushes it up
-  double bottom = 0.0;  // force on the bottom wall, +: pushed down
-  double top_x = 0.0;   // force the grains exert on the top wall along +x
-};
 // From the forces already accumulated on the wall particles.
 WallLoad wall_load(const State& s);
 

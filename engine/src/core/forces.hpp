@@ -4,11 +4,12 @@
 #include <memory>
 #include <vector>
 
+#include "granular/contact.hpp"
 #include "granular/contact_law.hpp"
-#include "granular/force_kernel_choice.hpp"
-#include "granular/neighbour_list.hpp"
 #include "granular/state.hpp"
-#include "granular/thread_pool.hpp"
+#include "force_kernel_choice.hpp"
+#include "neighbour_list.hpp"
+#include "thread_pool.hpp"
 
 namespace granular {
 
@@ -43,15 +44,6 @@ ForceTotals compute_contact_forces(State& s, const Box& box, const NeighbourList
                                    const Eigen::ArrayXd& vy, bool want_totals,
                                    ForceWorkspace* workspace = nullptr,
                                    ForceKernelKind kernel = ForceKernelKind::FourLane);
-
-// One touching pair, for observables and drawing.
-struct Contact {
-  int i = 0, j = 0;      // i < j, i free
-  double overlap = 0.0;  // delta > 0
-  double force = 0.0;    // normal force magnitude along n (docs/physics.md, The contact force), >= 0 when clamped
-  double nx = 0.0, ny = 0.0;  // n = (x_i - x_j) / r_ij, minimum image
-  double branch_x = 0.0, branch_y = 0.0;  // x_i - x_j, minimum image
-};
 
 // The touching pairs now, recomputed from positions and velocities (s.vx, s.vy).
 std::vector<Contact> find_contacts(const State& s, const Box& box, const NeighbourList& list,

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "granular/build_info.hpp"
+
 // The x86-64 paths exist where GCC or Clang can compile a function for them.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GRANULAR_X86_VECTOR_PATHS 1
@@ -46,7 +48,7 @@ VectorPath active_vector_path();
 // Forces one for the whole process; false (and nothing changes) when the
 // processor lacks it.
 bool set_vector_path(VectorPath p);
-// "" or why GRANULAR_VECTOR_PATH was not followed, naming the value and the fix.
-std::string vector_path_warning();
+// The programs' two questions, vector_path_in_use() and vector_path_warning(),
+// are in build_info.hpp.
 
 }  // namespace granular

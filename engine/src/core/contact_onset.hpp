@@ -14,24 +14,10 @@
 #include <vector>
 
 #include "granular/contact_law.hpp"
-#include "granular/enum_names.hpp"
-#include "granular/neighbour_list.hpp"
 #include "granular/state.hpp"
+#include "neighbour_list.hpp"
 
 namespace granular {
-
-// When a contact's force begins and ends within a step (time.contact_onset; in
-// the core with its names, so that world.hpp need not include the settings).
-enum class ContactOnset {
-  Step,      // at the step it is first seen: LAMMPS's; first order in e_n
-  Crossing,  // from the moment its overlap crosses zero: second order
-};
-inline constexpr EnumName<ContactOnset> kContactOnsetNames[] = {
-    {ContactOnset::Step, "step", "at the step (LAMMPS)"},
-    {ContactOnset::Crossing, "crossing", "from the crossing"},
-};
-template <>
-inline constexpr std::span<const EnumName<ContactOnset>> enum_names<ContactOnset>{kContactOnsetNames};
 
 // One contact that began or ended within the step: the impulse on i (j takes
 // minus it unless it is a wall particle) and the dashpot energy the step's

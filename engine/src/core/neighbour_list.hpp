@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "granular/state.hpp"
-#include "granular/thread_pool.hpp"
+#include "thread_pool.hpp"
 
 namespace granular {
 
