@@ -89,6 +89,7 @@ endif()
 # protocol: what moves a World from one state at rest to the next.
 granular_layer(protocol analysis)
 target_link_libraries(granular_protocol PRIVATE granular_core_internal)  # spatial_order, thread_pool
+target_link_libraries(granular_protocol PRIVATE granular_analysis_internal)  # hessian (the mechanics)
 # io: files of results, trajectories, checkpoints, exports.
 granular_layer(io protocol)
 target_link_libraries(granular_io PRIVATE granular_setup_internal)  # setting_specs, text, input_file, user_text

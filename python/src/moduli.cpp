@@ -6,10 +6,8 @@
 #include <optional>
 
 #include "bindings.hpp"
-#include "granular/hessian.hpp"
 #include "granular/mechanics.hpp"
 #include "granular/moduli.hpp"
-#include "granular/rattlers.hpp"
 #include "granular/spectrum.hpp"
 
 namespace granular::python {
@@ -67,9 +65,7 @@ py::dict modes(const PyState& p, std::optional<int> count, bool vectors) {
   Spectrum sp;
   {
     py::gil_scoped_release release;
-    const State s = p.core();
-    const Hessian h = build_hessian(s, p.contacts, find_rattlers(s, p.contacts), p.world.law.k_n);
-    sp = count ? lowest_modes(s, p.box, h, *count, vectors) : full_spectrum(s, p.box, h, vectors);
+    sp = state_modes(p.core(), p.box, p.contacts, p.world.law.k_n, count, vectors);
   }
   py::dict d;
   d["grains"] = py::array_t<int>(static_cast<py::ssize_t>(sp.grains.size()), sp.grains.data());

@@ -20,12 +20,12 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.hpp"
 #include "granular/experiment.hpp"
-#include "granular/hessian.hpp"
 #include "granular/moduli.hpp"
 #include "granular/presets.hpp"
 #include "granular/spectrum.hpp"
+#include "bench_common.hpp"
+#include "hessian.hpp"
 
 using namespace granular;
 

@@ -25,6 +25,7 @@
 #include "granular/trajectory.hpp"
 #include "bench_common.hpp"
 #include "dense_packing.hpp"
+#include "trajectory_formats.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 
 #include "granular/error.hpp"
 #include "granular/extxyz_reader.hpp"
-#include "granular/trajectory_formats.hpp"
 #include "granular/trajectory_frame.hpp"
 #include "mechanics_fixtures.hpp"
+#include "trajectory_formats.hpp"
 
 namespace {
 

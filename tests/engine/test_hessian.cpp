@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "granular/hessian.hpp"
 #include "granular/rattlers.hpp"
+#include "hessian.hpp"
 #include "mechanics_fixtures.hpp"
 
 namespace {

@@ -17,6 +17,7 @@
 #include "granular/error.hpp"
 #include "granular/moduli.hpp"
 #include "granular/spectrum.hpp"
+#include "hessian.hpp"
 #include "mechanics_fixtures.hpp"
 
 namespace {

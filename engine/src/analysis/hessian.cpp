@@ -1,4 +1,4 @@
-#include "granular/hessian.hpp"
+#include "hessian.hpp"
 
 #include <cmath>
 

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "granular/world.hpp"
+#include "hessian.hpp"
 #include "stiffness_solver.hpp"
 
 namespace granular {

@@ -13,6 +13,8 @@
 #include <utility>
 
 #include "granular/error.hpp"
+#include "granular/rattlers.hpp"
+#include "hessian.hpp"
 #include "stiffness_solver.hpp"
 #if GRANULAR_HAVE_LAPACKE
 #include <lapacke.h>
@@ -401,6 +403,12 @@ double omega_star(const DensityOfStates& d) {
   std::size_t first = 0;
   while (first < n && d.count[first] == 0) ++first;
   return w > d.upper[first] ? w : NAN;
+}
+
+Spectrum state_modes(const State& s, const Box& box, const std::vector<Contact>& contacts, double k_n,
+                     std::optional<int> count, bool vectors) {
+  const Hessian h = build_hessian(s, contacts, find_rattlers(s, contacts), k_n);
+  return count ? lowest_modes(s, box, h, *count, vectors) : full_spectrum(s, box, h, vectors);
 }
 
 }  // namespace granular

@@ -14,6 +14,7 @@
 #include "granular/atomic_file.hpp"
 #include "granular/configuration.hpp"
 #include "granular/error.hpp"
+#include "trajectory_formats.hpp"
 
 namespace granular {
 namespace {

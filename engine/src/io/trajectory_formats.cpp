@@ -1,4 +1,4 @@
-#include "granular/trajectory_formats.hpp"
+#include "trajectory_formats.hpp"
 
 #include <fmt/format.h>
 

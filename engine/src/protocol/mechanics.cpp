@@ -3,10 +3,10 @@
 #include <algorithm>
 
 #include "granular/fire.hpp"
-#include "granular/hessian.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/relaxation.hpp"
 #include "granular/world.hpp"
+#include "hessian.hpp"
 
 namespace granular {
 

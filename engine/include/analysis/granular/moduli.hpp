@@ -33,13 +33,13 @@
 #include <vector>
 
 #include "granular/contact.hpp"
-#include "granular/hessian.hpp"
 #include "granular/rattlers.hpp"
 #include "granular/state.hpp"
 
 namespace granular {
 
 class World;
+struct Hessian;  // hessian.hpp, beside the analysis sources
 
 enum class ModuliSolver { Auto, Simplicial, Cholmod };
 

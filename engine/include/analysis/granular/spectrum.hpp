@@ -17,13 +17,18 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "granular/hessian.hpp"
+#include "granular/contact.hpp"
 #include "granular/state.hpp"
 
 namespace granular {
+
+// The backbone's Hessian (hessian.hpp, beside the analysis sources): built and
+// read by the engine; a program asks for the modes of a state (state_modes).
+struct Hessian;
 
 inline constexpr int kFullSpectrumGrains = 4000;
 
@@ -51,6 +56,12 @@ Spectrum lowest_modes(const State& s, const Box& box, const Hessian& h, int coun
 // eigenvalues nearest 0.
 Spectrum full_spectrum(const State& s, const Box& box, const Hessian& h, bool vectors = true,
                        bool participation = true);
+
+// The modes of a state from its contacts: the Hessian over the backbone that
+// find_rattlers leaves, then the lowest `count` modes (lowest_modes), or every
+// mode without a count (full_spectrum).
+Spectrum state_modes(const State& s, const Box& box, const std::vector<Contact>& contacts, double k_n,
+                     std::optional<int> count, bool vectors);
 
 // Runs the dense eigensolver's BLAS on `threads` threads where that BLAS is
 // OpenBLAS (the one Debian links here); false with another BLAS, which is left

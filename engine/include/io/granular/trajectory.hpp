@@ -27,10 +27,11 @@
 #include <vector>
 
 #include "granular/trajectory_format.hpp"
-#include "granular/trajectory_formats.hpp"
 #include "granular/trajectory_frame.hpp"
 
 namespace granular {
+
+struct PvdEntry;  // trajectory_formats.hpp, private to the io layer: the writers of each format
 
 // The files of the trajectory in `dir` (frames and force networks), sorted.
 std::vector<std::string> trajectory_files(const std::string& dir);
