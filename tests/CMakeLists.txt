@@ -36,6 +36,11 @@ add_test(NAME engine.layers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
                  ${CMAKE_BINARY_DIR}/compile_commands.json ${PROJECT_SOURCE_DIR} ${GRANULAR_LAYERS})
 set_tests_properties(engine.layers PROPERTIES TIMEOUT 600)
+# The public API is narrow (docs/architecture.md): every header under
+# engine/include is one app/ or python/ reaches, and none includes a private one.
+add_test(NAME engine.public_api
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_public_api.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(engine.public_api PROPERTIES TIMEOUT 60)
 
 # Command-line tests: the real binary, its messages and exit codes.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
