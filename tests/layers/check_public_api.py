@@ -10,7 +10,9 @@ Fails when
   engine/src/LAYER/);
 - a public header includes a private one (engine/src/LAYER/*.hpp), which a
   program could then not compile, or which would make the private one public
-  in all but name.
+  in all but name;
+- docs/architecture.md's table of public headers, or its count, is not the
+  headers under engine/include/.
 Includes are read from the text: `#include "granular/NAME.hpp"` names a public
 header, a bare `#include "NAME.hpp"` a private one. engine.layers checks the
 same boundary with the compiler from the other side (a program finds no private
@@ -69,6 +71,24 @@ for name in sorted(public):
         failed += 1
         print("FAIL: %s is public but neither app/, python/ nor a public header they reach includes it: move it "
               "to engine/src/LAYER/ beside its sources" % os.path.relpath(public[name], root))
+
+# docs/architecture.md lists the public headers, one row each, and says how many:
+# a header added or made private is a row and the count changed there too.
+with open(os.path.join(root, "docs", "architecture.md"), encoding="utf-8") as f:
+    doc = f.read()
+rows = set(re.findall(r"^\| \w+ \| `(\w+)` \|", doc, re.M))
+names = {n[:-len(".hpp")] for n in public}
+for n in sorted(names - rows):
+    failed += 1
+    print("FAIL: docs/architecture.md's table of public headers has no row for %s" % n)
+for n in sorted(rows - names):
+    failed += 1
+    print("FAIL: docs/architecture.md lists %s, which is not a public header" % n)
+said = re.search(r"include in turn: (\d+) headers", doc)
+if not said or int(said.group(1)) != len(public):
+    failed += 1
+    print("FAIL: docs/architecture.md says %s public headers, there are %d" % (said.group(1) if said else "no count of",
+                                                                               len(public)))
 
 named = sorted(n for n in public if users[n] & {"app", "python"})
 print("ok: %d public headers, %d of them named by app/ or python/; %d private" % (len(public), len(named), len(private)))
