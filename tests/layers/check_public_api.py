@@ -21,7 +21,10 @@ header).
 import glob
 import os
 import re
+import signal
 import sys
+
+signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # piped into head: stop quietly
 
 root = os.path.abspath(sys.argv[1])
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

@@ -33,7 +33,6 @@
 #include <vector>
 
 #include "granular/contact.hpp"
-#include "granular/rattlers.hpp"
 #include "granular/state.hpp"
 
 namespace granular {
