@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "granular/relaxation.hpp"
 #include "granular/settings.hpp"
 
 using namespace granular;
@@ -61,6 +62,12 @@ TEST(SettingsValidate, EnumTablesNameEachValueOnce) {
   EXPECT_EQ(enum_name_list<DampingVelocity>(), "\"half-step\", \"predicted\" or \"corrected\"");
   EXPECT_EQ(enum_name_list<Boundary>(), "\"walls\" or \"periodic\"");
   EXPECT_STREQ(kRelaxationNames[2].label, "dashpot then FIRE");  // the GUI's
+  // The relaxer's phase too: the checkpoint's range and the live status's label.
+  EXPECT_TRUE(is_enum_value<RelaxPhase>(1));
+  EXPECT_FALSE(is_enum_value<RelaxPhase>(2));
+  EXPECT_STREQ(label_of(RelaxPhase::Fire), "FIRE");
+  EXPECT_STREQ(label_of(RelaxPhase::Dashpot), "dashpot MD");
+  EXPECT_STREQ(label_of(static_cast<RelaxPhase>(9)), "unknown");
   // A value outside its table (a cast; the reader makes none) is named.
   Settings cast;
   cast.protocol.rest = static_cast<RestCriterion>(5);

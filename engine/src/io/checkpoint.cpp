@@ -93,15 +93,10 @@ class Writer {
   std::string buf_;
 };
 
-// Whether a stored integer is one of E's values.
-template <class E>
+// Whether a stored integer is one of E's values (its table, enum_names.hpp).
+template <NamedEnum E>
 bool known_value(long long v) {
-  if constexpr (NamedEnum<E>) {
-    return is_enum_value<E>(v);
-  } else {
-    static_assert(std::is_same_v<E, RelaxPhase>, "name the values of this enum");
-    return v == static_cast<long long>(RelaxPhase::Dashpot) || v == static_cast<long long>(RelaxPhase::Fire);
-  }
+  return is_enum_value<E>(v);
 }
 
 // ---- reading: every read bounds-checked; a short read is a truncated section ----

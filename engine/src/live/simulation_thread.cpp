@@ -353,8 +353,7 @@ void SimulationThread::publish() {
                     : edge_finder_               ? "finding the edge of rigidity"
                     : experiment_->done()        ? "done"
                     : experiment_->approaching() ? "approach to nu_start"
-                    : experiment_->relaxer().phase() == RelaxPhase::Fire ? "FIRE"
-                                                                         : "dashpot MD";
+                                                 : label_of(experiment_->relaxer().phase());
     status_.steps = w.steps();
     status_.profile = w.profile();
     status_.ledger = w.ledger();

@@ -32,6 +32,14 @@ constexpr const char* to_string(E value) {
   return "unknown";
 }
 
+// The label for people; "unknown" for a value outside the table.
+template <NamedEnum E>
+constexpr const char* label_of(E value) {
+  for (const EnumName<E>& n : enum_names<E>)
+    if (n.value == value) return n.label;
+  return "unknown";
+}
+
 // The value a scene file's word names, if any.
 template <NamedEnum E>
 constexpr std::optional<E> enum_from_name(std::string_view name) {

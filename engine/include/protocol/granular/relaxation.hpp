@@ -37,13 +37,22 @@
 
 #include "granular/fire.hpp"
 #include "granular/rest.hpp"
+#include "granular/enum_names.hpp"
 #include "granular/settings.hpp"
 #include "granular/stability.hpp"
 #include "granular/world.hpp"
 
 namespace granular {
 
+// Where a dashpot-fire relaxation is: its checkpoint stores the value, the live
+// status shows the label.
 enum class RelaxPhase { Dashpot = 0, Fire = 1 };
+inline constexpr EnumName<RelaxPhase> kRelaxPhaseNames[] = {
+    {RelaxPhase::Dashpot, "dashpot", "dashpot MD"},
+    {RelaxPhase::Fire, "fire", "FIRE"},
+};
+template <>
+inline constexpr std::span<const EnumName<RelaxPhase>> enum_names<RelaxPhase>{kRelaxPhaseNames};
 
 // The protocol's tolerances as the certificate reads them.
 inline RestTolerance rest_tolerance(const ProtocolSettings& p) {
