@@ -52,7 +52,7 @@ struct PlotMarker {
 struct PlotHLine {
   double y = 0;
   std::string label;
-  bool label_right = false;  // at the right end (the default: the left)
+  bool label_right = false;  // on the line at its right end (the default: above the data, as a marker's label)
   Rgb8 colour{220, 80, 80};
 };
 

@@ -250,7 +250,7 @@ class Builder {
     if (!spec_.title.empty()) top += R_;
     if (!legend_beside_y_title_) top += static_cast<double>(legend_rows_.size()) * R_;
     if (!spec_.y.label.empty() || legend_beside_y_title_) top += R_;
-    top += static_cast<double>(spec_.markers.size()) * R_;
+    top += static_cast<double>(spec_.markers.size() + (h_label_above() ? 1 : 0)) * R_;
     top += gap();
     double below = tick() + gap() + L_;
     if (!spec_.x.label.empty()) below += R_;
@@ -292,12 +292,25 @@ class Builder {
     const double y = f.to_pixel(f.x_lo, h.y)[1];
     if (!(y >= a.y && y <= a.bottom())) return;
     line({{a.x, y}, {a.right(), y}}, pen, h.colour);
-    // A label wider than a quarter of the plot would cover its data: the line alone then.
+    if (h.label.empty()) return;
+    if (!h.label_right) {
+      // Above the data on a line of its own, in the line's colour, as a marker's
+      // label is: on the data it sat on the curve it is drawn against (the GUI's
+      // E_k plot, whose kinetic energy zigzags across the relaxation threshold).
+      const double ly = a.y - gap() - static_cast<double>(spec_.markers.size() + 1) * R_;
+      const std::string t = "- " + h.label;
+      text(&out_.marker_labels, t, std::clamp(a.x, look_.margin, std::max(look_.margin, out_.width - look_.margin - width(t))),
+           ly, h.colour);
+      return;
+    }
+    // At the right end of the line; one wider than a quarter of the plot would
+    // cover its data: the line alone then.
     const double w = width(h.label);
-    if (h.label.empty() || (h.label_right && 4 * w >= a.w)) return;
-    const double x = h.label_right ? a.right() - 0.3 * L_ - w : a.x + 0.3 * L_;
-    text(nullptr, h.label, x, y - L_ >= a.y ? y - L_ : y + 1, h.colour);
+    if (4 * w >= a.w) return;
+    text(nullptr, h.label, a.right() - 0.3 * L_ - w, y - L_ >= a.y ? y - L_ : y + 1, h.colour);
   }
+
+  bool h_label_above() const { return spec_.h_line && !spec_.h_line->label.empty() && !spec_.h_line->label_right; }
 
   std::vector<Point> pixels(const std::vector<double>& x, const std::vector<double>& y) const {
     std::vector<Point> p;

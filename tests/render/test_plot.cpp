@@ -287,7 +287,7 @@ TEST(PlotLayout, LabelsStayInTheFrameApartAndOffTheData) {
       for (const PlotText& t : *role) labels.push_back(&t);
     EXPECT_GE(L.x_labels.size(), 2u);
     EXPECT_GE(L.y_labels.size(), 2u);
-    EXPECT_EQ(L.marker_labels.size(), 2u);
+    EXPECT_EQ(L.marker_labels.size(), 3u);  // the two markers' and the h-line's, all above the data
     EXPECT_EQ(L.legend.size(), 4u);
     for (std::size_t i = 0; i < labels.size(); ++i) {
       const PlotBox& b = labels[i]->box;
