@@ -364,10 +364,15 @@ class Builder {
       label_y += R_;
       if (!(x >= a.x && x <= a.right())) continue;
       line({{x, a.y}, {x, a.bottom()}}, look_.data_pen, m.colour, 3 * s, 3 * s);
-      const double w = width(m.label);
+      // Wider than the frame (a plot docked in a narrow column): without the
+      // parenthesis that names the estimate, rather than cut at the frame's edge.
+      std::string label = m.label;
+      const std::size_t paren = label.find(" (");
+      if (width(label) > out_.width - 2 * look_.margin && paren != std::string::npos) label.resize(paren);
+      const double w = width(label);
       double lx = x + 0.25 * L_ + w < a.right() ? x + 0.25 * L_ : std::max(a.x - 0.5 * L_, x - 0.25 * L_ - w);
       lx = std::clamp(lx, look_.margin, std::max(look_.margin, out_.width - look_.margin - w));
-      text(&out_.marker_labels, m.label, lx, y, m.colour);
+      text(&out_.marker_labels, label, lx, y, m.colour);
     }
   }
 

@@ -317,6 +317,28 @@ TEST(PlotLayout, LabelsStayInTheFrameApartAndOffTheData) {
   }
 }
 
+// A plot docked in a narrow column (the GUI at 800 x 600): a marker's label too
+// wide for the frame drops the parenthesis naming its estimate and stays inside,
+// where it was cut at the frame's edge; one that fits keeps it.
+TEST(PlotLayout, AMarkerLabelTooWideForTheFrameIsShortened) {
+  PlotSpec s;
+  PlotSeries q;
+  q.x = {0.80, 0.82, 0.84, 0.86};
+  q.y = {0.0, 0.5, 3.9, 4.3};
+  s.series.push_back(q);
+  s.markers = {{0.8362, "nu_c 0.8362 (onset + P fit, the sweep's estimate)"}};
+  PlotLook look;
+  look.text_width = [](std::string_view t) { return 7.0 * static_cast<double>(decode_utf8(t).size()); };
+  for (double w : {220.0, 900.0}) {
+    const PlotLayout L = lay_out_plot(s, w, 200, look);
+    ASSERT_EQ(L.marker_labels.size(), 1u);
+    const PlotText& t = L.marker_labels[0];
+    EXPECT_GE(t.box.x, 0.0);
+    EXPECT_LE(t.box.right(), w) << t.text;
+    EXPECT_EQ(t.text, w < 500 ? "nu_c 0.8362" : s.markers[0].label);
+  }
+}
+
 // Each primitive as a painter receives it, in words.
 struct RecordingPainter final : PlotPainter {
   std::vector<std::string> calls;
