@@ -122,12 +122,14 @@ bool slider_beside(const char* label, double* data, const double* lo, const doub
   return changed;
 }
 
-bool log_slider_drawn(const char* label, double* value, double lo, double hi, const std::string& text,
-                      const std::string& short_text) {
-  // Typing: the input box parses into what the slider holds, so it holds the value.
+// The slider's frame: while typed into, ImGui's input box, which parses into
+// what the slider holds, so it holds the value; otherwise the track over
+// log10(value) (log, with lo > 0) or over the value itself.
+bool slider_drawn(const char* label, double* value, double lo, double hi, bool log, const std::string& text,
+                  const std::string& short_text) {
   if (ImGui::TempInputIsActive(ImGui::GetID(label)))
     return ImGui::SliderScalar(label, ImGuiDataType_Double, value, &lo, &hi, "%.6g", ImGuiSliderFlags_NoRoundToFormat);
-  if (!(lo > 0.0 && hi > lo)) return slider_beside(label, value, &lo, &hi, "%.4g", text, short_text);
+  if (!(log && lo > 0.0 && hi > lo)) return slider_beside(label, value, &lo, &hi, "%.4g", text, short_text);
   const double a = std::log10(lo), b = std::log10(hi);
   double t = *value > 0.0 ? std::clamp(std::log10(*value), a, b) : a;
   if (!slider_beside(label, &t, &a, &b, escaped(text), text, short_text)) return false;
@@ -135,18 +137,25 @@ bool log_slider_drawn(const char* label, double* value, double lo, double hi, co
   return true;
 }
 
-}  // namespace
-
-bool log_slider(const char* label, double* value, double lo, double hi, const std::string& text,
-                std::string* refused) {
+// The slider with what is typed into it watched: `refused` gets what was typed
+// when the box dropped some of it, and the value is then left as it was.
+bool watched_slider(const char* label, double* value, double lo, double hi, bool log, const std::string& text,
+                    const std::string& short_text, std::string* refused) {
   const double before = *value;
   watch_typing(label);
-  const bool changed = log_slider_drawn(label, value, lo, hi, text, text);
+  const bool changed = slider_drawn(label, value, lo, hi, log, text, short_text);
   const std::string dropped = typed_refusal(label);
   if (refused) *refused = dropped;
   if (dropped.empty()) return changed;
   *value = before;  // what the box was left holding is not what was typed
   return false;
+}
+
+}  // namespace
+
+bool log_slider(const char* label, double* value, double lo, double hi, const std::string& text,
+                std::string* refused) {
+  return watched_slider(label, value, lo, hi, true, text, text, refused);
 }
 
 void LiveControls::draw(const std::vector<LiveValue>& values, const Send& send, const Note& note,
@@ -176,21 +185,7 @@ void LiveControls::draw(const std::vector<LiveValue>& values, const Send& send, 
     frames_[p.key] = {at.x, at.y, ImGui::CalcItemWidth(), ImGui::GetFrameHeight()};
     std::string dropped;
     const std::string text = fmt::format("{:.4g} {}", value, p.unit), number = fmt::format("{:.4g}", value);
-    if (p.kind == LiveKind::Log) {
-      watch_typing(label.c_str());
-      const double before = value;
-      log_slider_drawn(label.c_str(), &value, lo, hi, text, number);
-      dropped = typed_refusal(label.c_str());
-      if (!dropped.empty()) value = before;
-    } else {
-      watch_typing(label.c_str());
-      if (ImGui::TempInputIsActive(ImGui::GetID(label.c_str())))
-        ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &value, &lo, &hi, "%.6g",
-                            ImGuiSliderFlags_NoRoundToFormat);
-      else
-        slider_beside(label.c_str(), &value, &lo, &hi, fmt::format("%.4g {}", p.unit), text, number);
-      dropped = typed_refusal(label.c_str());
-    }
+    watched_slider(label.c_str(), &value, lo, hi, p.kind == LiveKind::Log, text, number, &dropped);
     if (!dropped.empty()) {  // not applied: the box held what was left of it
       editing_.erase(p.key);
       if (refuse) refuse(refusal_text(fmt::format("{} ({})", p.label, p.key), dropped, lo, hi, p.unit));
