@@ -180,7 +180,7 @@ void GuiApp::frame() {
   float scale_x = 1, scale_y = 1;
   glfwGetWindowContentScale(window_, &scale_x, &scale_y);
   regions_ = layout_regions(io.DisplaySize.x, io.DisplaySize.y, scale_x, ImGui::GetTextLineHeightWithSpacing(),
-                            plot_place_named(prefs_.plots).value_or(PlotPlace::Auto));
+                            enum_from_name<PlotPlace>(prefs_.plots).value_or(PlotPlace::Auto));
   slider_places().clear();
 
   widgets_.clear();
@@ -750,7 +750,7 @@ void GuiApp::write_state(const std::string& path) const {
   auto rect = [](const Rect& r) { return nlohmann::json::array({r.x, r.y, r.w, r.h}); };
   j["regions"] = {{"drawing", rect(regions_.drawing)}, {"panel", rect(regions_.panel)}, {"status", rect(regions_.status)},
                   {"plots", rect(regions_.plots)}};
-  j["plots_at"] = plot_place_name(regions_.plots_at);
+  j["plots_at"] = to_string(regions_.plots_at);
   j["compact"] = regions_.compact;
   j["plot_window_scroll"] = plot_window_scroll_;
   {

@@ -44,7 +44,7 @@ Preferences load_preferences() {
   }
   if (p.window_width < 320 || p.window_width > 16384) p.window_width = 1600;
   if (p.window_height < 240 || p.window_height > 16384) p.window_height = 900;
-  if (!plot_place_named(p.plots)) p.plots = "auto";
+  if (!enum_from_name<PlotPlace>(p.plots)) p.plots = "auto";
   return p;
 }
 

@@ -4,22 +4,6 @@
 
 namespace granular::gui {
 
-const char* plot_place_name(PlotPlace p) {
-  switch (p) {
-    case PlotPlace::Auto: return "auto";
-    case PlotPlace::Panel: return "panel";
-    case PlotPlace::Under: return "under";
-    case PlotPlace::Beside: return "beside";
-  }
-  return "auto";
-}
-
-std::optional<PlotPlace> plot_place_named(const std::string& name) {
-  for (PlotPlace p : {PlotPlace::Auto, PlotPlace::Panel, PlotPlace::Under, PlotPlace::Beside})
-    if (name == plot_place_name(p)) return p;
-  return std::nullopt;
-}
-
 Regions layout_regions(float window_w, float window_h, float content_scale, float line_height, PlotPlace place) {
   Regions r;
   r.scale = content_scale > 0 ? content_scale : 1.0f;

@@ -5,8 +5,7 @@
 // without a window (tests/gui/test_layout.cpp).
 #pragma once
 
-#include <optional>
-#include <string>
+#include "granular/enum_names.hpp"
 
 namespace granular::gui {
 
@@ -19,8 +18,21 @@ struct Rect {
 // projector's 800 x 600 or 1024 x 768), where in the panel they were a scroll away
 // from everything else, so the packing and its Z and P could not be seen together.
 enum class PlotPlace { Auto, Panel, Under, Beside };
-const char* plot_place_name(PlotPlace p);  // "auto", "panel", "under", "beside"
-std::optional<PlotPlace> plot_place_named(const std::string& name);
+// Its names (gui.toml's `plots`) and labels (the Plots section's choice).
+inline constexpr EnumName<PlotPlace> kPlotPlaceNames[] = {
+    {PlotPlace::Auto, "auto", "auto"},
+    {PlotPlace::Panel, "panel", "in this panel"},
+    {PlotPlace::Under, "under", "under the drawing"},
+    {PlotPlace::Beside, "beside", "beside the drawing"},
+};
+
+}  // namespace granular::gui
+
+template <>
+inline constexpr std::span<const granular::EnumName<granular::gui::PlotPlace>>
+    granular::enum_names<granular::gui::PlotPlace>{granular::gui::kPlotPlaceNames};
+
+namespace granular::gui {
 
 struct Regions {
   Rect drawing, panel, status;

@@ -440,12 +440,11 @@ void GuiApp::section_plots() {
   note("plots_header");
   if (!open) return;
   // Where they go; Auto docks them under the drawing on a small window (layout.hpp).
-  static const char* const places[] = {"auto", "in this panel", "under the drawing", "beside the drawing"};
-  int at = static_cast<int>(plot_place_named(prefs_.plots).value_or(PlotPlace::Auto));
-  if (ImGui::BeginCombo("plots##place", places[at])) {
-    for (int k = 0; k < 4; ++k) {
-      if (ImGui::Selectable(places[k], k == at)) prefs_.plots = plot_place_name(static_cast<PlotPlace>(k));
-      note(std::string("plots_place.") + plot_place_name(static_cast<PlotPlace>(k)));
+  const PlotPlace at = enum_from_name<PlotPlace>(prefs_.plots).value_or(PlotPlace::Auto);
+  if (ImGui::BeginCombo("plots##place", label_of(at))) {
+    for (const EnumName<PlotPlace>& n : enum_names<PlotPlace>) {
+      if (ImGui::Selectable(n.label, n.value == at)) prefs_.plots = n.name;
+      note(std::string("plots_place.") + n.name);  // each choice, for the X-event tests
     }
     ImGui::EndCombo();
   }

@@ -23,7 +23,7 @@ TEST(Layout, RegionsTileTheWindowAtEverySizeAndPlace) {
   for (const auto& [w, h] : {std::pair{800.0f, 600.0f}, {1024.0f, 768.0f}, {1280.0f, 720.0f}, {1600.0f, 900.0f},
                              {2560.0f, 1600.0f}, {320.0f, 240.0f}})
     for (PlotPlace place : {PlotPlace::Auto, PlotPlace::Panel, PlotPlace::Under, PlotPlace::Beside}) {
-      SCOPED_TRACE(::testing::Message() << w << "x" << h << " " << plot_place_name(place));
+      SCOPED_TRACE(::testing::Message() << w << "x" << h << " " << to_string(place));
       const Regions r = layout_regions(w, h, 1.0f, kLine, place);
       const Rect parts[] = {r.drawing, r.panel, r.status, r.plots};
       double sum = 0;
@@ -74,9 +74,9 @@ TEST(Layout, BesideTheDrawingTakesItsRightSideAtFullHeight) {
 
 TEST(Layout, PlacesReadBackByName) {
   for (PlotPlace p : {PlotPlace::Auto, PlotPlace::Panel, PlotPlace::Under, PlotPlace::Beside})
-    EXPECT_EQ(plot_place_named(plot_place_name(p)), p);
-  EXPECT_FALSE(plot_place_named("below"));
-  EXPECT_FALSE(plot_place_named(""));
+    EXPECT_EQ(enum_from_name<PlotPlace>(to_string(p)), p);
+  EXPECT_FALSE(enum_from_name<PlotPlace>("below"));
+  EXPECT_FALSE(enum_from_name<PlotPlace>(""));
 }
 
 }  // namespace
