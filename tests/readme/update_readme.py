@@ -206,6 +206,10 @@ def accuracy_cell(v, digits=2):
     return "–" if v != v else "%.*g" % (digits, v)
 
 
+# bench_accuracy's errors, by column, and their names in the verdicts.
+ACCURACY_ERRORS = (("err_nu_c", "nu_c"), ("err_nu_j", "nu_J"), ("err_z_rf", "Z_rf"), ("err_p", "P"), ("err_g", "G"))
+
+
 def accuracy_body(path):
     """The accuracy block from bench_accuracy's CSV: the front, its floor, the
     collisions."""
@@ -239,7 +243,7 @@ def accuracy_body(path):
                          "spread": "seeds: sd over 4"}[r["part"]]
             cells = [scene, path_text, "%.0e" % num(r, "tolerance") if r["part"] != "spread" else "1e-03",
                      "%.3g" % num(r, "dt_fraction"), "–" if r["part"] == "spread" else accuracy_cell(t, 3)]
-            cells += [accuracy_cell(num(r, k)) for k in ("err_nu_c", "err_nu_j", "err_z_rf", "err_p", "err_g")]
+            cells += [accuracy_cell(num(r, k)) for k, _ in ACCURACY_ERRORS]
             cells.append(r["status"] if r["part"] != "spread" else "")
             if is_default:
                 cells = ["**%s**" % x if x else x for x in cells]
@@ -252,8 +256,7 @@ def accuracy_body(path):
         if d:
             td = num(d, "sweep_s") + num(d, "jam_s")
             words = []
-            for key, name in (("err_nu_c", "nu_c"), ("err_nu_j", "nu_J"), ("err_z_rf", "Z_rf"), ("err_p", "P"),
-                              ("err_g", "G")):
+            for key, name in ACCURACY_ERRORS:
                 e = num(d, key)
                 fl = max(num(r, key) for r in floor)
                 if e != e:
@@ -268,9 +271,8 @@ def accuracy_body(path):
                     verdict = "above the floor, on the front"
                 words.append("%s error %s (floor up to %s): %s" % (name, accuracy_cell(e), accuracy_cell(fl), verdict))
             # On the front of all five at once: no faster setting closer in every quantity.
-            keys = ("err_nu_c", "err_nu_j", "err_z_rf", "err_p", "err_g")
             better = [r for r in grid if num(r, "sweep_s") + num(r, "jam_s") < td
-                      and all(num(r, k) <= num(d, k) for k in keys if num(d, k) == num(d, k))]
+                      and all(num(r, k) <= num(d, k) for k, _ in ACCURACY_ERRORS if num(d, k) == num(d, k))]
             words.append("in all five at once, %s" % (
                 "on the front: no faster setting is closer in every one" if not better else
                 "%d faster settings are closer in every one (%s)" % (
