@@ -527,7 +527,7 @@ void GuiApp::plots_body(float main_height, float small_height, int columns) {
     residual.x.push_back(m.nu), residual.y.push_back(m.ledger_residual);
   }
   const std::string nu_axis = from_j ? "nu - nu_J" : "nu (packing fraction)";
-  const bool table = columns > 1 && ImGui::BeginTable("plot_grid", columns);
+  const bool table = columns > 1 && ImGui::BeginTable("plot_grid", columns, ImGuiTableFlags_BordersInnerV);
   auto cell = [&] {
     if (table) ImGui::TableNextColumn();
   };
